@@ -1,0 +1,53 @@
+# imgtool: a C++20 toolkit for the algorithms of a first computer-graphics course.
+cmake_minimum_required(VERSION 3.25)
+project(imgtool VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(IMGTOOL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(IMGTOOL_WERROR "Treat compiler warnings as errors" OFF)
+option(IMGTOOL_BUILD_TESTS "Build the GoogleTest suite" ON)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_C_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+
+# Warnings and sanitizers apply to every target of the project (not to imported ones).
+add_library(imgtool_options INTERFACE)
+target_compile_options(imgtool_options INTERFACE -Wall -Wextra -Wpedantic)
+if(IMGTOOL_WERROR)
+  target_compile_options(imgtool_options INTERFACE -Werror)
+endif()
+if(IMGTOOL_SANITIZE)
+  target_compile_options(imgtool_options INTERFACE
+    -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  target_link_options(imgtool_options INTERFACE -fsanitize=address,undefined)
+endif()
+
+find_package(OpenImageIO CONFIG REQUIRED)
+find_package(PNG REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(CLI11 CONFIG REQUIRED)
+find_package(nlohmann_json CONFIG REQUIRED)
+find_package(Threads REQUIRED)
+
+# The fixed top level: color is the base; codec, quantize and render depend on it only;
+# apps joins them.
+add_subdirectory(color)
+add_subdirectory(codec)
+add_subdirectory(quantize)
+add_subdirectory(render)
+add_subdirectory(apps)
+
+if(IMGTOOL_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
