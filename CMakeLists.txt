@@ -32,7 +32,10 @@ if(IMGTOOL_SANITIZE)
   target_link_options(imgtool_options INTERFACE -fsanitize=address,undefined)
 endif()
 
-find_package(OpenImageIO CONFIG REQUIRED)
+# Debian 12's OpenImageIOConfig.cmake points at /usr/include/opencv4 (absent without OpenCV),
+# so OpenImageIO comes from its pkg-config file instead.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
 find_package(PNG REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)

@@ -1,0 +1,332 @@
+// File I/O of images through OpenImageIO, always via memory: bytes are read with typed errors
+// (color/file_io.hpp), decoded with an OIIO memory proxy; writes encode to memory and replace
+// the destination atomically. Header limits are checked before any pixel buffer is allocated.
+#include "color/image_io.hpp"
+
+#include <OpenImageIO/filesystem.h>
+#include <OpenImageIO/imageio.h>
+
+#include <algorithm>
+#include <cctype>
+#include <filesystem>
+
+#include "color/file_io.hpp"
+#include "color/image_convert.hpp"
+
+namespace imgtool {
+
+namespace {
+
+std::string lower(std::string s) {
+    std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
+    return s;
+}
+
+std::string display_name(const std::string& path) { return path == "-" ? "<stdin>" : path; }
+
+// The name OIIO picks a plugin by: "x.<ext>" for a path, the format itself when given,
+// "x.pnm" for stdin/stdout. Empty when the path has no extension (OIIO then probes content).
+std::string oiio_name_for(const std::string& path, const std::string& format) {
+    if (!format.empty()) return "x." + lower(format);
+    if (path == "-") return "x.pnm";
+    std::string ext = lower(std::filesystem::path(path).extension().string());
+    return ext.empty() ? std::string() : "x" + ext;
+}
+
+OIIO::TypeDesc to_oiio(SampleType t) {
+    switch (t) {
+        case SampleType::uint8: return OIIO::TypeDesc::UINT8;
+        case SampleType::uint16: return OIIO::TypeDesc::UINT16;
+        case SampleType::float32: return OIIO::TypeDesc::FLOAT;
+    }
+    return OIIO::TypeDesc::UNKNOWN;
+}
+
+// 8-bit types stay 8-bit, 16-bit integer types 16-bit, everything else (half, float, double,
+// 32-bit integers) becomes float.
+SampleType from_oiio(OIIO::TypeDesc t) {
+    if (t.basetype == OIIO::TypeDesc::UINT8 || t.basetype == OIIO::TypeDesc::INT8)
+        return SampleType::uint8;
+    if (t.basetype == OIIO::TypeDesc::UINT16 || t.basetype == OIIO::TypeDesc::INT16)
+        return SampleType::uint16;
+    return SampleType::float32;
+}
+
+// The channels read_image takes from a file with n channels: all when n ≤ 4, else the leading
+// R,G,B(,A) when they are named so. Returns 0 when no such choice exists.
+int channels_to_read(const OIIO::ImageSpec& spec) {
+    if (spec.nchannels <= kMaxChannels) return spec.nchannels;
+    auto named = [&](int c, const char* n) {
+        return c < int(spec.channelnames.size()) && spec.channelnames[c] == n;
+    };
+    if (named(0, "R") && named(1, "G") && named(2, "B")) return named(3, "A") ? 4 : 3;
+    return 0;
+}
+
+std::string trim_oiio_error(std::string msg) {
+    while (!msg.empty() && (msg.back() == '\n' || msg.back() == ' ')) msg.pop_back();
+    std::replace(msg.begin(), msg.end(), '\n', ' ');
+    return msg.empty() ? "no further detail from OpenImageIO" : msg;
+}
+
+struct OpenedInput {
+    std::unique_ptr<OIIO::ImageInput> in;
+    OIIO::ImageSpec spec;
+};
+
+Result<OpenedInput> open_input(OIIO::Filesystem::IOProxy& proxy, std::size_t size,
+                               const std::string& path, const ReadOptions& options) {
+    const std::string shown = display_name(path);
+    if (size == 0) return make_error(ErrorKind::corrupt_data, "file is empty", shown);
+    std::string name = oiio_name_for(path, options.format);
+    if (name.empty()) name = "x.unknown";
+    OIIO::ImageSpec config;
+    config.attribute("oiio:UnassociatedAlpha", 1);  // keep straight alpha as stored
+    auto plugin = OIIO::ImageInput::create(OIIO::string_view(name), false,
+                                           static_cast<const OIIO::ImageSpec*>(nullptr),
+                                           static_cast<OIIO::Filesystem::IOProxy*>(nullptr));
+    OIIO::geterror();  // clear: a failed lookup here is not yet an error
+    std::unique_ptr<OIIO::ImageInput> in;
+    if (plugin) {
+        in = std::move(plugin);
+        in->set_ioproxy(&proxy);
+        if (!in->open(name, config)) {
+            return make_error(ErrorKind::corrupt_data,
+                              std::string("not a valid ") + in->format_name() + " file: " +
+                                  trim_oiio_error(in->geterror()),
+                              shown);
+        }
+    } else {
+        // Unknown extension: let OIIO try every reader on the content.
+        in = OIIO::ImageInput::open(name, &config, &proxy);
+        if (!in) {
+            return make_error(ErrorKind::unsupported_format,
+                              "not an image format OpenImageIO can read (" +
+                                  trim_oiio_error(OIIO::geterror()) + ")",
+                              shown);
+        }
+    }
+    OIIO::ImageSpec spec = in->spec();
+    if (spec.deep) {
+        return make_error(ErrorKind::unsupported_format, "deep images are not supported", shown);
+    }
+    if (spec.depth > 1) {
+        return make_error(ErrorKind::unsupported_format, "volume images are not supported",
+                          shown);
+    }
+    if (spec.width <= 0 || spec.height <= 0 || spec.nchannels <= 0) {
+        return make_error(ErrorKind::corrupt_data,
+                          "header declares an empty image " + std::to_string(spec.width) + "x" +
+                              std::to_string(spec.height) + "x" + std::to_string(spec.nchannels),
+                          shown);
+    }
+    return OpenedInput{std::move(in), std::move(spec)};
+}
+
+ImageInfo info_from_spec(const OIIO::ImageInput& in, const OIIO::ImageSpec& spec) {
+    ImageInfo info;
+    info.width = spec.width;
+    info.height = spec.height;
+    info.file_channels = spec.nchannels;
+    info.channels = channels_to_read(spec);
+    info.channel_names.assign(spec.channelnames.begin(), spec.channelnames.end());
+    info.file_sample_type = spec.format.c_str();
+    info.type = from_oiio(spec.format);
+    info.bits_per_sample = spec.get_int_attribute("oiio:BitsPerSample", int(spec.format.size() * 8));
+    info.color_space = color_space_from_oiio(spec.get_string_attribute("oiio:ColorSpace"));
+    info.format = in.format_name();
+    return info;
+}
+
+}  // namespace
+
+Result<FormatCapabilities> format_capabilities(const std::string& path_or_format) {
+    std::string name = path_or_format.find('.') == std::string::npos && path_or_format != "-"
+                           ? "x." + lower(path_or_format)
+                           : oiio_name_for(path_or_format, "");
+    auto out = name.empty() ? nullptr : OIIO::ImageOutput::create(name);
+    OIIO::geterror();
+    if (!out) {
+        return make_error(ErrorKind::unsupported_format,
+                          "no image writer for this extension (try .png, .jpg, .tif, .exr, "
+                          ".ppm, .bmp, .hdr)",
+                          path_or_format);
+    }
+    FormatCapabilities caps;
+    caps.name = out->format_name();
+    const std::string& f = caps.name;
+    // What each OIIO writer stores without converting (OIIO 2.4 plugins).
+    if (f == "png" || f == "pnm" || f == "sgi" || f == "png") caps.uint16 = true;
+    if (f == "tiff" || f == "openexr" || f == "fits" || f == "dpx") caps.uint16 = true;
+    if (f == "tiff" || f == "openexr" || f == "hdr" || f == "fits" || f == "pnm") caps.float32 = true;
+    if (f == "openexr" || f == "hdr") caps.uint8 = false;
+    if (f == "openexr") caps.uint16 = false;
+    caps.alpha = out->supports("alpha") != 0;
+    if (f == "hdr") {
+        caps.rgb_only = true;
+        caps.gray = false;
+    }
+    if (f == "jpeg" || f == "gif" || f == "webp") caps.uint16 = false;
+    return caps;
+}
+
+SampleType storable_type(const FormatCapabilities& caps, SampleType type) {
+    auto ok = [&](SampleType t) {
+        return (t == SampleType::uint8 && caps.uint8) || (t == SampleType::uint16 && caps.uint16) ||
+               (t == SampleType::float32 && caps.float32);
+    };
+    if (ok(type)) return type;
+    // Prefer the deepest supported type that is not deeper than asked, then anything supported.
+    for (SampleType t : {SampleType::float32, SampleType::uint16, SampleType::uint8}) {
+        if (sample_bytes(t) <= sample_bytes(type) && ok(t)) return t;
+    }
+    for (SampleType t : {SampleType::uint8, SampleType::uint16, SampleType::float32}) {
+        if (ok(t)) return t;
+    }
+    return type;
+}
+
+Result<ImageInfo> probe_image(const std::string& path, const ReadOptions& options) {
+    auto bytes = read_file_bytes(path);
+    if (!bytes) return bytes.error();
+    OIIO::Filesystem::IOMemReader proxy(bytes->data(), bytes->size());
+    auto opened = open_input(proxy, bytes->size(), path, options);
+    if (!opened) return opened.error();
+    ImageInfo info = info_from_spec(*opened->in, opened->spec);
+    info.file_bytes = bytes->size();
+    info.subimages = 1;
+    while (opened->in->seek_subimage(info.subimages, 0)) ++info.subimages;
+    opened->in->geterror();
+    return info;
+}
+
+Result<Image> decode_image(std::span<const std::uint8_t> bytes, const std::string& path,
+                           const ReadOptions& options) {
+    const std::string shown = display_name(path);
+    OIIO::Filesystem::IOMemReader proxy(bytes.data(), bytes.size());
+    auto opened = open_input(proxy, bytes.size(), path, options);
+    if (!opened) return opened.error();
+    const OIIO::ImageSpec& spec = opened->spec;
+    const int channels = channels_to_read(spec);
+    if (channels == 0) {
+        return make_error(ErrorKind::unsupported_format,
+                          "has " + std::to_string(spec.nchannels) +
+                              " channels and no leading R,G,B; imgtool images hold 1 to 4",
+                          shown);
+    }
+    const SampleType type = from_oiio(spec.format);
+    // Checked before allocation: a header may claim any size.
+    auto size = checked_image_bytes(std::uint64_t(spec.width), std::uint64_t(spec.height),
+                                    channels, type, options.limits);
+    if (!size) {
+        Error e = size.error();
+        e.message = "header declares " + std::to_string(spec.width) + "x" +
+                    std::to_string(spec.height) + " pixels in a " +
+                    std::to_string(bytes.size()) + "-byte file: " + e.message;
+        e.path = shown;
+        return e;
+    }
+    auto img = Image::create(spec.width, spec.height, channels, type,
+                             color_space_from_oiio(spec.get_string_attribute("oiio:ColorSpace")),
+                             options.limits);
+    if (!img) {
+        Error e = img.error();
+        e.path = shown;
+        return e;
+    }
+    OIIO::ImageInput& in = *opened->in;
+    bool ok = in.read_image(0, 0, 0, channels, to_oiio(type), img->data());
+    // Readers such as libjpeg's report truncation as a warning and still "succeed"; any error
+    // recorded on the reader means the pixels cannot be trusted.
+    std::string err = in.geterror();
+    if (!ok || !err.empty()) {
+        return make_error(ErrorKind::corrupt_data,
+                          std::string("cannot decode ") + in.format_name() + " data: " +
+                              trim_oiio_error(err),
+                          shown);
+    }
+    in.close();
+    return img;
+}
+
+Result<Image> read_image(const std::string& path, const ReadOptions& options) {
+    auto bytes = read_file_bytes(path);
+    if (!bytes) return bytes.error();
+    return decode_image(*bytes, path, options);
+}
+
+Result<std::vector<std::uint8_t>> encode_image(ConstImageView image, const std::string& name,
+                                               const WriteOptions& options) {
+    const std::string target = options.format.empty() ? name : options.format;
+    auto caps = format_capabilities(target == "-" ? "pnm" : target);
+    if (!caps) {
+        Error e = caps.error();
+        e.path = name;
+        return e;
+    }
+    if (image.empty()) {
+        return make_error(ErrorKind::invalid_argument, "cannot write an empty image", name);
+    }
+    const int ch = image.channels();
+    if (has_alpha(ch) && !caps->alpha) {
+        return make_error(ErrorKind::invalid_argument,
+                          caps->name + " cannot store alpha; drop it first (--channels rgb or "
+                                       "gray)",
+                          name);
+    }
+    if (caps->rgb_only && ch != 3) {
+        return make_error(ErrorKind::invalid_argument,
+                          caps->name + " stores exactly 3 channels (RGB), not " +
+                              std::to_string(ch),
+                          name);
+    }
+    // Convert to a type the format stores, with imgtool's documented rounding (not OIIO's).
+    const SampleType stored = storable_type(*caps, image.type());
+    Image converted;
+    ConstImageView src = image;
+    if (stored != image.type()) {
+        auto c = convert_type(image, stored, ImageLimits{UINT64_MAX});
+        if (!c) return c.error();
+        converted = std::move(*c);
+        src = converted.view();
+    }
+    OIIO::ImageSpec spec(src.width(), src.height(), ch, to_oiio(stored));
+    for (int c = 0; c < ch; ++c) spec.channelnames[c] = std::string(channel_name(ch, c));
+    spec.alpha_channel = has_alpha(ch) ? ch - 1 : -1;
+    if (auto cs = color_space_to_oiio(src.color_space()); !cs.empty()) {
+        spec.attribute("oiio:ColorSpace", std::string(cs));
+    }
+    spec.attribute("oiio:UnassociatedAlpha", 1);
+    spec.attribute("CompressionQuality", std::clamp(options.quality, 1, 100));
+    if (!options.compression.empty()) spec.attribute("compression", options.compression);
+    spec.attribute("Software", "imgtool");
+
+    std::vector<unsigned char> buffer;
+    OIIO::Filesystem::IOVecOutput proxy(buffer);
+    const std::string oiio_name = "x." + caps->name;
+    auto out = OIIO::ImageOutput::create(target == "-" ? "x.pnm" : oiio_name_for(target, ""));
+    if (!out) out = OIIO::ImageOutput::create(caps->name);
+    if (!out) {
+        return make_error(ErrorKind::unsupported_format,
+                          "no writer: " + trim_oiio_error(OIIO::geterror()), name);
+    }
+    out->set_ioproxy(&proxy);
+    bool ok = out->open(oiio_name, spec) &&
+              out->write_image(to_oiio(stored), src.row(0), OIIO::AutoStride,
+                               src.stride_bytes()) &&
+              out->close();
+    std::string err = out->geterror();
+    if (!ok || !err.empty()) {
+        return make_error(ErrorKind::write_failed,
+                          "cannot encode " + caps->name + ": " + trim_oiio_error(err), name);
+    }
+    return std::vector<std::uint8_t>(buffer.begin(), buffer.end());
+}
+
+Status write_image(const std::string& path, ConstImageView image, const WriteOptions& options) {
+    auto bytes = encode_image(image, path, options);
+    if (!bytes) return bytes.error();
+    return write_file_atomic(path, *bytes, AtomicWriteOptions{options.fsync});
+}
+
+}  // namespace imgtool

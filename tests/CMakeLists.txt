@@ -1,0 +1,26 @@
+# The test suite: GoogleTest executables per module, discovered by CTest, plus CLI end-to-end
+# tests and an architecture check. Layout mirrors the source tree.
+find_package(GTest CONFIG REQUIRED)
+include(GoogleTest)
+
+# imgtool_add_test(NAME SOURCES... [LIBS lib...]) — one gtest executable, tests discovered.
+function(imgtool_add_test name)
+  cmake_parse_arguments(T "" "" "LIBS" ${ARGN})
+  add_executable(${name} ${T_UNPARSED_ARGUMENTS})
+  target_link_libraries(${name} PRIVATE imgtool_options GTest::gtest GTest::gtest_main ${T_LIBS})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(${name} PRIVATE
+    IMGTOOL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    IMGTOOL_TEST_TMP="${CMAKE_BINARY_DIR}/test-tmp")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/test-tmp)
+
+add_subdirectory(color)
+add_subdirectory(apps)
+
+# codec, quantize and render include color/ only; only apps/ joins the libraries.
+add_test(NAME architecture.include_rules
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_includes.cmake)
