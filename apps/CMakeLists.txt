@@ -1,2 +1,17 @@
-add_executable(imgtool main.cpp)
-target_link_libraries(imgtool PRIVATE imgtool_color)
+# apps: the imgtool executable, the only place that joins color, codec, quantize and render.
+add_executable(imgtool
+  main.cpp
+  cli.cpp
+  cmd_info.cpp
+  cmd_convert.cpp
+  cmd_compare.cpp
+  cmd_bench.cpp
+  cmd_demo.cpp
+  bench/harness.cpp
+  bench/inputs.cpp
+  bench/bench_io.cpp
+)
+target_link_libraries(imgtool PRIVATE
+  imgtool_color imgtool_codec imgtool_quantize imgtool_render
+  CLI11::CLI11 nlohmann_json::nlohmann_json PNG::PNG)
+target_compile_definitions(imgtool PRIVATE IMGTOOL_VERSION="${PROJECT_VERSION}")

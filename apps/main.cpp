@@ -1,1 +1,55 @@
-int main(){}
+// imgtool: entry point. Builds the CLI from the subcommand table and maps outcomes to exit codes
+// (0 ok, 1 bad input or failed operation, 2 usage error).
+#include <iostream>
+
+#include "apps/cli.hpp"
+
+#ifndef IMGTOOL_VERSION
+#define IMGTOOL_VERSION "unknown"
+#endif
+
+int main(int argc, char** argv) {
+    using namespace imgtool::cli;
+    CLI::App app{"imgtool — image work from a first computer-graphics course: colour, coding, "
+                 "quantization, rendering.",
+                 "imgtool"};
+    app.set_version_flag("--version", "imgtool " IMGTOOL_VERSION);
+    app.require_subcommand(1);
+    app.set_help_all_flag("--help-all", "Print help for every subcommand");
+    set_examples(app, {"imgtool info data/images/kodim01.png",
+                       "imgtool convert data/images/kodim01.png out.exr --type float",
+                       "imgtool compare a.png b.png --metric all --json",
+                       "imgtool bench io data/images --json", "imgtool <subcommand> --help"});
+
+    const Subcommand table[] = {info_command(), convert_command(), compare_command(),
+                                bench_command(), demo_command()};
+    std::vector<std::pair<CLI::App*, std::function<int()>>> runners;
+    for (const Subcommand& s : table) {
+        CLI::App* sub = app.add_subcommand(s.name, s.summary);
+        runners.emplace_back(sub, s.setup(*sub));
+    }
+
+    try {
+        app.parse(argc, argv);
+    } catch (const CLI::CallForHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForAllHelp& e) {
+        return app.exit(e);
+    } catch (const CLI::CallForVersion& e) {
+        return app.exit(e);
+    } catch (const CLI::ParseError& e) {
+        app.exit(e);
+        return kExitUsage;
+    }
+    for (auto& [sub, run] : runners) {
+        if (sub->parsed()) {
+            try {
+                return run();
+            } catch (const std::exception& e) {
+                std::cerr << "imgtool: error: " << e.what() << "\n";
+                return kExitFailure;
+            }
+        }
+    }
+    return kExitUsage;
+}

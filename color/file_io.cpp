@@ -88,6 +88,75 @@ Result<std::vector<std::uint8_t>> read_file_bytes(const std::string& path,
     return out;
 }
 
+Result<TempFile> TempFile::create_beside(const std::string& target, const std::string& suffix) {
+    namespace fs = std::filesystem;
+    const fs::path t(target);
+    if (t.filename().empty() || t.filename() == "." || t.filename() == "..") {
+        return make_error(ErrorKind::write_failed, "output path names a folder, not a file",
+                          target);
+    }
+    fs::path dir = t.parent_path();
+    if (dir.empty()) dir = ".";
+    std::string templ = (dir / ("." + t.filename().string() + ".tmp-XXXXXX" + suffix)).string();
+    int fd = ::mkostemps(templ.data(), int(suffix.size()), O_CLOEXEC);
+    if (fd < 0) {
+        int err = errno;
+        return make_error(ErrorKind::write_failed,
+                          std::string("cannot create a temporary file in ") + dir.string() +
+                              ": " + std::strerror(err),
+                          target);
+    }
+    return TempFile(std::move(templ), fd);
+}
+
+Result<TempFile> TempFile::create_in_tmpdir(const std::string& suffix) {
+    std::error_code ec;
+    auto dir = std::filesystem::temp_directory_path(ec);
+    if (ec) dir = "/tmp";
+    return create_beside((dir / "imgtool").string(), suffix);
+}
+
+TempFile::TempFile(TempFile&& other) noexcept
+    : path_(std::move(other.path_)), fd_(other.fd_), committed_(other.committed_) {
+    other.fd_ = -1;
+    other.committed_ = true;  // the moved-from object owns nothing
+}
+
+TempFile::~TempFile() {
+    if (fd_ >= 0) ::close(fd_);
+    if (!committed_) ::unlink(path_.c_str());
+}
+
+Status TempFile::write(std::span<const std::uint8_t> bytes) {
+    if (int err = write_all(fd_, bytes)) {
+        return make_error(ErrorKind::write_failed, std::string("cannot write: ") +
+                                                       std::strerror(err), path_);
+    }
+    return {};
+}
+
+Status TempFile::commit(const std::string& target, const AtomicWriteOptions& options) {
+    auto fail = [&](int err, const char* what) -> Status {
+        return make_error(ErrorKind::write_failed,
+                          std::string(what) + ": " + std::strerror(err) +
+                              " (the existing file, if any, is unchanged)",
+                          target);
+    };
+    // mkstemp creates 0600; give the file the usual permissions of a new file (0666 & ~umask).
+    mode_t mask = ::umask(0);
+    ::umask(mask);
+    if (::fchmod(fd_, 0666 & ~mask) != 0) return fail(errno, "cannot set permissions");
+    if (options.fsync && ::fsync(fd_) != 0) return fail(errno, "cannot flush");
+    int rc = ::close(fd_);
+    fd_ = -1;
+    if (rc != 0) return fail(errno, "cannot close");
+    if (::rename(path_.c_str(), target.c_str()) != 0) {
+        return fail(errno, "cannot rename the temporary file into place");
+    }
+    committed_ = true;
+    return {};
+}
+
 Status write_file_atomic(const std::string& path, std::span<const std::uint8_t> bytes,
                          const AtomicWriteOptions& options) {
     if (path == "-") {
@@ -97,52 +166,10 @@ Status write_file_atomic(const std::string& path, std::span<const std::uint8_t> 
         }
         return {};
     }
-    namespace fs = std::filesystem;
-    const fs::path target(path);
-    if (target.filename().empty()) {
-        return make_error(ErrorKind::write_failed, "output path names a folder, not a file",
-                          path);
-    }
-    fs::path dir = target.parent_path();
-    if (dir.empty()) dir = ".";
-    std::string templ = (dir / ("." + target.filename().string() + ".tmp-XXXXXX")).string();
-    int fd = ::mkostemp(templ.data(), O_CLOEXEC);
-    if (fd < 0) {
-        int err = errno;
-        return make_error(ErrorKind::write_failed,
-                          std::string("cannot create a temporary file in ") + dir.string() +
-                              ": " + std::strerror(err),
-                          path);
-    }
-    auto fail = [&](int err, const char* what) -> Status {
-        ::close(fd);
-        ::unlink(templ.c_str());
-        return make_error(ErrorKind::write_failed,
-                          std::string(what) + ": " + std::strerror(err) +
-                              " (the existing file, if any, is unchanged)",
-                          path);
-    };
-    if (int err = write_all(fd, bytes)) return fail(err, "cannot write");
-    // mkstemp creates 0600; give the file the usual permissions of a new file (0666 & ~umask).
-    mode_t mask = ::umask(0);
-    ::umask(mask);
-    if (::fchmod(fd, 0666 & ~mask) != 0) return fail(errno, "cannot set permissions");
-    if (options.fsync && ::fsync(fd) != 0) return fail(errno, "cannot flush");
-    if (::close(fd) != 0) {
-        int err = errno;
-        ::unlink(templ.c_str());
-        return make_error(ErrorKind::write_failed, std::string("cannot close: ") +
-                                                       std::strerror(err), path);
-    }
-    if (::rename(templ.c_str(), path.c_str()) != 0) {
-        int err = errno;
-        ::unlink(templ.c_str());
-        return make_error(ErrorKind::write_failed,
-                          std::string("cannot rename the temporary file into place: ") +
-                              std::strerror(err),
-                          path);
-    }
-    return {};
+    auto temp = TempFile::create_beside(path, "");
+    if (!temp) return temp.error();
+    if (auto st = temp->write(bytes); !st) return st;
+    return temp->commit(path, options);
 }
 
 }  // namespace imgtool

@@ -24,14 +24,21 @@ std::string lower(std::string s) {
 
 std::string display_name(const std::string& path) { return path == "-" ? "<stdin>" : path; }
 
-// The name OIIO picks a plugin by: "x.<ext>" for a path, the format itself when given,
-// "x.pnm" for stdin/stdout. Empty when the path has no extension (OIIO then probes content).
+// The name OIIO picks a plugin by: the extension of a path ("png", "exr"), the format itself
+// when given, "pnm" for stdin/stdout. Empty when the path has no extension.
+// (OIIO 2.4's ImageInput::create("x.png") looks for a file of that name, so bare names are used.)
 std::string oiio_name_for(const std::string& path, const std::string& format) {
-    if (!format.empty()) return "x." + lower(format);
-    if (path == "-") return "x.pnm";
+    if (!format.empty()) return lower(format);
+    if (path == "-") return "pnm";
     std::string ext = lower(std::filesystem::path(path).extension().string());
-    return ext.empty() ? std::string() : "x" + ext;
+    return ext.empty() ? std::string() : ext.substr(1);
 }
+
+// Readers tried, in this order, on a file whose extension names no reader: those whose files
+// start with a signature. Formats without one (Targa, raw camera files) are never guessed.
+constexpr const char* kProbeFormats[] = {"png", "jpeg", "tiff", "openexr", "pnm", "bmp", "hdr",
+                                         "gif", "webp", "psd", "sgi", "dpx", "cineon", "fits",
+                                         "ico", "iff", "softimage", "dds", "jpeg2000", "heif"};
 
 OIIO::TypeDesc to_oiio(SampleType t) {
     switch (t) {
@@ -66,7 +73,15 @@ int channels_to_read(const OIIO::ImageSpec& spec) {
 std::string trim_oiio_error(std::string msg) {
     while (!msg.empty() && (msg.back() == '\n' || msg.back() == ' ')) msg.pop_back();
     std::replace(msg.begin(), msg.end(), '\n', ' ');
-    return msg.empty() ? "no further detail from OpenImageIO" : msg;
+    return msg.empty() ? "the reader gave no detail (truncated or corrupt data?)" : msg;
+}
+
+// imgtool's own tag when the file carries it (written by write_image as metadata), else what
+// OIIO infers (e.g. "Linear" for every OpenEXR file, whatever its samples hold).
+constexpr const char* kTagAttribute = "imgtool:ColorSpace";
+ColorSpace color_space_of(const OIIO::ImageSpec& spec) {
+    if (auto own = parse_color_space(spec.get_string_attribute(kTagAttribute))) return *own;
+    return color_space_from_oiio(spec.get_string_attribute("oiio:ColorSpace"));
 }
 
 struct OpenedInput {
@@ -78,31 +93,45 @@ Result<OpenedInput> open_input(OIIO::Filesystem::IOProxy& proxy, std::size_t siz
                                const std::string& path, const ReadOptions& options) {
     const std::string shown = display_name(path);
     if (size == 0) return make_error(ErrorKind::corrupt_data, "file is empty", shown);
-    std::string name = oiio_name_for(path, options.format);
-    if (name.empty()) name = "x.unknown";
+    const std::string name = oiio_name_for(path, options.format);
     OIIO::ImageSpec config;
     config.attribute("oiio:UnassociatedAlpha", 1);  // keep straight alpha as stored
-    auto plugin = OIIO::ImageInput::create(OIIO::string_view(name), false,
+    auto create = [](const std::string& format) {
+        auto in = OIIO::ImageInput::create(OIIO::string_view(format), false,
                                            static_cast<const OIIO::ImageSpec*>(nullptr),
                                            static_cast<OIIO::Filesystem::IOProxy*>(nullptr));
-    OIIO::geterror();  // clear: a failed lookup here is not yet an error
-    std::unique_ptr<OIIO::ImageInput> in;
-    if (plugin) {
-        in = std::move(plugin);
+        OIIO::geterror();  // a failed lookup is not an error of this file
+        return in;
+    };
+    std::unique_ptr<OIIO::ImageInput> in = name.empty() ? nullptr : create(name);
+    if (in) {
         in->set_ioproxy(&proxy);
-        if (!in->open(name, config)) {
+        if (!in->open(shown, config)) {
             return make_error(ErrorKind::corrupt_data,
                               std::string("not a valid ") + in->format_name() + " file: " +
                                   trim_oiio_error(in->geterror()),
                               shown);
         }
     } else {
-        // Unknown extension: let OIIO try every reader on the content.
-        in = OIIO::ImageInput::open(name, &config, &proxy);
+        // No reader for the extension: try the readers whose files carry a signature.
+        for (const char* format : kProbeFormats) {
+            auto candidate = create(format);
+            if (!candidate) continue;
+            proxy.seek(0);
+            candidate->set_ioproxy(&proxy);
+            if (candidate->open(shown, config)) {
+                in = std::move(candidate);
+                break;
+            }
+            candidate->geterror();
+        }
         if (!in) {
             return make_error(ErrorKind::unsupported_format,
-                              "not an image format OpenImageIO can read (" +
-                                  trim_oiio_error(OIIO::geterror()) + ")",
+                              name.empty() ? "has no extension and its content is no image "
+                                             "format OpenImageIO reads"
+                                           : "extension ." + name +
+                                                 " names no image format OpenImageIO reads, nor "
+                                                 "does its content",
                               shown);
         }
     }
@@ -133,7 +162,7 @@ ImageInfo info_from_spec(const OIIO::ImageInput& in, const OIIO::ImageSpec& spec
     info.file_sample_type = spec.format.c_str();
     info.type = from_oiio(spec.format);
     info.bits_per_sample = spec.get_int_attribute("oiio:BitsPerSample", int(spec.format.size() * 8));
-    info.color_space = color_space_from_oiio(spec.get_string_attribute("oiio:ColorSpace"));
+    info.color_space = color_space_of(spec);
     info.format = in.format_name();
     return info;
 }
@@ -142,7 +171,7 @@ ImageInfo info_from_spec(const OIIO::ImageInput& in, const OIIO::ImageSpec& spec
 
 Result<FormatCapabilities> format_capabilities(const std::string& path_or_format) {
     std::string name = path_or_format.find('.') == std::string::npos && path_or_format != "-"
-                           ? "x." + lower(path_or_format)
+                           ? lower(path_or_format)
                            : oiio_name_for(path_or_format, "");
     auto out = name.empty() ? nullptr : OIIO::ImageOutput::create(name);
     OIIO::geterror();
@@ -226,8 +255,7 @@ Result<Image> decode_image(std::span<const std::uint8_t> bytes, const std::strin
         e.path = shown;
         return e;
     }
-    auto img = Image::create(spec.width, spec.height, channels, type,
-                             color_space_from_oiio(spec.get_string_attribute("oiio:ColorSpace")),
+    auto img = Image::create(spec.width, spec.height, channels, type, color_space_of(spec),
                              options.limits);
     if (!img) {
         Error e = img.error();
@@ -255,8 +283,13 @@ Result<Image> read_image(const std::string& path, const ReadOptions& options) {
     return decode_image(*bytes, path, options);
 }
 
-Result<std::vector<std::uint8_t>> encode_image(ConstImageView image, const std::string& name,
-                                               const WriteOptions& options) {
+namespace {
+
+// Checks that the format can store the image and writes it with OIIO's writer into `file`,
+// a temporary file the caller owns. (OIIO 2.4's in-memory IOVecOutput corrupts TIFF files,
+// whose writer seeks back, so every encode goes through a real file.)
+Status encode_to_file(ConstImageView image, const std::string& name, const std::string& file,
+                      const WriteOptions& options) {
     const std::string target = options.format.empty() ? name : options.format;
     auto caps = format_capabilities(target == "-" ? "pnm" : target);
     if (!caps) {
@@ -296,37 +329,51 @@ Result<std::vector<std::uint8_t>> encode_image(ConstImageView image, const std::
     if (auto cs = color_space_to_oiio(src.color_space()); !cs.empty()) {
         spec.attribute("oiio:ColorSpace", std::string(cs));
     }
+    spec.attribute(kTagAttribute, std::string(to_string(src.color_space())));
     spec.attribute("oiio:UnassociatedAlpha", 1);
     spec.attribute("CompressionQuality", std::clamp(options.quality, 1, 100));
     if (!options.compression.empty()) spec.attribute("compression", options.compression);
     spec.attribute("Software", "imgtool");
 
-    std::vector<unsigned char> buffer;
-    OIIO::Filesystem::IOVecOutput proxy(buffer);
-    const std::string oiio_name = "x." + caps->name;
-    auto out = OIIO::ImageOutput::create(target == "-" ? "x.pnm" : oiio_name_for(target, ""));
-    if (!out) out = OIIO::ImageOutput::create(caps->name);
+    auto out = OIIO::ImageOutput::create(caps->name);
     if (!out) {
         return make_error(ErrorKind::unsupported_format,
                           "no writer: " + trim_oiio_error(OIIO::geterror()), name);
     }
-    out->set_ioproxy(&proxy);
-    bool ok = out->open(oiio_name, spec) &&
+    bool ok = out->open(file, spec) &&
               out->write_image(to_oiio(stored), src.row(0), OIIO::AutoStride,
                                src.stride_bytes()) &&
               out->close();
     std::string err = out->geterror();
     if (!ok || !err.empty()) {
         return make_error(ErrorKind::write_failed,
-                          "cannot encode " + caps->name + ": " + trim_oiio_error(err), name);
+                          "cannot encode " + caps->name + ": " + trim_oiio_error(err) +
+                              " (the existing file, if any, is unchanged)",
+                          name);
     }
-    return std::vector<std::uint8_t>(buffer.begin(), buffer.end());
+    return {};
+}
+
+}  // namespace
+
+Result<std::vector<std::uint8_t>> encode_image(ConstImageView image, const std::string& name,
+                                               const WriteOptions& options) {
+    auto temp = TempFile::create_in_tmpdir("");
+    if (!temp) return temp.error();
+    if (auto st = encode_to_file(image, name, temp->path(), options); !st) return st.error();
+    return read_file_bytes(temp->path());
 }
 
 Status write_image(const std::string& path, ConstImageView image, const WriteOptions& options) {
-    auto bytes = encode_image(image, path, options);
-    if (!bytes) return bytes.error();
-    return write_file_atomic(path, *bytes, AtomicWriteOptions{options.fsync});
+    if (path == "-") {
+        auto bytes = encode_image(image, path, options);
+        if (!bytes) return bytes.error();
+        return write_file_atomic(path, *bytes);
+    }
+    auto temp = TempFile::create_beside(path, "");
+    if (!temp) return temp.error();
+    if (auto st = encode_to_file(image, path, temp->path(), options); !st) return st;
+    return temp->commit(path, AtomicWriteOptions{options.fsync});
 }
 
 }  // namespace imgtool

@@ -41,22 +41,22 @@ std::string describe_view(ConstImageView v) {
 Status check_comparable(ConstImageView a, ConstImageView b, const char* what) {
     for (const ConstImageView* v : {&a, &b}) {
         if (v->empty()) {
-            return make_error(ErrorKind::invalid_argument,
-                              std::string(what) + ": cannot compare an empty image (" +
-                                  std::to_string(v->width()) + "x" + std::to_string(v->height()) +
-                                  ")");
+            return make_error(ErrorKind::invalid_argument, std::string(what) +
+                                                               ": cannot compare an empty image (" +
+                                                               std::to_string(v->width()) + "x" +
+                                                               std::to_string(v->height()) + ")");
         }
         if (v->channels() < 1 || v->channels() > kMaxChannels) {
-            return make_error(ErrorKind::invalid_argument,
-                              std::string(what) + ": unsupported channel count " +
-                                  std::to_string(v->channels()));
+            return make_error(
+                ErrorKind::invalid_argument,
+                std::string(what) + ": unsupported channel count " + std::to_string(v->channels()));
         }
     }
     if (a.width() != b.width() || a.height() != b.height() || a.channels() != b.channels() ||
         a.type() != b.type()) {
-        return make_error(ErrorKind::size_mismatch, std::string(what) +
-                                                        ": images differ: " + describe_view(a) +
-                                                        " vs " + describe_view(b));
+        return make_error(
+            ErrorKind::size_mismatch,
+            std::string(what) + ": images differ: " + describe_view(a) + " vs " + describe_view(b));
     }
     return Status::success();
 }

@@ -157,13 +157,12 @@ Result<double> ssim(ConstImageView a, ConstImageView b) {
             const double var_b = e_bb[x] - mu_b[x] * mu_b[x];
             const double cov = e_ab[x] - mu_a[x] * mu_b[x];
             const double num = (2 * mu_a[x] * mu_b[x] + c1) * (2 * cov + c2);
-            const double den =
-                (mu_a[x] * mu_a[x] + mu_b[x] * mu_b[x] + c1) * (var_a + var_b + c2);
+            const double den = (mu_a[x] * mu_a[x] + mu_b[x] * mu_b[x] + c1) * (var_a + var_b + c2);
             row_sum += num / den;
         }
         const double t = total + row_sum;
-        comp += std::fabs(total) >= std::fabs(row_sum) ? (total - t) + row_sum
-                                                       : (row_sum - t) + total;
+        comp +=
+            std::fabs(total) >= std::fabs(row_sum) ? (total - t) + row_sum : (row_sum - t) + total;
         total = t;
     }
     return (total + comp) / (double(ow) * double(oh));

@@ -1,0 +1,72 @@
+// imgtool bench AREA ...: run-time benchmarks, one sub-subcommand per area, all printing through
+// the shared harness (table, --json lines, --csv file). Areas: io (more arrive with their issues).
+#include <memory>
+
+#include "apps/bench/bench_io.hpp"
+#include "apps/cli.hpp"
+
+namespace imgtool::cli {
+
+namespace {
+
+struct OutputArgs {
+    bool json = false;
+    std::string csv;
+    int runs = 5;
+};
+
+void add_output_options(CLI::App& sub, OutputArgs& out) {
+    sub.add_flag("--json", out.json, "Print one JSON object per result (JSON Lines)");
+    sub.add_option("--csv", out.csv, "Also write the results as CSV to this file");
+    sub.add_option("--runs", out.runs, "Timed runs per measurement (median reported; min 5)")
+        ->check(CLI::Range(5, 1000))
+        ->capture_default_str();
+}
+
+int emit(const bench::Report& report, const OutputArgs& out) {
+    if (out.json) {
+        report.print_json_lines();
+    } else {
+        report.print_table();
+    }
+    if (!out.csv.empty()) {
+        if (auto st = report.write_csv(out.csv); !st) return cli::report(st.error());
+    }
+    return kExitOk;
+}
+
+}  // namespace
+
+Subcommand bench_command() {
+    return {"bench", "Benchmarks: run time (median of >= 5 runs) against a reference library",
+            [](CLI::App& sub) -> std::function<int()> {
+                sub.require_subcommand(1);
+                CLI::App* io = sub.add_subcommand(
+                    "io", "Read/write megapixels per second per file format (OpenImageIO), "
+                          "libpng as reference for PNG");
+                auto io_args = std::make_shared<bench::IoBenchOptions>();
+                auto io_out = std::make_shared<OutputArgs>();
+                io->add_option("DIR_OR_FILES", io_args->inputs, "Images, or folders of images")
+                    ->required();
+                io->add_option("--formats", io_args->formats, "Formats to measure")
+                    ->delimiter(',')
+                    ->capture_default_str();
+                add_output_options(*io, *io_out);
+                set_examples(*io, {"imgtool bench io data/images",
+                                   "imgtool bench io data/images/kodim01.png --formats png,exr "
+                                   "--json",
+                                   "imgtool bench io data/images --csv io.csv"});
+                set_examples(sub, {"imgtool bench io data/images --json"});
+                return [io, io_args, io_out] {
+                    if (io->parsed()) {
+                        io_args->timing.runs = io_out->runs;
+                        auto report = bench::run_io_bench(*io_args);
+                        if (!report) return cli::report(report.error());
+                        return emit(*report, *io_out);
+                    }
+                    return kExitUsage;
+                };
+            }};
+}
+
+}  // namespace imgtool::cli
