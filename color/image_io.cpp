@@ -104,9 +104,10 @@ Result<OpenedInput> open_input(OIIO::Filesystem::IOProxy& proxy, std::size_t siz
         return in;
     };
     std::unique_ptr<OIIO::ImageInput> in = name.empty() ? nullptr : create(name);
+    OIIO::ImageSpec header;
     if (in) {
         in->set_ioproxy(&proxy);
-        if (!in->open(shown, config)) {
+        if (!in->open(shown, header, config)) {
             return make_error(ErrorKind::corrupt_data,
                               std::string("not a valid ") + in->format_name() + " file: " +
                                   trim_oiio_error(in->geterror()),
@@ -119,7 +120,7 @@ Result<OpenedInput> open_input(OIIO::Filesystem::IOProxy& proxy, std::size_t siz
             if (!candidate) continue;
             proxy.seek(0);
             candidate->set_ioproxy(&proxy);
-            if (candidate->open(shown, config)) {
+            if (candidate->open(shown, header, config)) {
                 in = std::move(candidate);
                 break;
             }
@@ -170,32 +171,47 @@ ImageInfo info_from_spec(const OIIO::ImageInput& in, const OIIO::ImageSpec& spec
 }  // namespace
 
 Result<FormatCapabilities> format_capabilities(const std::string& path_or_format) {
-    std::string name = path_or_format.find('.') == std::string::npos && path_or_format != "-"
-                           ? lower(path_or_format)
-                           : oiio_name_for(path_or_format, "");
-    auto out = name.empty() ? nullptr : OIIO::ImageOutput::create(name);
+    // A bare word is an extension or a format name ("jpg", "openexr"); otherwise a path.
+    const bool bare = path_or_format.find_first_of("./") == std::string::npos;
+    std::string token = bare ? lower(path_or_format) : oiio_name_for(path_or_format, "");
+    auto out = token.empty() ? nullptr : OIIO::ImageOutput::create("x." + token);
     OIIO::geterror();
     if (!out) {
         return make_error(ErrorKind::unsupported_format,
-                          "no image writer for this extension (try .png, .jpg, .tif, .exr, "
-                          ".ppm, .bmp, .hdr)",
+                          token.empty() ? "has no extension to choose an image writer by"
+                                        : "no image writer for ." + token +
+                                              " (try .png, .jpg, .tif, .exr, .ppm, .pgm, .bmp, "
+                                              ".hdr, .tga)",
                           path_or_format);
     }
     FormatCapabilities caps;
     caps.name = out->format_name();
-    const std::string& f = caps.name;
-    // What each OIIO writer stores without converting (OIIO 2.4 plugins).
-    if (f == "png" || f == "pnm" || f == "sgi" || f == "png") caps.uint16 = true;
-    if (f == "tiff" || f == "openexr" || f == "fits" || f == "dpx") caps.uint16 = true;
-    if (f == "tiff" || f == "openexr" || f == "hdr" || f == "fits" || f == "pnm") caps.float32 = true;
-    if (f == "openexr" || f == "hdr") caps.uint8 = false;
-    if (f == "openexr") caps.uint16 = false;
+    caps.extension = token;
     caps.alpha = out->supports("alpha") != 0;
-    if (f == "hdr") {
+    // What each OIIO 2.4 writer stores without converting; unlisted writers get 8 bits.
+    // PNM is 8-bit only here: OIIO 2.4.7 writes 16-bit PNM samples wrongly (P5 with maxval
+    // 65535, 0x0102 0xfffe becomes bytes ff 01 1e 3f) and reads them off by one (0xfffe ->
+    // 0xfffd), so imgtool converts to 8 bits with its own rounding rather than corrupt data.
+    struct Types {
+        const char* name;
+        bool uint8, uint16, float32;
+    };
+    static constexpr Types kTypes[] = {
+        {"png", true, true, false},     {"tiff", true, true, true}, {"openexr", false, false, true},
+        {"pnm", true, false, false},    {"hdr", false, false, true}, {"sgi", true, true, false},
+        {"dpx", true, true, false},     {"fits", true, true, true},
+    };
+    for (const Types& t : kTypes) {
+        if (caps.name == t.name) {
+            caps.uint8 = t.uint8;
+            caps.uint16 = t.uint16;
+            caps.float32 = t.float32;
+        }
+    }
+    if (caps.name == "hdr") {
         caps.rgb_only = true;
         caps.gray = false;
     }
-    if (f == "jpeg" || f == "gif" || f == "webp") caps.uint16 = false;
     return caps;
 }
 
@@ -331,11 +347,12 @@ Status encode_to_file(ConstImageView image, const std::string& name, const std::
     }
     spec.attribute(kTagAttribute, std::string(to_string(src.color_space())));
     spec.attribute("oiio:UnassociatedAlpha", 1);
+    if (stored != SampleType::float32) spec.attribute("oiio:BitsPerSample", int(8 * sample_bytes(stored)));
     spec.attribute("CompressionQuality", std::clamp(options.quality, 1, 100));
     if (!options.compression.empty()) spec.attribute("compression", options.compression);
     spec.attribute("Software", "imgtool");
 
-    auto out = OIIO::ImageOutput::create(caps->name);
+    auto out = OIIO::ImageOutput::create("x." + caps->extension);
     if (!out) {
         return make_error(ErrorKind::unsupported_format,
                           "no writer: " + trim_oiio_error(OIIO::geterror()), name);
@@ -344,8 +361,10 @@ Status encode_to_file(ConstImageView image, const std::string& name, const std::
               out->write_image(to_oiio(stored), src.row(0), OIIO::AutoStride,
                                src.stride_bytes()) &&
               out->close();
+    // Only the return values count: OIIO 2.4's TIFF writer with libtiff 4.5 records a spurious
+    // "failed TIFFWriteCustomDirectory() of the Exif data" on every successful write.
     std::string err = out->geterror();
-    if (!ok || !err.empty()) {
+    if (!ok) {
         return make_error(ErrorKind::write_failed,
                           "cannot encode " + caps->name + ": " + trim_oiio_error(err) +
                               " (the existing file, if any, is unchanged)",
@@ -358,7 +377,10 @@ Status encode_to_file(ConstImageView image, const std::string& name, const std::
 
 Result<std::vector<std::uint8_t>> encode_image(ConstImageView image, const std::string& name,
                                                const WriteOptions& options) {
-    auto temp = TempFile::create_in_tmpdir("");
+    auto caps = format_capabilities(options.format.empty() ? (name == "-" ? "pnm" : name)
+                                                           : options.format);
+    if (!caps) return Error{caps.error().kind, caps.error().message, name, std::nullopt};
+    auto temp = TempFile::create_in_tmpdir("." + caps->extension);
     if (!temp) return temp.error();
     if (auto st = encode_to_file(image, name, temp->path(), options); !st) return st.error();
     return read_file_bytes(temp->path());
@@ -370,7 +392,10 @@ Status write_image(const std::string& path, ConstImageView image, const WriteOpt
         if (!bytes) return bytes.error();
         return write_file_atomic(path, *bytes);
     }
-    auto temp = TempFile::create_beside(path, "");
+    auto caps = format_capabilities(options.format.empty() ? path : options.format);
+    if (!caps) return Error{caps.error().kind, caps.error().message, path, std::nullopt};
+    // The temporary keeps the extension: some writers (PNM) decide details by it.
+    auto temp = TempFile::create_beside(path, "." + caps->extension);
     if (!temp) return temp.error();
     if (auto st = encode_to_file(image, path, temp->path(), options); !st) return st;
     return temp->commit(path, AtomicWriteOptions{options.fsync});

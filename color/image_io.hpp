@@ -46,7 +46,8 @@ struct ImageInfo {
 // supported type (float -> uint16 -> uint8, clamping) and refuses channel layouts it cannot
 // store rather than dropping alpha silently.
 struct FormatCapabilities {
-    std::string name;  // OIIO format name
+    std::string name;       // OIIO format name ("png", "openexr", "pnm", ...)
+    std::string extension;  // the extension it was chosen by ("png", "exr", "pgm", ...)
     bool uint8 = true, uint16 = false, float32 = false;
     bool gray = true, alpha = true;
     bool rgb_only = false;  // HDR: exactly 3 channels
