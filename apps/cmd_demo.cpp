@@ -75,7 +75,12 @@ int run_demo(const DemoArgs& args) {
         for (const Step& step : kSteps) {
             progress.step(stem + " " + step.name);
             auto t0 = std::chrono::steady_clock::now();
-            const int ch = step.channels ? step.channels : original->channels();
+            // A format without alpha (PPM, JPEG) gets the image without it.
+            auto caps = format_capabilities(step.ext);
+            if (!caps) return report(caps.error());
+            int ch = step.channels ? step.channels : original->channels();
+            if (has_alpha(ch) && !caps->alpha) ch -= 1;
+            if (ch < 3 && std::string_view(step.ext) == "ppm") ch = 3;
             auto converted = convert(original->view(), step.type, ch);
             if (!converted) return report(converted.error());
             const std::string path =

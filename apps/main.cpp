@@ -1,6 +1,7 @@
 // imgtool: entry point. Builds the CLI from the subcommand table and maps outcomes to exit codes
 // (0 ok, 1 bad input or failed operation, 2 usage error).
 #include <iostream>
+#include <string_view>
 
 #include "apps/cli.hpp"
 
@@ -29,6 +30,16 @@ int main(int argc, char** argv) {
         runners.emplace_back(sub, s.setup(*sub));
     }
 
+    // CLI11 answers an unknown first word with "A subcommand is required"; name it instead.
+    if (argc > 1 && argv[1][0] != '-') {
+        bool known = false;
+        for (const Subcommand& s : table) known = known || std::string_view(argv[1]) == s.name;
+        if (!known) {
+            std::cerr << "imgtool: unknown subcommand '" << argv[1]
+                      << "'\nRun with --help for the list of subcommands.\n";
+            return kExitUsage;
+        }
+    }
     try {
         app.parse(argc, argv);
     } catch (const CLI::CallForHelp& e) {
@@ -42,14 +53,21 @@ int main(int argc, char** argv) {
         return kExitUsage;
     }
     for (auto& [sub, run] : runners) {
-        if (sub->parsed()) {
-            try {
-                return run();
-            } catch (const std::exception& e) {
-                std::cerr << "imgtool: error: " << e.what() << "\n";
-                return kExitFailure;
-            }
+        if (!sub->parsed()) continue;
+        int status;
+        try {
+            status = run();
+        } catch (const std::exception& e) {
+            std::cerr << "imgtool: error: " << e.what() << "\n";
+            return kExitFailure;
         }
+        // Output that could not be written (a full disk, a closed pipe) is a failure too.
+        std::cout.flush();
+        if (!std::cout) {
+            std::cerr << "imgtool: error: <stdout>: cannot write the output\n";
+            return kExitFailure;
+        }
+        return status;
     }
     return kExitUsage;
 }

@@ -1,6 +1,6 @@
 // Reading and writing image files through OpenImageIO: PNG, JPEG, TIFF, OpenEXR, PNM, BMP, HDR,
 // Targa, WebP, GIF, ... chosen by the file's extension. "-" reads stdin / writes stdout as PNM
-// (binary P5/P6, PFM for float), unless the options name another format.
+// (binary P5/P6, 8-bit: see format_capabilities), unless the options name another format.
 //
 // Every write is atomic (color/file_io.hpp): the image is encoded in memory, written to a
 // temporary file in the destination folder and renamed over the destination.

@@ -26,8 +26,6 @@
 
 namespace imgtool {
 
-namespace detail {
-
 namespace {
 std::string describe_view(ConstImageView v) {
     return std::to_string(v.width()) + "x" + std::to_string(v.height()) + " " +
@@ -36,8 +34,6 @@ std::string describe_view(ConstImageView v) {
 }
 }  // namespace
 
-// Shared by error_stats and ssim (declared again in ssim.cpp): both images non-empty with 1..4
-// channels, and equal in width, height, channels and sample type.
 Status check_comparable(ConstImageView a, ConstImageView b, const char* what) {
     for (const ConstImageView* v : {&a, &b}) {
         if (v->empty()) {
@@ -61,7 +57,6 @@ Status check_comparable(ConstImageView a, ConstImageView b, const char* what) {
     return Status::success();
 }
 
-}  // namespace detail
 
 namespace {
 
@@ -88,7 +83,7 @@ double psnr_from_mse(double mse, double peak) {
 }
 
 Result<ErrorStats> error_stats(ConstImageView a, ConstImageView b) {
-    if (Status s = detail::check_comparable(a, b, "error_stats"); !s) return s.error();
+    if (Status s = check_comparable(a, b, "error_stats"); !s) return s.error();
 
     const int w = a.width(), h = a.height(), ch = a.channels();
     const std::size_t n = std::size_t(w) * ch;

@@ -10,6 +10,7 @@
 namespace imgtool {
 
 struct ErrorStats {
+    // A NaN sample makes its channel's and the overall MSE/PSNR and max_abs_error NaN.
     double mse = 0;                      // mean over all samples, in units of the sample type
     double psnr_db = 0;                  // 10·log10(peak² / mse); +inf when mse == 0
     double max_abs_error = 0;            // largest |a − b| over all samples
@@ -17,6 +18,11 @@ struct ErrorStats {
     std::vector<double> channel_psnr_db; // per channel
     double peak = 0;                     // 255, 65535 or 1.0
 };
+
+// The precondition of every two-image metric: both views non-empty with 1..4 channels
+// (invalid-argument otherwise) and equal in width, height, channels and sample type
+// (size-mismatch naming both otherwise). `what` prefixes the message.
+Status check_comparable(ConstImageView a, ConstImageView b, const char* what);
 
 // PSNR in dB for a given MSE and peak; +inf for mse == 0.
 double psnr_from_mse(double mse, double peak);

@@ -33,11 +33,6 @@
 
 namespace imgtool {
 
-namespace detail {
-// Defined in metrics.cpp.
-Status check_comparable(ConstImageView a, ConstImageView b, const char* what);
-}  // namespace detail
-
 namespace {
 
 constexpr int kWindow = 11;
@@ -79,7 +74,7 @@ void load_luma(ConstImageView v, int y, std::vector<double>& tmp, double* out) {
 }  // namespace
 
 Result<double> ssim(ConstImageView a, ConstImageView b) {
-    if (Status s = detail::check_comparable(a, b, "ssim"); !s) return s.error();
+    if (Status s = check_comparable(a, b, "ssim"); !s) return s.error();
 
     const int w = a.width(), h = a.height();
     const int nx = w < kWindow ? w : kWindow;

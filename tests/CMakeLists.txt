@@ -24,3 +24,8 @@ add_subdirectory(apps)
 add_test(NAME architecture.include_rules
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_includes.cmake)
+# The check itself must be able to fail: run it on a tree that breaks the rule.
+add_test(NAME architecture.include_rules_catch_violations
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/architecture/violating_tree
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_includes.cmake)
+set_tests_properties(architecture.include_rules_catch_violations PROPERTIES WILL_FAIL TRUE)

@@ -104,11 +104,16 @@ void Report::print_table() const {
         } else {
             std::cout << std::setw(12) << "-" << std::setw(8) << "-";
         }
-        std::cout << "  ";
-        bool first = true;
+        std::cout << " ";
         for (auto& [k, v] : r.extra.items()) {
-            std::cout << (first ? "" : " ") << k << "=" << v.dump();
-            first = false;
+            std::cout << " " << k << "=";
+            if (v.is_string()) {
+                std::cout << v.get<std::string>();
+            } else if (v.is_number_float()) {
+                std::cout << std::setprecision(4) << v.get<double>() << std::setprecision(6);
+            } else {
+                std::cout << v.dump();
+            }
         }
         std::cout << "\n";
     }

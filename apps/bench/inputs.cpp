@@ -10,7 +10,7 @@ namespace imgtool::bench {
 Result<std::vector<std::string>> expand_inputs(const std::vector<std::string>& args) {
     namespace fs = std::filesystem;
     static const std::set<std::string> kImageExt = {".png", ".jpg", ".jpeg", ".tif", ".tiff",
-                                                    ".exr", ".ppm", ".pgm", ".pnm", ".pfm",
+                                                    ".exr", ".ppm", ".pgm", ".pnm", ".pfm",  // .pfm: read only
                                                     ".bmp", ".hdr", ".tga", ".webp"};
     std::vector<std::string> files;
     for (const std::string& a : args) {

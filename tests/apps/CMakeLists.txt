@@ -1,4 +1,14 @@
 # End-to-end tests of the built imgtool binary: exit codes, stdout, stderr and output files.
-imgtool_add_test(cli_test cli_test.cpp LIBS imgtool_color nlohmann_json::nlohmann_json)
-target_compile_definitions(cli_test PRIVATE IMGTOOL_BINARY="$<TARGET_FILE:imgtool>")
+# cli_run.* runs the binary (fork/exec, stdout and stderr captured separately) in a per-test
+# scratch folder; the other files hold the tests, one file per group of subcommands.
+imgtool_add_test(cli_test
+  cli_run.cpp
+  cli_test.cpp
+  cli_convert_test.cpp
+  cli_compare_test.cpp
+  cli_bench_demo_test.cpp
+  LIBS imgtool_color nlohmann_json::nlohmann_json GTest::gmock)
+target_compile_definitions(cli_test PRIVATE
+  IMGTOOL_BINARY="$<TARGET_FILE:imgtool>"
+  IMGTOOL_EXPECTED_VERSION="${PROJECT_VERSION}")
 add_dependencies(cli_test imgtool)

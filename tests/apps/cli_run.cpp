@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "color/image.hpp"
+#include "color/image_convert.hpp"
 #include "color/image_io.hpp"
 
 extern char** environ;
@@ -230,6 +231,30 @@ void write_test_png(const std::string& path, int width, int height, int channels
         }
     }
     auto st = write_image(path, img->view());
+    ASSERT_TRUE(st) << st.error().describe();
+}
+
+ImageInfo probe(const std::string& file) {
+    auto info = probe_image(file);
+    if (!info) {
+        ADD_FAILURE() << info.error().describe();
+        return {};
+    }
+    return *info;
+}
+
+void save_as(const std::string& src, const std::string& dst, int channels, int quality) {
+    auto img = read_image(src);
+    ASSERT_TRUE(img) << img.error().describe();
+    if (channels != 0 && channels != img->channels()) {
+        auto c = convert_channels(img->view(), channels);
+        ASSERT_TRUE(c) << c.error().describe();
+        *img = std::move(*c);
+    }
+    WriteOptions options;
+    options.quality = quality;
+    options.fsync = false;
+    auto st = write_image(dst, img->view(), options);
     ASSERT_TRUE(st) << st.error().describe();
 }
 

@@ -2,6 +2,7 @@
 // separately, a per-test scratch folder, and small file and image utilities.
 #pragma once
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cstdint>
@@ -10,6 +11,8 @@
 #include <ostream>
 #include <string>
 #include <vector>
+
+#include "color/image_io.hpp"
 
 namespace imgtool::clitest {
 
@@ -76,6 +79,12 @@ std::size_t entry_count(const fs::path& dir);
 
 // Writes a deterministic smooth test image (gradients, optional alpha ramp) as a PNG.
 void write_test_png(const std::string& path, int width, int height, int channels);
+
+// In-process (no imgtool run, to keep the suite fast): what imgtool::probe_image says of a
+// file (a test failure and a default ImageInfo when it cannot), and a re-encode of `src` as
+// `dst` (format from the extension) with an optional channel count (0 = keep) and quality.
+ImageInfo probe(const std::string& file);
+void save_as(const std::string& src, const std::string& dst, int channels = 0, int quality = 95);
 
 // Decodes both files with imgtool::read_image; true when sizes, channels, types and every
 // sample agree. Records a test failure with the reason otherwise.

@@ -1,0 +1,257 @@
+// End-to-end tests of `imgtool bench io` (JSON Lines, CSV, table) and `imgtool demo`.
+#include <map>
+#include <set>
+#include <sstream>
+
+#include "cli_run.hpp"
+
+namespace imgtool::clitest {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::IsEmpty;
+using ::testing::StartsWith;
+
+std::vector<std::string> split(const std::string& line, char sep) {
+    std::vector<std::string> fields;
+    std::string field;
+    std::istringstream in(line);
+    while (std::getline(in, field, sep)) fields.push_back(field);
+    if (!line.empty() && line.back() == sep) fields.emplace_back();
+    return fields;
+}
+
+std::vector<std::string> lines_of(const std::string& text) {
+    std::vector<std::string> lines;
+    std::istringstream in(text);
+    for (std::string line; std::getline(in, line);) lines.push_back(line);
+    return lines;
+}
+
+// ---------------------------------------------------------------------------------------------
+// imgtool bench io
+
+class BenchIo : public CliTest {};
+
+TEST_F(BenchIo, JsonLinesAndCsvForPngAndPpm) {
+    const std::string csv = path("io.csv");
+    auto r = imgtool({"bench", "io", kodim03(), "--formats", "png,ppm", "--runs", "5", "--json",
+                      "--csv", csv});
+    ASSERT_EQ(r.exit_code, 0) << r;
+    EXPECT_EQ(r.err, "") << "no progress when stderr is no terminal" << r;
+
+    const auto lines = r.out_lines();
+    ASSERT_EQ(lines.size(), 4u) << "read/write x 2 formats" << r;
+    std::set<std::pair<std::string, std::string>> seen;
+    for (const std::string& line : lines) {
+        nlohmann::json j;
+        try {
+            j = nlohmann::json::parse(line);
+        } catch (const nlohmann::json::exception& e) {
+            ADD_FAILURE() << "line is not JSON: " << e.what() << "\n" << line;
+            continue;
+        }
+        SCOPED_TRACE(line);
+        EXPECT_EQ(j.value("area", ""), "io");
+        EXPECT_EQ(j.value("input", ""), kodim03());
+        const std::string op = j.value("operation", "");
+        const std::string variant = j.value("variant", "");
+        EXPECT_TRUE(op == "read" || op == "write") << op;
+        seen.insert({op, variant});
+        ASSERT_TRUE(j.contains("measured") && j["measured"].is_object());
+        const auto& m = j["measured"];
+        EXPECT_EQ(m.value("name", ""), "imgtool");
+        EXPECT_EQ(m.value("unit", ""), "MP/s");
+        EXPECT_GT(m.value("value", 0.0), 0.0);
+        EXPECT_GE(m.value("runs", 0), 5);
+        EXPECT_GT(m.value("median_s", 0.0), 0.0);
+        EXPECT_LE(m.value("min_s", 1e9), m.value("median_s", 0.0));
+        EXPECT_LE(m.value("median_s", 1e9), m.value("max_s", 0.0));
+        // The throughput is the image's megapixels over the median time.
+        EXPECT_NEAR(m.value("value", 0.0) * m.value("median_s", 0.0), 768 * 512 / 1e6, 1e-6);
+        EXPECT_EQ(j.value("width", 0), 768);
+        EXPECT_EQ(j.value("height", 0), 512);
+        EXPECT_GT(j.value("file_bytes", 0), 0);
+        if (variant == "png") {
+            ASSERT_TRUE(j.contains("reference") && j["reference"].is_object());
+            EXPECT_EQ(j["reference"].value("name", ""), "libpng");
+            EXPECT_EQ(j["reference"].value("unit", ""), "MP/s");
+            EXPECT_GT(j["reference"].value("value", 0.0), 0.0);
+            EXPECT_GE(j["reference"].value("runs", 0), 5);
+            ASSERT_TRUE(j.contains("ratio"));
+            EXPECT_GT(j.value("ratio", 0.0), 0.0);
+            EXPECT_NEAR(j.value("ratio", 0.0),
+                        m.value("value", 0.0) / j["reference"].value("value", 1.0), 1e-9);
+        } else {
+            EXPECT_FALSE(j.contains("reference")) << "no reference library for " << variant;
+            EXPECT_FALSE(j.contains("ratio"));
+        }
+    }
+    // ppm is written by OIIO's "pnm" plugin; the variant is the format's name.
+    const std::set<std::pair<std::string, std::string>> expected = {
+        {"read", "png"}, {"write", "png"}, {"read", "pnm"}, {"write", "pnm"}};
+    EXPECT_EQ(seen, expected);
+
+    ASSERT_TRUE(fs::exists(csv));
+    const auto rows = lines_of(read_bytes(csv));
+    ASSERT_EQ(rows.size(), 5u) << "a header and 4 data rows\n" << read_bytes(csv);
+    EXPECT_THAT(rows[0], StartsWith("area,input,operation,variant,name,value,unit")) << rows[0];
+    const auto header = split(rows[0], ',');
+    std::map<std::string, std::size_t> column;
+    for (std::size_t i = 0; i < header.size(); ++i) column[header[i]] = i;
+    for (std::size_t k = 1; k < rows.size(); ++k) {
+        SCOPED_TRACE(rows[k]);
+        const auto fields = split(rows[k], ',');
+        ASSERT_EQ(fields.size(), header.size());
+        EXPECT_EQ(fields[column["area"]], "io");
+        EXPECT_EQ(fields[column["unit"]], "MP/s");
+        EXPECT_GT(std::stod(fields[column["value"]]), 0.0);
+        EXPECT_GE(std::stoi(fields[column["runs"]]), 5);
+        if (fields[column["variant"]] == "png") {
+            EXPECT_EQ(fields[column["reference"]], "libpng");
+            EXPECT_GT(std::stod(fields[column["ratio"]]), 0.0);
+        }
+    }
+    EXPECT_THAT(leftover_temporaries(scratch()), IsEmpty());
+    EXPECT_EQ(entry_count(tmpdir()), 0u) << "the bench's scratch folder in $TMPDIR is removed";
+}
+
+TEST_F(BenchIo, TablePrintsOneRowPerMeasurement) {
+    auto r = imgtool({"bench", "io", kodim03(), "--formats", "ppm"});
+    ASSERT_EQ(r.exit_code, 0) << r;
+    const auto lines = r.out_lines();
+    ASSERT_EQ(lines.size(), 3u) << "header + read + write" << r;
+    EXPECT_THAT(lines[0], StartsWith("input")) << r;
+    EXPECT_THAT(lines[1], HasSubstr("read")) << r;
+    EXPECT_THAT(lines[2], HasSubstr("write")) << r;
+    EXPECT_THAT(lines[1], HasSubstr("MP/s")) << r;
+    EXPECT_THAT(lines[1], HasSubstr("kodim03.png")) << r;
+}
+
+TEST_F(BenchIo, FolderInputIsExpanded) {
+    fs::create_directories(path("images"));
+    write_test_png(path("images/b.png"), 64, 32, 3);
+    write_test_png(path("images/a.png"), 32, 16, 3);
+    write_bytes(path("images/notes.txt"), "not an image");
+    auto r = imgtool({"bench", "io", path("images"), "--formats", "ppm", "--json"});
+    ASSERT_EQ(r.exit_code, 0) << r;
+    const auto lines = r.out_lines();
+    ASSERT_EQ(lines.size(), 4u) << r;
+    std::vector<std::string> inputs;
+    for (const auto& line : lines) inputs.push_back(nlohmann::json::parse(line).value("input", ""));
+    EXPECT_THAT(inputs[0], HasSubstr("a.png")) << "sorted by name" << r;
+    EXPECT_THAT(inputs[2], HasSubstr("b.png")) << "sorted by name" << r;
+}
+
+TEST_F(BenchIo, MissingInputFails) {
+    auto r = imgtool({"bench", "io", path("missing.png"), "--formats", "ppm", "--json"});
+    EXPECT_EQ(r.exit_code, 1) << r;
+    EXPECT_THAT(r.err, HasSubstr(path("missing.png"))) << r;
+    EXPECT_EQ(r.out, "") << r;
+}
+
+TEST_F(BenchIo, UnknownFormatFails) {
+    auto r = imgtool({"bench", "io", kodim03(), "--formats", "nosuchformat", "--json"});
+    EXPECT_EQ(r.exit_code, 1) << r;
+    EXPECT_THAT(r.err, HasSubstr("nosuchformat")) << r;
+    EXPECT_EQ(entry_count(tmpdir()), 0u) << "the bench's scratch folder is removed on failure";
+}
+
+// ---------------------------------------------------------------------------------------------
+// imgtool demo
+
+const std::vector<std::string> kDemoSteps = {"png-8",   "png-16",   "exr-float", "tiff-16",
+                                             "ppm-8",   "jpeg-q90", "jpeg-q50",  "gray-pgm"};
+
+class Demo : public CliTest {
+protected:
+    void SetUp() override {
+        CliTest::SetUp();
+        fs::create_directories(path("data/images"));
+        write_test_png(path("data/images/small.png"), 96, 64, 3);
+    }
+};
+
+TEST_F(Demo, JsonRowsForEveryStep) {
+    const std::string out_dir = path("out");
+    auto r = imgtool({"demo", "--data", path("data"), "--out", out_dir, "--json"});
+    ASSERT_EQ(r.exit_code, 0) << r;
+    EXPECT_EQ(r.err, "") << r;
+    auto rows = parse_json(r);
+    ASSERT_TRUE(rows.is_array()) << r;
+    ASSERT_EQ(rows.size(), kDemoSteps.size()) << r;
+    std::vector<std::string> steps;
+    for (const auto& row : rows) {
+        SCOPED_TRACE(row.dump());
+        const std::string step = row.value("step", "");
+        steps.push_back(step);
+        EXPECT_EQ(row.value("image", ""), path("data/images/small.png"));
+        const std::string output = row.value("output", "");
+        ASSERT_FALSE(output.empty());
+        EXPECT_EQ(fs::path(output).parent_path(), fs::path(out_dir));
+        ASSERT_TRUE(fs::exists(output)) << output;
+        EXPECT_EQ(row.value("file_bytes", std::uint64_t{0}), fs::file_size(output));
+        EXPECT_GT(row.value("bits_per_pixel", 0.0), 0.0);
+        ASSERT_TRUE(row.contains("psnr_db"));
+        ASSERT_TRUE(row.contains("ssim"));
+        const bool lossless = step != "jpeg-q90" && step != "jpeg-q50";
+        if (lossless) {
+            EXPECT_EQ(row["psnr_db"], "inf") << step << " is lossless";
+            EXPECT_EQ(row.value("max_abs_error", -1.0), 0.0);
+        } else {
+            ASSERT_TRUE(row["psnr_db"].is_number());
+            EXPECT_GT(row["psnr_db"].get<double>(), 20.0);
+            EXPECT_GT(row.value("ssim", 0.0), 0.5);
+        }
+    }
+    EXPECT_EQ(steps, kDemoSteps);
+    EXPECT_EQ(rows[0].value("step", ""), "png-8");
+    EXPECT_EQ(rows[0]["psnr_db"], "inf");
+    EXPECT_EQ(entry_count(out_dir), kDemoSteps.size()) << "one file per step, no leftovers";
+    EXPECT_THAT(leftover_temporaries(out_dir), IsEmpty());
+}
+
+TEST_F(Demo, TextTableAndOutputFiles) {
+    const std::string out_dir = path("deeper/out");  // created by demo
+    auto r = imgtool({"demo", "--data", path("data"), "--out", out_dir});
+    ASSERT_EQ(r.exit_code, 0) << r;
+    const auto lines = r.out_lines();
+    ASSERT_EQ(lines.size(), 1 + kDemoSteps.size()) << r;
+    EXPECT_THAT(lines[0], HasSubstr("PSNR")) << r;
+    EXPECT_THAT(lines[0], HasSubstr("SSIM")) << r;
+    for (std::size_t k = 0; k < kDemoSteps.size(); ++k) {
+        EXPECT_THAT(lines[k + 1], StartsWith("small")) << r;
+        EXPECT_THAT(lines[k + 1], HasSubstr(kDemoSteps[k])) << r;
+    }
+    EXPECT_THAT(lines[1], HasSubstr("inf")) << "png-8 is lossless" << r;
+    for (const char* f : {"small.png-8.png", "small.png-16.png", "small.exr-float.exr",
+                          "small.tiff-16.tif", "small.ppm-8.ppm", "small.jpeg-q90.jpg",
+                          "small.jpeg-q50.jpg", "small.gray-pgm.pgm"}) {
+        EXPECT_TRUE(fs::exists(fs::path(out_dir) / f)) << f;
+    }
+}
+
+// An image with alpha: the steps into formats without alpha (PPM, JPEG) must still run
+// (dropping alpha, as `bench io` does) rather than abort the whole demo.
+TEST_F(Demo, ImageWithAlphaRunsEveryStep) {
+    fs::remove(path("data/images/small.png"));
+    write_test_png(path("data/images/alpha.png"), 64, 32, 4);
+    auto r = imgtool({"demo", "--data", path("data"), "--out", path("out"), "--json"});
+    ASSERT_EQ(r.exit_code, 0) << r;
+    auto rows = parse_json(r);
+    ASSERT_TRUE(rows.is_array()) << r;
+    std::vector<std::string> steps;
+    for (const auto& row : rows) steps.push_back(row.value("step", ""));
+    EXPECT_EQ(steps, kDemoSteps) << r;
+    ASSERT_FALSE(rows.empty());
+    EXPECT_EQ(rows[0]["psnr_db"], "inf") << "png-8 keeps alpha and is lossless" << r;
+}
+
+TEST_F(Demo, MissingDataFolderFails) {
+    auto r = imgtool({"demo", "--data", path("nowhere"), "--out", path("out"), "--json"});
+    EXPECT_EQ(r.exit_code, 1) << r;
+    EXPECT_THAT(r.err, HasSubstr(path("nowhere"))) << r;
+}
+
+}  // namespace
+}  // namespace imgtool::clitest
