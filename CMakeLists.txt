@@ -23,6 +23,11 @@ endif()
 # Warnings and sanitizers apply to every target of the project (not to imported ones).
 add_library(imgtool_options INTERFACE)
 target_compile_options(imgtool_options INTERFACE -Wall -Wextra -Wpedantic)
+# GCC 12 reports false -Wrestrict overlaps inside std::string concatenation at -O2/-O3
+# (GCC bug 105329); the warning is off for that compiler only.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  target_compile_options(imgtool_options INTERFACE -Wno-restrict)
+endif()
 if(IMGTOOL_WERROR)
   target_compile_options(imgtool_options INTERFACE -Werror)
 endif()

@@ -97,7 +97,10 @@ Result<TempFile> TempFile::create_beside(const std::string& target, const std::s
     }
     fs::path dir = t.parent_path();
     if (dir.empty()) dir = ".";
-    std::string templ = (dir / ("." + t.filename().string() + ".tmp-XXXXXX" + suffix)).string();
+    // Built by appending: GCC 12 at -O3 warns falsely (-Wrestrict) on "." + std::string.
+    std::string name(".");
+    name.append(t.filename().string()).append(".tmp-XXXXXX").append(suffix);
+    std::string templ = (dir / name).string();
     int fd = ::mkostemps(templ.data(), int(suffix.size()), O_CLOEXEC);
     if (fd < 0) {
         int err = errno;
