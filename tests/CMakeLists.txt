@@ -12,10 +12,19 @@ function(imgtool_add_test name)
   target_compile_definitions(${name} PRIVATE
     IMGTOOL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     IMGTOOL_TEST_TMP="${CMAKE_BINARY_DIR}/test-tmp")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+    PROPERTIES TIMEOUT 300 ENVIRONMENT "${IMGTOOL_TEST_ENVIRONMENT}")
 endfunction()
 
 file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/test-tmp)
+
+# Sanitizer builds: known leaks inside OpenImageIO are suppressed (see lsan.supp); the test
+# processes and the imgtool processes they start inherit this environment.
+set(IMGTOOL_TEST_ENVIRONMENT "")
+if(IMGTOOL_SANITIZE)
+  set(IMGTOOL_TEST_ENVIRONMENT
+    "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
+endif()
 
 add_subdirectory(color)
 add_subdirectory(apps)
