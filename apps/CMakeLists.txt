@@ -5,11 +5,14 @@ add_executable(imgtool
   cmd_info.cpp
   cmd_convert.cpp
   cmd_compare.cpp
+  cmd_codec.cpp
   cmd_bench.cpp
   cmd_demo.cpp
   bench/harness.cpp
   bench/inputs.cpp
   bench/bench_io.cpp
+  bench/bench_codec.cpp
+  bench/reference_codecs.cpp
 )
 target_link_libraries(imgtool PRIVATE
   imgtool_color imgtool_codec imgtool_quantize imgtool_render

@@ -28,6 +28,8 @@ struct Subcommand {
 Subcommand info_command();
 Subcommand convert_command();
 Subcommand compare_command();
+Subcommand encode_command();
+Subcommand decode_command();
 Subcommand bench_command();
 Subcommand demo_command();
 

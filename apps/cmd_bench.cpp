@@ -2,6 +2,7 @@
 // the shared harness (table, --json lines, --csv file). Areas: io (more arrive with their issues).
 #include <memory>
 
+#include "apps/bench/bench_codec.hpp"
 #include "apps/bench/bench_io.hpp"
 #include "apps/cli.hpp"
 
@@ -56,13 +57,36 @@ Subcommand bench_command() {
                                    "imgtool bench io data/images/kodim01.png --formats png,exr "
                                    "--json",
                                    "imgtool bench io data/images --csv io.csv"});
-                set_examples(sub, {"imgtool bench io data/images --json"});
-                return [io, io_args, io_out] {
+                CLI::App* codec = sub.add_subcommand(
+                    "codec", "Codec chains: bits per pixel and encode/decode MP/s, with libpng "
+                             "(levels 6, 9), QOI and zlib in the same run");
+                auto codec_args = std::make_shared<bench::CodecBenchOptions>();
+                auto codec_out = std::make_shared<OutputArgs>();
+                auto lossless = std::make_shared<bool>(false);
+                codec->add_flag("--lossless", *lossless, "Lossless chains (the default)");
+                codec->add_option("DIR_OR_FILES", codec_args->inputs, "Images, or folders of images")
+                    ->required();
+                codec->add_option("--chains", codec_args->chains, "Chains to measure")
+                    ->delimiter(',')
+                    ->capture_default_str();
+                add_output_options(*codec, *codec_out);
+                set_examples(*codec, {"imgtool bench codec --lossless data/images",
+                                      "imgtool bench codec --lossless data/images --chains "
+                                      "lossless,diff+huffman --json"});
+                set_examples(sub, {"imgtool bench io data/images --json",
+                                   "imgtool bench codec --lossless data/images"});
+                return [io, io_args, io_out, codec, codec_args, codec_out] {
                     if (io->parsed()) {
                         io_args->timing.runs = io_out->runs;
                         auto report = bench::run_io_bench(*io_args);
                         if (!report) return cli::report(report.error());
                         return emit(*report, *io_out);
+                    }
+                    if (codec->parsed()) {
+                        codec_args->timing.runs = codec_out->runs;
+                        auto report = bench::run_lossless_codec_bench(*codec_args);
+                        if (!report) return cli::report(report.error());
+                        return emit(*report, *codec_out);
                     }
                     return kExitUsage;
                 };

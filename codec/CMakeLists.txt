@@ -1,4 +1,11 @@
-# codec: depends on color only. It has no sources yet (its issue adds them); the target exists so
-# that apps/ and tests/ link against the final shape from the start.
-add_library(imgtool_codec INTERFACE)
-target_link_libraries(imgtool_codec INTERFACE imgtool_color)
+# codec: lossless and DCT coding; depends on color only.
+add_library(imgtool_codec STATIC
+  bit_io.cpp
+  huffman.cpp
+  rle.cpp
+  predict.cpp
+  deflate.cpp
+  chain.cpp
+  container.cpp
+)
+target_link_libraries(imgtool_codec PUBLIC imgtool_color PRIVATE ZLIB::ZLIB)

@@ -27,6 +27,7 @@ if(IMGTOOL_SANITIZE)
 endif()
 
 add_subdirectory(color)
+add_subdirectory(codec)
 add_subdirectory(apps)
 
 # codec, quantize and render include color/ only; only apps/ joins the libraries.
