@@ -6,6 +6,8 @@ add_executable(imgtool
   cmd_convert.cpp
   cmd_compare.cpp
   cmd_codec.cpp
+  cmd_seq.cpp
+  seq_report.cpp
   cmd_bench.cpp
   cmd_demo.cpp
   bench/harness.cpp
@@ -13,6 +15,7 @@ add_executable(imgtool
   bench/bench_io.cpp
   bench/bench_codec.cpp
   bench/reference_codecs.cpp
+  bench/bench_seq.cpp
 )
 target_link_libraries(imgtool PRIVATE
   imgtool_color imgtool_codec imgtool_quantize imgtool_render

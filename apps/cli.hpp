@@ -30,6 +30,7 @@ Subcommand convert_command();
 Subcommand compare_command();
 Subcommand encode_command();
 Subcommand decode_command();
+Subcommand seq_command();
 Subcommand bench_command();
 Subcommand demo_command();
 

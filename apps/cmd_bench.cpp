@@ -4,6 +4,7 @@
 
 #include "apps/bench/bench_codec.hpp"
 #include "apps/bench/bench_io.hpp"
+#include "apps/bench/bench_seq.hpp"
 #include "apps/cli.hpp"
 
 namespace imgtool::cli {
@@ -73,9 +74,33 @@ Subcommand bench_command() {
                 set_examples(*codec, {"imgtool bench codec --lossless data/images",
                                       "imgtool bench codec --lossless data/images --chains "
                                       "lossless,diff+huffman --json"});
+                CLI::App* seq = sub.add_subcommand(
+                    "seq", "Frame sequences: lossless, open- and closed-loop lossy; bits per "
+                           "pixel, MP/s and the per-frame error (drift)");
+                auto seq_args = std::make_shared<bench::SeqBenchOptions>();
+                auto seq_out = std::make_shared<OutputArgs>();
+                seq->add_option("DIR_OR_FILES", seq_args->inputs, "Frames in order, or a folder")
+                    ->required();
+                seq->add_option("--step", seq_args->step, "Quantizer step of the lossy modes")
+                    ->check(CLI::Range(1, 255))
+                    ->capture_default_str();
+                seq->add_option("--keyframe-interval", seq_args->keyframe_interval,
+                                "A keyframe every N frames")
+                    ->check(CLI::Range(1, 65535))
+                    ->capture_default_str();
+                add_output_options(*seq, *seq_out);
+                set_examples(*seq, {"imgtool bench seq data/sequence --step 8"});
                 set_examples(sub, {"imgtool bench io data/images --json",
-                                   "imgtool bench codec --lossless data/images"});
-                return [io, io_args, io_out, codec, codec_args, codec_out] {
+                                   "imgtool bench codec --lossless data/images",
+                                   "imgtool bench seq data/sequence"});
+                return [io, io_args, io_out, codec, codec_args, codec_out, seq, seq_args,
+                        seq_out] {
+                    if (seq->parsed()) {
+                        seq_args->timing.runs = seq_out->runs;
+                        auto report = bench::run_seq_bench(*seq_args);
+                        if (!report) return cli::report(report.error());
+                        return emit(*report, *seq_out);
+                    }
                     if (io->parsed()) {
                         io_args->timing.runs = io_out->runs;
                         auto report = bench::run_io_bench(*io_args);

@@ -7,5 +7,6 @@ add_library(imgtool_codec STATIC
   deflate.cpp
   chain.cpp
   container.cpp
+  sequence.cpp
 )
 target_link_libraries(imgtool_codec PUBLIC imgtool_color PRIVATE ZLIB::ZLIB)

@@ -216,6 +216,53 @@ Result<ChainEncoding> encode_lossless(ConstImageView image) {
     return std::move(*best);
 }
 
+Result<ChainEncoding> encode_byte_stream(std::vector<std::uint8_t> stream, const Chain& chain) {
+    for (Stage s : chain.stages) {
+        if (s == Stage::diff) {
+            return make_error(ErrorKind::invalid_argument, "a byte stream chain has no diff stage");
+        }
+    }
+    if (chain.stages.empty() || chain.stages.size() > kMaxChainStages) {
+        return make_error(ErrorKind::invalid_argument, "a chain has 1 to 8 stages");
+    }
+    ChainEncoding enc;
+    enc.chain = chain;
+    apply_byte_stages(chain, 0, 1, stream, enc.stage_input_bytes);
+    enc.payload = std::move(stream);
+    return enc;
+}
+
+Result<std::vector<std::uint8_t>> decode_byte_stream(const Chain& chain,
+                                                     std::span<const std::uint64_t> stage_input_bytes,
+                                                     std::span<const std::uint8_t> payload,
+                                                     std::size_t expected_bytes) {
+    if (chain.stages.empty() || chain.stages.size() > kMaxChainStages ||
+        stage_input_bytes.size() != chain.stages.size()) {
+        return make_error(ErrorKind::corrupt_data, "invalid stage table");
+    }
+    if (stage_input_bytes[0] != expected_bytes) {
+        return make_error(ErrorKind::corrupt_data, "stream size disagrees with the frame size");
+    }
+    const std::uint64_t bound = 2 * std::uint64_t(expected_bytes) + 65536;
+    for (std::uint64_t n : stage_input_bytes) {
+        if (n > bound) {
+            return make_error(ErrorKind::limit_exceeded,
+                              "stage size " + std::to_string(n) + " exceeds the bound " +
+                                  std::to_string(bound));
+        }
+    }
+    std::vector<std::uint8_t> stream(payload.begin(), payload.end());
+    for (std::size_t i = chain.stages.size(); i-- > 0;) {
+        if (chain.stages[i] == Stage::diff) {
+            return make_error(ErrorKind::corrupt_data, "a byte stream chain has no diff stage");
+        }
+        auto out = decode_stage(chain.stages[i], stream, 1, std::size_t(stage_input_bytes[i]));
+        if (!out) return out.error();
+        stream = std::move(*out);
+    }
+    return stream;
+}
+
 Result<Image> decode_chain(const Chain& chain, std::span<const std::uint64_t> stage_input_bytes,
                            std::span<const std::uint8_t> payload, const ImageShape& shape,
                            const ImageLimits& limits) {

@@ -55,6 +55,16 @@ Result<ChainEncoding> encode_chain(ConstImageView image, const Chain& chain);
 // suggest they can win (see chain.cpp); the smallest payload is kept. Float images: deflate.
 Result<ChainEncoding> encode_lossless(ConstImageView image);
 
+// Byte stages alone on a byte stream (elements of one byte): the chain must not contain diff.
+// Used for streams that are not images, such as temporal residuals of frame sequences.
+Result<ChainEncoding> encode_byte_stream(std::vector<std::uint8_t> stream, const Chain& chain);
+// Inverts encode_byte_stream; the result must have exactly expected_bytes (stated sizes are
+// bounded by 2·expected_bytes + 65536 before any allocation).
+Result<std::vector<std::uint8_t>> decode_byte_stream(const Chain& chain,
+                                                     std::span<const std::uint64_t> stage_input_bytes,
+                                                     std::span<const std::uint8_t> payload,
+                                                     std::size_t expected_bytes);
+
 struct ImageShape {
     int width = 0, height = 0, channels = 0;
     SampleType type = SampleType::uint8;

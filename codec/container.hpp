@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "codec/chain.hpp"
+#include "color/byte_reader.hpp"
 #include "color/color_space.hpp"
 
 namespace imgtool::codec {
@@ -35,5 +36,35 @@ Result<ContainerInfo> read_container_info(std::span<const std::uint8_t> bytes,
 
 // Parses and decodes; the image carries the stored colour space.
 Result<Image> decode_container(std::span<const std::uint8_t> bytes, const ImageLimits& limits = {});
+
+// Pieces shared by both container kinds (single image, frame sequence).
+struct ContainerPrefix {
+    std::uint8_t kind = 0;
+    ImageShape shape;
+    ColorSpace color_space = ColorSpace::unknown;
+    std::uint8_t flags = 0;
+};
+// Magic .. flags (24 bytes).
+void write_container_prefix(std::vector<std::uint8_t>& out, std::uint8_t kind,
+                            const ImageShape& shape, ColorSpace color_space, std::uint8_t flags);
+// Reads and validates the prefix; `bytes` is the whole file (for the magic and messages).
+Result<ContainerPrefix> read_container_prefix(ByteReader& r, std::span<const std::uint8_t> bytes,
+                                              const ImageLimits& limits);
+// The last 4 bytes must be the CRC-32 of all bytes before them.
+Status check_container_crc(std::span<const std::uint8_t> bytes);
+
+// A stage record: stage count, ids, stage input sizes, payload length, payload.
+struct StageRecord {
+    Chain chain;
+    std::vector<std::uint64_t> stage_input_bytes;
+    std::uint64_t payload_offset = 0, payload_bytes = 0;
+};
+void write_stage_record(std::vector<std::uint8_t>& out, const ChainEncoding& encoding);
+// Reads a record whose payload must end at or before byte `end` of the file.
+Result<StageRecord> read_stage_record(ByteReader& r, std::size_t end);
+
+void put_le(std::vector<std::uint8_t>& out, std::uint64_t value, int bytes);
+// corrupt_data "itc: <message>" at a byte offset.
+Error container_error(std::size_t offset, std::string message);
 
 }  // namespace imgtool::codec
