@@ -1,6 +1,8 @@
 // imgtool demo: the main job's pipeline on shipped data. For now: read each image in
 // DATA/images, convert it through several formats, sample types and layouts, read it back,
-// compare with the original and print a table. Later issues add coding and rendering steps.
+// compare with the original and print a table; code each image losslessly into the .itc
+// container; code DATA/sequence by temporal differences in its three modes. Later issues add
+// lossy coding and rendering.
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -10,6 +12,9 @@
 
 #include "apps/bench/inputs.hpp"
 #include "apps/cli.hpp"
+#include "apps/seq_report.hpp"
+#include "codec/container.hpp"
+#include "color/file_io.hpp"
 #include "color/image_convert.hpp"
 #include "color/image_io.hpp"
 #include "color/metrics.hpp"
@@ -44,7 +49,29 @@ constexpr Step kSteps[] = {
     {"jpeg-q90", "jpg", SampleType::uint8, 0, 90},
     {"jpeg-q50", "jpg", SampleType::uint8, 0, 50},
     {"gray-pgm", "pgm", SampleType::uint8, 1, 95},
+    {"itc-lossless", "itc", SampleType::uint8, 0, 0},
 };
+
+// The image file round trip of a step: write through OpenImageIO, read back.
+Result<Image> write_and_read(const std::string& path, ConstImageView image, int quality) {
+    WriteOptions wopt;
+    wopt.quality = quality;
+    if (Status st = write_image(path, image, wopt); !st) return st.error();
+    return read_image(path);
+}
+
+// The codec round trip: the `lossless` preset into an .itc container, decoded again.
+Result<Image> write_and_read_itc(const std::string& path, ConstImageView image) {
+    auto enc = codec::encode_lossless(image);
+    if (!enc) return enc.error();
+    const codec::ImageShape shape{image.width(), image.height(), image.channels(), image.type()};
+    if (Status st = write_file_atomic(path, codec::write_container(shape, image.color_space(), *enc));
+        !st)
+        return st.error();
+    auto bytes = read_file_bytes(path);
+    if (!bytes) return bytes.error();
+    return codec::decode_container(*bytes);
+}
 
 std::string num(double v, int digits) {
     if (std::isinf(v)) return "inf";
@@ -62,7 +89,7 @@ int run_demo(const DemoArgs& args) {
 
     nlohmann::json rows = nlohmann::json::array();
     if (!args.json) {
-        std::cout << std::left << std::setw(14) << "image" << std::setw(11) << "step"
+        std::cout << std::left << std::setw(14) << "image" << std::setw(13) << "step"
                   << std::right << std::setw(10) << "bytes" << std::setw(8) << "bpp"
                   << std::setw(10) << "PSNR dB" << std::setw(9) << "SSIM" << std::setw(8)
                   << "maxerr" << std::setw(9) << "ms" << "\n";
@@ -75,20 +102,21 @@ int run_demo(const DemoArgs& args) {
         for (const Step& step : kSteps) {
             progress.step(stem + " " + step.name);
             auto t0 = std::chrono::steady_clock::now();
-            // A format without alpha (PPM, JPEG) gets the image without it.
-            auto caps = format_capabilities(step.ext);
-            if (!caps) return report(caps.error());
+            const bool itc = std::string_view(step.ext) == "itc";
             int ch = step.channels ? step.channels : original->channels();
-            if (has_alpha(ch) && !caps->alpha) ch -= 1;
+            if (!itc) {
+                // A format without alpha (PPM, JPEG) gets the image without it.
+                auto caps = format_capabilities(step.ext);
+                if (!caps) return report(caps.error());
+                if (has_alpha(ch) && !caps->alpha) ch -= 1;
+            }
             if (ch < 3 && std::string_view(step.ext) == "ppm") ch = 3;
-            auto converted = convert(original->view(), step.type, ch);
+            auto converted = convert(original->view(), itc ? original->type() : step.type, ch);
             if (!converted) return report(converted.error());
             const std::string path =
                 (fs::path(args.out) / (stem + "." + step.name + "." + step.ext)).string();
-            WriteOptions wopt;
-            wopt.quality = step.quality;
-            if (auto st = write_image(path, converted->view(), wopt); !st) return report(st.error());
-            auto back = read_image(path);
+            auto back = itc ? write_and_read_itc(path, converted->view())
+                            : write_and_read(path, converted->view(), step.quality);
             if (!back) return report(back.error());
             const double ms =
                 std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0)
@@ -114,7 +142,7 @@ int run_demo(const DemoArgs& args) {
             rows.push_back(row);
             if (!args.json) {
                 progress.done();
-                std::cout << std::left << std::setw(14) << stem << std::setw(11) << step.name
+                std::cout << std::left << std::setw(14) << stem << std::setw(13) << step.name
                           << std::right << std::setw(10) << bytes << std::setw(8) << num(bpp, 2)
                           << std::setw(10) << num(stats->psnr_db, 2) << std::setw(9)
                           << num(*s, 4) << std::setw(8) << stats->max_abs_error << std::setw(9)
@@ -123,7 +151,47 @@ int run_demo(const DemoArgs& args) {
         }
     }
     progress.done();
-    if (args.json) print_json(rows);
+
+    // Frame sequences: temporal difference coding of DATA/sequence in its three modes.
+    nlohmann::json seq_rows = nlohmann::json::array();
+    const fs::path seq_dir = fs::path(args.data) / "sequence";
+    if (fs::is_directory(seq_dir)) {
+        auto seq_files = bench::expand_inputs({seq_dir.string()});
+        if (!seq_files) return report(seq_files.error());
+        std::vector<Image> frames;
+        for (const std::string& f : *seq_files) {
+            auto img = read_image(f);
+            if (!img) return report(img.error());
+            frames.push_back(std::move(*img));
+        }
+        if (!args.json) std::cout << "\nsequence " << seq_dir.string() << ", " << frames.size()
+                                  << " frames, keyframe every 16, step 8:\n";
+        for (codec::TemporalMode mode : {codec::TemporalMode::lossless,
+                                         codec::TemporalMode::open_loop,
+                                         codec::TemporalMode::closed_loop}) {
+            codec::SequenceOptions o;
+            o.mode = mode;
+            o.step = 8;
+            o.keyframe_interval = 16;
+            auto r = analyse_sequence(frames, o);
+            if (!r) return report(r.error());
+            const std::string path =
+                (fs::path(args.out) / ("sequence." + std::string(codec::to_string(mode)) + ".itc"))
+                    .string();
+            if (Status st = write_file_atomic(path, r->bytes); !st) return report(st.error());
+            nlohmann::json j = to_json(*r);
+            j["output"] = path;
+            seq_rows.push_back(j);
+            if (!args.json) {
+                std::cout << "  " << std::left << std::setw(12) << codec::to_string(mode)
+                          << std::right << std::setw(9) << r->bytes.size() << " bytes "
+                          << num(r->bits_per_pixel, 3) << " bpp, max error per frame:";
+                for (const FrameReport& f : r->frames) std::cout << " " << f.max_abs_error;
+                std::cout << "\n";
+            }
+        }
+    }
+    if (args.json) print_json({{"images", rows}, {"sequences", seq_rows}});
     return kExitOk;
 }
 

@@ -119,6 +119,14 @@ Result<std::vector<std::uint8_t>> decode_stage(Stage s, std::span<const std::uin
         case Stage::diff:
             return make_error(ErrorKind::corrupt_data, "'diff' is not a byte stage");
     }
+    // Decoding to a size the container states: running past it means the container and the
+    // stream disagree, a corrupt file rather than one beyond a limit.
+    if (!out && out.error().kind == ErrorKind::limit_exceeded) {
+        Error e = out.error();
+        e.kind = ErrorKind::corrupt_data;
+        e.message += " (the container states " + std::to_string(expected) + " bytes)";
+        return e;
+    }
     if (out && out->size() != expected) {
         return make_error(ErrorKind::corrupt_data,
                           std::string(to_string(s)) + ": decodes to " +
@@ -128,9 +136,11 @@ Result<std::vector<std::uint8_t>> decode_stage(Stage s, std::span<const std::uin
     return out;
 }
 
-// Elements the first byte stage sees: whole pixels of raw samples, else bytes.
+// Elements the first byte stage sees: whole pixels of raw samples (samples when a pixel is
+// wider than RLE's 8-byte elements, i.e. float RGB/RGBA), else bytes.
 std::size_t element_bytes_for(const Chain& chain, std::size_t index, std::size_t pixel_bytes) {
-    return index == 0 && chain.stages.front() != Stage::diff ? pixel_bytes : 1;
+    if (index != 0 || chain.stages.front() == Stage::diff) return 1;
+    return pixel_bytes <= kRleMaxElementBytes ? pixel_bytes : sizeof(float);
 }
 
 }  // namespace
@@ -138,12 +148,20 @@ std::size_t element_bytes_for(const Chain& chain, std::size_t index, std::size_t
 namespace {
 
 // Applies chain.stages[first..] to `stream`, recording each stage's input size.
-void apply_byte_stages(const Chain& chain, std::size_t first, std::size_t pixel_bytes,
-                       std::vector<std::uint8_t>& stream, std::vector<std::uint64_t>& sizes) {
+Status apply_byte_stages(const Chain& chain, std::size_t first, std::size_t pixel_bytes,
+                         std::vector<std::uint8_t>& stream, std::vector<std::uint64_t>& sizes) {
     for (std::size_t i = first; i < chain.stages.size(); ++i) {
         sizes.push_back(stream.size());
+        const bool had_input = !stream.empty();
         stream = encode_stage(chain.stages[i], stream, element_bytes_for(chain, i, pixel_bytes));
+        // Every stage's encoding of non-empty input is non-empty; empty means it refused.
+        if (had_input && stream.empty()) {
+            return make_error(ErrorKind::invalid_argument,
+                              std::string(to_string(chain.stages[i])) +
+                                  ": cannot code this stream");
+        }
     }
+    return {};
 }
 
 // Fraction of bytes that lie in runs of at least 4 zeros: what an RLE stage can remove.
@@ -177,7 +195,10 @@ Result<ChainEncoding> encode_chain(ConstImageView image, const Chain& chain) {
     } else {
         stream = raw_bytes(image);
     }
-    apply_byte_stages(chain, first_byte_stage, image.pixel_bytes(), stream, enc.stage_input_bytes);
+    if (Status st = apply_byte_stages(chain, first_byte_stage, image.pixel_bytes(), stream,
+                                      enc.stage_input_bytes);
+        !st)
+        return st.error();
     enc.payload = std::move(stream);
     return enc;
 }
@@ -204,7 +225,9 @@ Result<ChainEncoding> encode_lossless(ConstImageView image) {
         enc.chain = chain;
         enc.stage_input_bytes.push_back(raw);
         std::vector<std::uint8_t> stream = residuals;
-        apply_byte_stages(chain, 1, image.pixel_bytes(), stream, enc.stage_input_bytes);
+        if (!apply_byte_stages(chain, 1, image.pixel_bytes(), stream, enc.stage_input_bytes)) {
+            return;  // cannot happen for these stages; the candidate is skipped
+        }
         enc.payload = std::move(stream);
         if (!best || enc.payload.size() < best->payload.size()) best = std::move(enc);
     };
@@ -227,7 +250,9 @@ Result<ChainEncoding> encode_byte_stream(std::vector<std::uint8_t> stream, const
     }
     ChainEncoding enc;
     enc.chain = chain;
-    apply_byte_stages(chain, 0, 1, stream, enc.stage_input_bytes);
+    if (Status st = apply_byte_stages(chain, 0, 1, stream, enc.stage_input_bytes); !st) {
+        return st.error();
+    }
     enc.payload = std::move(stream);
     return enc;
 }

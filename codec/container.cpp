@@ -58,7 +58,7 @@ Result<ContainerPrefix> read_container_prefix(ByteReader& r, std::span<const std
     const std::uint16_t version = r.u16le();
     ContainerPrefix p;
     p.kind = r.u8();
-    r.u8();
+    const std::uint8_t reserved = r.u8();
     const std::uint32_t w = r.u32le(), h = r.u32le();
     const std::uint8_t channels = r.u8(), type = r.u8(), cs = r.u8();
     p.flags = r.u8();
@@ -69,6 +69,7 @@ Result<ContainerPrefix> read_container_prefix(ByteReader& r, std::span<const std
                                       std::to_string(kContainerVersion) + ")");
     }
     if (p.kind > 1) return container_error(10, "unknown container kind " + std::to_string(p.kind));
+    if (reserved != 0) return container_error(11, "reserved byte is " + std::to_string(reserved));
     if (w == 0 || h == 0 || w > INT32_MAX || h > INT32_MAX) {
         return container_error(12, "invalid dimensions " + std::to_string(w) + "x" +
                                        std::to_string(h));
@@ -154,7 +155,10 @@ std::vector<std::uint8_t> write_container(const ImageShape& shape, ColorSpace co
                                           const ChainEncoding& enc) {
     std::vector<std::uint8_t> out;
     out.reserve(64 + enc.payload.size());
-    write_container_prefix(out, 0, shape, color_space, enc.chain.rct ? 1 : 0);
+    // Flag bit 0: the diff stage really applied the colour transform (3 or 4 channels).
+    const bool rct = enc.chain.rct && !enc.chain.stages.empty() &&
+                     enc.chain.stages.front() == Stage::diff && shape.channels >= 3;
+    write_container_prefix(out, 0, shape, color_space, rct ? 1 : 0);
     write_stage_record(out, enc);
     put_le(out, crc32(out), 4);
     return out;

@@ -29,6 +29,7 @@ endif()
 add_subdirectory(color)
 add_subdirectory(codec)
 add_subdirectory(apps)
+add_subdirectory(fuzz)
 
 # codec, quantize and render include color/ only; only apps/ joins the libraries.
 add_test(NAME architecture.include_rules

@@ -160,8 +160,9 @@ TEST_F(BenchIo, UnknownFormatFails) {
 // ---------------------------------------------------------------------------------------------
 // imgtool demo
 
-const std::vector<std::string> kDemoSteps = {"png-8",   "png-16",   "exr-float", "tiff-16",
-                                             "ppm-8",   "jpeg-q90", "jpeg-q50",  "gray-pgm"};
+const std::vector<std::string> kDemoSteps = {"png-8",    "png-16",   "exr-float",
+                                             "tiff-16",  "ppm-8",    "jpeg-q90",
+                                             "jpeg-q50", "gray-pgm", "itc-lossless"};
 
 class Demo : public CliTest {
 protected:
@@ -177,8 +178,11 @@ TEST_F(Demo, JsonRowsForEveryStep) {
     auto r = imgtool({"demo", "--data", path("data"), "--out", out_dir, "--json"});
     ASSERT_EQ(r.exit_code, 0) << r;
     EXPECT_EQ(r.err, "") << r;
-    auto rows = parse_json(r);
+    const auto doc = parse_json(r);
+    ASSERT_TRUE(doc.is_object()) << r;
+    const auto rows = doc["images"];
     ASSERT_TRUE(rows.is_array()) << r;
+    ASSERT_TRUE(doc["sequences"].is_array()) << r;
     ASSERT_EQ(rows.size(), kDemoSteps.size()) << r;
     std::vector<std::string> steps;
     for (const auto& row : rows) {
@@ -226,7 +230,7 @@ TEST_F(Demo, TextTableAndOutputFiles) {
     EXPECT_THAT(lines[1], HasSubstr("inf")) << "png-8 is lossless" << r;
     for (const char* f : {"small.png-8.png", "small.png-16.png", "small.exr-float.exr",
                           "small.tiff-16.tif", "small.ppm-8.ppm", "small.jpeg-q90.jpg",
-                          "small.jpeg-q50.jpg", "small.gray-pgm.pgm"}) {
+                          "small.jpeg-q50.jpg", "small.gray-pgm.pgm", "small.itc-lossless.itc"}) {
         EXPECT_TRUE(fs::exists(fs::path(out_dir) / f)) << f;
     }
 }
@@ -238,13 +242,42 @@ TEST_F(Demo, ImageWithAlphaRunsEveryStep) {
     write_test_png(path("data/images/alpha.png"), 64, 32, 4);
     auto r = imgtool({"demo", "--data", path("data"), "--out", path("out"), "--json"});
     ASSERT_EQ(r.exit_code, 0) << r;
-    auto rows = parse_json(r);
+    const auto doc = parse_json(r);
+    ASSERT_TRUE(doc.is_object()) << r;
+    const auto rows = doc["images"];
     ASSERT_TRUE(rows.is_array()) << r;
+    ASSERT_TRUE(doc["sequences"].is_array()) << r;
     std::vector<std::string> steps;
     for (const auto& row : rows) steps.push_back(row.value("step", ""));
     EXPECT_EQ(steps, kDemoSteps) << r;
     ASSERT_FALSE(rows.empty());
     EXPECT_EQ(rows[0]["psnr_db"], "inf") << "png-8 keeps alpha and is lossless" << r;
+}
+
+// With a sequence folder the demo also codes it in the three temporal modes; the closed loop
+// stays within Q/2 = 4 per frame, the open loop may not.
+TEST_F(Demo, SequenceFolderIsCodedInThreeModes) {
+    fs::create_directories(path("data/sequence"));
+    for (const char* f : {"frame01.png", "frame02.png", "frame03.png"}) {
+        fs::copy_file(repo_path(std::string("data/sequence/") + f), path(std::string("data/sequence/") + f));
+    }
+    auto r = imgtool({"demo", "--data", path("data"), "--out", path("out"), "--json"});
+    ASSERT_EQ(r.exit_code, 0) << r;
+    const auto seqs = parse_json(r)["sequences"];
+    ASSERT_EQ(seqs.size(), 3u) << r;
+    std::vector<std::string> modes;
+    for (const auto& s : seqs) {
+        modes.push_back(s.value("mode", ""));
+        ASSERT_EQ(s["frames"].size(), 3u);
+        EXPECT_TRUE(fs::exists(s.value("output", ""))) << s.dump();
+        if (s.value("mode", "") == "lossless") {
+            EXPECT_EQ(s.value("max_abs_error", -1.0), 0.0);
+        }
+        if (s.value("mode", "") == "closed-loop") {
+            EXPECT_LE(s.value("max_abs_error", 99.0), 4.0);
+        }
+    }
+    EXPECT_EQ(modes, (std::vector<std::string>{"lossless", "open-loop", "closed-loop"}));
 }
 
 TEST_F(Demo, MissingDataFolderFails) {
