@@ -17,7 +17,7 @@ if ! [[ "$seconds" =~ ^[1-9][0-9]*$ ]]; then
   echo "usage: scripts/fuzz.sh [SECONDS_PER_TARGET]   (a positive integer, default 60)" >&2
   exit 2
 fi
-targets=(container huffman rle diff deflate image_io)
+targets=(container sequence huffman rle diff deflate image_io)
 
 bash scripts/deps.sh
 jobs="$(nproc 2>/dev/null || echo 2)"
