@@ -1,5 +1,7 @@
 // imgtool bench AREA ...: run-time benchmarks, one sub-subcommand per area, all printing through
 // the shared harness (table, --json lines, --csv file). Areas: io (more arrive with their issues).
+#include <malloc.h>
+
 #include <memory>
 
 #include "apps/bench/bench_codec.hpp"
@@ -23,6 +25,15 @@ void add_output_options(CLI::App& sub, OutputArgs& out) {
     sub.add_option("--runs", out.runs, "Timed runs per measurement (median reported; min 5)")
         ->check(CLI::Range(5, 1000))
         ->capture_default_str();
+}
+
+// Steady allocation behaviour for timing: glibc adapts its mmap and trim thresholds while a
+// program runs, so the same operation could page-fault its buffers in one case and not in the
+// next (measured: a 2x swing of decode MP/s). Large fixed thresholds keep freed memory in the
+// heap for every case alike.
+void steady_malloc() {
+    mallopt(M_MMAP_THRESHOLD, 256 << 20);
+    mallopt(M_TRIM_THRESHOLD, 512 << 20);
 }
 
 int emit(const bench::Report& report, const OutputArgs& out) {
@@ -95,6 +106,7 @@ Subcommand bench_command() {
                                    "imgtool bench seq data/sequence"});
                 return [io, io_args, io_out, codec, codec_args, codec_out, seq, seq_args,
                         seq_out] {
+                    steady_malloc();
                     if (seq->parsed()) {
                         seq_args->timing.runs = seq_out->runs;
                         auto report = bench::run_seq_bench(*seq_args);

@@ -164,19 +164,18 @@ Status apply_byte_stages(const Chain& chain, std::size_t first, std::size_t pixe
     return {};
 }
 
-// Fraction of bytes that lie in runs of at least 4 zeros: what an RLE stage can remove.
-double zero_run_fraction(std::span<const std::uint8_t> s) {
-    std::size_t in_runs = 0, run = 0;
-    for (std::uint8_t b : s) {
-        if (b == 0) {
-            ++run;
-            continue;
-        }
-        if (run >= 4) in_runs += run;
-        run = 0;
+// Fraction of the bytes that lie in all-zero aligned 8-byte words: a cheap measure (n/8 word
+// tests) of long zero runs. Short runs cost Huffman about one bit per zero already; only long
+// runs leave RLE something to remove, and every run of 15 or more zeros covers such a word.
+double zero_word_fraction(std::span<const std::uint8_t> s) {
+    std::size_t zero_words = 0;
+    const std::size_t words = s.size() / 8;
+    for (std::size_t w = 0; w < words; ++w) {
+        std::uint64_t word;
+        std::memcpy(&word, s.data() + 8 * w, 8);
+        zero_words += word == 0;
     }
-    if (run >= 4) in_runs += run;
-    return s.empty() ? 0.0 : double(in_runs) / double(s.size());
+    return s.empty() ? 0.0 : 8.0 * double(zero_words) / double(s.size());
 }
 
 }  // namespace
@@ -211,8 +210,9 @@ Result<ChainEncoding> encode_lossless(ConstImageView image) {
     // The residuals are computed once and shared by every candidate; a candidate is tried only
     // when the residuals suggest it can win, so photographs cost one Huffman pass:
     //  - diff+huffman always;
-    //  - diff+rle+huffman when at least 10 % of the residual bytes are in zero runs (flat areas,
-    //    renderings, screenshots), which a per-byte Huffman code cannot shrink below 1 bit;
+    //  - diff+rle+huffman when at least 20 % of the residual bytes are in all-zero aligned
+    //    8-byte words, i.e. long zero runs (flat areas, renderings, screenshots), which a
+    //    per-byte Huffman code cannot shrink below 1 bit per byte;
     //  - diff+deflate when Huffman already reaches below 2 bits per residual byte (synthetic
     //    content, where LZ77 matches of repeated patterns pay off).
     const std::vector<std::uint8_t> residuals = diff_encode(image, DiffOptions{true, std::nullopt});
@@ -224,15 +224,17 @@ Result<ChainEncoding> encode_lossless(ConstImageView image) {
         ChainEncoding enc;
         enc.chain = chain;
         enc.stage_input_bytes.push_back(raw);
-        std::vector<std::uint8_t> stream = residuals;
-        if (!apply_byte_stages(chain, 1, image.pixel_bytes(), stream, enc.stage_input_bytes)) {
+        // The first byte stage reads the shared residuals in place; the rest follow.
+        enc.stage_input_bytes.push_back(residuals.size());
+        std::vector<std::uint8_t> stream = encode_stage(chain.stages[1], residuals, 1);
+        if (!apply_byte_stages(chain, 2, image.pixel_bytes(), stream, enc.stage_input_bytes)) {
             return;  // cannot happen for these stages; the candidate is skipped
         }
         enc.payload = std::move(stream);
         if (!best || enc.payload.size() < best->payload.size()) best = std::move(enc);
     };
     consider({Stage::huffman});
-    if (zero_run_fraction(residuals) >= 0.10) consider({Stage::rle, Stage::huffman});
+    if (zero_word_fraction(residuals) >= 0.20) consider({Stage::rle, Stage::huffman});
     if (8.0 * double(best->payload.size()) < 2.0 * double(residuals.size())) {
         consider({Stage::deflate});
     }

@@ -15,7 +15,7 @@
 namespace imgtool::bench {
 
 struct TimingOptions {
-    int warmup_runs = 1;
+    int warmup_runs = 3;
     int runs = 5;            // at least 5 are always made
     double min_seconds = 0;  // keep running (beyond `runs`) until this much time was measured
 };
