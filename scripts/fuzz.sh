@@ -4,7 +4,8 @@
 # libraries), then runs each fuzzer for SECONDS on a copy of its seed corpus and its regression
 # inputs in build/fuzz/work/<target>/corpus (tests/fuzz/corpus is never modified).
 #
-# Usage: scripts/fuzz.sh [SECONDS_PER_TARGET]   (default 60)
+# Usage: scripts/fuzz.sh [SECONDS_PER_TARGET]   (default 60; FUZZ_SEED=N picks the libFuzzer
+# seed, default 1, so CI runs are repeatable)
 #
 # A crash, sanitizer report, leak, timeout (> 10 s per input) or out-of-memory (> 2048 MB) is
 # copied into tests/fuzz/regressions/<target>/, which CTest replays in every build
@@ -40,7 +41,7 @@ for t in "${targets[@]}"; do
   seeds="$(find "$work/corpus" -type f | wc -l)"
   echo "fuzz: fuzz_$t for ${seconds} s from $seeds inputs (log: $work/fuzz.log)" >&2
   rc=0
-  "$exe" -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=10 -print_final_stats=1 \
+  "$exe" -seed="${FUZZ_SEED:-1}" -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=10 -print_final_stats=1 \
     -artifact_prefix="$work/artifacts/" "$work/corpus" >"$work/fuzz.log" 2>&1 || rc=$?
 
   # The last status line: "#N  DONE|pulse|NEW  cov: C ft: F corp: U/S ... exec/s: E rss: R".
