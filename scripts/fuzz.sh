@@ -2,7 +2,7 @@
 # Bounded fuzzing of every decoder: installs what is missing, builds the libFuzzer targets
 # (preset `fuzz`: clang, coverage + ASan + UBSan, only the fuzz_<target> executables and their
 # libraries), then runs each fuzzer for SECONDS on a copy of its seed corpus and its regression
-# inputs in build/fuzz/work/<target>/corpus (tests/fuzz/corpus is never modified).
+# inputs in build/fuzz/runs/<target>/corpus (tests/fuzz/corpus is never modified).
 #
 # Usage: scripts/fuzz.sh [SECONDS_PER_TARGET]   (default 60; FUZZ_SEED=N picks the libFuzzer
 # seed, default 1, so CI runs are repeatable)
@@ -10,7 +10,7 @@
 # A crash, sanitizer report, leak, timeout (> 10 s per input) or out-of-memory (> 2048 MB) is
 # copied into tests/fuzz/regressions/<target>/, which CTest replays in every build
 # (fuzz.<target>.replay), and the script exits 1 after the remaining targets have run.
-# Logs: build/fuzz/work/<target>/fuzz.log.
+# Logs: build/fuzz/runs/<target>/fuzz.log.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds="${1:-60}"
@@ -33,7 +33,7 @@ failed=()
 summary=()
 for t in "${targets[@]}"; do
   exe="build/fuzz/tests/fuzz/fuzz_$t"
-  work="build/fuzz/work/$t"
+  work="build/fuzz/runs/$t"
   rm -rf "$work"
   mkdir -p "$work/corpus" "$work/artifacts"
   find "tests/fuzz/corpus/$t" "tests/fuzz/regressions/$t" -type f ! -name '.*' ! -name 'README*' \
