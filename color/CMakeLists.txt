@@ -7,6 +7,7 @@ add_library(imgtool_color STATIC
   image_convert.cpp
   file_io.cpp
   image_io.cpp
+  exr_header_guard.cpp
   metrics.cpp
   ssim.cpp
 )

@@ -10,6 +10,7 @@
 #include <cctype>
 #include <filesystem>
 
+#include "color/exr_header_guard.hpp"
 #include "color/file_io.hpp"
 #include "color/image_convert.hpp"
 
@@ -89,10 +90,12 @@ struct OpenedInput {
     OIIO::ImageSpec spec;
 };
 
-Result<OpenedInput> open_input(OIIO::Filesystem::IOProxy& proxy, std::size_t size,
-                               const std::string& path, const ReadOptions& options) {
+Result<OpenedInput> open_input(OIIO::Filesystem::IOProxy& proxy,
+                               std::span<const std::uint8_t> bytes, const std::string& path,
+                               const ReadOptions& options) {
     const std::string shown = display_name(path);
-    if (size == 0) return make_error(ErrorKind::corrupt_data, "file is empty", shown);
+    if (bytes.empty()) return make_error(ErrorKind::corrupt_data, "file is empty", shown);
+    if (Status st = check_exr_header_sizes(bytes, shown); !st) return st.error();
     const std::string name = oiio_name_for(path, options.format);
     OIIO::ImageSpec config;
     config.attribute("oiio:UnassociatedAlpha", 1);  // keep straight alpha as stored
@@ -235,7 +238,7 @@ Result<ImageInfo> probe_image(const std::string& path, const ReadOptions& option
     auto bytes = read_file_bytes(path);
     if (!bytes) return bytes.error();
     OIIO::Filesystem::IOMemReader proxy(bytes->data(), bytes->size());
-    auto opened = open_input(proxy, bytes->size(), path, options);
+    auto opened = open_input(proxy, *bytes, path, options);
     if (!opened) return opened.error();
     ImageInfo info = info_from_spec(*opened->in, opened->spec);
     info.file_bytes = bytes->size();
@@ -249,7 +252,7 @@ Result<Image> decode_image(std::span<const std::uint8_t> bytes, const std::strin
                            const ReadOptions& options) {
     const std::string shown = display_name(path);
     OIIO::Filesystem::IOMemReader proxy(bytes.data(), bytes.size());
-    auto opened = open_input(proxy, bytes.size(), path, options);
+    auto opened = open_input(proxy, bytes, path, options);
     if (!opened) return opened.error();
     const OIIO::ImageSpec& spec = opened->spec;
     const int channels = channels_to_read(spec);

@@ -289,3 +289,35 @@ TEST(ImageIo, RegionViewsAreWrittenWithTheirStride) {
 
 }  // namespace
 }  // namespace imgtool
+
+namespace imgtool {
+namespace {
+
+// OpenEXR 3.1 would allocate a header attribute at its declared size before reading it; the
+// pre-check refuses a size beyond the file (regression: fuzz_image_io found a 2 GB string in a
+// 370-byte file).
+TEST(ImageIo, ExrAttributeLargerThanTheFileIsRefusedBeforeOpenExrAllocates) {
+    std::vector<std::uint8_t> exr = {0x76, 0x2f, 0x31, 0x01, 0x02, 0x00, 0x00, 0x00};
+    for (char c : std::string("comments")) exr.push_back(std::uint8_t(c));
+    exr.push_back(0);
+    for (char c : std::string("string")) exr.push_back(std::uint8_t(c));
+    exr.push_back(0);
+    for (std::uint8_t b : {0x00, 0x00, 0x00, 0x78}) exr.push_back(b);  // 2 013 265 920 bytes
+    exr.resize(exr.size() + 40, 'x');
+    auto r = decode_image(exr, "bomb.exr");
+    ASSERT_FALSE(r.ok());
+    EXPECT_EQ(r.error().kind, ErrorKind::corrupt_data);
+    EXPECT_NE(r.error().message.find("'comments'"), std::string::npos) << r.error().message;
+    ASSERT_TRUE(r.error().offset.has_value());
+    EXPECT_EQ(*r.error().offset, 17u);
+    // A real EXR passes the check and reads.
+    Image img = test::make_pattern(5, 3, 3, SampleType::float32);
+    auto bytes = encode_image(img.view(), "x.exr");
+    ASSERT_TRUE(bytes.ok());
+    auto back = decode_image(*bytes, "x.exr");
+    ASSERT_TRUE(back.ok()) << back.error().describe();
+    EXPECT_TRUE(same_pixels(img.view(), back->view()));
+}
+
+}  // namespace
+}  // namespace imgtool
