@@ -4,8 +4,8 @@
 # libraries), then runs each fuzzer for SECONDS on a copy of its seed corpus and its regression
 # inputs in build/fuzz/runs/<target>/corpus (tests/fuzz/corpus is never modified).
 #
-# Usage: scripts/fuzz.sh [SECONDS_PER_TARGET]   (default 60; FUZZ_SEED=N picks the libFuzzer
-# seed, default 1, so CI runs are repeatable)
+# Usage: scripts/fuzz.sh [SECONDS_PER_TARGET [TARGET...]]   (default 60 s, every target;
+# FUZZ_SEED=N picks the libFuzzer seed, default 1, so CI runs are repeatable)
 #
 # A crash, sanitizer report, leak, timeout (> 10 s per input) or out-of-memory (> 2048 MB) is
 # copied into tests/fuzz/regressions/<target>/, which CTest replays in every build
@@ -19,6 +19,10 @@ if ! [[ "$seconds" =~ ^[1-9][0-9]*$ ]]; then
   exit 2
 fi
 targets=(container sequence huffman rle diff deflate image_io)
+if [ $# -gt 1 ]; then
+  shift
+  targets=("$@")
+fi
 
 bash scripts/deps.sh
 jobs="$(nproc 2>/dev/null || echo 2)"
