@@ -151,14 +151,17 @@ Result<StageRecord> read_stage_record(ByteReader& r, std::size_t end) {
     return rec;
 }
 
+std::uint8_t rct_flag(const ChainEncoding& enc, int channels) {
+    const bool applied = enc.chain.rct && !enc.chain.stages.empty() &&
+                         enc.chain.stages.front() == Stage::diff && channels >= 3;
+    return applied ? 1 : 0;
+}
+
 std::vector<std::uint8_t> write_container(const ImageShape& shape, ColorSpace color_space,
                                           const ChainEncoding& enc) {
     std::vector<std::uint8_t> out;
     out.reserve(64 + enc.payload.size());
-    // Flag bit 0: the diff stage really applied the colour transform (3 or 4 channels).
-    const bool rct = enc.chain.rct && !enc.chain.stages.empty() &&
-                     enc.chain.stages.front() == Stage::diff && shape.channels >= 3;
-    write_container_prefix(out, 0, shape, color_space, rct ? 1 : 0);
+    write_container_prefix(out, 0, shape, color_space, rct_flag(enc, shape.channels));
     write_stage_record(out, enc);
     put_le(out, crc32(out), 4);
     return out;

@@ -60,6 +60,10 @@ struct StageRecord {
     std::uint64_t payload_offset = 0, payload_bytes = 0;
 };
 void write_stage_record(std::vector<std::uint8_t>& out, const ChainEncoding& encoding);
+// Flag bit 0 of a coded image: 1 when its diff stage really applied the colour transform
+// (rct asked, diff first, 3 or 4 channels); the single-image header and sequence keyframes
+// both store it.
+std::uint8_t rct_flag(const ChainEncoding& encoding, int channels);
 // Reads a record whose payload must end at or before byte `end` of the file.
 Result<StageRecord> read_stage_record(ByteReader& r, std::size_t end);
 

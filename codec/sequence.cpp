@@ -165,7 +165,7 @@ Result<std::vector<std::uint8_t>> encode_sequence(std::span<const ConstImageView
         }
         const bool key = intra.has_value();
         if (key) {
-            put_le(out, intra->chain.rct ? 1 : 0, 1);
+            put_le(out, rct_flag(*intra, shape.channels), 1);
             write_stage_record(out, *intra);
             decoded = current;
         } else {

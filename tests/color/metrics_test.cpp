@@ -26,11 +26,7 @@ using test::set_sample;
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-Image make_image(int w, int h, int ch, SampleType t) {
-    auto r = Image::create(w, h, ch, t);
-    EXPECT_TRUE(r.ok());
-    return std::move(r).value();
-}
+using test::make_image;
 
 // Fills an image from a flat list of samples in row-major, interleaved order.
 Image image_from(int w, int h, int ch, SampleType t, const std::vector<double>& samples) {

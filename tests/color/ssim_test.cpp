@@ -19,11 +19,7 @@ using test::make_pattern;
 using test::sample_at;
 using test::set_sample;
 
-Image make_image(int w, int h, int ch, SampleType t) {
-    auto r = Image::create(w, h, ch, t);
-    EXPECT_TRUE(r.ok());
-    return std::move(r).value();
-}
+using test::make_image;
 
 Image constant_image(int w, int h, int ch, SampleType t, const std::vector<double>& pixel) {
     Image img = make_image(w, h, ch, t);

@@ -32,6 +32,12 @@ Image make_pattern(int width, int height, int channels, SampleType type, std::ui
     return img;
 }
 
+Image make_image(int width, int height, int channels, SampleType type) {
+    auto r = Image::create(width, height, channels, type);
+    EXPECT_TRUE(r.ok());
+    return std::move(r).value();
+}
+
 std::filesystem::path scratch_dir() {
     const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
     std::string name = std::string(info->test_suite_name()) + "." + info->name();

@@ -13,6 +13,9 @@ namespace imgtool::test {
 // float images hold values in [0, 1].
 Image make_pattern(int width, int height, int channels, SampleType type, std::uint32_t seed = 1);
 
+// A zero-filled image (a test failure if it cannot be created).
+Image make_image(int width, int height, int channels, SampleType type);
+
 // A fresh, empty directory for the current test under the build tree's test-tmp.
 std::filesystem::path scratch_dir();
 
