@@ -14,6 +14,9 @@ PACKAGES=(
   libcli11-dev nlohmann-json3-dev
   imagemagick
   libqoi-dev
+  liblcms2-dev libimagequant-dev
+  libturbojpeg0-dev libjpeg-turbo-progs
+  libtinyobjloader-dev libembree-dev libtbb-dev povray
   clang libclang-rt-14-dev
 )
 
