@@ -16,6 +16,9 @@ add_library(imgtool_color STATIC
   rgb_space.cpp
   lab.cpp
   delta_e.cpp
+  color_models.cpp
+  color_model.cpp
+  gamut.cpp
 )
 target_include_directories(imgtool_color PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(imgtool_color

@@ -10,4 +10,6 @@ imgtool_add_test(color_test
   colorimetry_test.cpp
   lab_delta_e_test.cpp
   transfer_test.cpp
+  color_models_test.cpp
+  gamut_test.cpp
   LIBS imgtool_color)
