@@ -10,6 +10,9 @@ add_executable(imgtool
   seq_report.cpp
   cmd_bench.cpp
   cmd_demo.cpp
+  cmd_color.cpp
+  cmd_gamut.cpp
+  gamut_diagram.cpp
   bench/harness.cpp
   bench/inputs.cpp
   bench/bench_io.cpp

@@ -33,6 +33,8 @@ Subcommand decode_command();
 Subcommand seq_command();
 Subcommand bench_command();
 Subcommand demo_command();
+Subcommand color_command();
+Subcommand gamut_command();
 
 // Prints "imgtool: error: <path>: <message>" on stderr; returns kExitFailure.
 int report(const Error& error);

@@ -1,5 +1,6 @@
 // imgtool compare A B [--metric ...] [--json] [--fail-below-psnr DB]: MSE, PSNR (overall and
-// per channel), maximum absolute error and SSIM between two images of equal size and channels.
+// per channel), maximum absolute error, SSIM, and CIEDE2000 colour difference (mean, 95th
+// percentile, maximum) between two images of equal size and channels.
 #include <cmath>
 #include <iomanip>
 #include <iostream>
@@ -7,6 +8,7 @@
 #include <sstream>
 
 #include "apps/cli.hpp"
+#include "color/delta_e.hpp"
 #include "color/image_convert.hpp"
 #include "color/image_io.hpp"
 #include "color/metrics.hpp"
@@ -61,8 +63,9 @@ int run_compare(const CompareArgs& args) {
         *b = std::move(*fb);
     }
     const bool all = args.metric == "all";
-    const bool want_err = all || args.metric != "ssim";
+    const bool want_err = all || (args.metric != "ssim" && args.metric != "de2000");
     const bool want_ssim = all || args.metric == "ssim";
+    const bool want_de = args.metric == "de2000" || (all && a->channels() >= 3);
 
     nlohmann::json j{{"a", args.a},
                      {"b", args.b},
@@ -105,6 +108,17 @@ int run_compare(const CompareArgs& args) {
         j["ssim"] = *s;
         if (!args.json) std::cout << "SSIM    " << std::fixed << std::setprecision(6) << *s << "\n";
     }
+    if (want_de) {
+        if (a->color_space() != ColorSpace::srgb && a->color_space() != ColorSpace::unknown)
+            warn("compare: ΔE00 assumes sRGB-encoded samples; " + args.a + " is tagged " +
+                 std::string(to_string(a->color_space())));
+        auto de = color::delta_e2000_stats(a->view(), b->view());
+        if (!de) return report(de.error());
+        j["de2000"] = {{"mean", de->mean}, {"p95", de->p95}, {"max", de->max}};
+        if (!args.json)
+            std::cout << "ΔE00    mean " << std::fixed << std::setprecision(4) << de->mean
+                      << ", p95 " << de->p95 << ", max " << de->max << "\n";
+    }
     bool failed = !std::isnan(args.fail_below_psnr) && !(psnr >= args.fail_below_psnr);
     if (!std::isnan(args.fail_below_psnr)) {
         j["threshold_psnr_db"] = args.fail_below_psnr;
@@ -122,13 +136,13 @@ int run_compare(const CompareArgs& args) {
 }  // namespace
 
 Subcommand compare_command() {
-    return {"compare", "Compare two images: MSE, PSNR, maximum error, SSIM",
+    return {"compare", "Compare two images: MSE, PSNR, maximum error, SSIM, CIEDE2000",
             [](CLI::App& sub) -> std::function<int()> {
                 auto args = std::make_shared<CompareArgs>();
                 sub.add_option("A", args->a, "Reference image")->required();
                 sub.add_option("B", args->b, "Test image")->required();
                 sub.add_option("--metric", args->metric, "Which metric to report")
-                    ->check(CLI::IsMember({"psnr", "ssim", "mse", "maxerr", "all"}))
+                    ->check(CLI::IsMember({"psnr", "ssim", "mse", "maxerr", "de2000", "all"}))
                     ->capture_default_str();
                 sub.add_flag("--json", args->json, "Print one JSON object");
                 sub.add_option("--fail-below-psnr", args->fail_below_psnr,
@@ -136,9 +150,11 @@ Subcommand compare_command() {
                 set_examples(sub,
                              {"imgtool compare original.png decoded.png",
                               "imgtool compare a.png b.png --metric ssim --json",
+                              "imgtool compare a.png b.png --metric de2000",
                               "imgtool compare ref.png out.png --fail-below-psnr 40"});
                 return [args] {
-                    if (!std::isnan(args->fail_below_psnr) && args->metric == "ssim") {
+                    if (!std::isnan(args->fail_below_psnr) &&
+                        (args->metric == "ssim" || args->metric == "de2000")) {
                         // PSNR is needed for the threshold.
                         CompareArgs copy = *args;
                         copy.metric = "all";
