@@ -8,6 +8,7 @@
 
 #include "apps/cli.hpp"
 #include "apps/gamut_diagram.hpp"
+#include "apps/gamut_job.hpp"
 #include "color/gamut.hpp"
 #include "color/image_convert.hpp"
 #include "color/image_io.hpp"
@@ -15,11 +16,7 @@
 namespace imgtool::cli {
 namespace {
 
-struct GamutArgs {
-    std::vector<std::string> spaces{"srgb", "p3", "rec2020", "cie-rgb"};
-    std::string image, image_space, output;
-    int size = 900;
-    std::size_t max_points = 200000;
+struct GamutArgs : GamutJob {
     bool report = false, json = false;
 };
 
@@ -44,10 +41,9 @@ bool contains(const Gamut& g, const color::Vec3& xyz) {
     return inside_polygon(g.outline, color::xyz_to_xy(xyz));
 }
 
-int run_gamut(const GamutArgs& args) {
-    if (args.output.empty() && !args.report)
-        return report(make_error(ErrorKind::invalid_argument,
-                                 "gamut: give -o DIAGRAM.png, --report, or both"));
+}  // namespace
+
+Result<nlohmann::json> gamut_job(const GamutJob& args) {
     std::vector<Gamut> gamuts;
     for (const std::string& name : args.spaces) {
         if (name == "printer") {
@@ -58,32 +54,30 @@ int run_gamut(const GamutArgs& args) {
         if (!s) {
             std::string known = "printer";
             for (const auto& r : color::rgb_spaces()) known += ", " + std::string(r.name);
-            return report(make_error(ErrorKind::invalid_argument,
-                                     "gamut: unknown space '" + name + "'; known: " + known));
+            return make_error(ErrorKind::invalid_argument,
+                              "gamut: unknown space '" + name + "'; known: " + known);
         }
         gamuts.push_back({name, s, {}});
     }
     if (gamuts.empty())
-        return report(make_error(ErrorKind::invalid_argument, "gamut: --spaces is empty"));
-    if (args.report && args.image.empty())
-        return report(make_error(ErrorKind::invalid_argument, "gamut: --report needs --image"));
+        return make_error(ErrorKind::invalid_argument, "gamut: --spaces is empty");
 
     // The image's pixels as XYZ, through the transfer and matrix of its space.
     std::vector<color::Vec3> pixels;
     std::string image_space;
     if (!args.image.empty()) {
         auto img = read_image(args.image);
-        if (!img) return report(img.error());
+        if (!img) return img.error();
         if (img->channels() < 3)
-            return report(make_error(ErrorKind::invalid_argument,
-                                     "gamut: the image must be RGB or RGBA", args.image));
+            return make_error(ErrorKind::invalid_argument, "gamut: the image must be RGB or RGBA",
+                              args.image);
         image_space = args.image_space;
         if (image_space.empty())
             image_space = img->color_space() == ColorSpace::linear_srgb ? "linear-srgb" : "srgb";
         const color::RgbSpace* s = color::find_rgb_space(image_space);
         if (!s)
-            return report(make_error(ErrorKind::invalid_argument,
-                                     "gamut: unknown --image-space '" + image_space + "'"));
+            return make_error(ErrorKind::invalid_argument,
+                              "gamut: unknown --image-space '" + image_space + "'");
         std::vector<float> row(std::size_t(img->width()) * std::size_t(img->channels()));
         pixels.reserve(std::size_t(img->width()) * std::size_t(img->height()));
         for (int y = 0; y < img->height(); ++y) {
@@ -117,18 +111,6 @@ int run_gamut(const GamutArgs& args) {
         }
         j["spaces"].push_back(e);
     }
-    if (args.report && !args.json) {
-        std::cout << "image " << args.image << " (" << image_space << ", " << pixels.size()
-                  << " pixels)\n"
-                  << std::left << std::setw(16) << "gamut" << std::setw(12) << "area xy"
-                  << std::setw(12) << "area u'v'" << "outside\n";
-        for (const auto& e : j["spaces"])
-            std::cout << std::setw(16) << e["name"].get<std::string>() << std::setw(12)
-                      << std::fixed << std::setprecision(4) << e["area_xy"].get<double>()
-                      << std::setw(12) << e["area_uv"].get<double>() << std::setprecision(3)
-                      << e["outside_percent"].get<double>() << " %\n";
-    }
-
     if (!args.output.empty()) {
         std::vector<DiagramOutline> outlines;
         for (const Gamut& g : gamuts) {
@@ -149,10 +131,34 @@ int run_gamut(const GamutArgs& args) {
                 .push_back(color::xyz_to_xy(p));
         }
         Image diagram = draw_chromaticity_diagram(args.size, outlines, points);
-        if (Status s = write_image(args.output, diagram.view()); !s) return report(s.error());
+        if (Status s = write_image(args.output, diagram.view()); !s) return s.error();
         j["output"] = args.output;
     }
-    if (args.json) print_json(j);
+    return j;
+}
+
+namespace {
+
+int run_gamut(const GamutArgs& args) {
+    if (args.output.empty() && !args.report)
+        return report(make_error(ErrorKind::invalid_argument,
+                                 "gamut: give -o DIAGRAM.png, --report, or both"));
+    if (args.report && args.image.empty())
+        return report(make_error(ErrorKind::invalid_argument, "gamut: --report needs --image"));
+    auto j = gamut_job(args);
+    if (!j) return report(j.error());
+    if (args.report && !args.json) {
+        std::cout << "image " << args.image << " (" << (*j)["image_space"].get<std::string>()
+                  << ", " << (*j)["pixels"].get<std::size_t>() << " pixels)\n"
+                  << std::left << std::setw(16) << "gamut" << std::setw(12) << "area xy"
+                  << std::setw(12) << "area u'v'" << "outside\n";
+        for (const auto& e : (*j)["spaces"])
+            std::cout << std::setw(16) << e["name"].get<std::string>() << std::setw(12)
+                      << std::fixed << std::setprecision(4) << e["area_xy"].get<double>()
+                      << std::setw(12) << e["area_uv"].get<double>() << std::setprecision(3)
+                      << e["outside_percent"].get<double>() << " %\n";
+    }
+    if (args.json) print_json(*j);
     return kExitOk;
 }
 

@@ -95,13 +95,21 @@ Result<DeltaEStats> delta_e2000_stats(ConstImageView a, ConstImageView b) {
     de.reserve(st.pixels);
     std::vector<float> ra(std::size_t(a.width()) * std::size_t(a.channels())), rb(ra.size());
     double sum = 0;
+    const bool u8 = a.type() == SampleType::uint8;  // exact table path for 8-bit sRGB
     for (int y = 0; y < a.height(); ++y) {
-        load_row_normalized(a, y, ra.data());
-        load_row_normalized(b, y, rb.data());
+        if (!u8) {
+            load_row_normalized(a, y, ra.data());
+            load_row_normalized(b, y, rb.data());
+        }
+        const auto* pa = reinterpret_cast<const std::uint8_t*>(a.row(y));
+        const auto* pb = reinterpret_cast<const std::uint8_t*>(b.row(y));
         for (int x = 0; x < a.width(); ++x) {
             const std::size_t i = std::size_t(x) * std::size_t(a.channels());
-            const double d = delta_e2000(srgb_to_lab({ra[i], ra[i + 1], ra[i + 2]}),
-                                         srgb_to_lab({rb[i], rb[i + 1], rb[i + 2]}));
+            const double d =
+                u8 ? delta_e2000(srgb8_to_lab(pa[i], pa[i + 1], pa[i + 2]),
+                                 srgb8_to_lab(pb[i], pb[i + 1], pb[i + 2]))
+                   : delta_e2000(srgb_to_lab({ra[i], ra[i + 1], ra[i + 2]}),
+                                 srgb_to_lab({rb[i], rb[i + 1], rb[i + 2]}));
             de.push_back(d);
             sum += d;
             st.max = std::max(st.max, d);
