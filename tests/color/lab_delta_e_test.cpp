@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "color/delta_e.hpp"
+#include "color/image_convert.hpp"
 #include "color/lab.hpp"
 #include "test_util.hpp"
 
@@ -113,6 +114,13 @@ TEST(DeltaE, ImageStats) {
     EXPECT_GT(one->max, 5);
     EXPECT_NEAR(one->mean, one->max / 128, 1e-12);
     EXPECT_EQ(one->p95, 0);  // one pixel in 128 differs: below the 95th percentile
+    // The float path (encoded [0, 1]) agrees with the 8-bit table path.
+    auto fa = convert_type(a.view(), SampleType::float32);
+    auto fb = convert_type(b.view(), SampleType::float32);
+    auto f = delta_e2000_stats(fa->view(), fb->view());
+    ASSERT_TRUE(f.ok());
+    EXPECT_NEAR(f->max, one->max, 1e-4);
+    EXPECT_NEAR(f->mean, one->mean, 1e-6);
     Image grey = test::make_pattern(16, 8, 1, SampleType::uint8, 3);
     Image grey2 = test::make_pattern(16, 8, 1, SampleType::uint8, 3);
     EXPECT_FALSE(delta_e2000_stats(grey.view(), grey2.view()).ok());
