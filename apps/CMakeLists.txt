@@ -10,6 +10,8 @@ add_executable(imgtool
   seq_report.cpp
   cmd_bench.cpp
   cmd_demo.cpp
+  cmd_render.cpp
+  render_output.cpp
   bench/harness.cpp
   bench/inputs.cpp
   bench/bench_io.cpp
@@ -19,5 +21,5 @@ add_executable(imgtool
 )
 target_link_libraries(imgtool PRIVATE
   imgtool_color imgtool_codec imgtool_quantize imgtool_render
-  CLI11::CLI11 nlohmann_json::nlohmann_json PNG::PNG)
+  CLI11::CLI11 nlohmann_json::nlohmann_json PNG::PNG PkgConfig::OIIO)
 target_compile_definitions(imgtool PRIVATE IMGTOOL_VERSION="${PROJECT_VERSION}")

@@ -33,6 +33,7 @@ Subcommand decode_command();
 Subcommand seq_command();
 Subcommand bench_command();
 Subcommand demo_command();
+Subcommand render_command();
 
 // Prints "imgtool: error: <path>: <message>" on stderr; returns kExitFailure.
 int report(const Error& error);

@@ -24,7 +24,7 @@ int main(int argc, char** argv) {
 
     const Subcommand table[] = {info_command(),   convert_command(), compare_command(),
                                 encode_command(), decode_command(),  seq_command(),
-                                bench_command(),  demo_command()};
+                                bench_command(),  demo_command(),    render_command()};
     std::vector<std::pair<CLI::App*, std::function<int()>>> runners;
     for (const Subcommand& s : table) {
         CLI::App* sub = app.add_subcommand(s.name, s.summary);

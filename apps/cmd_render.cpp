@@ -1,0 +1,209 @@
+// imgtool render SCENE.json -o OUT.{png,exr} ...: the Whitted ray tracer of render/ on a JSON
+// scene (render/SCENE.md). PNG output is 8-bit sRGB; EXR output is linear, with optional AOV
+// channels (depth, normal, albedo). --stats prints counters and timings as JSON (stdout or a
+// file); --json prints a one-object summary.
+#include <chrono>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <mutex>
+#include <sstream>
+
+#include "apps/cli.hpp"
+#include "apps/render_output.hpp"
+#include "color/file_io.hpp"
+#include "color/image_io.hpp"
+#include "render/scene_json.hpp"
+#include "render/tracer.hpp"
+
+namespace imgtool::cli {
+
+namespace {
+
+struct RenderArgs {
+    std::string scene, output;
+    std::string renderer = "ray";
+    int width = 0, height = 0, spp = 1, max_depth = -1, threads = 0;
+    std::string aa = "center";
+    std::string accel = "auto";
+    std::vector<std::string> aov;
+    std::string stats_file;
+    bool stats = false;
+    bool json = false;
+    double frame = 0;
+    double adaptive_threshold = 0.05;
+    int adaptive_levels = 3;
+    std::uint64_t seed = 0;
+};
+
+std::string extension(const std::string& path) {
+    std::string e = std::filesystem::path(path).extension().string();
+    for (char& c : e) c = char(std::tolower((unsigned char)c));
+    return e;
+}
+
+int run_render(const RenderArgs& args, bool stats_given) {
+    using Clock = std::chrono::steady_clock;
+    if (args.renderer == "raster") {
+        std::cerr << "imgtool: render: --renderer raster is not implemented yet (the rasterizer "
+                     "is a later issue); use --renderer ray\n";
+        return kExitUsage;
+    }
+    const std::string ext = extension(args.output);
+    if (ext != ".png" && ext != ".exr") {
+        std::cerr << "imgtool: render: the output must be .png or .exr, not '" << args.output << "'\n";
+        return kExitUsage;
+    }
+    AovSelection aovs;
+    for (const std::string& a : args.aov) {
+        if (a == "depth") aovs.depth = true;
+        else if (a == "normal") aovs.normal = true;
+        else if (a == "albedo") aovs.albedo = true;
+        else {
+            std::cerr << "imgtool: render: unknown AOV '" << a << "' (depth, normal, albedo)\n";
+            return kExitUsage;
+        }
+    }
+    if (aovs.any() && ext != ".exr") {
+        std::cerr << "imgtool: render: --aov needs an .exr output (extra channels)\n";
+        return kExitUsage;
+    }
+    const auto t0 = Clock::now();
+    auto desc = render::load_scene(args.scene);
+    if (!desc) return report(desc.error());
+    if (args.frame < 0 || args.frame > desc->frames - 1) {
+        return report(make_error(ErrorKind::invalid_argument,
+                                 "--frame " + std::to_string(args.frame) + " is outside 0.." +
+                                     std::to_string(desc->frames - 1),
+                                 args.scene));
+    }
+    auto scene = render::scene_at_frame(*desc, args.frame);
+    if (!scene) {
+        Error e = scene.error();
+        e.path = args.scene;
+        return report(e);
+    }
+    const double load_s = std::chrono::duration<double>(Clock::now() - t0).count();
+
+    render::RenderOptions o;
+    o.width = args.width;
+    o.height = args.height;
+    o.spp = args.spp;
+    o.aa = *render::parse_aa_mode(args.aa);
+    o.max_depth = args.max_depth;
+    o.threads = args.threads;
+    o.aov = aovs.any();
+    o.frame = int(args.frame);
+    o.seed = args.seed;
+    o.adaptive_threshold = args.adaptive_threshold;
+    o.adaptive_levels = args.adaptive_levels;
+    o.accel = args.accel == "none"     ? render::AccelChoice::none
+              : args.accel == "bvh"    ? render::AccelChoice::bvh
+              : args.accel == "octree" ? render::AccelChoice::octree
+                                       : render::AccelChoice::automatic;
+    Progress progress("render", 0);
+    std::mutex mu;
+    o.progress = [&](int done, int total) {
+        std::lock_guard<std::mutex> lock(mu);
+        progress.step(std::to_string(done) + "/" + std::to_string(total) + " tiles");
+    };
+    auto result = render::render(*scene, o);
+    progress.done();
+    if (!result) {
+        Error e = result.error();
+        e.path = args.scene;
+        return report(e);
+    }
+    result->times.load_s = load_s;
+    const auto tw = Clock::now();
+    Status st;
+    if (ext == ".exr") {
+        if (aovs.any()) {
+            st = write_exr_with_aovs(args.output, *result, aovs);
+        } else {
+            auto img = render::to_linear_float(*result);
+            if (!img) return report(img.error());
+            st = write_image(args.output, img->view());
+        }
+    } else {
+        auto img = render::to_srgb8(*result);
+        if (!img) return report(img.error());
+        st = write_image(args.output, img->view());
+    }
+    if (!st) return report(st.error());
+    result->times.write_s = std::chrono::duration<double>(Clock::now() - tw).count();
+
+    nlohmann::json stats = render_stats_json(*result);
+    stats["scene"] = args.scene;
+    stats["output"] = args.output;
+    stats["aa"] = args.aa;
+    stats["spp"] = args.spp;
+    stats["frame"] = args.frame;
+    if (stats_given && !args.stats_file.empty()) {
+        std::string text = stats.dump(2) + "\n";
+        if (auto s = write_file_atomic(args.stats_file,
+                                       {reinterpret_cast<const std::uint8_t*>(text.data()), text.size()});
+            !s)
+            return report(s.error());
+    }
+    if (args.json || (stats_given && args.stats_file.empty())) {
+        print_json(stats);
+    }
+    return kExitOk;
+}
+
+}  // namespace
+
+Subcommand render_command() {
+    return {"render", "Render a JSON scene with the Whitted ray tracer (PNG sRGB or EXR + AOVs)",
+            [](CLI::App& sub) -> std::function<int()> {
+                auto args = std::make_shared<RenderArgs>();
+                sub.add_option("SCENE", args->scene, "Scene file (JSON, see render/SCENE.md)")->required();
+                sub.add_option("-o,--output", args->output, "Output image: .png (sRGB) or .exr (linear)")
+                    ->required();
+                sub.add_option("--renderer", args->renderer, "ray (the default) or raster")
+                    ->check(CLI::IsMember({"ray", "raster"}))
+                    ->capture_default_str();
+                sub.add_option("--width", args->width, "Image width (default: the scene camera's)")
+                    ->check(CLI::Range(1, 16384));
+                sub.add_option("--height", args->height, "Image height (default: the scene camera's)")
+                    ->check(CLI::Range(1, 16384));
+                sub.add_option("--spp", args->spp,
+                               "Samples per pixel: jitter uses ceil(sqrt)^2; lens samples per ray for depth of field")
+                    ->check(CLI::Range(1, 65536))
+                    ->capture_default_str();
+                sub.add_option("--aa", args->aa, "Anti-aliasing: center, corners, adaptive, jitter")
+                    ->check(CLI::IsMember({"center", "corners", "adaptive", "jitter"}))
+                    ->capture_default_str();
+                sub.add_option("--adaptive-threshold", args->adaptive_threshold,
+                               "Adaptive: subdivide where corner colours differ by more than this")
+                    ->check(CLI::Range(0.0, 10.0))
+                    ->capture_default_str();
+                sub.add_option("--adaptive-levels", args->adaptive_levels, "Adaptive: subdivision levels at most")
+                    ->check(CLI::Range(0, 6))
+                    ->capture_default_str();
+                sub.add_option("--max-depth", args->max_depth, "Recursion depth (default: the scene's)")
+                    ->check(CLI::Range(0, 64));
+                sub.add_option("--threads", args->threads, "Worker threads (0: all cores)")
+                    ->check(CLI::Range(0, 1024))
+                    ->capture_default_str();
+                sub.add_option("--accel", args->accel, "Acceleration: auto, none, bvh, octree")
+                    ->check(CLI::IsMember({"auto", "none", "bvh", "octree"}))
+                    ->capture_default_str();
+                sub.add_option("--aov", args->aov, "Extra EXR channels: depth, normal, albedo")->delimiter(',');
+                auto* stats = sub.add_option("--stats", args->stats_file,
+                                             "Print render statistics as JSON (or write them to FILE)")
+                                  ->expected(0, 1);
+                sub.add_option("--frame", args->frame, "Frame of an animated scene")->capture_default_str();
+                sub.add_option("--seed", args->seed, "Seed of the per-pixel random numbers")->capture_default_str();
+                sub.add_flag("--json", args->json, "Print a JSON summary (statistics) on stdout");
+                set_examples(sub, {"imgtool render data/scenes/whitted.json -o whitted.png",
+                                   "imgtool render data/scenes/bunny.json -o bunny.exr --aov depth,normal,albedo",
+                                   "imgtool render data/scenes/whitted.json -o w.png --aa adaptive --stats",
+                                   "imgtool render data/scenes/dof.json -o dof.png --spp 64",
+                                   "imgtool render data/scenes/animation.json -o f10.png --frame 10"});
+                return [args, stats] { return run_render(*args, stats->count() > 0); };
+            }};
+}
+
+}  // namespace imgtool::cli

@@ -1,0 +1,88 @@
+// Render statistics JSON and the multi-channel EXR writer (see render_output.hpp).
+#include "apps/render_output.hpp"
+
+#include <OpenImageIO/imageio.h>
+
+#include <cmath>
+
+#include "color/file_io.hpp"
+
+namespace imgtool::cli {
+
+nlohmann::json render_stats_json(const render::RenderResult& r) {
+    const render::Stats& s = r.stats;
+    nlohmann::json skipped = nlohmann::json::array();
+    for (const std::string& k : r.plan.skipped) skipped.push_back(k);
+    return {
+        {"width", r.width},
+        {"height", r.height},
+        {"threads", r.threads},
+        {"rays",
+         {{"primary", s.primary_rays},
+          {"shadow", s.shadow_rays},
+          {"reflection", s.reflection_rays},
+          {"refraction", s.refraction_rays},
+          {"total", s.primary_rays + s.shadow_rays + s.reflection_rays + s.refraction_rays}}},
+        {"samples", s.samples},
+        {"pixels", s.pixels},
+        {"intersection_tests", s.intersection_tests},
+        {"nodes_visited", s.node_visits},
+        {"total_internal_reflections", s.total_internal_reflections},
+        {"cutoffs", {{"weight", s.weight_cutoffs}, {"depth", s.depth_cutoffs}}},
+        {"adaptive_subdivisions", s.adaptive_subdivisions},
+        {"acceleration", render::to_string(r.plan.accel)},
+        {"acceleration_nodes", r.accel_nodes},
+        {"plan",
+         {{"reflection", r.plan.reflection},
+          {"refraction", r.plan.refraction},
+          {"shadows", r.plan.shadows},
+          {"skipped", skipped}}},
+        {"time_s",
+         {{"load", r.times.load_s}, {"build", r.times.build_s}, {"trace", r.times.trace_s},
+          {"write", r.times.write_s}}},
+    };
+}
+
+Status write_exr_with_aovs(const std::string& path, const render::RenderResult& r,
+                           const AovSelection& aovs) {
+    std::vector<std::string> names = {"R", "G", "B"};
+    if (aovs.depth) names.push_back("Z");
+    if (aovs.normal) names.insert(names.end(), {"N.x", "N.y", "N.z"});
+    if (aovs.albedo) names.insert(names.end(), {"albedo.R", "albedo.G", "albedo.B"});
+    const int nc = int(names.size());
+    const std::size_t np = std::size_t(r.width) * r.height;
+    std::vector<float> px(np * nc);
+    for (std::size_t i = 0; i < np; ++i) {
+        float* o = &px[i * nc];
+        int c = 0;
+        for (int k = 0; k < 3; ++k) o[c++] = r.rgb[3 * i + k];
+        if (aovs.depth) o[c++] = std::isfinite(r.depth[i]) ? r.depth[i] : 1e30f;  // background: far
+        if (aovs.normal)
+            for (int k = 0; k < 3; ++k) o[c++] = r.normal[3 * i + k];
+        if (aovs.albedo)
+            for (int k = 0; k < 3; ++k) o[c++] = r.albedo[3 * i + k];
+    }
+    OIIO::ImageSpec spec(r.width, r.height, nc, OIIO::TypeDesc::FLOAT);
+    spec.channelnames = names;
+    spec.channelformats.assign(nc, OIIO::TypeDesc::FLOAT);
+    for (int c = 0; c < 3; ++c) spec.channelformats[c] = OIIO::TypeDesc::HALF;
+    spec.alpha_channel = -1;
+    spec.z_channel = aovs.depth ? 3 : -1;
+    spec.attribute("compression", "zip");
+    spec.attribute("oiio:ColorSpace", "Linear");
+    spec.attribute("Software", "imgtool render");
+    auto temp = TempFile::create_beside(path, ".exr");
+    if (!temp) return temp.error();
+    auto out = OIIO::ImageOutput::create("x.exr");
+    if (!out) return make_error(ErrorKind::unsupported_format, "no OpenEXR writer", path);
+    bool ok = out->open(temp->path(), spec) &&
+              out->write_image(OIIO::TypeDesc::FLOAT, px.data()) && out->close();
+    if (!ok) {
+        return make_error(ErrorKind::write_failed,
+                          "cannot write EXR: " + out->geterror() + " (the existing file, if any, is unchanged)",
+                          path);
+    }
+    return temp->commit(path, AtomicWriteOptions{});
+}
+
+}  // namespace imgtool::cli

@@ -1,0 +1,26 @@
+// Output of `imgtool render`: the statistics as JSON, and an OpenEXR writer for the colour plus
+// the AOV channels (depth Z, normal N.x/N.y/N.z, albedo albedo.R/G/B). color/image_io stores at
+// most 4 channels per image, so the multi-channel EXR is written here with OpenImageIO
+// directly, into a temporary file that is renamed over the target (color/file_io.hpp).
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "color/error.hpp"
+#include "render/tracer.hpp"
+
+namespace imgtool::cli {
+
+struct AovSelection {
+    bool depth = false, normal = false, albedo = false;
+    bool any() const { return depth || normal || albedo; }
+};
+
+nlohmann::json render_stats_json(const render::RenderResult& r);
+
+// Half-float RGB (linear) plus the selected AOVs in float, ZIP-compressed.
+Status write_exr_with_aovs(const std::string& path, const render::RenderResult& r,
+                           const AovSelection& aovs);
+
+}  // namespace imgtool::cli

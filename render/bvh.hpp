@@ -1,0 +1,109 @@
+// Bounding volume hierarchy over the bounded primitives of a scene, built top-down with the
+// binned surface area heuristic (Wald 2007: 16 bins of centroids per axis, cost
+// C = C_trav + Σ A(child)/A(parent)·N(child)·C_isect), stored flattened in depth-first order
+// (the left child follows its parent, the node holds the right child's index), traversed
+// front-to-back with the nearer child first; occlusion queries stop at the first hit.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "render/ray.hpp"
+#include "render/scene.hpp"
+#include "render/stats.hpp"
+
+namespace imgtool::render {
+
+struct BvhNode {
+    Aabb bounds;
+    std::uint32_t offset = 0;  // leaf: first primitive; inner: index of the second child
+    std::uint16_t count = 0;   // primitives in a leaf; 0 for inner nodes
+    std::uint8_t axis = 0;     // split axis of an inner node
+};
+
+struct BvhOptions {
+    int bins = 16;
+    int max_leaf = 4;
+    double traversal_cost = 1.0, intersection_cost = 1.0;
+};
+
+class Bvh {
+public:
+    // Builds over `prims` with their bounds; the primitives are reordered into leaf order.
+    void build(std::vector<PrimRef> prims, const std::vector<Aabb>& bounds,
+               const BvhOptions& options = {});
+    const std::vector<BvhNode>& nodes() const { return nodes_; }
+    const std::vector<PrimRef>& prims() const { return prims_; }
+    bool empty() const { return nodes_.empty(); }
+    int depth() const { return depth_; }
+
+    // Calls test(prim) for every primitive in a leaf whose box the ray enters before `best`
+    // (test lowers best itself); nearer children first. `any` stops at the first true.
+    template <class Test>
+    bool traverse(const Ray& ray, const RayPre& pre, double& best, bool any, Stats& stats,
+                  Test&& test) const;
+
+private:
+    std::uint32_t build_node(std::vector<std::uint32_t>& idx, std::size_t lo, std::size_t hi,
+                             const std::vector<Aabb>& bounds, const std::vector<Vec3>& centers,
+                             const BvhOptions& options, int depth);
+    std::vector<BvhNode> nodes_;
+    std::vector<PrimRef> prims_;
+    std::vector<PrimRef> input_;
+    int depth_ = 0;
+};
+
+}  // namespace imgtool::render
+
+#include "render/shapes.hpp"
+
+namespace imgtool::render {
+
+template <class Test>
+bool Bvh::traverse(const Ray& ray, const RayPre& pre, double& best, bool any, Stats& stats,
+                   Test&& test) const {
+    if (nodes_.empty()) return false;
+    std::uint32_t stack[128];
+    int sp = 0;
+    std::uint32_t cur = 0;
+    bool found = false;
+    double t0;
+    ++stats.node_visits;
+    if (!slab_test(nodes_[0].bounds, ray, pre, best, t0)) return false;
+    for (;;) {
+        const BvhNode& n = nodes_[cur];
+        if (n.count > 0) {
+            for (std::uint32_t i = 0; i < n.count; ++i) {
+                if (test(prims_[n.offset + i])) {
+                    found = true;
+                    if (any) return true;
+                }
+            }
+        } else {
+            // Near child first: the left child holds the smaller coordinates on `axis`.
+            std::uint32_t first = cur + 1, second = n.offset;
+            if (pre.neg[n.axis]) std::swap(first, second);
+            double ta, tb;
+            stats.node_visits += 2;
+            bool ha = slab_test(nodes_[first].bounds, ray, pre, best, ta);
+            bool hb = slab_test(nodes_[second].bounds, ray, pre, best, tb);
+            if (ha && hb) {
+                if (tb < ta) std::swap(first, second);
+                stack[sp++] = second;
+                cur = first;
+                continue;
+            }
+            if (ha) { cur = first; continue; }
+            if (hb) { cur = second; continue; }
+        }
+        // Pop, skipping nodes the (shortened) ray no longer reaches.
+        for (;;) {
+            if (sp == 0) return found;
+            cur = stack[--sp];
+            ++stats.node_visits;
+            if (slab_test(nodes_[cur].bounds, ray, pre, best, t0)) break;
+        }
+    }
+}
+
+}  // namespace imgtool::render

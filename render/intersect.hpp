@@ -1,0 +1,47 @@
+// Nearest-hit and occlusion queries over a whole scene: unbounded primitives (planes,
+// unclipped quadrics) are tested directly, bounded ones through the acceleration structure
+// (a BVH, an octree, or a plain list when the scene has only a handful of objects).
+#pragma once
+
+#include <memory>
+
+#include "render/bvh.hpp"
+#include "render/ray.hpp"
+#include "render/scene.hpp"
+#include "render/stats.hpp"
+
+namespace imgtool::render {
+
+class Octree;
+
+enum class AccelKind { none, bvh, octree };
+const char* to_string(AccelKind k);
+
+class SceneIntersector {
+public:
+    SceneIntersector(const Scene& scene, AccelKind accel);
+    ~SceneIntersector();
+    AccelKind accel() const { return accel_; }
+    std::size_t bounded_count() const { return bounded_.size(); }
+    std::size_t unbounded_count() const { return unbounded_.size(); }
+    const Bvh& bvh() const { return bvh_; }
+
+    // Nearest hit in (ray.tmin, ray.tmax); fills point, normals (facing the ray), uv.
+    bool nearest(const Ray& ray, Hit& hit, Stats& stats) const;
+    // True when anything lies in (ray.tmin, ray.tmax) — shadow rays.
+    bool occluded(const Ray& ray, Stats& stats) const;
+
+private:
+    bool test(PrimRef p, const Ray& ray, const RayPre& pre, double& best, Hit& hit) const;
+    void finish(const Ray& ray, Hit& hit) const;
+    const Scene& scene_;
+    AccelKind accel_;
+    std::vector<PrimRef> bounded_, unbounded_;
+    Bvh bvh_;
+    std::unique_ptr<Octree> octree_;
+};
+
+// World-space bounds of a primitive (infinite for unbounded ones).
+Aabb bounds_of(const Scene& scene, PrimRef p);
+
+}  // namespace imgtool::render

@@ -1,0 +1,54 @@
+// Watertight ray/triangle intersection (S. Woop, C. Benthin, I. Wald, "Watertight Ray/Triangle
+// Intersection", JCGT 2(1), 2013): the vertices are translated to the ray origin, permuted so
+// the ray's dominant axis is z and sheared so the ray is +z; the 2-D edge functions U, V, W
+// then decide coverage exactly on shared edges (both neighbours see the same U/V/W values
+// with opposite signs), so no ray slips through between two triangles.
+#include <cmath>
+
+#include "render/shapes.hpp"
+
+namespace imgtool::render {
+
+RayPre::RayPre(const Ray& r) {
+    inv_dir = {1.0 / r.dir.x, 1.0 / r.dir.y, 1.0 / r.dir.z};
+    neg[0] = inv_dir.x < 0;
+    neg[1] = inv_dir.y < 0;
+    neg[2] = inv_dir.z < 0;
+    Vec3 a = vabs(r.dir);
+    kz = a.x > a.y ? (a.x > a.z ? 0 : 2) : (a.y > a.z ? 1 : 2);
+    kx = (kz + 1) % 3;
+    ky = (kx + 1) % 3;
+    if (r.dir[kz] < 0) std::swap(kx, ky);  // keep the winding direction
+    sx = r.dir[kx] / r.dir[kz];
+    sy = r.dir[ky] / r.dir[kz];
+    sz = 1.0 / r.dir[kz];
+}
+
+bool intersect(const Triangle& tri, const Ray& ray, const RayPre& pre, double& best, Hit& hit) {
+    const Vec3 A = tri.p[0] - ray.origin, B = tri.p[1] - ray.origin, C = tri.p[2] - ray.origin;
+    // Shear and scale of the vertices (step 2 of the algorithm).
+    const double ax = A[pre.kx] - pre.sx * A[pre.kz], ay = A[pre.ky] - pre.sy * A[pre.kz];
+    const double bx = B[pre.kx] - pre.sx * B[pre.kz], by = B[pre.ky] - pre.sy * B[pre.kz];
+    const double cx = C[pre.kx] - pre.sx * C[pre.kz], cy = C[pre.ky] - pre.sy * C[pre.kz];
+    // Scaled barycentric coordinates (2-D edge functions).
+    double U = cx * by - cy * bx;
+    double V = ax * cy - ay * cx;
+    double W = bx * ay - by * ax;
+    if ((U < 0 || V < 0 || W < 0) && (U > 0 || V > 0 || W > 0)) return false;
+    const double det = U + V + W;
+    if (det == 0) return false;  // the ray lies in the triangle's plane (or degenerate)
+    const double az = pre.sz * A[pre.kz], bz = pre.sz * B[pre.kz], cz = pre.sz * C[pre.kz];
+    const double T = U * az + V * bz + W * cz;
+    // Compare T against tmin·det and best·det with det's sign, avoiding the division.
+    const double inv = 1.0 / det;
+    const double t = T * inv;
+    if (!(t > ray.tmin && t < best)) return false;
+    best = t;
+    hit.t = t;
+    hit.u = V * inv;  // weight of p[1]
+    hit.v = W * inv;  // weight of p[2]
+    hit.material = tri.material;
+    return true;
+}
+
+}  // namespace imgtool::render
