@@ -1,0 +1,12 @@
+# Tests of the render library: intersection routines, shading formulas, the scene parser, the
+# tracer (determinism, skip-rule statistics, scale robustness, golden images).
+imgtool_add_test(render_test
+  shapes_test.cpp
+  mesh_test.cpp
+  shade_test.cpp
+  scene_json_test.cpp
+  tracer_test.cpp
+  golden_test.cpp
+  ../color/test_util.cpp
+  LIBS imgtool_render imgtool_color)
+target_include_directories(render_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/color)

@@ -1,0 +1,53 @@
+// Golden images: small renders of the example scenes compared with stored PNGs in
+// tests/render/golden. Tolerance: PSNR >= 40 dB against the golden 8-bit image (allows
+// last-bit differences of libm functions and a few checker-edge pixels flipping on another
+// compiler, not a change of the picture). IMGTOOL_UPDATE_GOLDEN=1 rewrites the files.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+
+#include "color/image_io.hpp"
+#include "color/metrics.hpp"
+#include "render/scene_json.hpp"
+#include "render/tracer.hpp"
+#include "test_util.hpp"
+
+namespace imgtool::render {
+namespace {
+
+void check_golden(const char* scene, AaMode aa, int spp, int frame = 0) {
+    auto d = load_scene(test::repo_path(std::string("data/scenes/") + scene + ".json").string());
+    ASSERT_TRUE(d.ok()) << d.error().describe();
+    auto s = scene_at_frame(*d, frame);
+    ASSERT_TRUE(s.ok());
+    RenderOptions o;
+    o.width = 96;
+    o.height = 72;
+    o.aa = aa;
+    o.spp = spp;
+    o.frame = frame;
+    auto r = render(*s, o);
+    ASSERT_TRUE(r.ok());
+    auto img = to_srgb8(*r);
+    ASSERT_TRUE(img.ok());
+    const std::string golden =
+        test::repo_path(std::string("tests/render/golden/") + scene + ".png").string();
+    if (std::getenv("IMGTOOL_UPDATE_GOLDEN")) {
+        ASSERT_TRUE(write_image(golden, img->view()).ok());
+        GTEST_SKIP() << "rewrote " << golden;
+    }
+    auto ref = read_image(golden);
+    ASSERT_TRUE(ref.ok()) << ref.error().describe();
+    auto st = error_stats(ref->view(), img->view());
+    ASSERT_TRUE(st.ok()) << st.error().describe();
+    EXPECT_GE(st->psnr_db, 40.0) << scene;
+}
+
+TEST(Golden, Whitted) { check_golden("whitted", AaMode::adaptive, 1); }
+TEST(Golden, Bunny) { check_golden("bunny", AaMode::corners, 1); }
+TEST(Golden, Polygons) { check_golden("polygons", AaMode::jitter, 4); }
+TEST(Golden, DepthOfField) { check_golden("dof", AaMode::center, 16); }
+TEST(Golden, AnimationFrame12) { check_golden("animation", AaMode::center, 1, 12); }
+
+}  // namespace
+}  // namespace imgtool::render

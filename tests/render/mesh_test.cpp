@@ -1,0 +1,165 @@
+// Watertightness of the triangle test (no ray through a shared edge or vertex misses every
+// triangle sharing it), the BVH and octree against brute force, parametric tessellation.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+
+#include "render/intersect.hpp"
+#include "render/mesh.hpp"
+#include "render/shapes.hpp"
+#include "test_util.hpp"
+
+namespace imgtool::render {
+namespace {
+
+// A fan of triangles around a centre vertex, perturbed so the shared edges are at odd angles
+// and slightly out of plane (a ray from above never meets a silhouette edge, where missing
+// both triangles would be right).
+std::vector<Triangle> fan(int n, Vec3 c, double r) {
+    std::vector<Triangle> tris;
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> jit(-0.2, 0.2);
+    std::vector<Vec3> rim;
+    for (int i = 0; i < n; ++i) {
+        double a = 2 * M_PI * (i + jit(rng)) / n;
+        rim.push_back(c + Vec3{r * std::cos(a), r * std::sin(a), 0.05 * r * jit(rng)});
+    }
+    for (int i = 0; i < n; ++i) {
+        Triangle t{};
+        t.p[0] = c;
+        t.p[1] = rim[i];
+        t.p[2] = rim[(i + 1) % n];
+        tris.push_back(t);
+    }
+    return tris;
+}
+
+bool hits_any(const std::vector<Triangle>& tris, const Ray& r) {
+    RayPre pre(r);
+    for (const Triangle& t : tris) {
+        double best = INFINITY;
+        Hit h;
+        if (intersect(t, r, pre, best, h)) return true;
+    }
+    return false;
+}
+
+TEST(Watertight, RaysThroughSharedEdgesNeverMissBoth) {
+    // Every ray aims at a point exactly on a shared edge (a lerp of its two end points, in
+    // floating point) or exactly at the shared centre vertex, from random origins.
+    for (double scale : {1e-3, 1.0, 1e5}) {
+        auto tris = fan(12, Vec3{0.3, -0.2, -4} * scale, 1.5 * scale);
+        std::mt19937 rng(11);
+        std::uniform_real_distribution<double> u(0, 1), o(-3, 3);
+        int misses = 0, rays = 0;
+        for (int k = 0; k < 20000; ++k) {
+            const Triangle& t = tris[k % tris.size()];
+            Vec3 target = k % 7 == 0 ? t.p[0] : lerp(t.p[0], t.p[1], u(rng));
+            Vec3 origin = Vec3{o(rng), o(rng), 0} * scale + Vec3{0, 0, (2 + u(rng) * 3) * scale};
+            Ray r{origin, target - origin, 0, INFINITY};
+            ++rays;
+            if (!hits_any(tris, r)) ++misses;
+        }
+        EXPECT_EQ(misses, 0) << "scale " << scale << ": " << misses << " of " << rays << " rays leaked";
+    }
+}
+
+TEST(Watertight, CountsAtLeastOneHitOnTheSharedVertexOfAGrid) {
+    // A 2×2 grid of quads (8 triangles) sharing the centre vertex; rays exactly through the
+    // centre vertex and along the grid lines.
+    std::vector<Triangle> tris;
+    for (int j = 0; j < 2; ++j)
+        for (int i = 0; i < 2; ++i) {
+            Vec3 a{double(i - 1), double(j - 1), 0}, b = a + Vec3{1, 0, 0}, c = a + Vec3{1, 1, 0}, d = a + Vec3{0, 1, 0};
+            Triangle t1{}, t2{};
+            t1.p[0] = a; t1.p[1] = b; t1.p[2] = c;
+            t2.p[0] = a; t2.p[1] = c; t2.p[2] = d;
+            tris.push_back(t1);
+            tris.push_back(t2);
+        }
+    for (double x : {0.0, 0.5, -0.5, 0.25}) {
+        for (Vec3 dir : {Vec3{0, 0, -1}, normalize(Vec3{0.3, 0.1, -1}), normalize(Vec3{-0.7, 0.2, -0.2})}) {
+            Vec3 target{x, 0, 0};
+            Ray r{target - 3.0 * dir, dir, 0, INFINITY};
+            EXPECT_TRUE(hits_any(tris, r)) << "x " << x;
+            Vec3 t2{0, x, 0};
+            Ray r2{t2 - 3.0 * dir, dir, 0, INFINITY};
+            EXPECT_TRUE(hits_any(tris, r2)) << "y " << x;
+        }
+    }
+}
+
+Scene random_scene(int spheres, int tris) {
+    Scene s;
+    s.materials.push_back(Material{});
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> p(-10, 10), r(0.05, 0.8);
+    for (int i = 0; i < spheres; ++i) s.spheres.push_back({{p(rng), p(rng), p(rng)}, r(rng), 0});
+    for (int i = 0; i < tris; ++i) {
+        Triangle t{};
+        Vec3 c{p(rng), p(rng), p(rng)};
+        for (auto& v : t.p) v = c + Vec3{r(rng), r(rng), -r(rng)};
+        t.material = 0;
+        s.triangles.push_back(t);
+    }
+    return s;
+}
+
+TEST(Acceleration, BvhAndOctreeAgreeWithBruteForce) {
+    Scene s = random_scene(300, 700);
+    SceneIntersector none(s, AccelKind::none), bvh(s, AccelKind::bvh), oct(s, AccelKind::octree);
+    ASSERT_GT(bvh.bvh().nodes().size(), 100u);
+    std::mt19937 rng(9);
+    std::uniform_real_distribution<double> d(-1, 1);
+    Stats sn, sb, so;
+    int hits = 0;
+    for (int i = 0; i < 3000; ++i) {
+        Ray r{{d(rng) * 12, d(rng) * 12, 15}, normalize(Vec3{d(rng), d(rng), -1.5}), 0, INFINITY};
+        Hit a, b, c;
+        bool ha = none.nearest(r, a, sn), hb = bvh.nearest(r, b, sb), hc = oct.nearest(r, c, so);
+        ASSERT_EQ(ha, hb);
+        ASSERT_EQ(ha, hc);
+        EXPECT_EQ(none.occluded(r, sn), ha);
+        EXPECT_EQ(bvh.occluded(r, sb), ha);
+        EXPECT_EQ(oct.occluded(r, so), ha);
+        if (ha) {
+            ++hits;
+            EXPECT_EQ(a.t, b.t);
+            EXPECT_EQ(a.t, c.t);
+        }
+    }
+    EXPECT_GT(hits, 500);
+    // The structures must actually cut the work: far fewer primitive tests than brute force.
+    EXPECT_LT(sb.intersection_tests * 5, sn.intersection_tests);
+    EXPECT_LT(so.intersection_tests * 2, sn.intersection_tests);
+}
+
+TEST(Parametric, TorusNormalsPointOutwards) {
+    const double R = 2, r = 0.5;
+    auto tris = tessellate([&](double u, double v) {
+        return Vec3{(R + r * std::cos(v)) * std::cos(u), r * std::sin(v), (R + r * std::cos(v)) * std::sin(u)};
+    }, 0, 2 * M_PI, 0, 2 * M_PI, 32, 16, 0);
+    EXPECT_EQ(tris->size(), 32u * 16u * 2u);
+    for (const Triangle& t : *tris) {
+        for (int k = 0; k < 3; ++k) {
+            // The exact outward normal of the torus at p: p minus its tube centre, normalised.
+            Vec3 p = t.p[k];
+            Vec3 ring = normalize(Vec3{p.x, 0, p.z}) * R;
+            Vec3 n = normalize(p - ring);
+            EXPECT_GT(std::abs(dot(n, t.n[k])), 0.999);
+        }
+    }
+}
+
+TEST(Obj, LoadsTheBunnyAndReportsMissingFiles) {
+    auto m = load_obj(test::repo_path("data/meshes/bunny.obj").string(), true, 0);
+    ASSERT_TRUE(m.ok()) << m.error().describe();
+    EXPECT_GT((*m)->size(), 3000u);
+    auto missing = load_obj("/nonexistent/x.obj", true, 0);
+    ASSERT_FALSE(missing.ok());
+    EXPECT_EQ(missing.error().kind, ErrorKind::file_not_found);
+}
+
+}  // namespace
+}  // namespace imgtool::render

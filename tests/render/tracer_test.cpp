@@ -1,0 +1,237 @@
+// The tracer as a whole: identical output for any thread count, the statistics of the skip
+// rules, the same picture at every scene scale, acceleration structures that change the work
+// but not the image, and the anti-aliasing modes.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "render/scene_json.hpp"
+#include "render/tracer.hpp"
+#include "test_util.hpp"
+
+namespace imgtool::render {
+namespace {
+
+Scene load(const char* name, int frame = 0) {
+    auto d = load_scene(test::repo_path(std::string("data/scenes/") + name + ".json").string());
+    EXPECT_TRUE(d.ok()) << d.error().describe();
+    auto s = scene_at_frame(*d, frame);
+    EXPECT_TRUE(s.ok());
+    return std::move(*s);
+}
+
+RenderResult run(const Scene& s, RenderOptions o) {
+    auto r = render(s, o);
+    EXPECT_TRUE(r.ok()) << r.error().describe();
+    return std::move(*r);
+}
+
+TEST(Tracer, IdenticalBytesForOneTwoAndThreeThreads) {
+    Scene s = load("whitted");
+    for (AaMode aa : {AaMode::center, AaMode::adaptive, AaMode::jitter}) {
+        RenderOptions o;
+        o.width = 96;
+        o.height = 72;
+        o.aa = aa;
+        o.spp = 4;
+        o.threads = 1;
+        RenderResult one = run(s, o);
+        o.threads = 2;
+        RenderResult two = run(s, o);
+        o.threads = 3;
+        RenderResult three = run(s, o);
+        EXPECT_EQ(two.threads, 2);
+        EXPECT_TRUE(one.rgb == two.rgb) << to_string(aa);
+        EXPECT_TRUE(one.rgb == three.rgb) << to_string(aa);
+        EXPECT_EQ(one.stats.primary_rays, three.stats.primary_rays);
+        EXPECT_EQ(one.stats.shadow_rays, three.stats.shadow_rays);
+    }
+    // Depth of field draws random lens samples: still identical.
+    Scene dof = load("dof");
+    RenderOptions o;
+    o.width = 64;
+    o.height = 48;
+    o.spp = 8;
+    o.threads = 1;
+    RenderResult a = run(dof, o);
+    o.threads = 3;
+    RenderResult b = run(dof, o);
+    EXPECT_TRUE(a.rgb == b.rgb);
+}
+
+TEST(Plan, NoReflectiveOrTransmissiveMaterialMeansNoSuchRays) {
+    Scene s = load("polygons");  // no kr, no kt
+    RenderOptions o;
+    o.width = 64;
+    o.height = 48;
+    RenderResult r = run(s, o);
+    EXPECT_FALSE(r.plan.reflection);
+    EXPECT_FALSE(r.plan.refraction);
+    EXPECT_EQ(r.stats.reflection_rays, 0u);
+    EXPECT_EQ(r.stats.refraction_rays, 0u);
+    EXPECT_GT(r.stats.shadow_rays, 0u);
+    EXPECT_EQ(r.stats.primary_rays, 64u * 48u);
+    EXPECT_EQ(r.plan.accel, AccelKind::bvh);  // the torus has > 8 triangles
+
+    // The same scene with one mirror: reflection rays appear, refraction still skipped.
+    s.materials[0].kr = 0.5;
+    RenderResult m = run(s, o);
+    EXPECT_TRUE(m.plan.reflection);
+    EXPECT_GT(m.stats.reflection_rays, 0u);
+    EXPECT_EQ(m.stats.refraction_rays, 0u);
+}
+
+TEST(Plan, NoLightsMeansNoShadowRaysAndSmallScenesUseNoStructure) {
+    Scene s = load("whitted");
+    s.lights.clear();
+    RenderOptions o;
+    o.width = 40;
+    o.height = 30;
+    RenderResult r = run(s, o);
+    EXPECT_FALSE(r.plan.shadows);
+    EXPECT_EQ(r.stats.shadow_rays, 0u);
+    EXPECT_EQ(r.plan.accel, AccelKind::none);
+    EXPECT_EQ(r.stats.node_visits, 0u);
+    EXPECT_GT(r.stats.refraction_rays, 0u);
+    EXPECT_FALSE(r.plan.skipped.empty());
+}
+
+TEST(Plan, WeightAndDepthCutoffsAreCounted) {
+    Scene s = load("whitted");
+    RenderOptions o;
+    o.width = 48;
+    o.height = 36;
+    o.max_depth = 0;
+    RenderResult flat = run(s, o);
+    EXPECT_EQ(flat.stats.reflection_rays + flat.stats.refraction_rays, 0u);
+    EXPECT_GT(flat.stats.depth_cutoffs, 0u);
+    o.max_depth = 10;
+    o.min_weight = 0.5;  // only first bounces with kr or kt >= 0.5 survive
+    RenderResult cut = run(s, o);
+    EXPECT_GT(cut.stats.weight_cutoffs, 0u);
+    o.min_weight = 0.0;
+    RenderResult full = run(s, o);
+    EXPECT_GT(full.stats.reflection_rays + full.stats.refraction_rays,
+              cut.stats.reflection_rays + cut.stats.refraction_rays);
+}
+
+TEST(Plan, AdaptiveSamplesOnlyWhereTheImageIsNotFlat) {
+    Scene s = load("whitted");
+    RenderOptions o;
+    o.width = 64;
+    o.height = 48;
+    o.aa = AaMode::corners;
+    RenderResult corners = run(s, o);
+    o.aa = AaMode::adaptive;
+    RenderResult adaptive = run(s, o);
+    EXPECT_GT(adaptive.stats.adaptive_subdivisions, 0u);
+    // Subdivision happens at edges, not everywhere: far fewer than the 1 + 4 + 16 squares per
+    // pixel that subdividing everything to 3 levels would take.
+    EXPECT_LT(adaptive.stats.adaptive_subdivisions, 0.3 * 21 * 64 * 48);
+    EXPECT_GT(adaptive.stats.primary_rays, corners.stats.primary_rays);
+    // A flat scene (background only) adds no samples at all.
+    Scene empty = s;
+    empty.spheres.clear();
+    empty.planes.clear();
+    RenderResult none = run(empty, o);
+    EXPECT_EQ(none.stats.adaptive_subdivisions, 0u);
+    // Only the corner grid: (16+1)² rays per 16×16 tile, 4×3 tiles (a tile traces its own
+    // border corners, so rays on tile borders are traced twice).
+    EXPECT_EQ(none.stats.primary_rays, 12u * 17u * 17u);
+}
+
+void scale_scene(Scene& s, double k) {
+    s.camera.eye = s.camera.eye * k;
+    s.camera.look_at = s.camera.look_at * k;
+    for (Sphere& sp : s.spheres) {
+        sp.center = sp.center * k;
+        sp.radius *= k;
+    }
+    for (Plane& p : s.planes) p.point = p.point * k;
+    for (Light& l : s.lights) l.position = l.position * k;
+    for (Texture& t : s.textures) t.scale *= k;
+}
+
+TEST(Robustness, SameImageAtScales1eMinus3And1e5) {
+    Scene base = load("whitted");
+    RenderOptions o;
+    o.width = 96;
+    o.height = 72;
+    RenderResult ref = run(base, o);
+    for (double k : {1e-3, 1e5}) {
+        Scene s = base;
+        scale_scene(s, k);
+        RenderResult r = run(s, o);
+        std::size_t differ = 0;
+        double sum = 0;
+        for (std::size_t i = 0; i < ref.rgb.size(); ++i) {
+            double d = std::abs(ref.rgb[i] - r.rgb[i]);
+            sum += d;
+            if (d > 1.0 / 255) ++differ;
+        }
+        // Tolerance: mean absolute difference below 1e-3 and at most 0.2 % of the samples off
+        // by more than one 8-bit step (checker cell edges that a rounding puts either side).
+        EXPECT_LT(sum / ref.rgb.size(), 1e-3) << k;
+        EXPECT_LE(differ, ref.rgb.size() / 500) << k;
+        EXPECT_EQ(r.stats.shadow_rays, ref.stats.shadow_rays) << k;
+    }
+}
+
+TEST(Acceleration, BvhOctreeAndListRenderTheSameImage) {
+    Scene s = load("bunny");
+    RenderOptions o;
+    o.width = 64;
+    o.height = 48;
+    o.accel = AccelChoice::bvh;
+    RenderResult bvh = run(s, o);
+    o.accel = AccelChoice::octree;
+    RenderResult oct = run(s, o);
+    o.accel = AccelChoice::none;
+    RenderResult list = run(s, o);
+    EXPECT_TRUE(bvh.rgb == list.rgb);
+    EXPECT_TRUE(oct.rgb == list.rgb);
+    EXPECT_LT(bvh.stats.intersection_tests * 20, list.stats.intersection_tests);
+    EXPECT_GT(bvh.stats.node_visits, 0u);
+}
+
+TEST(AntiAliasing, SupersamplingConvergesToTheReference) {
+    Scene s = load("whitted");
+    RenderOptions o;
+    o.width = 48;
+    o.height = 36;
+    o.aa = AaMode::jitter;
+    o.spp = 256;
+    RenderResult ref = run(s, o);
+    auto rmse = [&](const RenderResult& r) {
+        double e = 0;
+        for (std::size_t i = 0; i < ref.rgb.size(); ++i) e += (ref.rgb[i] - r.rgb[i]) * (ref.rgb[i] - r.rgb[i]);
+        return std::sqrt(e / ref.rgb.size());
+    };
+    o.spp = 1;
+    o.aa = AaMode::center;
+    const double e_center = rmse(run(s, o));
+    o.aa = AaMode::corners;
+    const double e_corners = rmse(run(s, o));
+    o.aa = AaMode::adaptive;
+    const double e_adaptive = rmse(run(s, o));
+    o.aa = AaMode::jitter;
+    o.spp = 16;
+    const double e_jitter16 = rmse(run(s, o));
+    EXPECT_LT(e_adaptive, e_center);
+    EXPECT_LT(e_adaptive, e_corners);
+    EXPECT_LT(e_jitter16, e_center * 0.6);
+}
+
+TEST(Tracer, RejectsBadOptions) {
+    Scene s = load("whitted");
+    RenderOptions o;
+    o.spp = 0;
+    EXPECT_FALSE(render(s, o).ok());
+    o.spp = 1;
+    o.width = 100000;
+    o.height = 100000;
+    EXPECT_FALSE(render(s, o).ok());
+}
+
+}  // namespace
+}  // namespace imgtool::render
