@@ -1,0 +1,87 @@
+// End-to-end tests of `imgtool render`: PNG and EXR output (with AOV channels), --stats on
+// stdout and to a file, the same bytes for any --threads, clear errors with exit codes and no
+// partial output for bad scenes and options.
+#include "cli_run.hpp"
+
+namespace imgtool::clitest {
+namespace {
+
+using ::testing::HasSubstr;
+
+class Render : public CliTest {
+protected:
+    std::string scene(const char* name) { return repo_path(std::string("data/scenes/") + name + ".json"); }
+};
+
+TEST_F(Render, WritesAPngAndPrintsStats) {
+    auto r = imgtool({"render", scene("whitted"), "-o", path("w.png"), "--width", "64", "--height", "48",
+                      "--stats"});
+    ASSERT_EQ(r.exit_code, 0) << r;
+    auto j = parse_json(r);
+    EXPECT_EQ(j["rays"]["primary"], 64 * 48);
+    EXPECT_GT(j["rays"]["shadow"].get<int>(), 0);
+    EXPECT_GT(j["rays"]["reflection"].get<int>(), 0);
+    EXPECT_GT(j["rays"]["refraction"].get<int>(), 0);
+    EXPECT_TRUE(j["plan"]["skipped"].is_array());
+    ImageInfo info = probe(path("w.png"));
+    EXPECT_EQ(info.width, 64);
+    EXPECT_EQ(info.height, 48);
+    EXPECT_EQ(info.channels, 3);
+}
+
+TEST_F(Render, StatsToAFileAndSameBytesForAnyThreadCount) {
+    auto a = imgtool({"render", scene("bunny"), "-o", path("a.png"), "--width", "48", "--height", "40",
+                      "--threads", "1", "--aa", "jitter", "--spp", "4", "--stats", path("s.json")});
+    ASSERT_EQ(a.exit_code, 0) << a;
+    EXPECT_EQ(a.out, "");
+    auto stats = nlohmann::json::parse(read_bytes(path("s.json")));
+    EXPECT_EQ(stats["acceleration"], "bvh");
+    EXPECT_EQ(stats["rays"]["refraction"], 0);
+    auto b = imgtool({"render", scene("bunny"), "-o", path("b.png"), "--width", "48", "--height", "40",
+                      "--threads", "3", "--aa", "jitter", "--spp", "4"});
+    ASSERT_EQ(b.exit_code, 0) << b;
+    EXPECT_EQ(read_bytes(path("a.png")), read_bytes(path("b.png")));
+}
+
+TEST_F(Render, ExrWithAovChannels) {
+    auto r = imgtool({"render", scene("bunny"), "-o", path("b.exr"), "--width", "32", "--height", "24",
+                      "--aov", "depth,normal,albedo"});
+    ASSERT_EQ(r.exit_code, 0) << r;
+    ImageInfo info = probe(path("b.exr"));
+    EXPECT_EQ(info.file_channels, 10);
+    EXPECT_THAT(info.channel_names,
+                ::testing::ElementsAre("R", "G", "B", "Z", "N.x", "N.y", "N.z", "albedo.R", "albedo.G", "albedo.B"));
+}
+
+TEST_F(Render, BadSceneNamesTheJsonPathAndWritesNothing) {
+    write_bytes(path("bad.json"),
+                R"({"camera": {"eye": [0,0,5], "look_at": [0,0,0]}, "objects": [{"type":"sphere","center":[0,0,0],"radius":"x"}]})");
+    auto r = imgtool({"render", path("bad.json"), "-o", path("out.png")});
+    EXPECT_EQ(r.exit_code, 1) << r;
+    EXPECT_THAT(r.err, HasSubstr("scene.objects[0].radius: expected a number"));
+    EXPECT_FALSE(fs::exists(path("out.png")));
+    auto missing = imgtool({"render", path("nope.json"), "-o", path("out.png")});
+    EXPECT_EQ(missing.exit_code, 1) << missing;
+    EXPECT_FALSE(fs::exists(path("out.png")));
+}
+
+TEST_F(Render, UsageErrors) {
+    auto raster = imgtool({"render", scene("whitted"), "-o", path("o.png"), "--renderer", "raster"});
+    EXPECT_EQ(raster.exit_code, 2) << raster;
+    EXPECT_THAT(raster.err, HasSubstr("not implemented yet"));
+    auto ext = imgtool({"render", scene("whitted"), "-o", path("o.jpg")});
+    EXPECT_EQ(ext.exit_code, 2) << ext;
+    auto aov = imgtool({"render", scene("whitted"), "-o", path("o.png"), "--aov", "depth"});
+    EXPECT_EQ(aov.exit_code, 2) << aov;
+    auto aa = imgtool({"render", scene("whitted"), "-o", path("o.png"), "--aa", "fxaa"});
+    EXPECT_EQ(aa.exit_code, 2) << aa;
+    auto frame = imgtool({"render", scene("whitted"), "-o", path("o.png"), "--frame", "3"});
+    EXPECT_EQ(frame.exit_code, 1) << frame;
+    EXPECT_FALSE(fs::exists(path("o.png")));
+    auto help = imgtool({"render", "--help"});
+    EXPECT_EQ(help.exit_code, 0);
+    EXPECT_THAT(help.out, HasSubstr("Examples:"));
+}
+
+}  // namespace
+}  // namespace imgtool::clitest
