@@ -18,8 +18,17 @@ add_executable(imgtool
   bench/bench_codec.cpp
   bench/reference_codecs.cpp
   bench/bench_seq.cpp
+  bench/bench_render.cpp
+  bench/embree_reference.cpp
 )
 target_link_libraries(imgtool PRIVATE
   imgtool_color imgtool_codec imgtool_quantize imgtool_render
   CLI11::CLI11 nlohmann_json::nlohmann_json PNG::PNG PkgConfig::OIIO)
 target_compile_definitions(imgtool PRIVATE IMGTOOL_VERSION="${PROJECT_VERSION}")
+
+# Embree is the reference of `imgtool bench render` (primary-ray throughput); optional.
+find_package(embree 3 CONFIG QUIET)
+if(embree_FOUND)
+  target_link_libraries(imgtool PRIVATE embree)
+  target_compile_definitions(imgtool PRIVATE IMGTOOL_HAVE_EMBREE=1)
+endif()

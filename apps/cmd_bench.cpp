@@ -6,6 +6,7 @@
 
 #include "apps/bench/bench_codec.hpp"
 #include "apps/bench/bench_io.hpp"
+#include "apps/bench/bench_render.hpp"
 #include "apps/bench/bench_seq.hpp"
 #include "apps/cli.hpp"
 
@@ -101,12 +102,50 @@ Subcommand bench_command() {
                     ->capture_default_str();
                 add_output_options(*seq, *seq_out);
                 set_examples(*seq, {"imgtool bench seq data/sequence --step 8"});
+                CLI::App* rnd = sub.add_subcommand(
+                    "render", "Ray tracer: time and RMSE per AA mode and sample count; primary-ray "
+                              "Mrays/s with Embree in the same run");
+                auto rnd_args = std::make_shared<bench::RenderBenchOptions>();
+                auto rnd_out = std::make_shared<OutputArgs>();
+                rnd->add_option("--scene-dir", rnd_args->scene_dir, "Folder of the example scenes")
+                    ->capture_default_str();
+                rnd->add_option("--scenes", rnd_args->scenes, "Scenes (file names without .json)")
+                    ->delimiter(',')
+                    ->capture_default_str();
+                rnd->add_option("--width", rnd_args->width, "Image width of the AA measurements")
+                    ->check(CLI::Range(8, 4096))
+                    ->capture_default_str();
+                rnd->add_option("--height", rnd_args->height, "Image height of the AA measurements")
+                    ->check(CLI::Range(8, 4096))
+                    ->capture_default_str();
+                rnd->add_option("--ref-spp", rnd_args->ref_spp, "Samples per pixel of the reference")
+                    ->check(CLI::Range(1, 65536))
+                    ->capture_default_str();
+                rnd->add_option("--threads", rnd_args->threads, "Threads (ours and Embree alike)")
+                    ->check(CLI::Range(1, 256))
+                    ->capture_default_str();
+                rnd->add_option("--mesh-triangles", rnd_args->mesh_triangles,
+                                "Triangles of the generated mesh")
+                    ->check(CLI::Range(100, 20000000))
+                    ->capture_default_str();
+                rnd->add_flag("--skip-aa", rnd_args->skip_aa, "Only the primary-ray throughput");
+                rnd->add_flag("--skip-rays", rnd_args->skip_rays, "Only the AA measurements");
+                add_output_options(*rnd, *rnd_out);
+                set_examples(*rnd, {"imgtool bench render",
+                                    "imgtool bench render --scenes whitted --width 320 --height 240",
+                                    "imgtool bench render --skip-aa --mesh-triangles 500000 --json"});
                 set_examples(sub, {"imgtool bench io data/images --json",
                                    "imgtool bench codec --lossless data/images",
                                    "imgtool bench seq data/sequence"});
                 return [io, io_args, io_out, codec, codec_args, codec_out, seq, seq_args,
-                        seq_out] {
+                        seq_out, rnd, rnd_args, rnd_out] {
                     steady_malloc();
+                    if (rnd->parsed()) {
+                        rnd_args->timing.runs = rnd_out->runs;
+                        auto report = bench::run_render_bench(*rnd_args);
+                        if (!report) return cli::report(report.error());
+                        return emit(*report, *rnd_out);
+                    }
                     if (seq->parsed()) {
                         seq_args->timing.runs = seq_out->runs;
                         auto report = bench::run_seq_bench(*seq_args);

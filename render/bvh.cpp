@@ -2,6 +2,7 @@
 #include "render/bvh.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <numeric>
 
 namespace imgtool::render {
@@ -41,7 +42,14 @@ std::uint32_t Bvh::build_node(std::vector<std::uint32_t>& idx, std::size_t lo, s
         box.extend(bounds[idx[i]]);
         cbox.extend(centers[idx[i]]);
     }
-    nodes_[me].bounds = box;
+    for (int k = 0; k < 3; ++k) {
+        // Outward rounding to float: the stored box contains the double box.
+        float l = float(box.lo[k]), h = float(box.hi[k]);
+        if (double(l) > box.lo[k]) l = std::nextafter(l, -INFINITY);
+        if (double(h) < box.hi[k]) h = std::nextafter(h, INFINITY);
+        nodes_[me].lo[k] = l;
+        nodes_[me].hi[k] = h;
+    }
     const std::size_t n = hi - lo;
     auto make_leaf = [&] {
         nodes_[me].offset = std::uint32_t(lo);

@@ -3,6 +3,8 @@
 // C = C_trav + Σ A(child)/A(parent)·N(child)·C_isect), stored flattened in depth-first order
 // (the left child follows its parent, the node holds the right child's index), traversed
 // front-to-back with the nearer child first; occlusion queries stop at the first hit.
+// Node boxes are stored in float (32-byte nodes, two per cache line), rounded outwards so they
+// still contain their primitives; the slab test runs in float with a conservative exit bound.
 #pragma once
 
 #include <cstdint>
@@ -15,7 +17,7 @@
 namespace imgtool::render {
 
 struct BvhNode {
-    Aabb bounds;
+    float lo[3], hi[3];
     std::uint32_t offset = 0;  // leaf: first primitive; inner: index of the second child
     std::uint16_t count = 0;   // primitives in a leaf; 0 for inner nodes
     std::uint8_t axis = 0;     // split axis of an inner node
@@ -37,11 +39,24 @@ public:
     bool empty() const { return nodes_.empty(); }
     int depth() const { return depth_; }
 
-    // Calls test(prim) for every primitive in a leaf whose box the ray enters before `best`
+    // Calls test(prim, leaf_position) for every primitive in a leaf whose box the ray enters before `best`
     // (test lowers best itself); nearer children first. `any` stops at the first true.
     template <class Test>
     bool traverse(const Ray& ray, const RayPre& pre, double& best, bool any, Stats& stats,
                   Test&& test) const;
+
+    // Float slab test against a node (RayPre's float origin and inverse direction); the exit
+    // distance is enlarged by 1 + 2^-20 so rounding never culls a box the ray touches.
+    static bool slab(const BvhNode& n, const RayPre& pre, double best, float& t_enter) {
+        const float bx = best > 3e38 ? INFINITY : float(best) * (1 + 0x1p-20f);
+        float t0x = (n.lo[0] - pre.of[0]) * pre.idf[0], t1x = (n.hi[0] - pre.of[0]) * pre.idf[0];
+        float t0y = (n.lo[1] - pre.of[1]) * pre.idf[1], t1y = (n.hi[1] - pre.of[1]) * pre.idf[1];
+        float t0z = (n.lo[2] - pre.of[2]) * pre.idf[2], t1z = (n.hi[2] - pre.of[2]) * pre.idf[2];
+        float lo = std::max(std::max(std::min(t0x, t1x), std::min(t0y, t1y)), std::max(std::min(t0z, t1z), pre.tminf));
+        float hi = std::min(std::min(std::max(t0x, t1x), std::max(t0y, t1y)), std::min(std::max(t0z, t1z), bx));
+        t_enter = lo;
+        return lo <= hi * (1 + 0x1p-20f);
+    }
 
 private:
     std::uint32_t build_node(std::vector<std::uint32_t>& idx, std::size_t lo, std::size_t hi,
@@ -60,21 +75,21 @@ private:
 namespace imgtool::render {
 
 template <class Test>
-bool Bvh::traverse(const Ray& ray, const RayPre& pre, double& best, bool any, Stats& stats,
+bool Bvh::traverse([[maybe_unused]] const Ray& ray, const RayPre& pre, double& best, bool any, Stats& stats,
                    Test&& test) const {
     if (nodes_.empty()) return false;
     std::uint32_t stack[128];
     int sp = 0;
     std::uint32_t cur = 0;
     bool found = false;
-    double t0;
+    float t0;
     ++stats.node_visits;
-    if (!slab_test(nodes_[0].bounds, ray, pre, best, t0)) return false;
+    if (!slab(nodes_[0], pre, best, t0)) return false;
     for (;;) {
         const BvhNode& n = nodes_[cur];
         if (n.count > 0) {
             for (std::uint32_t i = 0; i < n.count; ++i) {
-                if (test(prims_[n.offset + i])) {
+                if (test(prims_[n.offset + i], n.offset + i)) {
                     found = true;
                     if (any) return true;
                 }
@@ -83,10 +98,10 @@ bool Bvh::traverse(const Ray& ray, const RayPre& pre, double& best, bool any, St
             // Near child first: the left child holds the smaller coordinates on `axis`.
             std::uint32_t first = cur + 1, second = n.offset;
             if (pre.neg[n.axis]) std::swap(first, second);
-            double ta, tb;
+            float ta, tb;
             stats.node_visits += 2;
-            bool ha = slab_test(nodes_[first].bounds, ray, pre, best, ta);
-            bool hb = slab_test(nodes_[second].bounds, ray, pre, best, tb);
+            bool ha = slab(nodes_[first], pre, best, ta);
+            bool hb = slab(nodes_[second], pre, best, tb);
             if (ha && hb) {
                 if (tb < ta) std::swap(first, second);
                 stack[sp++] = second;
@@ -101,7 +116,7 @@ bool Bvh::traverse(const Ray& ray, const RayPre& pre, double& best, bool any, St
             if (sp == 0) return found;
             cur = stack[--sp];
             ++stats.node_visits;
-            if (slab_test(nodes_[cur].bounds, ray, pre, best, t0)) break;
+            if (slab(nodes_[cur], pre, best, t0)) break;
         }
     }
 }

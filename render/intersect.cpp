@@ -60,7 +60,17 @@ SceneIntersector::SceneIntersector(const Scene& scene, AccelKind accel)
     add(PrimKind::polygon, scene.polygons.size());
     add(PrimKind::triangle, scene.triangles.size());
     add(PrimKind::plane, scene.planes.size());
-    if (accel_ == AccelKind::bvh) bvh_.build(bounded_, boxes);
+    if (accel_ == AccelKind::bvh) {
+        bvh_.build(bounded_, boxes);
+        slot_vertices_.resize(bvh_.prims().size());
+        for (std::size_t i = 0; i < bvh_.prims().size(); ++i) {
+            const PrimRef r = bvh_.prims()[i];
+            if (r.kind == PrimKind::triangle) {
+                const Triangle& t = scene.triangles[r.index];
+                slot_vertices_[i] = {t.p[0], t.p[1], t.p[2]};
+            }
+        }
+    }
     if (accel_ == AccelKind::octree) octree_ = std::make_unique<Octree>(bounded_, boxes);
 }
 
@@ -81,6 +91,15 @@ bool SceneIntersector::test(PrimRef p, const Ray& ray, const RayPre& pre, double
     return h;
 }
 
+bool SceneIntersector::test_slot(PrimRef p, std::uint32_t slot, const Ray& ray, const RayPre& pre,
+                                 double& best, Hit& hit) const {
+    if (p.kind != PrimKind::triangle) return test(p, ray, pre, best, hit);
+    if (!intersect_triangle(slot_vertices_[slot].data(), ray, pre, best, hit)) return false;
+    hit.material = scene_.triangles[p.index].material;
+    hit.prim = (std::uint32_t(p.kind) << 28) | p.index;
+    return true;
+}
+
 bool SceneIntersector::nearest(const Ray& ray, Hit& hit, Stats& stats) const {
     RayPre pre(ray);
     double best = ray.tmax;
@@ -89,12 +108,16 @@ bool SceneIntersector::nearest(const Ray& ray, Hit& hit, Stats& stats) const {
         ++stats.intersection_tests;
         return test(p, ray, pre, best, hit);
     };
+    auto slot = [&](PrimRef p, std::uint32_t s) {
+        ++stats.intersection_tests;
+        return test_slot(p, s, ray, pre, best, hit);
+    };
     for (PrimRef p : unbounded_) found |= one(p);
     switch (accel_) {
         case AccelKind::none:
             for (PrimRef p : bounded_) found |= one(p);
             break;
-        case AccelKind::bvh: found |= bvh_.traverse(ray, pre, best, false, stats, one); break;
+        case AccelKind::bvh: found |= bvh_.traverse(ray, pre, best, false, stats, slot); break;
         case AccelKind::octree: found |= octree_->traverse(ray, pre, best, false, stats, one); break;
     }
     if (found) finish(ray, hit);
@@ -109,6 +132,10 @@ bool SceneIntersector::occluded(const Ray& ray, Stats& stats) const {
         ++stats.intersection_tests;
         return test(p, ray, pre, best, scratch);
     };
+    auto slot = [&](PrimRef p, std::uint32_t s) {
+        ++stats.intersection_tests;
+        return test_slot(p, s, ray, pre, best, scratch);
+    };
     for (PrimRef p : unbounded_)
         if (one(p)) return true;
     switch (accel_) {
@@ -116,7 +143,7 @@ bool SceneIntersector::occluded(const Ray& ray, Stats& stats) const {
             for (PrimRef p : bounded_)
                 if (one(p)) return true;
             return false;
-        case AccelKind::bvh: return bvh_.traverse(ray, pre, best, true, stats, one);
+        case AccelKind::bvh: return bvh_.traverse(ray, pre, best, true, stats, slot);
         case AccelKind::octree: return octree_->traverse(ray, pre, best, true, stats, one);
     }
     return false;

@@ -3,6 +3,7 @@
 // (a BVH, an octree, or a plain list when the scene has only a handful of objects).
 #pragma once
 
+#include <array>
 #include <memory>
 
 #include "render/bvh.hpp"
@@ -36,8 +37,13 @@ private:
     void finish(const Ray& ray, Hit& hit) const;
     const Scene& scene_;
     AccelKind accel_;
+    bool test_slot(PrimRef p, std::uint32_t slot, const Ray& ray, const RayPre& pre, double& best,
+                   Hit& hit) const;
     std::vector<PrimRef> bounded_, unbounded_;
     Bvh bvh_;
+    // Triangle vertices in BVH leaf order (72 bytes per triangle, contiguous per leaf), so
+    // traversal touches only what the test needs; other slots stay empty.
+    std::vector<std::array<Vec3, 3>> slot_vertices_;
     std::unique_ptr<Octree> octree_;
 };
 

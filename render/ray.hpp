@@ -22,6 +22,8 @@ struct RayPre {
     // (swapped when dir[kz] < 0 to keep the winding); S shears the ray onto +z.
     int kx, ky, kz;
     double sx, sy, sz;
+    // Float copies for the BVH's float slab test.
+    float of[3], idf[3], tminf;
     explicit RayPre(const Ray& r);
 };
 

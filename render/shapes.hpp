@@ -25,6 +25,8 @@ bool intersect(const Polygon& p, const Ray& ray, double& best, Hit& hit);
 // Watertight ray/triangle test (Woop, Benthin, Wald 2013); hit.u, hit.v get barycentrics of
 // p[1] and p[2].
 bool intersect(const Triangle& t, const Ray& ray, const RayPre& pre, double& best, Hit& hit);
+// The same on three vertices alone (hit.material is not set).
+bool intersect_triangle(const Vec3* p, const Ray& ray, const RayPre& pre, double& best, Hit& hit);
 
 // Point-in-polygon by the crossing test on 2-D points: a ray from (px, py) along +x crosses
 // an odd number of edges exactly when the point is inside (even-odd rule; concave polygons

@@ -22,10 +22,21 @@ RayPre::RayPre(const Ray& r) {
     sx = r.dir[kx] / r.dir[kz];
     sy = r.dir[ky] / r.dir[kz];
     sz = 1.0 / r.dir[kz];
+    for (int k = 0; k < 3; ++k) {
+        of[k] = float(r.origin[k]);
+        idf[k] = float(inv_dir[k]);
+    }
+    tminf = float(r.tmin);
 }
 
 bool intersect(const Triangle& tri, const Ray& ray, const RayPre& pre, double& best, Hit& hit) {
-    const Vec3 A = tri.p[0] - ray.origin, B = tri.p[1] - ray.origin, C = tri.p[2] - ray.origin;
+    if (!intersect_triangle(tri.p, ray, pre, best, hit)) return false;
+    hit.material = tri.material;
+    return true;
+}
+
+bool intersect_triangle(const Vec3* p, const Ray& ray, const RayPre& pre, double& best, Hit& hit) {
+    const Vec3 A = p[0] - ray.origin, B = p[1] - ray.origin, C = p[2] - ray.origin;
     // Shear and scale of the vertices (step 2 of the algorithm).
     const double ax = A[pre.kx] - pre.sx * A[pre.kz], ay = A[pre.ky] - pre.sy * A[pre.kz];
     const double bx = B[pre.kx] - pre.sx * B[pre.kz], by = B[pre.ky] - pre.sy * B[pre.kz];
@@ -47,7 +58,6 @@ bool intersect(const Triangle& tri, const Ray& ray, const RayPre& pre, double& b
     hit.t = t;
     hit.u = V * inv;  // weight of p[1]
     hit.v = W * inv;  // weight of p[2]
-    hit.material = tri.material;
     return true;
 }
 

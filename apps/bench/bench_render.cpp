@@ -1,0 +1,190 @@
+// The render bench (see bench_render.hpp).
+#include "apps/bench/bench_render.hpp"
+
+#include <atomic>
+#include <cmath>
+#include <numbers>
+#include <thread>
+
+#include "apps/bench/embree_reference.hpp"
+#include "apps/cli.hpp"
+#include "render/camera.hpp"
+#include "render/intersect.hpp"
+#include "render/mesh.hpp"
+#include "render/scene_json.hpp"
+#include "render/tracer.hpp"
+
+namespace imgtool::bench {
+
+namespace {
+
+using namespace imgtool::render;
+
+double rmse(const std::vector<float>& a, const std::vector<float>& b) {
+    double e = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        // Compared after clamping to the displayable range, as the PNG would show it.
+        double d = std::clamp<double>(a[i], 0, 1) - std::clamp<double>(b[i], 0, 1);
+        e += d * d;
+    }
+    return std::sqrt(e / double(a.size()));
+}
+
+// Runs fn(begin, end) over [0, n) in chunks on `threads` threads (dynamic scheduling).
+template <class Fn>
+void parallel_chunks(std::size_t n, int threads, Fn&& fn) {
+    std::atomic<std::size_t> next{0};
+    constexpr std::size_t kChunk = 4096;
+    auto work = [&] {
+        for (;;) {
+            std::size_t b = next.fetch_add(kChunk);
+            if (b >= n) return;
+            fn(b, std::min(n, b + kChunk));
+        }
+    };
+    std::vector<std::thread> pool;
+    for (int i = 1; i < threads; ++i) pool.emplace_back(work);
+    work();
+    for (auto& t : pool) t.join();
+}
+
+// A torus of about `n` triangles (bumpy, so the BVH is not trivially regular).
+std::vector<Triangle> generated_mesh(int n) {
+    const int nu = std::max(8, int(std::sqrt(n / 2.0) * 1.4142)), nv = std::max(4, n / (2 * nu));
+    const double R = 1.0, r = 0.35;
+    auto tris = tessellate([&](double u, double v) {
+        double rr = r * (1 + 0.08 * std::sin(13 * u) * std::sin(7 * v));
+        return Vec3{(R + rr * std::cos(v)) * std::cos(u), rr * std::sin(v), (R + rr * std::cos(v)) * std::sin(u)};
+    }, 0, 2 * std::numbers::pi, 0, 2 * std::numbers::pi, nu, nv, 0);
+    return *tris;
+}
+
+Status primary_ray_bench(const std::string& name, Scene scene, const RenderBenchOptions& o, Report& report) {
+    // Triangles only: the same geometry Embree gets.
+    scene.spheres.clear();
+    scene.planes.clear();
+    scene.boxes.clear();
+    scene.quadrics.clear();
+    scene.polygons.clear();
+    if (scene.materials.empty()) scene.materials.push_back(Material{});
+    Camera cam = scene.camera;
+    cam.width = o.ray_width;
+    cam.height = o.ray_height;
+    cam.aperture = 0;
+    CameraModel cm(cam);
+    std::vector<Ray> rays;
+    rays.reserve(std::size_t(cam.width) * cam.height);
+    for (int y = 0; y < cam.height; ++y)
+        for (int x = 0; x < cam.width; ++x) rays.push_back(cm.ray(x + 0.5, y + 0.5));
+    const double mrays = rays.size() / 1e6;
+
+    cli::Progress progress("bench render rays", 2);
+    progress.step(name + " build");
+    SceneIntersector world(scene, AccelKind::bvh);
+    std::vector<float> ours(rays.size()), theirs(rays.size());
+    Timing t_ours = time_operation([&] {
+        parallel_chunks(rays.size(), o.threads, [&](std::size_t b, std::size_t e) {
+            Stats st;
+            for (std::size_t i = b; i < e; ++i) {
+                Hit h;
+                ours[i] = world.nearest(rays[i], h, st) ? float(h.t) : INFINITY;
+            }
+        });
+    }, o.timing);
+    Record r;
+    r.area = "render";
+    r.input = name + " (" + std::to_string(scene.triangles.size()) + " tris)";
+    r.operation = "primary rays";
+    r.variant = "bvh, " + std::to_string(o.threads) + " threads";
+    r.measured = {"imgtool", "Mrays/s", mrays / t_ours.median_s, t_ours};
+    std::size_t hits = 0;
+    for (float t : ours) hits += std::isfinite(t);
+    r.extra = {{"rays", rays.size()}, {"hit_fraction", double(hits) / rays.size()},
+               {"bvh_nodes", world.bvh().nodes().size()}, {"bvh_depth", world.bvh().depth()}};
+    if (EmbreeScene::available()) {
+        progress.step(name + " embree");
+        EmbreeScene emb(scene.triangles);
+        Timing t_emb = time_operation([&] {
+            parallel_chunks(rays.size(), o.threads,
+                            [&](std::size_t b, std::size_t e) { emb.intersect(rays, b, e, theirs.data()); });
+        }, o.timing);
+        r.reference = Measurement{"embree rtcIntersect1", "Mrays/s", mrays / t_emb.median_s, t_emb};
+        // Agreement of the two: same hit/miss and distance within float precision.
+        std::size_t disagree = 0;
+        for (std::size_t i = 0; i < rays.size(); ++i) {
+            bool a = std::isfinite(ours[i]), b = std::isfinite(theirs[i]);
+            if (a != b || (a && std::abs(ours[i] - theirs[i]) > 1e-3f * std::max(1.0f, ours[i]))) ++disagree;
+        }
+        r.extra["rays_disagreeing_with_embree"] = disagree;
+    }
+    report.add(std::move(r));
+    return {};
+}
+
+}  // namespace
+
+Result<Report> run_render_bench(const RenderBenchOptions& o) {
+    Report report;
+    if (!o.skip_aa) {
+        struct Mode { AaMode aa; int spp; };
+        const Mode modes[] = {{AaMode::center, 1}, {AaMode::corners, 1}, {AaMode::adaptive, 1},
+                              {AaMode::jitter, 4}, {AaMode::jitter, 16}, {AaMode::jitter, 64}};
+        cli::Progress progress("bench render", o.scenes.size() * std::size(modes));
+        for (const std::string& name : o.scenes) {
+            auto desc = load_scene(o.scene_dir + "/" + name + ".json");
+            if (!desc) return desc.error();
+            auto scene = scene_at_frame(*desc, 0);
+            if (!scene) return scene.error();
+            RenderOptions base;
+            base.width = o.width;
+            base.height = o.height;
+            base.threads = o.threads;
+            RenderOptions ref_opt = base;
+            ref_opt.aa = AaMode::jitter;
+            ref_opt.spp = o.ref_spp;
+            ref_opt.seed = 12345;  // independent of the measured renders' samples
+            auto ref = render::render(*scene, ref_opt);
+            if (!ref) return ref.error();
+            const bool lens = scene->camera.aperture > 0;
+            for (const Mode& m : modes) {
+                progress.step(name + " " + to_string(m.aa));
+                RenderOptions opt = base;
+                opt.aa = m.aa;
+                // With a lens, every mode needs lens samples: centre/corners/adaptive take spp
+                // lens samples per ray, so they are run with 16.
+                opt.spp = lens && m.aa != AaMode::jitter ? 16 : m.spp;
+                RenderResult last;
+                Timing t = time_operation([&] { last = std::move(*render::render(*scene, opt)); }, o.timing);
+                Record r;
+                r.area = "render";
+                r.input = name;
+                r.operation = "render " + std::to_string(o.width) + "x" + std::to_string(o.height);
+                r.variant = std::string(to_string(m.aa)) + " spp " + std::to_string(opt.spp);
+                r.measured = {"imgtool", "ms", t.median_s * 1e3, t};
+                r.extra = {{"rmse_vs_reference", rmse(last.rgb, ref->rgb)},
+                           {"reference", "jitter spp " + std::to_string(o.ref_spp)},
+                           {"primary_rays", std::uint64_t(last.stats.primary_rays)},
+                           {"rays_total", std::uint64_t(last.stats.primary_rays + last.stats.shadow_rays +
+                                                        last.stats.reflection_rays + last.stats.refraction_rays)},
+                           {"threads", o.threads}};
+                report.add(std::move(r));
+            }
+        }
+    }
+    if (!o.skip_rays) {
+        auto desc = load_scene(o.scene_dir + "/bunny.json");
+        if (!desc) return desc.error();
+        auto bunny = scene_at_frame(*desc, 0);
+        if (!bunny) return bunny.error();
+        if (auto st = primary_ray_bench("bunny", *bunny, o, report); !st) return st.error();
+        Scene big;
+        big.triangles = generated_mesh(o.mesh_triangles);
+        big.camera.eye = {0, 1.6, 2.6};
+        big.camera.look_at = {0, 0, 0};
+        big.camera.fov_deg = 45;
+        if (auto st = primary_ray_bench("generated torus", std::move(big), o, report); !st) return st.error();
+    }
+    return report;
+}
+
+}  // namespace imgtool::bench

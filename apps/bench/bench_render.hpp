@@ -1,0 +1,30 @@
+// `imgtool bench render`: (1) for each example scene, each anti-aliasing mode and sample count,
+// the render time (median of >= 5 runs) and the RMSE against a high-sample reference render
+// of the same scene (jittered, --ref-spp samples) — accuracy per second; (2) primary-ray
+// throughput (Mrays/s, nearest hit with normal and uv) on the bunny and on a generated mesh of
+// about 2 million triangles, with Embree's rtcIntersect1 on the same rays, the same threads
+// and the same scheduler in the same run, and the ratio.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "apps/bench/harness.hpp"
+
+namespace imgtool::bench {
+
+struct RenderBenchOptions {
+    std::string scene_dir = "data/scenes";
+    std::vector<std::string> scenes = {"whitted", "bunny", "polygons", "dof"};
+    int width = 160, height = 120;
+    int ref_spp = 256;
+    int threads = 2;
+    int mesh_triangles = 2000000;
+    int ray_width = 512, ray_height = 512;
+    bool skip_aa = false, skip_rays = false;
+    TimingOptions timing;
+};
+
+Result<Report> run_render_bench(const RenderBenchOptions& options);
+
+}  // namespace imgtool::bench

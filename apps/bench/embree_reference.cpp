@@ -1,0 +1,81 @@
+// Embree reference (see embree_reference.hpp).
+#include "apps/bench/embree_reference.hpp"
+
+#include <cmath>
+
+#ifdef IMGTOOL_HAVE_EMBREE
+#include <embree3/rtcore.h>
+#endif
+
+namespace imgtool::bench {
+
+#ifdef IMGTOOL_HAVE_EMBREE
+struct EmbreeScene::Impl {
+    RTCDevice device = nullptr;
+    RTCScene scene = nullptr;
+};
+
+bool EmbreeScene::available() { return true; }
+
+EmbreeScene::EmbreeScene(const std::vector<render::Triangle>& tris) : impl_(std::make_unique<Impl>()) {
+    impl_->device = rtcNewDevice(nullptr);
+    impl_->scene = rtcNewScene(impl_->device);
+    RTCGeometry g = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
+    auto* v = static_cast<float*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                                          3 * sizeof(float), 3 * tris.size()));
+    auto* idx = static_cast<unsigned*>(rtcSetNewGeometryBuffer(g, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                                               3 * sizeof(unsigned), tris.size()));
+    for (std::size_t i = 0; i < tris.size(); ++i) {
+        for (int k = 0; k < 3; ++k) {
+            v[9 * i + 3 * k + 0] = float(tris[i].p[k].x);
+            v[9 * i + 3 * k + 1] = float(tris[i].p[k].y);
+            v[9 * i + 3 * k + 2] = float(tris[i].p[k].z);
+            idx[3 * i + k] = unsigned(3 * i + k);
+        }
+    }
+    rtcCommitGeometry(g);
+    rtcAttachGeometry(impl_->scene, g);
+    rtcReleaseGeometry(g);
+    rtcCommitScene(impl_->scene);
+}
+
+EmbreeScene::~EmbreeScene() {
+    if (impl_->scene) rtcReleaseScene(impl_->scene);
+    if (impl_->device) rtcReleaseDevice(impl_->device);
+}
+
+void EmbreeScene::intersect(const std::vector<render::Ray>& rays, std::size_t begin, std::size_t end,
+                            float* t_out) const {
+    RTCIntersectContext ctx;
+    rtcInitIntersectContext(&ctx);
+    for (std::size_t i = begin; i < end; ++i) {
+        const render::Ray& r = rays[i];
+        RTCRayHit rh;
+        rh.ray.org_x = float(r.origin.x);
+        rh.ray.org_y = float(r.origin.y);
+        rh.ray.org_z = float(r.origin.z);
+        rh.ray.dir_x = float(r.dir.x);
+        rh.ray.dir_y = float(r.dir.y);
+        rh.ray.dir_z = float(r.dir.z);
+        rh.ray.tnear = 0;
+        rh.ray.tfar = INFINITY;
+        rh.ray.mask = 0xffffffffu;
+        rh.ray.flags = 0;
+        rh.ray.time = 0;
+        rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+        rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+        rtcIntersect1(impl_->scene, &ctx, &rh);
+        t_out[i] = rh.hit.geomID == RTC_INVALID_GEOMETRY_ID ? INFINITY : rh.ray.tfar;
+    }
+}
+#else
+struct EmbreeScene::Impl {};
+bool EmbreeScene::available() { return false; }
+EmbreeScene::EmbreeScene(const std::vector<render::Triangle>&) {}
+EmbreeScene::~EmbreeScene() = default;
+void EmbreeScene::intersect(const std::vector<render::Ray>&, std::size_t begin, std::size_t end, float* t) const {
+    for (std::size_t i = begin; i < end; ++i) t[i] = INFINITY;
+}
+#endif
+
+}  // namespace imgtool::bench

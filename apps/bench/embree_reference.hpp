@@ -1,0 +1,30 @@
+// Embree 3 as the reference for primary-ray throughput: a triangle scene built with the default
+// (high-quality off) BVH, traced with single rays (rtcIntersect1). Available when the build
+// found Embree (IMGTOOL_HAVE_EMBREE).
+#pragma once
+
+#include <memory>
+#include <vector>
+
+#include "render/ray.hpp"
+#include "render/scene.hpp"
+
+namespace imgtool::bench {
+
+class EmbreeScene {
+public:
+    static bool available();
+    explicit EmbreeScene(const std::vector<render::Triangle>& triangles);
+    ~EmbreeScene();
+    EmbreeScene(const EmbreeScene&) = delete;
+    EmbreeScene& operator=(const EmbreeScene&) = delete;
+    // Nearest-hit distance (INFINITY on a miss) of each ray in [begin, end).
+    void intersect(const std::vector<render::Ray>& rays, std::size_t begin, std::size_t end,
+                   float* t_out) const;
+
+private:
+    struct Impl;
+    std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace imgtool::bench
