@@ -93,9 +93,9 @@ Status primary_ray_bench(const std::string& name, Scene scene, const RenderBench
     }, o.timing);
     Record r;
     r.area = "render";
-    r.input = name + " (" + std::to_string(scene.triangles.size()) + " tris)";
-    r.operation = "primary rays";
-    r.variant = "bvh, " + std::to_string(o.threads) + " threads";
+    r.input = name + " " + std::to_string(scene.triangles.size()) + " tri";
+    r.operation = "primary";
+    r.variant = "bvh " + std::to_string(o.threads) + "t";
     r.measured = {"imgtool", "Mrays/s", mrays / t_ours.median_s, t_ours};
     std::size_t hits = 0;
     for (float t : ours) hits += std::isfinite(t);
@@ -158,11 +158,12 @@ Result<Report> run_render_bench(const RenderBenchOptions& o) {
                 Record r;
                 r.area = "render";
                 r.input = name;
-                r.operation = "render " + std::to_string(o.width) + "x" + std::to_string(o.height);
-                r.variant = std::string(to_string(m.aa)) + " spp " + std::to_string(opt.spp);
+                r.operation = "render";
+                r.variant = std::string(to_string(m.aa)) + "/" + std::to_string(opt.spp);
                 r.measured = {"imgtool", "ms", t.median_s * 1e3, t};
                 r.extra = {{"rmse_vs_reference", rmse(last.rgb, ref->rgb)},
-                           {"reference", "jitter spp " + std::to_string(o.ref_spp)},
+                           {"size", std::to_string(o.width) + "x" + std::to_string(o.height)},
+                           {"reference", "jitter/" + std::to_string(o.ref_spp)},
                            {"primary_rays", std::uint64_t(last.stats.primary_rays)},
                            {"rays_total", std::uint64_t(last.stats.primary_rays + last.stats.shadow_rays +
                                                         last.stats.reflection_rays + last.stats.refraction_rays)},
@@ -179,10 +180,11 @@ Result<Report> run_render_bench(const RenderBenchOptions& o) {
         if (auto st = primary_ray_bench("bunny", *bunny, o, report); !st) return st.error();
         Scene big;
         big.triangles = generated_mesh(o.mesh_triangles);
+        big.materials.push_back(Material{});
         big.camera.eye = {0, 1.6, 2.6};
         big.camera.look_at = {0, 0, 0};
         big.camera.fov_deg = 45;
-        if (auto st = primary_ray_bench("generated torus", std::move(big), o, report); !st) return st.error();
+        if (auto st = primary_ray_bench("torus", std::move(big), o, report); !st) return st.error();
     }
     return report;
 }
