@@ -163,7 +163,7 @@ Result<Report> run_render_bench(const RenderBenchOptions& o) {
                 r.measured = {"imgtool", "ms", t.median_s * 1e3, t};
                 r.extra = {{"rmse_vs_reference", rmse(last.rgb, ref->rgb)},
                            {"size", std::to_string(o.width) + "x" + std::to_string(o.height)},
-                           {"reference", "jitter/" + std::to_string(o.ref_spp)},
+                           {"reference_render", "jitter/" + std::to_string(o.ref_spp)},
                            {"primary_rays", std::uint64_t(last.stats.primary_rays)},
                            {"rays_total", std::uint64_t(last.stats.primary_rays + last.stats.shadow_rays +
                                                         last.stats.reflection_rays + last.stats.refraction_rays)},
