@@ -4,6 +4,7 @@
 // (Q' = M⁻ᵀ Q M⁻¹) otherwise; boxes stay boxes under axis-aligned scale + translation and
 // become six polygons otherwise; planes transform their normal by M⁻ᵀ.
 #include <cmath>
+#include <cstdint>
 #include <numbers>
 
 #include "render/scene_json.hpp"
@@ -16,6 +17,8 @@ namespace {
 struct SceneFail {
     std::string message;
 };
+
+constexpr std::size_t kMaxFlatPrimitives = std::size_t(1) << 23;
 
 // Keyframe matrix T·R·S at `frame`, interpolating the neighbours linearly (clamped outside).
 Mat4 key_matrix(const std::vector<TransformKey>& keys, double frame) {
@@ -168,6 +171,16 @@ void add_shape(Scene& s, const LocalShape& sh, const Mat4& m) {
     }
 }
 
+// Primitives node `i` expands to (at most; a box may become 6 polygons), saturating at
+// kMaxFlatPrimitives + 1; memoized, so a DAG is counted in linear time.
+std::size_t flat_count(const SceneDesc& d, int i, std::vector<std::size_t>& memo) {
+    if (memo[i] != SIZE_MAX) return memo[i];
+    std::size_t n = 0;
+    for (const LocalShape& sh : d.nodes[i].shapes) n += sh.kind == PrimKind::triangle ? sh.mesh->size() : 6;
+    for (int c : d.nodes[i].children) n = std::min(n + flat_count(d, c, memo), kMaxFlatPrimitives + 1);
+    return memo[i] = std::min(n, kMaxFlatPrimitives + 1);
+}
+
 void walk(const SceneDesc& d, int node, const Mat4& parent, double frame, Scene& s, int depth) {
     if (depth > 64) throw SceneFail{"scene: hierarchy nested deeper than 64 levels"};
     const Node& n = d.nodes[node];
@@ -198,13 +211,19 @@ Result<Scene> scene_at_frame(const SceneDesc& d, double frame) {
         s.camera.eye = c.eye;
         s.camera.look_at = c.look_at;
     }
+    if (!d.nodes.empty()) {
+        // Instancing multiplies geometry (k levels of two instances each make 2^k copies):
+        // refuse before memory runs out.
+        std::vector<std::size_t> memo(d.nodes.size(), SIZE_MAX);
+        if (flat_count(d, 0, memo) > kMaxFlatPrimitives)
+            return make_error(ErrorKind::limit_exceeded, "scene: more than " + std::to_string(kMaxFlatPrimitives) +
+                                                             " primitives after instancing");
+    }
     try {
         if (!d.nodes.empty()) walk(d, 0, Mat4{}, frame, s, 0);
     } catch (const SceneFail& e) {
         return make_error(ErrorKind::invalid_argument, e.message);
     }
-    if (s.primitive_count() > (std::size_t(1) << 28))
-        return make_error(ErrorKind::limit_exceeded, "scene: more than 2^28 primitives after instancing");
     return s;
 }
 

@@ -344,8 +344,8 @@ struct Parser {
     LocalShape shape(const json& j, const std::string& path, const std::string& type);
     // Adds the object to `node` (shapes directly; transforms/keyframes/groups/instances as
     // child nodes).
-    void object(const json& j, const std::string& path, int node);
-    int model(const std::string& name, const std::string& path);
+    void object(const json& j, const std::string& path, int node, int depth = 0);
+    int model(const std::string& name, const std::string& path, int depth);
 };
 
 LocalShape Parser::shape(const json& j, const std::string& path, const std::string& type) {
@@ -447,7 +447,7 @@ LocalShape Parser::shape(const json& j, const std::string& path, const std::stri
     return s;
 }
 
-int Parser::model(const std::string& name, const std::string& path) {
+int Parser::model(const std::string& name, const std::string& path, int depth) {
     auto done = models.find(name);
     if (done != models.end()) return done->second;
     auto it = model_json.find(name);
@@ -459,13 +459,15 @@ int Parser::model(const std::string& name, const std::string& path) {
     const std::string mp = "scene.models." + name;
     check_keys(*it->second, mp, {"objects"});
     const json& objs = array(*it->second, "objects", mp);
-    for (std::size_t i = 0; i < objs.size(); ++i) object(objs[i], index_path(mp + ".objects", i), node);
+    for (std::size_t i = 0; i < objs.size(); ++i) object(objs[i], index_path(mp + ".objects", i), node, depth + 1);
     models_in_progress.erase(name);
     models[name] = node;
     return node;
 }
 
-void Parser::object(const json& j, const std::string& path, int parent) {
+void Parser::object(const json& j, const std::string& path, int parent, int depth) {
+    // Bounded nesting: hostile files must not exhaust the stack (flattening allows 64 too).
+    if (depth > 64) fail(path, "groups nested deeper than 64 levels", ErrorKind::limit_exceeded);
     expect_object(j, path);
     std::string type = string(j, "type", path);
     const bool has_xf = j.contains("transform") || j.contains("keyframes");
@@ -483,10 +485,11 @@ void Parser::object(const json& j, const std::string& path, int parent) {
     if (type == "group") {
         check_keys(j, path, {"type", "transform", "keyframes", "objects"});
         const json& objs = array(j, "objects", path);
-        for (std::size_t i = 0; i < objs.size(); ++i) object(objs[i], index_path(key_path(path, "objects"), i), target);
+        for (std::size_t i = 0; i < objs.size(); ++i)
+            object(objs[i], index_path(key_path(path, "objects"), i), target, depth + 1);
     } else if (type == "instance") {
         check_keys(j, path, {"type", "transform", "keyframes", "model"});
-        int m = model(string(j, "model", path), key_path(path, "model"));
+        int m = model(string(j, "model", path), key_path(path, "model"), depth + 1);
         desc.nodes[target].children.push_back(m);
     } else {
         LocalShape s = shape(j, path, type);

@@ -92,6 +92,35 @@ TEST(SceneJson, InstancingCyclesAreRejected) {
     EXPECT_NE(error_of(s).find("instances itself (cycle)"), std::string::npos) << error_of(s);
 }
 
+TEST(SceneJson, DeepNestingIsAnErrorNotACrash) {
+    std::string objs = R"({"type":"sphere","center":[0,0,0],"radius":1})";
+    for (int i = 0; i < 2000; ++i) objs = R"({"type":"group","objects":[)" + objs + "]}";
+    auto r = parse_scene(with_objects(objs), "t.json", ".");
+    ASSERT_FALSE(r.ok());
+    EXPECT_EQ(r.error().kind, ErrorKind::limit_exceeded);
+    EXPECT_NE(r.error().message.find("nested deeper than 64"), std::string::npos) << r.error().message;
+}
+
+TEST(SceneJson, InstancingExplosionIsALimitError) {
+    // 30 levels of models, each instancing the one below twice: 2^30 spheres.
+    std::string models;
+    for (int i = 0; i < 30; ++i) {
+        models += "\"m" + std::to_string(i) + "\": {\"objects\": [" +
+                  (i == 0 ? std::string(R"({"type":"sphere","center":[0,0,0],"radius":1})")
+                          : R"({"type":"instance","model":"m)" + std::to_string(i - 1) +
+                                R"("},{"type":"instance","model":"m)" + std::to_string(i - 1) + R"("})") +
+                  "]},";
+    }
+    models.pop_back();
+    std::string s = R"({"camera": {"eye": [0,0,5], "look_at": [0,0,0]}, "models": {)" + models +
+                    R"(}, "objects": [{"type":"instance","model":"m29"}]})";
+    auto d = parse_scene(s, "t.json", ".");
+    ASSERT_TRUE(d.ok()) << d.error().describe();
+    auto sc = scene_at_frame(*d, 0);
+    ASSERT_FALSE(sc.ok());
+    EXPECT_EQ(sc.error().kind, ErrorKind::limit_exceeded);
+}
+
 TEST(SceneJson, InstancesShareAModelAndTransformsApply) {
     std::string s = R"({"camera": {"eye": [0,0,5], "look_at": [0,0,0]},
         "models": {"ball": {"objects": [{"type":"sphere","center":[0,0,0],"radius":1}]}},
