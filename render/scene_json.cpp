@@ -422,6 +422,8 @@ LocalShape Parser::shape(const json& j, const std::string& path, const std::stri
         std::string surf = string(j, "surface", path);
         int nu = j.contains("u_steps") ? integer(j["u_steps"], key_path(path, "u_steps"), 3, 4096) : 48;
         int nv = j.contains("v_steps") ? integer(j["v_steps"], key_path(path, "v_steps"), 3, 4096) : 24;
+        if (std::int64_t(nu) * nv > (std::int64_t(1) << 20))
+            fail(path, "u_steps × v_steps must be at most 2^20 (2 triangles each)", ErrorKind::limit_exceeded);
         const double pi = std::numbers::pi;
         if (surf == "torus") {
             // F(u,v) = ((R + r cos v) cos u, r sin v, (R + r cos v) sin u)

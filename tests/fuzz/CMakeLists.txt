@@ -9,7 +9,7 @@
 # With -DIMGTOOL_FUZZ=ON (clang only; the `fuzz` preset, scripts/fuzz.sh): also the real fuzzers
 # fuzz_<target>, linked with -fsanitize=fuzzer; the whole project is then compiled with coverage
 # instrumentation, ASan and UBSan (-fsanitize=fuzzer-no-link,address,undefined).
-set(IMGTOOL_FUZZ_TARGETS container sequence huffman rle diff deflate image_io)
+set(IMGTOOL_FUZZ_TARGETS container sequence huffman rle diff deflate image_io scene)
 
 option(IMGTOOL_FUZZ "Build the libFuzzer targets fuzz_<target> (needs clang)" OFF)
 if(IMGTOOL_FUZZ)
@@ -34,7 +34,7 @@ endif()
 
 foreach(target IN LISTS IMGTOOL_FUZZ_TARGETS)
   add_executable(fuzz_${target}_replay fuzz_${target}.cpp replay_main.cpp)
-  target_link_libraries(fuzz_${target}_replay PRIVATE imgtool_options imgtool_codec imgtool_color)
+  target_link_libraries(fuzz_${target}_replay PRIVATE imgtool_options imgtool_codec imgtool_render imgtool_color)
   target_include_directories(fuzz_${target}_replay PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   add_test(NAME fuzz.${target}.replay
     COMMAND fuzz_${target}_replay corpus/${target} regressions/${target}
@@ -44,7 +44,7 @@ foreach(target IN LISTS IMGTOOL_FUZZ_TARGETS)
 
   if(IMGTOOL_FUZZ)
     add_executable(fuzz_${target} fuzz_${target}.cpp)
-    target_link_libraries(fuzz_${target} PRIVATE imgtool_options imgtool_codec imgtool_color)
+    target_link_libraries(fuzz_${target} PRIVATE imgtool_options imgtool_codec imgtool_render imgtool_color)
     target_include_directories(fuzz_${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
   endif()
