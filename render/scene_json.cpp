@@ -562,6 +562,10 @@ Result<SceneDesc> parse_scene(const std::string& text, const std::string& name, 
         Error err = make_error(ErrorKind::corrupt_data, std::string("invalid JSON: ") + e.what(), name);
         err.offset = e.byte;
         return err;
+    } catch (const json::exception& e) {
+        // Not only parse_error: a number beyond double's range throws out_of_range (found by
+        // fuzz_scene; regressions/scene).
+        return make_error(ErrorKind::corrupt_data, std::string("invalid JSON: ") + e.what(), name);
     }
     try {
         return parse(root, base_dir);
