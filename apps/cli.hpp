@@ -35,6 +35,7 @@ Subcommand bench_command();
 Subcommand demo_command();
 Subcommand color_command();
 Subcommand gamut_command();
+Subcommand render_command();
 
 // Prints "imgtool: error: <path>: <message>" on stderr; returns kExitFailure.
 int report(const Error& error);

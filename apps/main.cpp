@@ -22,10 +22,20 @@ int main(int argc, char** argv) {
                        "imgtool compare a.png b.png --metric all --json",
                        "imgtool bench io data/images --json", "imgtool <subcommand> --help"});
 
-    const Subcommand table[] = {info_command(),   convert_command(), compare_command(),
-                                encode_command(), decode_command(),  seq_command(),
-                                bench_command(),  demo_command(),    color_command(),
-                                gamut_command()};
+    // One entry per subcommand, in the order --help lists them.
+    const Subcommand table[] = {
+        info_command(),
+        convert_command(),
+        compare_command(),
+        color_command(),
+        gamut_command(),
+        encode_command(),
+        decode_command(),
+        seq_command(),
+        render_command(),
+        bench_command(),
+        demo_command(),
+    };
     std::vector<std::pair<CLI::App*, std::function<int()>>> runners;
     for (const Subcommand& s : table) {
         CLI::App* sub = app.add_subcommand(s.name, s.summary);
