@@ -8,5 +8,12 @@ add_library(imgtool_codec STATIC
   chain.cpp
   container.cpp
   sequence.cpp
+  dct.cpp
+  jpeg_tables.cpp
+  jpeg_huffman.cpp
+  jpeg_color.cpp
+  jpeg_encoder.cpp
+  jpeg_scan.cpp
+  jpeg_decoder.cpp
 )
 target_link_libraries(imgtool_codec PUBLIC imgtool_color PRIVATE ZLIB::ZLIB)

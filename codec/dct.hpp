@@ -1,0 +1,38 @@
+// The 8×8 two-dimensional DCT-II of ITU-T T.81 §A.3.3 and its inverse, three ways:
+//   F(u,v) = 1/4 C(u) C(v) Σx Σy f(x,y) cos((2x+1)uπ/16) cos((2y+1)vπ/16),  C(0) = 1/√2, else 1
+//   f(x,y) = 1/4 Σu Σv C(u) C(v) F(u,v) cos((2x+1)uπ/16) cos((2y+1)vπ/16)
+// - *_reference: the direct double-precision sums (O(64·64), for tests);
+// - *_float: separable (rows then columns), float, a precomputed 8×8 cosine matrix;
+// - *_islow: the factored integer transform of Loeffler, Ligtenberg and Moschytz (ICASSP 1989,
+//   12 multiplies and 32 adds per 1-D transform) in 13-bit fixed point with 2 extra bits between
+//   the passes — the arithmetic of the IJG "accurate integer" DCT (libjpeg jfdctint/jidctint),
+//   so that the decoder's output equals libjpeg-turbo's `-dct int` bit for bit.
+// Blocks are 64 values in natural (row-major) order: index = 8·y + x (y = row, v = vertical
+// frequency).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+namespace imgtool::codec::jpeg {
+
+void fdct_reference(const double in[64], double out[64]);
+void idct_reference(const double in[64], double out[64]);
+
+void fdct_float(const float in[64], float out[64]);
+void idct_float(const float in[64], float out[64]);
+
+// Forward: `data` holds level-shifted samples (−128..127) and receives the coefficients scaled
+// up by 8 (as libjpeg's jpeg_fdct_islow; quantize with divisor 8·Q).
+void fdct_islow(std::int32_t data[64]);
+
+// Inverse: out[i] = round(f) of the dequantized block coef[i]·quant[i], no level shift, no
+// clamping (the IEEE 1180 form).
+void idct_islow(const std::int16_t coef[64], const std::uint16_t quant[64], std::int32_t out[64]);
+
+// Inverse for decoding: dequantize, transform, add 128 and clamp to 0..255; row r of the block
+// goes to out + r·stride.
+void idct_islow_u8(const std::int16_t coef[64], const std::uint16_t quant[64], std::uint8_t* out,
+                   std::ptrdiff_t stride);
+
+}  // namespace imgtool::codec::jpeg

@@ -1,0 +1,29 @@
+// JFIF baseline JPEG encoder (ITU-T T.81 Annex F.1, sequential DCT, Huffman, 8-bit): RGB or grey
+// uint8 input, JFIF YCbCr (codec/jpeg_color.hpp), 4:4:4 / 4:2:2 / 4:2:0, edge replication to
+// whole MCUs, the accurate integer FDCT (codec/dct.hpp), Annex K quantization tables scaled by
+// the IJG quality, standard (Annex K.3) or optimized Huffman tables, restart intervals.
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "color/error.hpp"
+#include "color/image.hpp"
+
+namespace imgtool::codec {
+
+enum class JpegSubsampling { s444, s422, s420 };
+
+struct JpegEncodeOptions {
+    int quality = 75;                      // 1..100 (IJG scaling of the Annex K tables)
+    JpegSubsampling subsampling = JpegSubsampling::s420;  // ignored for grey input
+    bool optimize = false;                 // two passes: Huffman tables fitted to the image
+    int restart_interval = 0;              // MCUs per restart interval, 0 = none (max 65535)
+};
+
+// Encodes a uint8 image of 1 (grey) or 3 (RGB) channels (other layouts: invalid-argument).
+Result<std::vector<std::uint8_t>> encode_jpeg(ConstImageView image,
+                                              const JpegEncodeOptions& options = {});
+
+}  // namespace imgtool::codec

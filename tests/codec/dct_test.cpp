@@ -1,0 +1,194 @@
+// The 8×8 DCTs of codec/dct.hpp: the factored and separable transforms against the direct
+// double sums, and the IEEE 1180-1990 accuracy test of the inverse transforms.
+#include "codec/dct.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <random>
+
+namespace imgtool::codec::jpeg {
+namespace {
+
+// The pseudo-random generator of IEEE 1180-1990 (Annex A): a linear congruential generator
+// whose 31 low bits give a value in [-L, H].
+class IeeeRandom {
+public:
+    explicit IeeeRandom(std::uint32_t seed) : x_(seed) {}
+    int next(int low, int high) {
+        x_ = x_ * 1103515245u + 12345u;
+        const double v = double(x_ & 0x7ffffffeu) / double(0x7fffffff) * (low + high + 1);
+        return static_cast<int>(v) - low;
+    }
+
+private:
+    std::uint32_t x_;
+};
+
+using Idct = std::function<void(const std::int16_t coef[64], int out[64])>;
+
+struct Ieee1180Result {
+    int peak = 0;
+    double worst_pixel_mse = 0, overall_mse = 0, worst_pixel_mean = 0, overall_mean = 0;
+};
+
+// 10 000 blocks of random integers in [-L, H] (times sign); reference FDCT, coefficients
+// rounded and clamped to [-2048, 2047]; the tested IDCT and the reference IDCT (both rounded
+// and clamped to [-256, 255]) compared per pixel.
+Ieee1180Result ieee1180(const Idct& idct, int low, int high, int sign) {
+    constexpr int kBlocks = 10000;
+    IeeeRandom rng(1);
+    double sum_err[64] = {}, sum_sq[64] = {};
+    Ieee1180Result res;
+    for (int b = 0; b < kBlocks; ++b) {
+        double in[64], f[64], ref[64];
+        for (double& v : in) v = sign * rng.next(low, high);
+        fdct_reference(in, f);
+        std::int16_t coef[64];
+        double fq[64];
+        for (int i = 0; i < 64; ++i) {
+            fq[i] = std::clamp(std::round(f[i]), -2048.0, 2047.0);
+            coef[i] = static_cast<std::int16_t>(fq[i]);
+        }
+        idct_reference(fq, ref);
+        int out[64];
+        idct(coef, out);
+        for (int i = 0; i < 64; ++i) {
+            const int r = static_cast<int>(std::clamp(std::round(ref[i]), -256.0, 255.0));
+            const int t = std::clamp(out[i], -256, 255);
+            const int e = t - r;
+            res.peak = std::max(res.peak, std::abs(e));
+            sum_err[i] += e;
+            sum_sq[i] += double(e) * e;
+        }
+    }
+    double tot_err = 0, tot_sq = 0;
+    for (int i = 0; i < 64; ++i) {
+        res.worst_pixel_mse = std::max(res.worst_pixel_mse, sum_sq[i] / kBlocks);
+        res.worst_pixel_mean = std::max(res.worst_pixel_mean, std::abs(sum_err[i]) / kBlocks);
+        tot_err += sum_err[i];
+        tot_sq += sum_sq[i];
+    }
+    res.overall_mse = tot_sq / (64.0 * kBlocks);
+    res.overall_mean = std::abs(tot_err) / (64.0 * kBlocks);
+    return res;
+}
+
+void expect_ieee1180(const Idct& idct) {
+    const int ranges[3][2] = {{256, 255}, {5, 5}, {300, 300}};
+    for (const auto& r : ranges) {
+        for (int sign : {1, -1}) {
+            SCOPED_TRACE("range -" + std::to_string(r[0]) + ".." + std::to_string(r[1]) +
+                         " sign " + std::to_string(sign));
+            const Ieee1180Result res = ieee1180(idct, r[0], r[1], sign);
+            EXPECT_LE(res.peak, 1);
+            EXPECT_LE(res.worst_pixel_mse, 0.06);
+            EXPECT_LE(res.overall_mse, 0.02);
+            EXPECT_LE(res.worst_pixel_mean, 0.015);
+            EXPECT_LE(res.overall_mean, 0.0015);
+        }
+    }
+    // Zero in, zero out.
+    std::int16_t zero[64] = {};
+    int out[64];
+    std::fill(out, out + 64, 99);
+    idct(zero, out);
+    for (int v : out) EXPECT_EQ(v, 0);
+}
+
+const std::uint16_t kOnes[64] = {1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
+                                 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1,
+                                 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1};
+
+TEST(DctTest, IntegerIdctPassesIeee1180) {
+    expect_ieee1180([](const std::int16_t c[64], int out[64]) {
+        std::int32_t o[64];
+        idct_islow(c, kOnes, o);
+        std::copy(o, o + 64, out);
+    });
+}
+
+TEST(DctTest, SeparableFloatIdctPassesIeee1180) {
+    expect_ieee1180([](const std::int16_t c[64], int out[64]) {
+        float in[64], o[64];
+        std::copy(c, c + 64, in);
+        idct_float(in, o);
+        for (int i = 0; i < 64; ++i) out[i] = static_cast<int>(std::lround(o[i]));
+    });
+}
+
+// The check can fail: an IDCT that is off by a small bias breaks the mean-error bound.
+TEST(DctTest, Ieee1180DetectsABiasedIdct) {
+    const Ieee1180Result res = ieee1180(
+        [](const std::int16_t c[64], int out[64]) {
+            std::int32_t o[64];
+            idct_islow(c, kOnes, o);
+            for (int i = 0; i < 64; ++i) out[i] = o[i] + (i == 9 && (c[0] & 7) == 0);
+        },
+        256, 255, 1);
+    EXPECT_GT(res.worst_pixel_mean, 0.015);
+}
+
+TEST(DctTest, FloatAndIntegerForwardMatchReference) {
+    std::mt19937 gen(7);
+    std::uniform_int_distribution<int> dist(-128, 127);
+    double worst_float = 0, worst_int = 0;
+    for (int b = 0; b < 500; ++b) {
+        double in[64], ref[64];
+        float inf[64], outf[64];
+        std::int32_t data[64];
+        for (int i = 0; i < 64; ++i) {
+            data[i] = dist(gen);
+            in[i] = inf[i] = float(data[i]);
+        }
+        fdct_reference(in, ref);
+        fdct_float(inf, outf);
+        fdct_islow(data);
+        for (int i = 0; i < 64; ++i) {
+            worst_float = std::max(worst_float, std::abs(outf[i] - ref[i]));
+            worst_int = std::max(worst_int, std::abs(data[i] / 8.0 - ref[i]));
+        }
+    }
+    EXPECT_LT(worst_float, 1e-3);
+    EXPECT_LT(worst_int, 0.75);  // 13-bit constants, descaled to 1/8 units
+}
+
+TEST(DctTest, InverseUndoesForward) {
+    std::mt19937 gen(3);
+    std::uniform_real_distribution<double> dist(-128, 127);
+    double in[64], f[64], back[64];
+    for (double& v : in) v = dist(gen);
+    fdct_reference(in, f);
+    idct_reference(f, back);
+    for (int i = 0; i < 64; ++i) EXPECT_NEAR(back[i], in[i], 1e-9);
+    // DC of a constant block is 8 × the value (orthonormal 2-D scaling).
+    double flat[64], ff[64];
+    std::fill(flat, flat + 64, 10.0);
+    fdct_reference(flat, ff);
+    EXPECT_NEAR(ff[0], 80.0, 1e-9);
+    for (int i = 1; i < 64; ++i) EXPECT_NEAR(ff[i], 0.0, 1e-9);
+}
+
+TEST(DctTest, DecodingIdctLevelShiftsAndClamps) {
+    std::int16_t coef[64] = {};
+    std::uint16_t q[64];
+    std::fill(q, q + 64, 1);
+    coef[0] = 80;  // constant 10 -> 138 after the level shift
+    std::uint8_t out[8 * 16];
+    idct_islow_u8(coef, q, out, 16);
+    for (int y = 0; y < 8; ++y) {
+        for (int x = 0; x < 8; ++x) EXPECT_EQ(out[y * 16 + x], 138);
+    }
+    coef[0] = 2000;
+    idct_islow_u8(coef, q, out, 16);
+    EXPECT_EQ(out[0], 255);
+    coef[0] = -2000;
+    idct_islow_u8(coef, q, out, 16);
+    EXPECT_EQ(out[0], 0);
+}
+
+}  // namespace
+}  // namespace imgtool::codec::jpeg
