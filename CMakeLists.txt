@@ -41,6 +41,8 @@ endif()
 # so OpenImageIO comes from its pkg-config file instead.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+# libjpeg-turbo's TurboJPEG API: the reference of the JPEG interop tests and `bench codec --lossy`.
+pkg_check_modules(TURBOJPEG IMPORTED_TARGET libturbojpeg)
 find_package(PNG REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)

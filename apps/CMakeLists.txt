@@ -6,6 +6,7 @@ add_executable(imgtool
   cmd_convert.cpp
   cmd_compare.cpp
   cmd_codec.cpp
+  jpeg_options.cpp
   cmd_seq.cpp
   seq_report.cpp
   cmd_bench.cpp

@@ -1,11 +1,13 @@
 // imgtool encode IN OUT --codec CHAIN and imgtool decode IN OUT: lossless coding of an image
-// into the .itc container (codec/FORMAT.md) and back, bit-exact.
+// into the .itc container (codec/FORMAT.md) and back, bit-exact; `--codec jpeg` writes a JFIF
+// file with the project's own JPEG encoder, and decode reads JPEG files with its own decoder.
 #include <chrono>
 #include <iomanip>
 #include <iostream>
 #include <memory>
 
 #include "apps/cli.hpp"
+#include "apps/jpeg_options.hpp"
 #include "codec/container.hpp"
 #include "color/file_io.hpp"
 #include "color/image_io.hpp"
@@ -17,19 +19,72 @@ namespace {
 struct EncodeArgs {
     std::string input, output, codec = "lossless";
     bool json = false;
+    JpegCliOptions jpeg;
 };
 
 struct DecodeArgs {
     std::string input, output;
+    JpegCliOptions jpeg;
 };
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-int run_encode(const EncodeArgs& args) {
+// Prints the encode summary: one line, or one JSON object.
+void print_encode_summary(const EncodeArgs& args, const Image& img, std::size_t file_bytes,
+                          const std::string& chain, double seconds, bool json) {
+    const double pixels = double(img.width()) * img.height();
+    const double raw = double(img.size_bytes());
+    const double bpp = 8.0 * double(file_bytes) / pixels;
+    if (json) {
+        print_json({{"input", args.input},
+                    {"output", args.output},
+                    {"codec", args.codec},
+                    {"chain", chain},
+                    {"width", img.width()},
+                    {"height", img.height()},
+                    {"channels", img.channels()},
+                    {"sample_type", std::string(to_string(img.type()))},
+                    {"raw_bytes", raw},
+                    {"file_bytes", file_bytes},
+                    {"bits_per_pixel", bpp},
+                    {"ratio", raw / double(file_bytes)},
+                    {"encode_seconds", seconds}});
+    } else if (args.output != "-") {
+        std::cout << args.output << ": " << chain << ", " << file_bytes << " bytes, " << std::fixed
+                  << std::setprecision(3) << bpp << " bits/pixel, ratio " << std::setprecision(2)
+                  << raw / double(file_bytes) << ":1, " << std::setprecision(1) << seconds * 1e3
+                  << " ms\n";
+    }
+}
+
+int run_encode_jpeg(const EncodeArgs& args, const Image& src) {
+    auto img = jpeg_input(src.view(), args.input);
+    if (!img) return report(img.error());
+    const codec::JpegEncodeOptions o = args.jpeg.encode_options();
+    auto t0 = std::chrono::steady_clock::now();
+    auto bytes = codec::encode_jpeg(img->view(), o);
+    if (!bytes) return report(Error{bytes.error().kind, bytes.error().message, args.input, {}});
+    const double seconds = seconds_since(t0);
+    if (Status st = write_file_atomic(args.output, *bytes); !st) return report(st.error());
+    std::string desc = "jpeg q" + std::to_string(o.quality) +
+                       (img->channels() == 1 ? " gray" : " " + args.jpeg.subsampling) +
+                       (o.optimize ? " optimized" : "") +
+                       (o.restart_interval ? " restart " + std::to_string(o.restart_interval) : "");
+    print_encode_summary(args, *img, bytes->size(), desc, seconds, args.json);
+    return kExitOk;
+}
+
+int run_encode(const EncodeArgs& args, bool jpeg_options_given) {
+    if (args.codec != "jpeg" && jpeg_options_given) {
+        std::cerr << "imgtool: --quality, --subsampling, --optimize and --restart need --codec "
+                     "jpeg\n";
+        return kExitUsage;
+    }
     auto img = read_image(args.input);
     if (!img) return report(img.error());
+    if (args.codec == "jpeg") return run_encode_jpeg(args, *img);
     auto t0 = std::chrono::steady_clock::now();
     Result<codec::ChainEncoding> enc = make_error(ErrorKind::invalid_argument, "");
     if (args.codec == "lossless") {
@@ -44,42 +99,22 @@ int run_encode(const EncodeArgs& args) {
     const codec::ImageShape shape{img->width(), img->height(), img->channels(), img->type()};
     const auto file = codec::write_container(shape, img->color_space(), *enc);
     if (Status st = write_file_atomic(args.output, file); !st) return report(st.error());
-
-    const double pixels = double(img->width()) * img->height();
-    const double raw = double(img->size_bytes());
-    const double bpp = 8.0 * double(file.size()) / pixels;
-    if (args.json) {
-        print_json({{"input", args.input},
-                    {"output", args.output},
-                    {"codec", args.codec},
-                    {"chain", enc->chain.to_string()},
-                    {"width", img->width()},
-                    {"height", img->height()},
-                    {"channels", img->channels()},
-                    {"sample_type", std::string(to_string(img->type()))},
-                    {"raw_bytes", raw},
-                    {"file_bytes", file.size()},
-                    {"bits_per_pixel", bpp},
-                    {"ratio", raw / double(file.size())},
-                    {"encode_seconds", seconds}});
-    } else if (args.output != "-") {
-        std::cout << args.output << ": " << enc->chain.to_string() << ", " << file.size()
-                  << " bytes, " << std::fixed << std::setprecision(3) << bpp
-                  << " bits/pixel, ratio " << std::setprecision(2) << raw / double(file.size())
-                  << ":1, " << std::setprecision(1) << seconds * 1e3 << " ms\n";
-    }
+    print_encode_summary(args, *img, file.size(), enc->chain.to_string(), seconds, args.json);
     return kExitOk;
 }
 
 int run_decode(const DecodeArgs& args) {
     auto bytes = read_file_bytes(args.input);
     if (!bytes) return report(bytes.error());
-    if (!codec::is_container(*bytes)) {
+    const bool jpeg = codec::is_jpeg(*bytes);
+    if (!jpeg && !codec::is_container(*bytes)) {
         return report(make_error(ErrorKind::unsupported_format,
-                                 "not an imgtool container (.itc); use convert for other formats",
+                                 "neither an imgtool container (.itc) nor a JPEG file; use "
+                                 "convert for other formats",
                                  args.input));
     }
-    auto img = codec::decode_container(*bytes);
+    auto img = jpeg ? codec::decode_jpeg(*bytes, args.jpeg.decode_options())
+                    : codec::decode_container(*bytes);
     if (!img) {
         Error e = img.error();
         e.path = args.input == "-" ? "<stdin>" : args.input;
@@ -92,7 +127,7 @@ int run_decode(const DecodeArgs& args) {
 }  // namespace
 
 Subcommand encode_command() {
-    return {"encode", "Code an image losslessly into the imgtool container (.itc)",
+    return {"encode", "Code an image losslessly into the imgtool container (.itc), or as JPEG",
             [](CLI::App& sub) -> std::function<int()> {
                 auto args = std::make_shared<EncodeArgs>();
                 sub.add_option("IN", args->input, "Input image (any format imgtool reads)")
@@ -101,24 +136,34 @@ Subcommand encode_command() {
                     ->required();
                 sub.add_option("--codec", args->codec,
                                "Chain of stages joined with '+' (rle, rle-packbits, diff, "
-                               "huffman, deflate), or 'lossless' for the best chain")
+                               "huffman, deflate), 'lossless' for the best chain, or 'jpeg' "
+                               "(the project's own baseline JPEG encoder, a JFIF file)")
                     ->capture_default_str();
+                add_jpeg_encode_options(sub, args->jpeg);
                 sub.add_flag("--json", args->json, "Print one JSON object");
                 set_examples(sub, {"imgtool encode kodim01.png k1.itc",
                                    "imgtool encode kodim01.png k1.itc --codec diff+rle+huffman",
-                                   "imgtool encode frame.png f.itc --codec rle-packbits --json"});
-                return [args] { return run_encode(*args); };
+                                   "imgtool encode frame.png f.itc --codec rle-packbits --json",
+                                   "imgtool encode kodim01.png k1.jpg --codec jpeg --quality 85",
+                                   "imgtool encode kodim01.png k1.jpg --codec jpeg --subsampling "
+                                   "444 --optimize --restart 8"});
+                CLI::App* app = &sub;
+                return [args, app] { return run_encode(*args, jpeg_encode_options_given(*app)); };
             }};
 }
 
 Subcommand decode_command() {
-    return {"decode", "Decode an imgtool container back to an image file, bit-exactly",
+    return {"decode", "Decode an imgtool container (bit-exactly) or a JPEG file to an image file",
             [](CLI::App& sub) -> std::function<int()> {
                 auto args = std::make_shared<DecodeArgs>();
-                sub.add_option("IN", args->input, "Container file ('-' for stdin)")->required();
+                sub.add_option("IN", args->input, "Container or JPEG file ('-' for stdin)")
+                    ->required();
                 sub.add_option("OUT", args->output, "Output image, format from the extension")
                     ->required();
-                set_examples(sub, {"imgtool decode k1.itc k1.png"});
+                add_jpeg_decode_options(sub, args->jpeg);
+                set_examples(sub, {"imgtool decode k1.itc k1.png",
+                                   "imgtool decode photo.jpg photo.png",
+                                   "imgtool decode photo.jpg photo.png --upsampling box"});
                 return [args] { return run_decode(*args); };
             }};
 }

@@ -1,9 +1,12 @@
 // imgtool convert IN OUT [--type T] [--channels L]: change file format (by extension), sample
-// type and channel layout. Float -> integer clamps to [0, 1] and rounds half up.
+// type and channel layout. Float -> integer clamps to [0, 1] and rounds half up. With
+// --codec jpeg, .jpg files are read and written by the project's own JPEG codec instead of
+// OpenImageIO (libjpeg-turbo).
 #include <iostream>
 #include <memory>
 
 #include "apps/cli.hpp"
+#include "apps/jpeg_options.hpp"
 #include "color/image_convert.hpp"
 #include "color/image_io.hpp"
 
@@ -16,6 +19,7 @@ struct ConvertArgs {
     std::string type, channels;
     int quality = 95;
     std::string compression;
+    std::string codec;  // "" = OpenImageIO for every format; "jpeg" = own codec for .jpg
 };
 
 int channels_from_layout(const std::string& layout) {
@@ -27,7 +31,9 @@ int channels_from_layout(const std::string& layout) {
 }
 
 int run_convert(const ConvertArgs& args) {
-    auto img = read_image(args.input);
+    const bool own_jpeg = args.codec == "jpeg";
+    auto img = own_jpeg && has_jpeg_extension(args.input) ? read_jpeg(args.input, {})
+                                                          : read_image(args.input);
     if (!img) return report(img.error());
     SampleType type = img->type();
     if (!args.type.empty()) type = *parse_sample_type(args.type);
@@ -41,6 +47,14 @@ int run_convert(const ConvertArgs& args) {
         if (!c) return report(c.error());
         converted = std::move(*c);
         out_view = converted.view();
+    }
+    if (own_jpeg && has_jpeg_extension(args.output)) {
+        JpegCliOptions jpeg;
+        jpeg.quality = args.quality;
+        if (auto st = write_jpeg(args.output, out_view, jpeg.encode_options()); !st) {
+            return report(st.error());
+        }
+        return kExitOk;
     }
     WriteOptions options;
     options.quality = args.quality;
@@ -80,10 +94,15 @@ Subcommand convert_command() {
                     ->capture_default_str();
                 sub.add_option("--compression", args->compression,
                                "Compression of the writer (e.g. zip, piz for EXR; lzw for TIFF)");
+                sub.add_option("--codec", args->codec,
+                               "'jpeg': read and write .jpg files with imgtool's own JPEG codec "
+                               "(baseline, 4:2:0) instead of OpenImageIO")
+                    ->check(CLI::IsMember({"jpeg"}));
                 set_examples(sub, {"imgtool convert kodim01.png kodim01.exr --type float",
                                    "imgtool convert render.exr render.png --type uint8",
                                    "imgtool convert photo.png gray.pgm --channels gray",
-                                   "imgtool convert photo.png - | imgtool info -"});
+                                   "imgtool convert photo.png - | imgtool info -",
+                                   "imgtool convert photo.png photo.jpg --codec jpeg --quality 80"});
                 return [args] { return run_convert(*args); };
             }};
 }

@@ -1,0 +1,93 @@
+// CLI glue of the JPEG codec; see jpeg_options.hpp.
+#include "apps/jpeg_options.hpp"
+
+#include <algorithm>
+#include <cctype>
+
+#include "color/file_io.hpp"
+#include "color/image_convert.hpp"
+
+namespace imgtool::cli {
+
+codec::JpegEncodeOptions JpegCliOptions::encode_options() const {
+    codec::JpegEncodeOptions o;
+    o.quality = quality;
+    o.subsampling = subsampling == "444"   ? codec::JpegSubsampling::s444
+                    : subsampling == "422" ? codec::JpegSubsampling::s422
+                                           : codec::JpegSubsampling::s420;
+    o.optimize = optimize;
+    o.restart_interval = restart;
+    return o;
+}
+
+codec::JpegDecodeOptions JpegCliOptions::decode_options() const {
+    codec::JpegDecodeOptions o;
+    o.upsampling = upsampling == "box" ? codec::JpegUpsampling::box : codec::JpegUpsampling::fancy;
+    return o;
+}
+
+void add_jpeg_encode_options(CLI::App& sub, JpegCliOptions& opts) {
+    sub.add_option("--quality", opts.quality, "JPEG quality 1-100 (IJG scaling of Annex K tables)")
+        ->check(CLI::Range(1, 100))
+        ->capture_default_str();
+    sub.add_option("--subsampling", opts.subsampling, "JPEG chroma subsampling")
+        ->check(CLI::IsMember({"444", "422", "420"}))
+        ->capture_default_str();
+    sub.add_flag("--optimize", opts.optimize, "JPEG: Huffman tables fitted to the image (2 passes)");
+    sub.add_option("--restart", opts.restart, "JPEG: a restart marker every N MCUs (0 = none)")
+        ->check(CLI::Range(0, 65535))
+        ->capture_default_str();
+}
+
+bool jpeg_encode_options_given(const CLI::App& sub) {
+    for (const char* name : {"--quality", "--subsampling", "--optimize", "--restart"}) {
+        if (sub.count(name) > 0) return true;
+    }
+    return false;
+}
+
+void add_jpeg_decode_options(CLI::App& sub, JpegCliOptions& opts) {
+    sub.add_option("--upsampling", opts.upsampling,
+                   "JPEG chroma upsampling: fancy (triangle filter, as libjpeg) or box")
+        ->check(CLI::IsMember({"fancy", "box"}))
+        ->capture_default_str();
+}
+
+bool has_jpeg_extension(const std::string& path) {
+    const auto dot = path.find_last_of('.');
+    if (dot == std::string::npos) return false;
+    std::string ext = path.substr(dot + 1);
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+    return ext == "jpg" || ext == "jpeg" || ext == "jpe" || ext == "jfif";
+}
+
+Result<Image> jpeg_input(ConstImageView image, const std::string& path) {
+    if (has_alpha(image.channels())) {
+        return Error{ErrorKind::invalid_argument,
+                     "JPEG stores no alpha; drop it first (convert --channels rgb or gray)", path,
+                     {}};
+    }
+    return convert_type(image, SampleType::uint8);
+}
+
+Status write_jpeg(const std::string& path, ConstImageView image, const codec::JpegEncodeOptions& o) {
+    auto input = jpeg_input(image, path);
+    if (!input) return input.error();
+    auto bytes = codec::encode_jpeg(input->view(), o);
+    if (!bytes) return Error{bytes.error().kind, bytes.error().message, path, {}};
+    return write_file_atomic(path, *bytes);
+}
+
+Result<Image> read_jpeg(const std::string& path, const codec::JpegDecodeOptions& o) {
+    auto bytes = read_file_bytes(path);
+    if (!bytes) return bytes.error();
+    auto img = codec::decode_jpeg(*bytes, o);
+    if (!img) {
+        Error e = img.error();
+        e.path = path == "-" ? "<stdin>" : path;
+        return e;
+    }
+    return img;
+}
+
+}  // namespace imgtool::cli

@@ -1,0 +1,45 @@
+// The CLI side of the project's own JPEG codec (codec/jpeg_encoder.hpp, codec/jpeg_decoder.hpp):
+// the encoder options of `imgtool encode --codec jpeg` (and their use by convert), preparing an
+// image for the encoder, and reading/writing .jpg files with it.
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <string>
+
+#include "codec/jpeg_decoder.hpp"
+#include "codec/jpeg_encoder.hpp"
+#include "color/image.hpp"
+
+namespace imgtool::cli {
+
+struct JpegCliOptions {
+    int quality = 75;
+    std::string subsampling = "420";
+    bool optimize = false;
+    int restart = 0;
+    std::string upsampling = "fancy";
+
+    codec::JpegEncodeOptions encode_options() const;
+    codec::JpegDecodeOptions decode_options() const;
+};
+
+// --quality, --subsampling, --optimize, --restart.
+void add_jpeg_encode_options(CLI::App& sub, JpegCliOptions& opts);
+// True when any of them was given on the command line.
+bool jpeg_encode_options_given(const CLI::App& sub);
+// --upsampling fancy|box.
+void add_jpeg_decode_options(CLI::App& sub, JpegCliOptions& opts);
+
+// True for a path ending in .jpg / .jpeg (any case).
+bool has_jpeg_extension(const std::string& path);
+
+// The image as the encoder takes it: 8-bit (16-bit and float are converted with the rounding of
+// color/sample_type.hpp) grey or RGB; images with alpha are refused (JPEG has none).
+Result<Image> jpeg_input(ConstImageView image, const std::string& path);
+
+// Encodes with the project's encoder and writes the file atomically.
+Status write_jpeg(const std::string& path, ConstImageView image, const codec::JpegEncodeOptions& o);
+// Reads and decodes a file with the project's decoder ('-' = stdin); errors carry the path.
+Result<Image> read_jpeg(const std::string& path, const codec::JpegDecodeOptions& o);
+
+}  // namespace imgtool::cli

@@ -1,0 +1,242 @@
+// Interoperability of the project's JPEG codec with libjpeg-turbo (the TurboJPEG API linked
+// here, and the cjpeg / djpeg programs) and with OpenImageIO:
+// - our files decode with TurboJPEG and OpenImageIO to within max |diff| <= 1 of our decoder;
+// - our decoder reads cjpeg files (baseline, -optimize, -progressive, -restart, 4:4:4 / 4:2:2 /
+//   4:2:0, grayscale) to within max |diff| <= 1 of djpeg -dct int (fancy upsampling), and of
+//   djpeg -nosmooth for box upsampling;
+// - with the same quality, subsampling and standard tables, file size within 1 % and PSNR within
+//   0.05 dB of libjpeg-turbo's.
+// Inputs: the Kodak photographs in data/images and synthetic edge cases.
+#include <gtest/gtest.h>
+#include <turbojpeg.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+
+#include "codec/jpeg_decoder.hpp"
+#include "codec/jpeg_encoder.hpp"
+#include "color/image_io.hpp"
+#include "jpeg_test_util.hpp"
+
+namespace imgtool::codec {
+namespace {
+
+namespace fs = std::filesystem;
+using jpegtest::make_test_image;
+using jpegtest::max_abs_diff;
+using jpegtest::Pattern;
+
+fs::path scratch() {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    fs::path p = fs::path(IMGTOOL_TEST_TMP) / "jpeg_interop" / (std::string(info->test_suite_name()) + "." + info->name());
+    fs::remove_all(p);
+    fs::create_directories(p);
+    return p;
+}
+
+std::vector<std::uint8_t> read_bytes(const fs::path& p) {
+    std::ifstream f(p, std::ios::binary);
+    return {std::istreambuf_iterator<char>(f), {}};
+}
+
+void write_bytes(const fs::path& p, std::span<const std::uint8_t> b) {
+    std::ofstream f(p, std::ios::binary);
+    f.write(reinterpret_cast<const char*>(b.data()), std::streamsize(b.size()));
+}
+
+void write_pnm(const fs::path& p, const Image& img) {
+    std::ofstream f(p, std::ios::binary);
+    f << (img.channels() == 3 ? "P6" : "P5") << "\n" << img.width() << " " << img.height() << "\n255\n";
+    f.write(reinterpret_cast<const char*>(img.data()), std::streamsize(img.size_bytes()));
+}
+
+// djpeg writes binary PPM / PGM with a plain header.
+Image read_pnm(const fs::path& p) {
+    const auto b = read_bytes(p);
+    std::string header(b.begin(), b.begin() + std::min<std::size_t>(b.size(), 64));
+    int w = 0, h = 0, maxv = 0, consumed = 0;
+    char kind[3] = {};
+    if (std::sscanf(header.c_str(), "%2s %d %d %d%n", kind, &w, &h, &maxv, &consumed) != 4) return {};
+    const int ch = kind[1] == '6' ? 3 : 1;
+    Image img = Image::create(w, h, ch, SampleType::uint8).value();
+    const std::size_t off = std::size_t(consumed) + 1;
+    if (b.size() < off + img.size_bytes()) return {};
+    std::copy_n(b.begin() + std::ptrdiff_t(off), img.size_bytes(), reinterpret_cast<std::uint8_t*>(img.data()));
+    return img;
+}
+
+int run(const std::string& cmd) { return std::system(cmd.c_str()); }
+
+Image turbo_decode(std::span<const std::uint8_t> jpg, int channels) {
+    tjhandle h = tjInitDecompress();
+    int w = 0, ht = 0, sub = 0, cs = 0;
+    Image out;
+    if (tjDecompressHeader3(h, jpg.data(), jpg.size(), &w, &ht, &sub, &cs) == 0) {
+        out = Image::create(w, ht, channels, SampleType::uint8).value();
+        if (tjDecompress2(h, jpg.data(), jpg.size(), reinterpret_cast<unsigned char*>(out.data()), w, 0,
+                          ht, channels == 3 ? TJPF_RGB : TJPF_GRAY, 0) != 0) {
+            out = Image{};
+        }
+    }
+    tjDestroy(h);
+    return out;
+}
+
+std::vector<std::uint8_t> turbo_encode(const Image& img, int quality, int subsamp, int flags) {
+    tjhandle h = tjInitCompress();
+    unsigned char* buf = nullptr;
+    unsigned long size = 0;
+    std::vector<std::uint8_t> out;
+    if (tjCompress2(h, reinterpret_cast<const unsigned char*>(img.data()), img.width(), 0, img.height(),
+                    img.channels() == 3 ? TJPF_RGB : TJPF_GRAY, &buf, &size,
+                    img.channels() == 3 ? subsamp : TJSAMP_GRAY, quality, flags) == 0) {
+        out.assign(buf, buf + size);
+    }
+    tjFree(buf);
+    tjDestroy(h);
+    return out;
+}
+
+std::vector<Image> kodak() {
+    std::vector<Image> v;
+    for (const char* name : {"kodim01.png", "kodim03.png", "kodim05.png"}) {
+        auto img = read_image(std::string(IMGTOOL_SOURCE_DIR) + "/data/images/" + name);
+        EXPECT_TRUE(img.ok());
+        if (img.ok()) v.push_back(std::move(*img));
+    }
+    return v;
+}
+
+std::vector<Image> synthetic() {
+    std::vector<Image> v;
+    v.push_back(make_test_image(1, 1, 3, Pattern::flat));
+    v.push_back(make_test_image(7, 9, 3, Pattern::noise));
+    v.push_back(make_test_image(2049, 3, 3, Pattern::gradient));
+    v.push_back(make_test_image(33, 17, 3, Pattern::flat));
+    v.push_back(make_test_image(40, 24, 3, Pattern::checkerboard));
+    v.push_back(make_test_image(37, 29, 1, Pattern::gradient));
+    return v;
+}
+
+std::string shape(const Image& img) {
+    return std::to_string(img.width()) + "x" + std::to_string(img.height()) + "x" +
+           std::to_string(img.channels());
+}
+
+TEST(JpegInteropTest, OurFilesDecodeWithTurboJpegAndOpenImageIo) {
+    const fs::path dir = scratch();
+    std::vector<Image> images = kodak();
+    for (Image& s : synthetic()) images.push_back(std::move(s));
+    for (const Image& img : images) {
+        for (auto sub : {JpegSubsampling::s444, JpegSubsampling::s422, JpegSubsampling::s420}) {
+            for (bool optimize : {false, true}) {
+                SCOPED_TRACE(shape(img) + " sub " + std::to_string(int(sub)) + " opt " + std::to_string(optimize));
+                JpegEncodeOptions o;
+                o.subsampling = sub;
+                o.optimize = optimize;
+                o.restart_interval = optimize ? 5 : 0;
+                auto bytes = encode_jpeg(img.view(), o);
+                ASSERT_TRUE(bytes.ok());
+                auto ours = decode_jpeg(*bytes);
+                ASSERT_TRUE(ours.ok());
+                const Image theirs = turbo_decode(*bytes, img.channels());
+                ASSERT_FALSE(theirs.empty());
+                EXPECT_LE(max_abs_diff(ours->view(), theirs.view()), 1);
+                const fs::path file = dir / "ours.jpg";
+                write_bytes(file, *bytes);
+                auto oiio = read_image(file.string());
+                ASSERT_TRUE(oiio.ok());
+                EXPECT_LE(max_abs_diff(ours->view(), oiio->view()), 1);
+            }
+        }
+    }
+}
+
+TEST(JpegInteropTest, OurDecoderMatchesDjpegOnCjpegFiles) {
+    const fs::path dir = scratch();
+    const char* option_sets[] = {
+        "-sample 1x1", "-sample 2x1", "-sample 2x2", "-optimize", "-progressive",
+        "-restart 1", "-restart 2B -sample 2x1", "-progressive -sample 1x1", "-grayscale",
+        "-progressive -grayscale", "-quality 95 -progressive -optimize", "-quality 10 -restart 3",
+    };
+    std::vector<Image> images = kodak();
+    for (Image& s : synthetic()) images.push_back(std::move(s));
+    int cases = 0;
+    for (const Image& img : images) {
+        const fs::path ppm = dir / (img.channels() == 3 ? "in.ppm" : "in.pgm");
+        write_pnm(ppm, img);
+        for (const char* opts : option_sets) {
+            SCOPED_TRACE(shape(img) + " cjpeg " + opts);
+            const fs::path jpg = dir / "t.jpg", ref = dir / "t.pnm", ref_box = dir / "tb.pnm";
+            ASSERT_EQ(run("cjpeg " + std::string(opts) + " " + ppm.string() + " > " + jpg.string()), 0);
+            ASSERT_EQ(run("djpeg -dct int " + jpg.string() + " > " + ref.string()), 0);
+            ASSERT_EQ(run("djpeg -dct int -nosmooth " + jpg.string() + " > " + ref_box.string()), 0);
+            const auto bytes = read_bytes(jpg);
+            auto fancy = decode_jpeg(bytes);
+            ASSERT_TRUE(fancy.ok()) << fancy.error().message;
+            EXPECT_LE(max_abs_diff(fancy->view(), read_pnm(ref).view()), 1);
+            JpegDecodeOptions box;
+            box.upsampling = JpegUpsampling::box;
+            auto boxed = decode_jpeg(bytes, box);
+            ASSERT_TRUE(boxed.ok());
+            EXPECT_LE(max_abs_diff(boxed->view(), read_pnm(ref_box).view()), 1);
+            ++cases;
+        }
+    }
+    EXPECT_EQ(cases, 12 * 9);
+}
+
+TEST(JpegInteropTest, SameTablesGiveLibjpegSizeAndPsnr) {
+    const struct {
+        JpegSubsampling ours;
+        int turbo;
+        const char* cjpeg;
+    } subs[] = {{JpegSubsampling::s444, TJSAMP_444, "1x1"}, {JpegSubsampling::s422, TJSAMP_422, "2x1"},
+                {JpegSubsampling::s420, TJSAMP_420, "2x2"}};
+    const fs::path dir = scratch();
+    for (const Image& img : kodak()) {
+        write_pnm(dir / "in.ppm", img);
+        for (int q : {25, 50, 75, 90, 95}) {
+            for (const auto& s : subs) {
+                SCOPED_TRACE(shape(img) + " q" + std::to_string(q) + " " + s.cjpeg);
+                JpegEncodeOptions o;
+                o.quality = q;
+                o.subsampling = s.ours;
+                auto ours = encode_jpeg(img.view(), o);
+                ASSERT_TRUE(ours.ok());
+                // TurboJPEG compresses with the fast DCT unless told otherwise; libjpeg's accurate one is
+                // the transform the project's encoder uses.
+                const auto theirs = turbo_encode(img, q, s.turbo, TJFLAG_ACCURATEDCT);
+                ASSERT_FALSE(theirs.empty());
+                EXPECT_NEAR(double(ours->size()) / double(theirs.size()), 1.0, 0.01);
+                auto our_pixels = decode_jpeg(*ours);
+                ASSERT_TRUE(our_pixels.ok());
+                const Image their_pixels = turbo_decode(theirs, 3);
+                EXPECT_NEAR(jpegtest::psnr(img.view(), our_pixels->view()),
+                            jpegtest::psnr(img.view(), their_pixels.view()), 0.05);
+
+                // Optimized tables (TurboJPEG 2.1 has no flag for them; cjpeg -optimize): our
+                // exact length-limited codes take no more bits than libjpeg's heuristic ones;
+                // the 0x00 bytes stuffed after 0xFF may differ by a few dozen (measured: kodim01
+                // q75 4:2:0, 90 913 vs 90 914 bytes before stuffing, 360 vs 323 stuffed).
+                o.optimize = true;
+                auto ours_opt = encode_jpeg(img.view(), o);
+                ASSERT_TRUE(ours_opt.ok());
+                const fs::path jpg = dir / "opt.jpg";
+                ASSERT_EQ(run("cjpeg -optimize -quality " + std::to_string(q) + " -sample " + s.cjpeg +
+                              " " + (dir / "in.ppm").string() + " > " + jpg.string()),
+                          0);
+                const double ratio = double(ours_opt->size()) / double(read_bytes(jpg).size());
+                EXPECT_LE(ratio, 1.001);
+                EXPECT_GT(ratio, 0.99);
+            }
+        }
+    }
+}
+
+}  // namespace
+}  // namespace imgtool::codec

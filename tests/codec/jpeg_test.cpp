@@ -1,0 +1,253 @@
+// The JPEG codec on its own: tables, Huffman coding, encoder/decoder round trips, restart
+// intervals, optimized tables, determinism and hostile input. Interoperability with
+// libjpeg-turbo is in jpeg_interop_test.cpp.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <numeric>
+#include <random>
+
+#include "codec/jpeg_decoder.hpp"
+#include "codec/jpeg_encoder.hpp"
+#include "codec/jpeg_huffman.hpp"
+#include "codec/jpeg_tables.hpp"
+#include "jpeg_test_util.hpp"
+
+namespace imgtool::codec {
+namespace {
+
+using jpegtest::make_test_image;
+using jpegtest::max_abs_diff;
+using jpegtest::Pattern;
+
+std::vector<std::uint8_t> encode(const Image& img, JpegEncodeOptions o = {}) {
+    auto r = encode_jpeg(img.view(), o);
+    EXPECT_TRUE(r.ok()) << (r.ok() ? "" : r.error().message);
+    return r.ok() ? *r : std::vector<std::uint8_t>{};
+}
+
+Image decode(std::span<const std::uint8_t> b, JpegDecodeOptions o = {}) {
+    auto r = decode_jpeg(b, o);
+    EXPECT_TRUE(r.ok()) << (r.ok() ? "" : r.error().message);
+    return r.ok() ? std::move(*r) : Image{};
+}
+
+TEST(JpegTablesTest, IjgQualityScaling) {
+    EXPECT_EQ(jpeg::scaled_quant_table(jpeg::kLumaQuant, 50), jpeg::kLumaQuant);
+    const auto q75 = jpeg::scaled_quant_table(jpeg::kLumaQuant, 75);
+    EXPECT_EQ(q75[0], 8);   // (16·50 + 50) / 100
+    EXPECT_EQ(q75[63], 50);  // (99·50 + 50) / 100
+    for (auto v : jpeg::scaled_quant_table(jpeg::kChromaQuant, 100)) EXPECT_EQ(v, 1);
+    for (auto v : jpeg::scaled_quant_table(jpeg::kChromaQuant, 1)) EXPECT_EQ(v, 255);
+    EXPECT_EQ(jpeg::quality_scale(10), 500);
+}
+
+TEST(JpegTablesTest, ZigzagIsAPermutation) {
+    std::vector<int> seen(64, 0);
+    for (auto z : jpeg::kZigzag) ++seen[z];
+    for (int s : seen) EXPECT_EQ(s, 1);
+    EXPECT_EQ(jpeg::kZigzag[2], 8);
+    EXPECT_EQ(jpeg::kZigzag[63], 63);
+}
+
+TEST(JpegHuffmanTest, OptimalTableIsValidShorterAndAvoidsAllOnes) {
+    std::mt19937 gen(5);
+    for (int trial = 0; trial < 50; ++trial) {
+        std::array<std::uint64_t, 256> counts{};
+        const int used = 1 + int(gen() % 256);
+        for (int i = 0; i < used; ++i) counts[gen() % 256] += 1 + (gen() % 4 == 0 ? gen() % 100000 : gen() % 10);
+        const jpeg::HuffmanTable t = jpeg::optimal_table(counts);
+        ASSERT_TRUE(t.validate().ok());
+        auto enc = jpeg::make_encode_table(t);
+        ASSERT_TRUE(enc.ok());
+        for (int s = 0; s < 256; ++s) {
+            if (counts[s] == 0) continue;
+            const int len = enc->length[s];
+            ASSERT_GE(len, 1);
+            ASSERT_LE(len, 16);
+            EXPECT_NE(enc->code[s], (1u << len) - 1) << "all-ones code";
+        }
+    }
+}
+
+TEST(JpegHuffmanTest, DecoderReadsWhatTheEncoderTableWrites) {
+    const auto table = jpeg::HuffmanTable::from_spec(jpeg::standard_ac_luma());
+    auto enc = jpeg::make_encode_table(table);
+    auto dec = jpeg::HuffmanDecodeTable::build(table);
+    ASSERT_TRUE(enc.ok() && dec.ok());
+    BitWriter w;
+    for (std::uint8_t s : table.values) w.put(enc->code[s], enc->length[s]);
+    const auto bytes = w.finish();
+    BitReader r(bytes);
+    for (std::uint8_t s : table.values) EXPECT_EQ(dec->decode(r), s);
+}
+
+TEST(JpegHuffmanTest, OverSubscribedTableIsRefused) {
+    jpeg::HuffmanTable t;
+    t.bits[0] = 3;  // three 1-bit codes
+    t.values = {0, 1, 2};
+    EXPECT_FALSE(jpeg::HuffmanDecodeTable::build(t).ok());
+    EXPECT_FALSE(jpeg::make_encode_table(t).ok());
+}
+
+struct RoundTripCase {
+    int w, h, channels;
+    JpegSubsampling sub;
+    Pattern pattern;
+    double min_psnr;
+};
+
+TEST(JpegCodecTest, RoundTripKeepsShapeAndQuality) {
+    const RoundTripCase cases[] = {
+        {64, 48, 3, JpegSubsampling::s444, Pattern::gradient, 40},
+        {64, 48, 3, JpegSubsampling::s422, Pattern::gradient, 38},
+        {64, 48, 3, JpegSubsampling::s420, Pattern::gradient, 38},
+        {1, 1, 3, JpegSubsampling::s420, Pattern::flat, 45},
+        {7, 9, 3, JpegSubsampling::s420, Pattern::gradient, 35},
+        {2049, 3, 3, JpegSubsampling::s422, Pattern::gradient, 35},
+        {33, 17, 1, JpegSubsampling::s420, Pattern::gradient, 40},
+        {40, 24, 3, JpegSubsampling::s444, Pattern::flat, 45},
+    };
+    for (const auto& c : cases) {
+        SCOPED_TRACE(std::to_string(c.w) + "x" + std::to_string(c.h) + "x" + std::to_string(c.channels));
+        const Image img = make_test_image(c.w, c.h, c.channels, c.pattern);
+        JpegEncodeOptions o;
+        o.quality = 95;
+        o.subsampling = c.sub;
+        const Image back = decode(encode(img, o));
+        ASSERT_EQ(back.width(), c.w);
+        ASSERT_EQ(back.height(), c.h);
+        ASSERT_EQ(back.channels(), c.channels);
+        EXPECT_GT(jpegtest::psnr(img.view(), back.view()), c.min_psnr);
+    }
+}
+
+TEST(JpegCodecTest, QualityOrdersSizeAndError) {
+    const Image img = make_test_image(96, 64, 3, Pattern::noise);
+    std::size_t last_size = 0;
+    double last_psnr = 0;
+    for (int q : {10, 50, 90, 100}) {
+        JpegEncodeOptions o;
+        o.quality = q;
+        const auto bytes = encode(img, o);
+        const double p = jpegtest::psnr(img.view(), decode(bytes).view());
+        EXPECT_GT(bytes.size(), last_size) << q;
+        EXPECT_GT(p, last_psnr) << q;
+        last_size = bytes.size();
+        last_psnr = p;
+    }
+}
+
+TEST(JpegCodecTest, OutputIsDeterministic) {
+    const Image img = make_test_image(50, 30, 3, Pattern::noise);
+    JpegEncodeOptions o;
+    o.optimize = true;
+    EXPECT_EQ(encode(img, o), encode(img, o));
+}
+
+int count_restart_markers(const std::vector<std::uint8_t>& b) {
+    int n = 0;
+    for (std::size_t i = 0; i + 1 < b.size(); ++i) n += b[i] == 0xFF && b[i + 1] >= 0xD0 && b[i + 1] <= 0xD7;
+    return n;
+}
+
+TEST(JpegCodecTest, RestartIntervalsAndOptimizedTablesKeepThePixels) {
+    const Image img = make_test_image(100, 70, 3, Pattern::gradient);
+    const auto plain = encode(img);
+    const Image ref = decode(plain);
+    JpegEncodeOptions r;
+    r.restart_interval = 3;
+    const auto with_rst = encode(img, r);
+    // 420: 16×16 MCUs, 7 × 5 = 35 MCUs, a marker after every 3 but the last group.
+    EXPECT_EQ(count_restart_markers(with_rst), 11);
+    EXPECT_EQ(count_restart_markers(plain), 0);
+    EXPECT_EQ(max_abs_diff(ref.view(), decode(with_rst).view()), 0);
+    JpegEncodeOptions opt;
+    opt.optimize = true;
+    const auto optimized = encode(img, opt);
+    EXPECT_LT(optimized.size(), plain.size());
+    EXPECT_EQ(max_abs_diff(ref.view(), decode(optimized).view()), 0);
+}
+
+TEST(JpegCodecTest, BoxAndFancyUpsamplingDifferOnlyInChroma) {
+    const Image img = make_test_image(64, 64, 3, Pattern::gradient);
+    const auto bytes = encode(img);
+    JpegDecodeOptions box;
+    box.upsampling = JpegUpsampling::box;
+    const Image a = decode(bytes), b = decode(bytes, box);
+    const int d = max_abs_diff(a.view(), b.view());
+    EXPECT_GT(d, 0);
+    EXPECT_LT(d, 30);
+}
+
+TEST(JpegCodecTest, EncoderRefusesWhatJpegCannotStore) {
+    const Image rgba = make_test_image(8, 8, 4, Pattern::flat);
+    auto r = encode_jpeg(rgba.view());
+    ASSERT_FALSE(r.ok());
+    EXPECT_EQ(r.error().kind, ErrorKind::invalid_argument);
+    const Image rgb = make_test_image(8, 8, 3, Pattern::flat);
+    JpegEncodeOptions o;
+    o.quality = 0;
+    EXPECT_FALSE(encode_jpeg(rgb.view(), o).ok());
+}
+
+TEST(JpegDecoderTest, RejectsNonJpegAndReportsKinds) {
+    const std::vector<std::uint8_t> junk = {1, 2, 3, 4};
+    auto r = decode_jpeg(junk);
+    ASSERT_FALSE(r.ok());
+    EXPECT_EQ(r.error().kind, ErrorKind::corrupt_data);
+    EXPECT_FALSE(decode_jpeg(std::span<const std::uint8_t>{}).ok());
+    EXPECT_FALSE(is_jpeg(junk));
+    // SOF3 (lossless) is unsupported, not corrupt.
+    const std::vector<std::uint8_t> sof3 = {0xFF, 0xD8, 0xFF, 0xC3, 0x00, 0x0B, 8, 0, 8, 0, 8, 1, 1, 0x11, 0};
+    auto u = decode_jpeg(sof3);
+    ASSERT_FALSE(u.ok());
+    EXPECT_EQ(u.error().kind, ErrorKind::unsupported_format);
+}
+
+TEST(JpegDecoderTest, HeaderSizeBeyondLimitIsRefusedBeforeAllocating) {
+    const Image img = make_test_image(64, 64, 3, Pattern::gradient);
+    auto bytes = encode(img);
+    JpegDecodeOptions o;
+    o.limits.max_pixels = 1000;
+    auto r = decode_jpeg(bytes, o);
+    ASSERT_FALSE(r.ok());
+    EXPECT_EQ(r.error().kind, ErrorKind::limit_exceeded);
+}
+
+TEST(JpegDecoderTest, EveryTruncationFailsCleanlyOrDecodes) {
+    const Image img = make_test_image(40, 24, 3, Pattern::noise);
+    const auto bytes = encode(img);
+    const Image full = decode(bytes);
+    for (std::size_t n = 0; n < bytes.size(); ++n) {
+        auto r = decode_jpeg(std::span(bytes).first(n));
+        if (r.ok()) {
+            // Only the EOI marker may be missing for a successful decode.
+            EXPECT_GE(n, bytes.size() - 2) << n;
+            EXPECT_EQ(max_abs_diff(full.view(), r->view()), 0);
+        } else {
+            EXPECT_EQ(r.error().kind, ErrorKind::corrupt_data) << n << ": " << r.error().message;
+        }
+    }
+}
+
+TEST(JpegDecoderTest, DamagedBytesNeverCrash) {
+    const Image img = make_test_image(48, 32, 3, Pattern::gradient);
+    const auto bytes = encode(img);
+    std::mt19937 gen(11);
+    int failures = 0;
+    for (int trial = 0; trial < 300; ++trial) {
+        auto b = bytes;
+        for (int k = 0; k < 3; ++k) b[gen() % b.size()] = static_cast<std::uint8_t>(gen());
+        auto r = decode_jpeg(b);
+        if (r.ok()) {
+            EXPECT_EQ(r->width() * r->height() > 0, true);
+        } else {
+            ++failures;
+        }
+    }
+    EXPECT_GT(failures, 0);  // some damage must be detected
+}
+
+}  // namespace
+}  // namespace imgtool::codec
