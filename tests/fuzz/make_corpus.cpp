@@ -2,8 +2,8 @@
 // so the fuzzers start from the formats' interesting paths instead of random bytes.
 //
 // Usage: make_corpus OUTDIR   (the repository's corpus: make_corpus tests/fuzz/corpus)
-// Writes OUTDIR/<target>/<seed> for the targets container, huffman, rle, diff, deflate and
-// image_io, each seed in its harness's input layout (selector bytes first, see fuzz_*.cpp).
+// Writes OUTDIR/<target>/<seed> for the targets container, huffman, rle, diff, deflate, jpeg
+// and image_io, each seed in its harness's input layout (selector bytes first, see fuzz_*.cpp).
 // Everything is deterministic (fixed pseudo-random generator), so rerunning rewrites the same
 // bytes; existing files of other names are left alone. The whole corpus stays well below 200 KB.
 #include <cstdint>
@@ -17,6 +17,7 @@
 #include "codec/container.hpp"
 #include "codec/deflate.hpp"
 #include "codec/huffman.hpp"
+#include "codec/jpeg_encoder.hpp"
 #include "codec/predict.hpp"
 #include "codec/rle.hpp"
 #include "color/image_io.hpp"
@@ -282,6 +283,39 @@ void image_io_seeds() {
     }
 }
 
+// JPEGs from the project's encoder. The committed cjpeg-*.jpg seeds beside them come from
+// libjpeg-turbo's cjpeg on a 16×12 RGB gradient (progressive 4:2:0 q80, progressive 4:4:4 q95,
+// progressive grey, progressive 4:2:2 -restart 1, -optimize -restart 2, -sample 1x2 q20), so
+// that the fuzzer starts from progressive scans and libjpeg's table layouts too.
+void jpeg_seeds() {
+    struct Case {
+        const char* name;
+        int w, h, c, quality;
+        JpegSubsampling sub;
+        bool optimize;
+        int restart;
+    };
+    const Case cases[] = {
+        {"ours-rgb-420-q75.jpg", 20, 18, 3, 75, JpegSubsampling::s420, false, 0},
+        {"ours-rgb-444-q95-rst.jpg", 17, 9, 3, 95, JpegSubsampling::s444, false, 2},
+        {"ours-rgb-422-opt.jpg", 24, 8, 3, 50, JpegSubsampling::s422, true, 1},
+        {"ours-gray-q30-opt-rst.jpg", 13, 11, 1, 30, JpegSubsampling::s420, true, 1},
+        {"ours-1x1.jpg", 1, 1, 3, 90, JpegSubsampling::s420, false, 0},
+    };
+    std::uint32_t seed = 300;
+    for (const Case& c : cases) {
+        const Image img = picture(c.w, c.h, c.c, SampleType::uint8, ColorSpace::srgb, seed++);
+        JpegEncodeOptions o;
+        o.quality = c.quality;
+        o.subsampling = c.sub;
+        o.optimize = c.optimize;
+        o.restart_interval = c.restart;
+        auto bytes = encode_jpeg(img.view(), o);
+        if (!bytes) die(std::string(c.name) + ": " + bytes.error().describe());
+        put("jpeg", c.name, *bytes);
+    }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -295,6 +329,7 @@ int main(int argc, char** argv) {
     rle_seeds();
     diff_seeds();
     deflate_seeds();
+    jpeg_seeds();
     image_io_seeds();
     std::printf("make_corpus: %d files, %ju bytes in %s\n", g_files, g_bytes, g_out.string().c_str());
     return 0;
