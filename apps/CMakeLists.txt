@@ -17,8 +17,17 @@ add_executable(imgtool
   bench/bench_codec.cpp
   bench/reference_codecs.cpp
   bench/bench_seq.cpp
+  bench/bench_jpeg.cpp
+  bench/reference_jpeg.cpp
+  bench/rd_curves.cpp
 )
 target_link_libraries(imgtool PRIVATE
   imgtool_color imgtool_codec imgtool_quantize imgtool_render
   CLI11::CLI11 nlohmann_json::nlohmann_json PNG::PNG)
 target_compile_definitions(imgtool PRIVATE IMGTOOL_VERSION="${PROJECT_VERSION}")
+# libjpeg-turbo (TurboJPEG and libjpeg APIs) as the reference of `bench codec --lossy`.
+pkg_check_modules(LIBJPEG IMPORTED_TARGET libjpeg)
+if(TURBOJPEG_FOUND AND LIBJPEG_FOUND)
+  target_link_libraries(imgtool PRIVATE PkgConfig::TURBOJPEG PkgConfig::LIBJPEG)
+  target_compile_definitions(imgtool PRIVATE IMGTOOL_HAVE_TURBOJPEG)
+endif()

@@ -6,6 +6,7 @@
 
 #include "apps/bench/bench_codec.hpp"
 #include "apps/bench/bench_io.hpp"
+#include "apps/bench/bench_jpeg.hpp"
 #include "apps/bench/bench_seq.hpp"
 #include "apps/cli.hpp"
 
@@ -71,20 +72,39 @@ Subcommand bench_command() {
                                    "imgtool bench io data/images --csv io.csv"});
                 CLI::App* codec = sub.add_subcommand(
                     "codec", "Codec chains: bits per pixel and encode/decode MP/s, with libpng "
-                             "(levels 6, 9), QOI and zlib in the same run");
+                             "(levels 6, 9), QOI and zlib in the same run; --lossy: JPEG against "
+                             "libjpeg-turbo (bpp, PSNR, SSIM, MP/s, BD-rate, RD plot)");
                 auto codec_args = std::make_shared<bench::CodecBenchOptions>();
+                auto lossy_args = std::make_shared<bench::LossyBenchOptions>();
                 auto codec_out = std::make_shared<OutputArgs>();
                 auto lossless = std::make_shared<bool>(false);
-                codec->add_flag("--lossless", *lossless, "Lossless chains (the default)");
+                auto lossy = std::make_shared<bool>(false);
+                auto* lossless_flag = codec->add_flag("--lossless", *lossless, "Lossless chains (the default)");
+                codec->add_flag("--lossy", *lossy, "The JPEG codec against libjpeg-turbo")
+                    ->excludes(lossless_flag);
                 codec->add_option("DIR_OR_FILES", codec_args->inputs, "Images, or folders of images")
                     ->required();
-                codec->add_option("--chains", codec_args->chains, "Chains to measure")
+                codec->add_option("--chains", codec_args->chains, "Lossless: chains to measure")
                     ->delimiter(',')
                     ->capture_default_str();
+                codec->add_option("--qualities", lossy_args->qualities, "Lossy: JPEG qualities")
+                    ->delimiter(',')
+                    ->check(CLI::Range(1, 100))
+                    ->capture_default_str();
+                codec->add_option("--subsampling", lossy_args->subsamplings,
+                                  "Lossy: chroma subsamplings (the first one is plotted)")
+                    ->delimiter(',')
+                    ->check(CLI::IsMember({"444", "422", "420"}))
+                    ->capture_default_str();
+                codec->add_option("--plot", lossy_args->plot,
+                                  "Lossy: write the rate-distortion plot (bpp vs PSNR) as SVG");
                 add_output_options(*codec, *codec_out);
                 set_examples(*codec, {"imgtool bench codec --lossless data/images",
                                       "imgtool bench codec --lossless data/images --chains "
-                                      "lossless,diff+huffman --json"});
+                                      "lossless,diff+huffman --json",
+                                      "imgtool bench codec --lossy data/images --plot rd.svg",
+                                      "imgtool bench codec --lossy data/images/kodim01.png "
+                                      "--qualities 75 --subsampling 420 --csv jpeg.csv"});
                 CLI::App* seq = sub.add_subcommand(
                     "seq", "Frame sequences: lossless, open- and closed-loop lossy; bits per "
                            "pixel, MP/s and the per-frame error (drift)");
@@ -103,9 +123,10 @@ Subcommand bench_command() {
                 set_examples(*seq, {"imgtool bench seq data/sequence --step 8"});
                 set_examples(sub, {"imgtool bench io data/images --json",
                                    "imgtool bench codec --lossless data/images",
+                                   "imgtool bench codec --lossy data/images",
                                    "imgtool bench seq data/sequence"});
-                return [io, io_args, io_out, codec, codec_args, codec_out, seq, seq_args,
-                        seq_out] {
+                return [io, io_args, io_out, codec, codec_args, codec_out, lossy, lossy_args, seq,
+                        seq_args, seq_out] {
                     steady_malloc();
                     if (seq->parsed()) {
                         seq_args->timing.runs = seq_out->runs;
@@ -118,6 +139,13 @@ Subcommand bench_command() {
                         auto report = bench::run_io_bench(*io_args);
                         if (!report) return cli::report(report.error());
                         return emit(*report, *io_out);
+                    }
+                    if (codec->parsed() && *lossy) {
+                        lossy_args->inputs = codec_args->inputs;
+                        lossy_args->timing.runs = codec_out->runs;
+                        auto report = bench::run_lossy_codec_bench(*lossy_args);
+                        if (!report) return cli::report(report.error());
+                        return emit(*report, *codec_out);
                     }
                     if (codec->parsed()) {
                         codec_args->timing.runs = codec_out->runs;

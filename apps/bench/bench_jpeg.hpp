@@ -1,0 +1,25 @@
+// `imgtool bench codec --lossy`: the project's JPEG codec against libjpeg-turbo in the same
+// process, per image, quality and subsampling: bits per pixel, PSNR (RGB and BT.601 luma), SSIM,
+// encode and decode megapixels per second (single thread, median of >= 5 runs after warm-ups),
+// the same for optimized Huffman tables (ours vs libjpeg's optimize_coding), the Bjøntegaard
+// delta rate of ours against libjpeg-turbo -optimize, and an SVG rate-distortion plot.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "apps/bench/harness.hpp"
+
+namespace imgtool::bench {
+
+struct LossyBenchOptions {
+    std::vector<std::string> inputs;
+    std::vector<int> qualities = {25, 50, 75, 90, 95};
+    std::vector<std::string> subsamplings = {"420", "444"};
+    std::string plot;  // SVG file for the rate-distortion plot ("" = none)
+    TimingOptions timing;
+};
+
+Result<Report> run_lossy_codec_bench(const LossyBenchOptions& options);
+
+}  // namespace imgtool::bench

@@ -1,0 +1,28 @@
+// libjpeg-turbo as the reference of `bench codec --lossy`, in the same process: the TurboJPEG
+// API for baseline encoding (standard Huffman tables, accurate integer DCT: the same transform
+// as the project's encoder) and decoding (accurate IDCT, fancy upsampling), and the libjpeg API
+// of the same library for encoding with optimized Huffman tables (`optimize_coding`, what
+// `cjpeg -optimize` does; TurboJPEG 2.1 has no flag for it). Handles are reused across calls.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "color/image.hpp"
+
+namespace imgtool::bench {
+
+// Compiled with libjpeg-turbo (otherwise the bench runs without a reference).
+bool turbojpeg_available();
+
+// 8-bit grey or RGB images. subsampling: 444, 422 or 420. nullopt on failure.
+std::optional<std::vector<std::uint8_t>> turbojpeg_encode(ConstImageView image, int quality,
+                                                         int subsampling);
+std::optional<std::vector<std::uint8_t>> libjpeg_encode_optimized(ConstImageView image,
+                                                                 int quality, int subsampling);
+// Decodes into `out` (width·height·channels bytes, resized as needed).
+bool turbojpeg_decode(const std::vector<std::uint8_t>& jpeg, int channels,
+                      std::vector<std::uint8_t>& out);
+
+}  // namespace imgtool::bench
