@@ -9,6 +9,7 @@ add_library(imgtool_codec STATIC
   container.cpp
   sequence.cpp
   dct.cpp
+  dct_avx2.cpp
   jpeg_tables.cpp
   jpeg_huffman.cpp
   jpeg_color.cpp

@@ -205,9 +205,65 @@ inline void idct_islow_impl(const std::int16_t* coef, const std::uint16_t* quant
 
 }  // namespace
 
-void fdct_islow(std::int32_t data[64]) {
+namespace detail {
+void idct_islow_u8_avx2(const std::int16_t* coef, const std::uint16_t* quant, std::uint8_t* out,
+                        std::ptrdiff_t stride);
+void fdct_islow_avx2(std::int32_t* data);
+}  // namespace detail
+
+bool dct_has_avx2() {
+    static const bool avx2 = __builtin_cpu_supports("avx2");
+    return avx2;
+}
+
+void fdct_islow_scalar(std::int32_t data[64]) {
     for (int r = 0; r < 8; ++r) fdct_pass<false>(data + r * 8, 1);
     for (int c = 0; c < 8; ++c) fdct_pass<true>(data + c, 8);
+}
+
+QuantDivisors::QuantDivisors(const std::uint16_t quant[64]) {
+    for (int i = 0; i < 64; ++i) {
+        const std::uint32_t d = std::uint32_t(quant[i]) * 8;
+        half[i] = d / 2;
+        recip[i] = static_cast<std::uint32_t>(((std::uint64_t{1} << 32) + d - 1) / d);
+    }
+}
+
+namespace detail {
+void fdct_quantize_avx2(const std::uint8_t* src, std::ptrdiff_t stride, const QuantDivisors& q,
+                        std::int16_t* out);
+}  // namespace detail
+
+void fdct_quantize_scalar(const std::uint8_t* src, std::ptrdiff_t stride, const QuantDivisors& q,
+                          std::int16_t out[64]) {
+    std::int32_t data[64];
+    for (int y = 0; y < 8; ++y) {
+        for (int x = 0; x < 8; ++x) data[y * 8 + x] = src[y * stride + x] - 128;
+    }
+    fdct_islow_scalar(data);
+    for (int i = 0; i < 64; ++i) {
+        const std::int32_t v = data[i];
+        const std::uint32_t a = static_cast<std::uint32_t>(v < 0 ? -v : v) + q.half[i];
+        const auto r = static_cast<std::int32_t>((std::uint64_t{a} * q.recip[i]) >> 32);
+        out[i] = static_cast<std::int16_t>(v < 0 ? -r : r);
+    }
+}
+
+void fdct_quantize(const std::uint8_t* src, std::ptrdiff_t stride, const QuantDivisors& q,
+                   std::int16_t out[64]) {
+    if (dct_has_avx2()) {
+        detail::fdct_quantize_avx2(src, stride, q, out);
+    } else {
+        fdct_quantize_scalar(src, stride, q, out);
+    }
+}
+
+void fdct_islow(std::int32_t data[64]) {
+    if (dct_has_avx2()) {
+        detail::fdct_islow_avx2(data);
+    } else {
+        fdct_islow_scalar(data);
+    }
 }
 
 void idct_islow(const std::int16_t coef[64], const std::uint16_t quant[64], std::int32_t out[64]) {
@@ -218,6 +274,15 @@ void idct_islow(const std::int16_t coef[64], const std::uint16_t quant[64], std:
 
 void idct_islow_u8(const std::int16_t coef[64], const std::uint16_t quant[64], std::uint8_t* out,
                    std::ptrdiff_t stride) {
+    if (dct_has_avx2()) {
+        detail::idct_islow_u8_avx2(coef, quant, out, stride);
+    } else {
+        idct_islow_u8_scalar(coef, quant, out, stride);
+    }
+}
+
+void idct_islow_u8_scalar(const std::int16_t coef[64], const std::uint16_t quant[64],
+                          std::uint8_t* out, std::ptrdiff_t stride) {
     idct_islow_impl(coef, quant, [out, stride](int r, int c, Wide v) {
         out[r * stride + c] = static_cast<std::uint8_t>(std::clamp<Wide>(v + 128, 0, 255));
     });

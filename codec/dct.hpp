@@ -26,6 +26,14 @@ void idct_float(const float in[64], float out[64]);
 // up by 8 (as libjpeg's jpeg_fdct_islow; quantize with divisor 8·Q).
 void fdct_islow(std::int32_t data[64]);
 
+// The scalar paths of the two functions above and below; fdct_islow and idct_islow_u8 use AVX2
+// versions (dct_avx2.cpp) when the CPU has AVX2 (__builtin_cpu_supports), with equal results
+// for valid data (dequantized coefficients below 2^13 in magnitude; the tests compare them).
+bool dct_has_avx2();
+void fdct_islow_scalar(std::int32_t data[64]);
+void idct_islow_u8_scalar(const std::int16_t coef[64], const std::uint16_t quant[64],
+                          std::uint8_t* out, std::ptrdiff_t stride);
+
 // Inverse: out[i] = round(f) of the dequantized block coef[i]·quant[i], no level shift, no
 // clamping (the IEEE 1180 form).
 void idct_islow(const std::int16_t coef[64], const std::uint16_t quant[64], std::int32_t out[64]);
@@ -34,5 +42,21 @@ void idct_islow(const std::int16_t coef[64], const std::uint16_t quant[64], std:
 // goes to out + r·stride.
 void idct_islow_u8(const std::int16_t coef[64], const std::uint16_t quant[64], std::uint8_t* out,
                    std::ptrdiff_t stride);
+
+// Quantization divisors for fdct_quantize: d = 8·Q (the FDCT output is 8× the coefficient),
+// |q| = (|v| + d/2) / d computed as ((|v| + d/2) · m) >> 32 with m = ceil(2^32 / d), which is
+// exact for |v| + d/2 < 2^32 / d (always so for 8-bit samples). Natural order.
+struct QuantDivisors {
+    std::uint32_t half[64];
+    std::uint32_t recip[64];
+    explicit QuantDivisors(const std::uint16_t quant[64]);
+};
+
+// Encoder block stage: level shift of the 8×8 samples at src (row stride `stride`), fdct_islow,
+// quantization with rounding to nearest (libjpeg jcdctmgr.c); coefficients in natural order.
+void fdct_quantize(const std::uint8_t* src, std::ptrdiff_t stride, const QuantDivisors& q,
+                   std::int16_t out[64]);
+void fdct_quantize_scalar(const std::uint8_t* src, std::ptrdiff_t stride, const QuantDivisors& q,
+                          std::int16_t out[64]);
 
 }  // namespace imgtool::codec::jpeg

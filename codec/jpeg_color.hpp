@@ -19,6 +19,14 @@ void rgb_to_ycbcr_row(const std::uint8_t* rgb, int width, std::uint8_t* y, std::
 void ycbcr_to_rgb_row(const std::uint8_t* y, const std::uint8_t* cb, const std::uint8_t* cr,
                       int width, std::uint8_t* rgb);
 
+// The same without SIMD: the table form of libjpeg's jdcolor.c resp. plain loops compiled for
+// baseline x86-64 (the two functions above use AVX2 builds of their loops when the CPU has it;
+// the tests compare both).
+void rgb_to_ycbcr_row_scalar(const std::uint8_t* rgb, int width, std::uint8_t* y,
+                             std::uint8_t* cb, std::uint8_t* cr);
+void ycbcr_to_rgb_row_scalar(const std::uint8_t* y, const std::uint8_t* cb,
+                             const std::uint8_t* cr, int width, std::uint8_t* rgb);
+
 // Box downsampling by 2 horizontally (h2v1) or 2×2 (h2v2): the mean of the source samples with
 // libjpeg's alternating rounding bias (0,1 resp. 1,2), so that no direction is favoured.
 // `out_width` outputs; the source rows must hold 2·out_width samples.

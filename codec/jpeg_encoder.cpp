@@ -23,6 +23,7 @@ struct Component {
     int bw = 0, bh = 0;                // blocks per row / column (whole MCUs)
     std::vector<std::uint8_t> plane;   // bw·8 × bh·8 samples
     std::vector<std::int16_t> coef;    // quantized coefficients, 64 per block in zigzag order
+    std::vector<std::uint64_t> nonzero;  // per block: bit k set when coefficient k is nonzero
 };
 
 struct Writer {
@@ -96,26 +97,26 @@ void make_planes(ConstImageView img, std::vector<Component>& comps, int hmax, in
     }
 }
 
-// Accurate integer FDCT and quantization with rounding to nearest (libjpeg jcdctmgr.c: the
-// FDCT output is 8× the coefficient, so the divisor is 8·Q).
+// Accurate integer FDCT and quantization (codec/dct.hpp fdct_quantize), reordered to zigzag;
+// also records per block the mask of nonzero coefficients (bit k = zigzag position k).
 void transform(Component& k, const std::array<std::uint16_t, 64>& quant) {
     const int cw = k.bw * 8;
-    k.coef.assign(std::size_t(k.bw) * k.bh * 64, 0);
-    std::int32_t data[64];
+    const std::size_t blocks = std::size_t(k.bw) * k.bh;
+    k.coef.resize(blocks * 64);
+    k.nonzero.resize(blocks);
+    const QuantDivisors divisors(quant.data());
+    alignas(32) std::int16_t natural[64];
     for (int by = 0; by < k.bh; ++by) {
         for (int bx = 0; bx < k.bw; ++bx) {
-            const std::uint8_t* src = &k.plane[std::size_t(by * 8) * cw + bx * 8];
-            for (int y = 0; y < 8; ++y) {
-                for (int x = 0; x < 8; ++x) data[y * 8 + x] = src[y * cw + x] - 128;
-            }
-            fdct_islow(data);
-            std::int16_t* out = &k.coef[(std::size_t(by) * k.bw + bx) * 64];
+            fdct_quantize(&k.plane[std::size_t(by * 8) * cw + bx * 8], cw, divisors, natural);
+            const std::size_t b = std::size_t(by) * k.bw + bx;
+            std::int16_t* out = &k.coef[b * 64];
+            std::uint64_t mask = 0;
             for (int i = 0; i < 64; ++i) {
-                const int n = kZigzag[i];
-                const std::int32_t q8 = quant[n] * 8;
-                const std::int32_t v = data[n];
-                out[i] = static_cast<std::int16_t>(v < 0 ? -((q8 / 2 - v) / q8) : (v + q8 / 2) / q8);
+                out[i] = natural[kZigzag[i]];
+                mask |= std::uint64_t(out[i] != 0) << i;
             }
+            k.nonzero[b] = mask;
         }
     }
 }
@@ -142,35 +143,34 @@ void count_block(const std::int16_t* zz, int& pred, Counts& c) {
 }
 
 // F.1.2.1 (DC difference: SSSS code then SSSS bits, negative values as v - 1) and F.1.2.2
-// (AC: RRRRSSSS codes, ZRL for 16 zeros, EOB after the last nonzero coefficient).
-void write_block(const std::int16_t* zz, int& pred, const HuffmanEncodeTable& dc,
-                 const HuffmanEncodeTable& ac, BitWriter& w) {
+// (AC: RRRRSSSS codes, ZRL for 16 zeros, EOB after the last nonzero coefficient). The nonzero
+// mask lets the loop jump from one nonzero coefficient to the next.
+void write_block(const std::int16_t* zz, std::uint64_t nonzero, int& pred,
+                 const HuffmanEncodeTable& dc, const HuffmanEncodeTable& ac, BitWriter& w) {
     const int diff = zz[0] - pred;
     pred = zz[0];
     int s = magnitude_bits(diff);
     w.put((std::uint64_t{dc.code[s]} << s) | (std::uint32_t(diff < 0 ? diff - 1 : diff) & ((1u << s) - 1)),
           dc.length[s] + s);
-    int last = 63;
-    while (last > 0 && zz[last] == 0) --last;
-    int run = 0;
-    for (int k = 1; k <= last; ++k) {
-        const int v = zz[k];
-        if (v == 0) {
-            ++run;
-            continue;
-        }
+    std::uint64_t m = nonzero & ~std::uint64_t{1};
+    int prev = 0;
+    while (m != 0) {
+        const int k = __builtin_ctzll(m);
+        m &= m - 1;
+        int run = k - prev - 1;
+        prev = k;
         for (; run >= 16; run -= 16) w.put(ac.code[0xF0], ac.length[0xF0]);
+        const int v = zz[k];
         s = magnitude_bits(v);
         const int sym = (run << 4) | s;
         w.put((std::uint64_t{ac.code[sym]} << s) | (std::uint32_t(v < 0 ? v - 1 : v) & ((1u << s) - 1)),
               ac.length[sym] + s);
-        run = 0;
     }
-    if (last < 63) w.put(ac.code[0], ac.length[0]);
+    if (prev < 63) w.put(ac.code[0], ac.length[0]);
 }
 
 // Visits the blocks of an interleaved scan (or the single component's blocks) in MCU order,
-// calling block(component index, block) and, every `restart` MCUs, interval_end().
+// calling block(component index, block index) and, every `restart` MCUs, interval_end().
 template <class Block, class IntervalEnd>
 void for_each_mcu(const std::vector<Component>& comps, int mcux, int mcuy, int restart,
                   Block block, IntervalEnd interval_end) {
@@ -183,7 +183,7 @@ void for_each_mcu(const std::vector<Component>& comps, int mcux, int mcuy, int r
             for (int v = 0; v < k.v; ++v) {
                 for (int h = 0; h < k.h; ++h) {
                     const std::size_t b = std::size_t(my * k.v + v) * k.bw + mx * k.h + h;
-                    block(c, &k.coef[b * 64]);
+                    block(c, b);
                 }
             }
         }
@@ -244,7 +244,9 @@ Result<std::vector<std::uint8_t>> encode_jpeg(ConstImageView image, const JpegEn
         int pred[3] = {0, 0, 0};
         for_each_mcu(
             comps, mcux, mcuy, o.restart_interval,
-            [&](std::size_t c, const std::int16_t* b) { count_block(b, pred[c], counts[comps[c].tq]); },
+            [&](std::size_t c, std::size_t b) {
+                count_block(&comps[c].coef[b * 64], pred[c], counts[comps[c].tq]);
+            },
             [&] { pred[0] = pred[1] = pred[2] = 0; });
         for (std::size_t t = 0; t < (color ? 2u : 1u); ++t) {
             dc_t[t] = optimal_table(counts[t].dc);
@@ -305,9 +307,9 @@ Result<std::vector<std::uint8_t>> encode_jpeg(ConstImageView image, const JpegEn
     int rst = 0;
     for_each_mcu(
         comps, mcux, mcuy, o.restart_interval,
-        [&](std::size_t c, const std::int16_t* b) {
-            const int t = comps[c].tq;
-            write_block(b, pred[c], dc_e[t], ac_e[t], bits);
+        [&](std::size_t c, std::size_t b) {
+            const Component& k = comps[c];
+            write_block(&k.coef[b * 64], k.nonzero[b], pred[c], dc_e[k.tq], ac_e[k.tq], bits);
         },
         [&] {
             flush_stuffed(bits, w.out);

@@ -88,9 +88,18 @@ Result<HuffmanDecodeTable> HuffmanDecodeTable::build(const HuffmanTable& table) 
         for (int i = 0; i < n; ++i, ++k, ++code) {
             if (l <= kLookBits) {
                 const int shift = kLookBits - l;
+                const int rs = table.values[k], run = rs >> 4, size = rs & 15;
                 for (int j = 0; j < (1 << shift); ++j) {
-                    d.look_[(code << shift) | j] =
-                        static_cast<std::uint16_t>(l << 8 | table.values[k]);
+                    const int idx = (code << shift) | j;
+                    d.look_[idx] = static_cast<std::uint16_t>(l << 8 | rs);
+                    if (size == 0 && run == 0) {
+                        d.ac_fast_[idx] = 0xFF00u | std::uint32_t(l);  // EOB
+                    } else if (size != 0 && l + size <= kLookBits) {
+                        const auto bits = std::uint32_t(j >> (shift - size));
+                        const int value = extend(bits, size);
+                        d.ac_fast_[idx] = std::uint32_t(std::uint16_t(value)) << 16 |
+                                          std::uint32_t(run) << 8 | std::uint32_t(l + size);
+                    }
                 }
             }
         }

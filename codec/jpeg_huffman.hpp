@@ -56,9 +56,16 @@ public:
         return decode_slow(r, bits16);
     }
 
+    // AC fast path (libjpeg-turbo's idea): for the next kLookBits bits, when a whole AC symbol
+    // and its magnitude bits fit in them, the entry holds the value (bits 16..31, signed), the
+    // zero run (bits 8..15; 0xFF for EOB) and the total bits to consume (0..7); 0 otherwise
+    // (longer codes, ZRL). Needs peek_fast-able bits (after BitReader::refill).
+    std::uint32_t ac_fast(std::uint32_t bits9) const { return ac_fast_[bits9]; }
+
 private:
     int decode_slow(BitReader& r, std::uint32_t bits16) const;
 
+    std::array<std::uint32_t, 1 << kLookBits> ac_fast_{};
     std::array<std::uint16_t, 1 << kLookBits> look_{};  // length << 8 | symbol; 0 = longer code
     std::array<std::int32_t, 18> maxcode_{};  // largest code of each length, -1 if none
     std::array<std::int32_t, 18> valoffset_{};  // values index = code + valoffset

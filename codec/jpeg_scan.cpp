@@ -107,6 +107,17 @@ private:
         const HuffmanDecodeTable& ac = *ac_[ci];
         for (int k = 1; k < 64;) {
             r.refill();
+            const std::uint32_t e = ac.ac_fast(r.peek_fast(HuffmanDecodeTable::kLookBits));
+            if (e != 0) [[likely]] {
+                r.skip_fast(int(e & 0xFF));
+                const int run = int(e >> 8) & 0xFF;
+                if (run == 0xFF) break;  // EOB
+                k += run;
+                if (k > 63) return false;
+                blk[kZigzag[k]] = static_cast<std::int16_t>(e >> 16);
+                ++k;
+                continue;
+            }
             const int rs = ac.decode(r);
             if (rs < 0) return false;
             const int run = rs >> 4, s = rs & 15;

@@ -192,3 +192,51 @@ TEST(DctTest, DecodingIdctLevelShiftsAndClamps) {
 
 }  // namespace
 }  // namespace imgtool::codec::jpeg
+
+namespace imgtool::codec::jpeg {
+namespace {
+
+// The dispatching fast paths (AVX2 when the CPU has it) against the scalar code, on random
+// blocks of the ranges valid 8-bit JPEG data produce.
+TEST(DctTest, FastPathsEqualScalarPaths) {
+    SCOPED_TRACE(dct_has_avx2() ? "AVX2 path" : "no AVX2 on this CPU: scalar path twice");
+    std::mt19937 gen(9);
+    for (int trial = 0; trial < 2000; ++trial) {
+        std::int16_t coef[64];
+        std::uint16_t q[64];
+        const int sparse = trial % 3;  // 0: dense, else mostly zeros
+        for (int i = 0; i < 64; ++i) {
+            q[i] = static_cast<std::uint16_t>(1 + gen() % (trial % 2 ? 255 : 16));
+            const int limit = 2047 / q[i];
+            coef[i] = static_cast<std::int16_t>(
+                (sparse && i > 0 && gen() % 4) ? 0 : int(gen() % (2 * limit + 1)) - limit);
+        }
+        std::uint8_t a[8 * 9], b[8 * 9];
+        idct_islow_u8(coef, q, a, 9);
+        idct_islow_u8_scalar(coef, q, b, 9);
+        for (int y = 0; y < 8; ++y) {
+            for (int x = 0; x < 8; ++x) ASSERT_EQ(a[y * 9 + x], b[y * 9 + x]) << trial;
+        }
+        std::uint8_t px[8 * 11];
+        for (auto& p : px) p = static_cast<std::uint8_t>(gen());
+        const QuantDivisors div(q);
+        std::int16_t fa[64], fb[64];
+        fdct_quantize(px, 11, div, fa);
+        fdct_quantize_scalar(px, 11, div, fb);
+        for (int i = 0; i < 64; ++i) ASSERT_EQ(fa[i], fb[i]) << trial;
+        // Quantization equals the rounding division of libjpeg.
+        std::int32_t data[64];
+        for (int y = 0; y < 8; ++y) {
+            for (int x = 0; x < 8; ++x) data[y * 8 + x] = px[y * 11 + x] - 128;
+        }
+        fdct_islow_scalar(data);
+        for (int i = 0; i < 64; ++i) {
+            const int d = q[i] * 8, v = data[i];
+            const int expect = v < 0 ? -((d / 2 - v) / d) : (v + d / 2) / d;
+            ASSERT_EQ(fb[i], expect);
+        }
+    }
+}
+
+}  // namespace
+}  // namespace imgtool::codec::jpeg

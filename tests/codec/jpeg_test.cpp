@@ -7,6 +7,7 @@
 #include <numeric>
 #include <random>
 
+#include "codec/jpeg_color.hpp"
 #include "codec/jpeg_decoder.hpp"
 #include "codec/jpeg_encoder.hpp"
 #include "codec/jpeg_huffman.hpp"
@@ -247,6 +248,49 @@ TEST(JpegDecoderTest, DamagedBytesNeverCrash) {
         }
     }
     EXPECT_GT(failures, 0);  // some damage must be detected
+}
+
+}  // namespace
+}  // namespace imgtool::codec
+
+namespace imgtool::codec {
+namespace {
+
+TEST(JpegColorTest, FastRowsEqualScalarRows) {
+    std::mt19937 gen(4);
+    for (int width : {1, 2, 3, 7, 31, 64, 1000, 2049}) {
+        std::vector<std::uint8_t> rgb(std::size_t(width) * 3), y(width), cb(width), cr(width),
+            y2(width), cb2(width), cr2(width), out(rgb.size()), out2(rgb.size());
+        for (auto& v : rgb) v = static_cast<std::uint8_t>(gen());
+        jpeg::rgb_to_ycbcr_row(rgb.data(), width, y.data(), cb.data(), cr.data());
+        jpeg::rgb_to_ycbcr_row_scalar(rgb.data(), width, y2.data(), cb2.data(), cr2.data());
+        EXPECT_EQ(y, y2);
+        EXPECT_EQ(cb, cb2);
+        EXPECT_EQ(cr, cr2);
+        for (auto* p : {&y, &cb, &cr}) {
+            for (auto& v : *p) v = static_cast<std::uint8_t>(gen());
+        }
+        jpeg::ycbcr_to_rgb_row(y.data(), cb.data(), cr.data(), width, out.data());
+        jpeg::ycbcr_to_rgb_row_scalar(y.data(), cb.data(), cr.data(), width, out2.data());
+        EXPECT_EQ(out, out2) << width;
+    }
+}
+
+// The h2v2 triangle filter against its definition: weights 9, 3, 3, 1 (/16) of the nearest
+// input samples, libjpeg's biases 8 and 7, edge columns repeated.
+TEST(JpegColorTest, FancyUpsamplingFollowsTheTriangleFilter) {
+    std::mt19937 gen(8);
+    for (int width : {2, 3, 5, 40, 1025, 1500}) {
+        std::vector<std::uint8_t> near(width + 1), far(width + 1), out(2 * width);
+        for (auto& v : near) v = static_cast<std::uint8_t>(gen());
+        for (auto& v : far) v = static_cast<std::uint8_t>(gen());
+        jpeg::upsample_h2v2_fancy(near.data(), far.data(), width, out.data());
+        auto sum = [&](int i) { return 3 * near[std::clamp(i, 0, width - 1)] + far[std::clamp(i, 0, width - 1)]; };
+        for (int i = 0; i < width; ++i) {
+            ASSERT_EQ(out[2 * i], (3 * sum(i) + sum(i - 1) + 8) >> 4) << width << " " << i;
+            ASSERT_EQ(out[2 * i + 1], (3 * sum(i) + sum(i + 1) + 7) >> 4) << width << " " << i;
+        }
+    }
 }
 
 }  // namespace
