@@ -16,6 +16,7 @@ codec::JpegEncodeOptions JpegCliOptions::encode_options() const {
                     : subsampling == "422" ? codec::JpegSubsampling::s422
                                            : codec::JpegSubsampling::s420;
     o.optimize = optimize;
+    o.rdo = rdo;
     o.restart_interval = restart;
     return o;
 }
@@ -34,13 +35,15 @@ void add_jpeg_encode_options(CLI::App& sub, JpegCliOptions& opts) {
         ->check(CLI::IsMember({"444", "422", "420"}))
         ->capture_default_str();
     sub.add_flag("--optimize", opts.optimize, "JPEG: Huffman tables fitted to the image (2 passes)");
+    sub.add_flag("--rdo", opts.rdo,
+                 "JPEG: rate-distortion optimized (trellis) quantization, with fitted tables");
     sub.add_option("--restart", opts.restart, "JPEG: a restart marker every N MCUs (0 = none)")
         ->check(CLI::Range(0, 65535))
         ->capture_default_str();
 }
 
 bool jpeg_encode_options_given(const CLI::App& sub) {
-    for (const char* name : {"--quality", "--subsampling", "--optimize", "--restart"}) {
+    for (const char* name : {"--quality", "--subsampling", "--optimize", "--rdo", "--restart"}) {
         if (sub.count(name) > 0) return true;
     }
     return false;

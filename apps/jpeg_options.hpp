@@ -16,6 +16,7 @@ struct JpegCliOptions {
     int quality = 75;
     std::string subsampling = "420";
     bool optimize = false;
+    bool rdo = false;
     int restart = 0;
     std::string upsampling = "fancy";
 
@@ -23,7 +24,7 @@ struct JpegCliOptions {
     codec::JpegDecodeOptions decode_options() const;
 };
 
-// --quality, --subsampling, --optimize, --restart.
+// --quality, --subsampling, --optimize, --rdo, --restart.
 void add_jpeg_encode_options(CLI::App& sub, JpegCliOptions& opts);
 // True when any of them was given on the command line.
 bool jpeg_encode_options_given(const CLI::App& sub);

@@ -13,6 +13,7 @@ add_library(imgtool_codec STATIC
   jpeg_tables.cpp
   jpeg_huffman.cpp
   jpeg_color.cpp
+  jpeg_trellis.cpp
   jpeg_encoder.cpp
   jpeg_scan.cpp
   jpeg_decoder.cpp

@@ -11,6 +11,7 @@
 #include "codec/jpeg_color.hpp"
 #include "codec/jpeg_huffman.hpp"
 #include "codec/jpeg_tables.hpp"
+#include "codec/jpeg_trellis.hpp"
 
 namespace imgtool::codec {
 
@@ -121,9 +122,33 @@ void transform(Component& k, const std::array<std::uint16_t, 64>& quant) {
     }
 }
 
+constexpr int kTrellisRounds = 1;
+
 struct Counts {
     std::array<std::uint64_t, 256> dc{}, ac{};
 };
+
+// Re-quantizes every block by trellis_quantize with rates from `params` (per table).
+void trellis_component(Component& k, const std::array<std::uint16_t, 64>& quant,
+                       const TrellisParams& params) {
+    const int cw = k.bw * 8;
+    alignas(32) std::int32_t data[64];
+    for (int by = 0; by < k.bh; ++by) {
+        for (int bx = 0; bx < k.bw; ++bx) {
+            const std::uint8_t* src = &k.plane[std::size_t(by * 8) * cw + bx * 8];
+            for (int y = 0; y < 8; ++y) {
+                for (int x = 0; x < 8; ++x) data[y * 8 + x] = src[y * cw + x] - 128;
+            }
+            fdct_islow(data);
+            const std::size_t b = std::size_t(by) * k.bw + bx;
+            std::int16_t* out = &k.coef[b * 64];
+            trellis_quantize(data, quant.data(), params, out);
+            std::uint64_t mask = 0;
+            for (int i = 0; i < 64; ++i) mask |= std::uint64_t(out[i] != 0) << i;
+            k.nonzero[b] = mask;
+        }
+    }
+}
 
 void count_block(const std::int16_t* zz, int& pred, Counts& c) {
     const int diff = zz[0] - pred;
@@ -211,6 +236,9 @@ Result<std::vector<std::uint8_t>> encode_jpeg(ConstImageView image, const JpegEn
     if (o.quality < 1 || o.quality > 100) {
         return make_error(ErrorKind::invalid_argument, "jpeg: quality must be 1..100");
     }
+    if (o.rdo && !(o.rdo_alpha >= 0 && o.rdo_alpha < 100)) {
+        return make_error(ErrorKind::invalid_argument, "jpeg: rdo_alpha must be in [0, 100)");
+    }
     if (o.restart_interval < 0 || o.restart_interval > 65535) {
         return make_error(ErrorKind::invalid_argument, "jpeg: restart interval must be 0..65535");
     }
@@ -232,14 +260,12 @@ Result<std::vector<std::uint8_t>> encode_jpeg(ConstImageView image, const JpegEn
     const std::array<std::uint16_t, 64> quant[2] = {scaled_quant_table(kLumaQuant, o.quality),
                                                     scaled_quant_table(kChromaQuant, o.quality)};
     make_planes(image, comps, hmax, vmax);
-    for (Component& k : comps) {
-        transform(k, quant[k.tq]);
-        k.plane = {};
-    }
+    for (Component& k : comps) transform(k, quant[k.tq]);
 
-    // Huffman tables: Annex K.3, or fitted to this image's symbols (first pass).
+    const std::size_t ntables = color ? 2 : 1;
     HuffmanTable dc_t[2], ac_t[2];
-    if (o.optimize) {
+    // Optimized tables: fitted to this image's symbols (a counting pass).
+    auto fit_tables = [&] {
         Counts counts[2];
         int pred[3] = {0, 0, 0};
         for_each_mcu(
@@ -248,10 +274,34 @@ Result<std::vector<std::uint8_t>> encode_jpeg(ConstImageView image, const JpegEn
                 count_block(&comps[c].coef[b * 64], pred[c], counts[comps[c].tq]);
             },
             [&] { pred[0] = pred[1] = pred[2] = 0; });
-        for (std::size_t t = 0; t < (color ? 2u : 1u); ++t) {
+        for (std::size_t t = 0; t < ntables; ++t) {
             dc_t[t] = optimal_table(counts[t].dc);
             ac_t[t] = optimal_table(counts[t].ac);
         }
+    };
+    if (o.rdo) {
+        // Rates from the tables of the plainly rounded coefficients, then trellis; a second
+        // round takes its rates from the tables of the first round's result.
+        for (int round = 0; round < kTrellisRounds; ++round) {
+            fit_tables();
+            TrellisParams params[2];
+            for (std::size_t t = 0; t < ntables; ++t) {
+                auto e = make_encode_table(ac_t[t]);
+                if (!e) return e.error();
+                params[t].ac_length = e->length;
+                // One λ for the whole image in units of RGB squared error: a chroma sample of a
+                // subsampled plane covers hmax·vmax pixels, so its error counts that many times.
+                params[t].lambda = trellis_lambda(quant[0].data(), o.rdo_alpha) /
+                                   (t == 0 ? 1.0 : double(hmax * vmax));
+            }
+            for (Component& k : comps) trellis_component(k, quant[k.tq], params[k.tq]);
+        }
+    }
+    for (Component& k : comps) k.plane = {};
+
+    // Huffman tables: Annex K.3, or fitted to this image's symbols.
+    if (o.optimize || o.rdo) {
+        fit_tables();
     } else {
         dc_t[0] = HuffmanTable::from_spec(standard_dc_luma());
         ac_t[0] = HuffmanTable::from_spec(standard_ac_luma());
@@ -259,7 +309,7 @@ Result<std::vector<std::uint8_t>> encode_jpeg(ConstImageView image, const JpegEn
         ac_t[1] = HuffmanTable::from_spec(standard_ac_chroma());
     }
     HuffmanEncodeTable dc_e[2], ac_e[2];
-    for (std::size_t t = 0; t < (color ? 2u : 1u); ++t) {
+    for (std::size_t t = 0; t < ntables; ++t) {
         auto d = make_encode_table(dc_t[t]);
         auto a = make_encode_table(ac_t[t]);
         if (!d || !a) return make_error(ErrorKind::invalid_argument, "jpeg: bad Huffman table");

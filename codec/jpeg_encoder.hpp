@@ -1,7 +1,8 @@
 // JFIF baseline JPEG encoder (ITU-T T.81 Annex F.1, sequential DCT, Huffman, 8-bit): RGB or grey
 // uint8 input, JFIF YCbCr (codec/jpeg_color.hpp), 4:4:4 / 4:2:2 / 4:2:0, edge replication to
 // whole MCUs, the accurate integer FDCT (codec/dct.hpp), Annex K quantization tables scaled by
-// the IJG quality, standard (Annex K.3) or optimized Huffman tables, restart intervals.
+// the IJG quality, standard (Annex K.3) or optimized Huffman tables, restart intervals, and a
+// rate-distortion optimized mode (trellis quantization, codec/jpeg_trellis.hpp).
 #pragma once
 
 #include <cstdint>
@@ -20,6 +21,10 @@ struct JpegEncodeOptions {
     JpegSubsampling subsampling = JpegSubsampling::s420;  // ignored for grey input
     bool optimize = false;                 // two passes: Huffman tables fitted to the image
     int restart_interval = 0;              // MCUs per restart interval, 0 = none (max 65535)
+    bool rdo = false;                      // trellis quantization of the AC coefficients (with
+                                           // optimized tables)
+    double rdo_alpha = 0.05;               // its λ = rdo_alpha · (mean AC luma step)²,
+                                           // divided by hmax·vmax for chroma (tuned on Kodak)
 };
 
 // Encodes a uint8 image of 1 (grey) or 3 (RGB) channels (other layouts: invalid-argument).

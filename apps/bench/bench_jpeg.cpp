@@ -213,10 +213,30 @@ Result<Report> run_lossy_codec_bench(const LossyBenchOptions& options) {
                     curves["libjpeg -optimize"].push_back({lq->bpp, lq->psnr_rgb});
                 }
                 report.add(std::move(r));
+
+                // Rate-distortion optimized quantization (trellis), against libjpeg -optimize.
+                o.rdo = true;
+                auto rbytes = codec::encode_jpeg(v, o);
+                if (!rbytes) return rbytes.error();
+                auto rdec = codec::decode_jpeg(*rbytes);
+                if (!rdec) return rdec.error();
+                auto rq = measure(v, rdec->view(), rbytes->size());
+                if (!rq) return rq.error();
+                const Timing renc = time_operation([&] { (void)codec::encode_jpeg(v, o); }, options.timing);
+                sums[key]["imgtool --rdo"].add(*rq, mp, renc.median_s, 0);
+                curves["imgtool --rdo"].push_back({rq->bpp, rq->psnr_rgb});
+                Record rr;
+                rr.area = "codec-lossy";
+                rr.input = file;
+                rr.operation = "encode";
+                rr.variant = variant + " rdo";
+                rr.measured = mps("imgtool", mp, renc);
+                rr.extra = quality_json(*rq, "");
+                report.add(std::move(rr));
             }
             // Bjøntegaard delta rate of our curves against libjpeg-turbo -optimize.
             if (curves.count("libjpeg -optimize")) {
-                for (const char* test : {"imgtool --optimize", "imgtool"}) {
+                for (const char* test : {"imgtool --rdo", "imgtool --optimize", "imgtool"}) {
                     if (auto d = bd_rate_percent(curves["libjpeg -optimize"], curves[test])) {
                         bd[sub][test].push_back(*d);
                         Record r;
@@ -282,7 +302,8 @@ Result<Report> run_lossy_codec_bench(const LossyBenchOptions& options) {
     if (!options.plot.empty() && !options.subsamplings.empty()) {
         const std::string sub = options.subsamplings.front();
         std::vector<RdCurve> plot;
-        for (const char* codec : {"turbojpeg", "libjpeg -optimize", "imgtool", "imgtool --optimize"}) {
+        for (const char* codec :
+             {"turbojpeg", "libjpeg -optimize", "imgtool", "imgtool --optimize", "imgtool --rdo"}) {
             RdCurve c;
             c.name = codec;
             for (const std::string& key : order) {

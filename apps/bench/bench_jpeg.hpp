@@ -1,8 +1,9 @@
 // `imgtool bench codec --lossy`: the project's JPEG codec against libjpeg-turbo in the same
 // process, per image, quality and subsampling: bits per pixel, PSNR (RGB and BT.601 luma), SSIM,
 // encode and decode megapixels per second (single thread, median of >= 5 runs after warm-ups),
-// the same for optimized Huffman tables (ours vs libjpeg's optimize_coding), the Bjøntegaard
-// delta rate of ours against libjpeg-turbo -optimize, and an SVG rate-distortion plot.
+// the same for optimized Huffman tables (ours vs libjpeg's optimize_coding) and the trellis
+// mode (--rdo), the Bjøntegaard delta rate of each of ours against libjpeg-turbo -optimize, and
+// an SVG rate-distortion plot.
 #pragma once
 
 #include <string>

@@ -133,12 +133,13 @@ TEST(JpegInteropTest, OurFilesDecodeWithTurboJpegAndOpenImageIo) {
     for (Image& s : synthetic()) images.push_back(std::move(s));
     for (const Image& img : images) {
         for (auto sub : {JpegSubsampling::s444, JpegSubsampling::s422, JpegSubsampling::s420}) {
-            for (bool optimize : {false, true}) {
-                SCOPED_TRACE(shape(img) + " sub " + std::to_string(int(sub)) + " opt " + std::to_string(optimize));
+            for (int mode : {0, 1, 2}) {  // standard tables, optimized + restarts, rdo
+                SCOPED_TRACE(shape(img) + " sub " + std::to_string(int(sub)) + " mode " + std::to_string(mode));
                 JpegEncodeOptions o;
                 o.subsampling = sub;
-                o.optimize = optimize;
-                o.restart_interval = optimize ? 5 : 0;
+                o.optimize = mode == 1;
+                o.rdo = mode == 2;
+                o.restart_interval = mode == 1 ? 5 : 0;
                 auto bytes = encode_jpeg(img.view(), o);
                 ASSERT_TRUE(bytes.ok());
                 auto ours = decode_jpeg(*bytes);

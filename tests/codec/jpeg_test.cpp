@@ -295,3 +295,75 @@ TEST(JpegColorTest, FancyUpsamplingFollowsTheTriangleFilter) {
 
 }  // namespace
 }  // namespace imgtool::codec
+
+#include "codec/dct.hpp"
+#include "codec/jpeg_trellis.hpp"
+
+namespace imgtool::codec {
+namespace {
+
+// With λ = 0 the trellis minimises the squared error alone: every coefficient rounded to
+// nearest, exactly what plain quantization gives.
+TEST(JpegTrellisTest, ZeroLambdaIsPlainRounding) {
+    std::mt19937 gen(12);
+    jpeg::TrellisParams p;
+    p.ac_length.fill(8);
+    p.lambda = 0;
+    for (int trial = 0; trial < 300; ++trial) {
+        std::uint8_t px[64];
+        for (auto& v : px) v = static_cast<std::uint8_t>(gen() % 256);
+        std::uint16_t q[64];
+        for (auto& v : q) v = static_cast<std::uint16_t>(1 + gen() % 60);
+        std::int16_t plain[64];
+        jpeg::fdct_quantize_scalar(px, 8, jpeg::QuantDivisors(q), plain);
+        std::int32_t data[64];
+        for (int i = 0; i < 64; ++i) data[i] = px[i] - 128;
+        jpeg::fdct_islow_scalar(data);
+        std::int16_t zz[64];
+        jpeg::trellis_quantize(data, q, p, zz);
+        for (int k = 0; k < 64; ++k) ASSERT_EQ(zz[k], plain[jpeg::kZigzag[k]]) << trial << " " << k;
+    }
+}
+
+// A positive λ trades error for bits: coefficients only move towards zero, and a large λ
+// zeroes every AC coefficient.
+TEST(JpegTrellisTest, LambdaOnlyShrinksCoefficients) {
+    std::mt19937 gen(13);
+    jpeg::TrellisParams p;
+    p.ac_length.fill(6);
+    for (int trial = 0; trial < 200; ++trial) {
+        std::int32_t data[64];
+        for (auto& v : data) v = int(gen() % 2001) - 1000;
+        std::uint16_t q[64];
+        for (auto& v : q) v = 10;
+        std::int16_t a[64], b[64], c[64];
+        p.lambda = 0;
+        jpeg::trellis_quantize(data, q, p, a);
+        p.lambda = 200;
+        jpeg::trellis_quantize(data, q, p, b);
+        p.lambda = 1e12;
+        jpeg::trellis_quantize(data, q, p, c);
+        for (int k = 1; k < 64; ++k) {
+            ASSERT_LE(std::abs(b[k]), std::abs(a[k]));
+            ASSERT_TRUE(b[k] == 0 || (b[k] > 0) == (a[k] > 0));
+            ASSERT_EQ(c[k], 0);
+        }
+        ASSERT_EQ(a[0], b[0]);
+    }
+}
+
+TEST(JpegCodecTest, RdoGivesSmallerFilesThatDecode) {
+    const Image img = make_test_image(120, 80, 3, Pattern::noise);
+    JpegEncodeOptions o;
+    o.optimize = true;
+    const auto opt = encode(img, o);
+    o.rdo = true;
+    const auto rdo = encode(img, o);
+    EXPECT_LT(rdo.size(), opt.size());
+    const Image back = decode(rdo);
+    EXPECT_EQ(back.width(), 120);
+    EXPECT_EQ(encode(img, o), rdo);  // deterministic
+}
+
+}  // namespace
+}  // namespace imgtool::codec
