@@ -70,7 +70,8 @@ int run_encode_jpeg(const EncodeArgs& args, const Image& src) {
     if (Status st = write_file_atomic(args.output, *bytes); !st) return report(st.error());
     std::string desc = "jpeg q" + std::to_string(o.quality) +
                        (img->channels() == 1 ? " gray" : " " + args.jpeg.subsampling) +
-                       (o.optimize ? " optimized" : "") + (o.rdo ? " rdo" : "") +
+                       (o.progressive ? " progressive" : "") + (o.optimize ? " optimized" : "") +
+                       (o.rdo ? " rdo" : "") +
                        (o.restart_interval ? " restart " + std::to_string(o.restart_interval) : "");
     print_encode_summary(args, *img, bytes->size(), desc, seconds, args.json);
     return kExitOk;
@@ -78,8 +79,8 @@ int run_encode_jpeg(const EncodeArgs& args, const Image& src) {
 
 int run_encode(const EncodeArgs& args, bool jpeg_options_given) {
     if (args.codec != "jpeg" && jpeg_options_given) {
-        std::cerr << "imgtool: --quality, --subsampling, --optimize, --rdo and --restart need "
-                     "--codec jpeg\n";
+        std::cerr << "imgtool: --quality, --subsampling, --optimize, --progressive, --rdo and "
+                     "--restart need --codec jpeg\n";
         return kExitUsage;
     }
     auto img = read_image(args.input);
@@ -147,7 +148,8 @@ Subcommand encode_command() {
                                    "imgtool encode kodim01.png k1.jpg --codec jpeg --quality 85",
                                    "imgtool encode kodim01.png k1.jpg --codec jpeg --subsampling "
                                    "444 --optimize --restart 8",
-                                   "imgtool encode kodim01.png k1.jpg --codec jpeg --rdo"});
+                                   "imgtool encode kodim01.png k1.jpg --codec jpeg --rdo",
+                                   "imgtool encode kodim01.png k1.jpg --codec jpeg --progressive"});
                 CLI::App* app = &sub;
                 return [args, app] { return run_encode(*args, jpeg_encode_options_given(*app)); };
             }};

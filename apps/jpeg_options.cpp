@@ -17,6 +17,7 @@ codec::JpegEncodeOptions JpegCliOptions::encode_options() const {
                                            : codec::JpegSubsampling::s420;
     o.optimize = optimize;
     o.rdo = rdo;
+    o.progressive = progressive;
     o.restart_interval = restart;
     return o;
 }
@@ -35,6 +36,8 @@ void add_jpeg_encode_options(CLI::App& sub, JpegCliOptions& opts) {
         ->check(CLI::IsMember({"444", "422", "420"}))
         ->capture_default_str();
     sub.add_flag("--optimize", opts.optimize, "JPEG: Huffman tables fitted to the image (2 passes)");
+    sub.add_flag("--progressive", opts.progressive,
+                 "JPEG: progressive file (spectral selection scans, tables fitted per scan)");
     sub.add_flag("--rdo", opts.rdo,
                  "JPEG: rate-distortion optimized (trellis) quantization, with fitted tables");
     sub.add_option("--restart", opts.restart, "JPEG: a restart marker every N MCUs (0 = none)")
@@ -43,7 +46,7 @@ void add_jpeg_encode_options(CLI::App& sub, JpegCliOptions& opts) {
 }
 
 bool jpeg_encode_options_given(const CLI::App& sub) {
-    for (const char* name : {"--quality", "--subsampling", "--optimize", "--rdo", "--restart"}) {
+    for (const char* name : {"--quality", "--subsampling", "--optimize", "--progressive", "--rdo", "--restart"}) {
         if (sub.count(name) > 0) return true;
     }
     return false;

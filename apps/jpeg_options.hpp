@@ -17,6 +17,7 @@ struct JpegCliOptions {
     std::string subsampling = "420";
     bool optimize = false;
     bool rdo = false;
+    bool progressive = false;
     int restart = 0;
     std::string upsampling = "fancy";
 
@@ -24,7 +25,7 @@ struct JpegCliOptions {
     codec::JpegDecodeOptions decode_options() const;
 };
 
-// --quality, --subsampling, --optimize, --rdo, --restart.
+// --quality, --subsampling, --optimize, --progressive, --rdo, --restart.
 void add_jpeg_encode_options(CLI::App& sub, JpegCliOptions& opts);
 // True when any of them was given on the command line.
 bool jpeg_encode_options_given(const CLI::App& sub);

@@ -15,6 +15,7 @@ add_library(imgtool_codec STATIC
   jpeg_color.cpp
   jpeg_trellis.cpp
   jpeg_encoder.cpp
+  jpeg_progressive.cpp
   jpeg_scan.cpp
   jpeg_decoder.cpp
 )

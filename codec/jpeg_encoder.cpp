@@ -9,7 +9,9 @@
 #include "codec/bit_io.hpp"
 #include "codec/dct.hpp"
 #include "codec/jpeg_color.hpp"
+#include "codec/jpeg_encoder_parts.hpp"
 #include "codec/jpeg_huffman.hpp"
+#include "codec/jpeg_progressive.hpp"
 #include "codec/jpeg_tables.hpp"
 #include "codec/jpeg_trellis.hpp"
 
@@ -18,44 +20,6 @@ namespace imgtool::codec {
 using namespace jpeg;
 
 namespace {
-
-struct Component {
-    int id = 0, h = 1, v = 1, tq = 0;  // identifier, sampling factors, quantization table
-    int bw = 0, bh = 0;                // blocks per row / column (whole MCUs)
-    std::vector<std::uint8_t> plane;   // bw·8 × bh·8 samples
-    std::vector<std::int16_t> coef;    // quantized coefficients, 64 per block in zigzag order
-    std::vector<std::uint64_t> nonzero;  // per block: bit k set when coefficient k is nonzero
-};
-
-struct Writer {
-    std::vector<std::uint8_t> out;
-    void u8(int v) { out.push_back(static_cast<std::uint8_t>(v)); }
-    void u16(int v) {
-        u8(v >> 8);
-        u8(v & 0xFF);
-    }
-    void marker(int m) {
-        u8(0xFF);
-        u8(m);
-    }
-};
-
-// Pads the bit stream with 1 bits to a byte (T.81 §F.1.2.3) and appends it with a 0x00 stuffed
-// after every 0xFF byte (§B.1.1.5).
-void flush_stuffed(BitWriter& w, std::vector<std::uint8_t>& out) {
-    const int pad = static_cast<int>((8 - w.bit_count() % 8) % 8);
-    w.put((1u << pad) - 1, pad);
-    const std::vector<std::uint8_t> bytes = w.finish();
-    const std::uint8_t* p = bytes.data();
-    const std::uint8_t* end = p + bytes.size();
-    while (p < end) {
-        const auto* ff = static_cast<const std::uint8_t*>(std::memchr(p, 0xFF, std::size_t(end - p)));
-        const std::uint8_t* stop = ff ? ff + 1 : end;
-        out.insert(out.end(), p, stop);
-        if (ff) out.push_back(0);
-        p = stop;
-    }
-}
 
 // Replicates the image to whole MCUs and converts it to the component planes at full
 // resolution (each pw × ph), then downsamples the chroma planes.
@@ -194,35 +158,6 @@ void write_block(const std::int16_t* zz, std::uint64_t nonzero, int& pred,
     if (prev < 63) w.put(ac.code[0], ac.length[0]);
 }
 
-// Visits the blocks of an interleaved scan (or the single component's blocks) in MCU order,
-// calling block(component index, block index) and, every `restart` MCUs, interval_end().
-template <class Block, class IntervalEnd>
-void for_each_mcu(const std::vector<Component>& comps, int mcux, int mcuy, int restart,
-                  Block block, IntervalEnd interval_end) {
-    const int total = mcux * mcuy;
-    for (int m = 0; m < total; ++m) {
-        if (restart > 0 && m > 0 && m % restart == 0) interval_end();
-        const int mx = m % mcux, my = m / mcux;
-        for (std::size_t c = 0; c < comps.size(); ++c) {
-            const Component& k = comps[c];
-            for (int v = 0; v < k.v; ++v) {
-                for (int h = 0; h < k.h; ++h) {
-                    const std::size_t b = std::size_t(my * k.v + v) * k.bw + mx * k.h + h;
-                    block(c, b);
-                }
-            }
-        }
-    }
-}
-
-void write_dht(Writer& w, int tc_th, const HuffmanTable& t) {
-    w.marker(0xC4);
-    w.u16(2 + 17 + int(t.values.size()));
-    w.u8(tc_th);
-    for (int b : t.bits) w.u8(b);
-    for (int v : t.values) w.u8(v);
-}
-
 }  // namespace
 
 Result<std::vector<std::uint8_t>> encode_jpeg(ConstImageView image, const JpegEncodeOptions& o) {
@@ -256,6 +191,10 @@ Result<std::vector<std::uint8_t>> encode_jpeg(ConstImageView image, const JpegEn
     for (Component& k : comps) {
         k.bw = mcux * k.h;
         k.bh = mcuy * k.v;
+        const int cw = (image.width() * k.h + hmax - 1) / hmax;
+        const int ch = (image.height() * k.v + vmax - 1) / vmax;
+        k.scan_bw = (cw + 7) / 8;
+        k.scan_bh = (ch + 7) / 8;
     }
     const std::array<std::uint16_t, 64> quant[2] = {scaled_quant_table(kLumaQuant, o.quality),
                                                     scaled_quant_table(kChromaQuant, o.quality)};
@@ -299,9 +238,10 @@ Result<std::vector<std::uint8_t>> encode_jpeg(ConstImageView image, const JpegEn
     }
     for (Component& k : comps) k.plane = {};
 
-    // Huffman tables: Annex K.3, or fitted to this image's symbols.
+    // Huffman tables: Annex K.3, or fitted to this image's symbols (progressive files fit
+    // them per scan).
     if (o.optimize || o.rdo) {
-        fit_tables();
+        if (!o.progressive) fit_tables();
     } else {
         dc_t[0] = HuffmanTable::from_spec(standard_dc_luma());
         ac_t[0] = HuffmanTable::from_spec(standard_ac_luma());
@@ -309,7 +249,7 @@ Result<std::vector<std::uint8_t>> encode_jpeg(ConstImageView image, const JpegEn
         ac_t[1] = HuffmanTable::from_spec(standard_ac_chroma());
     }
     HuffmanEncodeTable dc_e[2], ac_e[2];
-    for (std::size_t t = 0; t < ntables; ++t) {
+    for (std::size_t t = 0; t < (o.progressive ? 0 : ntables); ++t) {
         auto d = make_encode_table(dc_t[t]);
         auto a = make_encode_table(ac_t[t]);
         if (!d || !a) return make_error(ErrorKind::invalid_argument, "jpeg: bad Huffman table");
@@ -330,21 +270,26 @@ Result<std::vector<std::uint8_t>> encode_jpeg(ConstImageView image, const JpegEn
         w.u8(t);
         for (int i = 0; i < 64; ++i) w.u8(quant[t][kZigzag[i]]);
     }
-    w.marker(0xC0);  // SOF0
+    w.marker(o.progressive ? 0xC2 : 0xC0);  // SOF2 / SOF0
     w.u16(8 + 3 * int(comps.size()));
     w.u8(8);
     w.u16(image.height());
     w.u16(image.width());
     w.u8(int(comps.size()));
     for (const Component& k : comps) w.u8(k.id), w.u8(k.h << 4 | k.v), w.u8(k.tq);
-    for (int t = 0; t < (color ? 2 : 1); ++t) {
-        write_dht(w, 0x00 | t, dc_t[t]);
-        write_dht(w, 0x10 | t, ac_t[t]);
-    }
     if (o.restart_interval > 0) {
         w.marker(0xDD);
         w.u16(4);
         w.u16(o.restart_interval);
+    }
+    if (o.progressive) {
+        write_progressive_scans(w, comps, mcux, mcuy, o.restart_interval);
+        w.marker(0xD9);  // EOI
+        return std::move(w.out);
+    }
+    for (int t = 0; t < (color ? 2 : 1); ++t) {
+        write_dht(w, 0x00 | t, dc_t[t]);
+        write_dht(w, 0x10 | t, ac_t[t]);
     }
     w.marker(0xDA);  // SOS: all components, Ss = 0, Se = 63, Ah = Al = 0
     w.u16(6 + 2 * int(comps.size()));

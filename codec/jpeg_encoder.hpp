@@ -2,7 +2,8 @@
 // uint8 input, JFIF YCbCr (codec/jpeg_color.hpp), 4:4:4 / 4:2:2 / 4:2:0, edge replication to
 // whole MCUs, the accurate integer FDCT (codec/dct.hpp), Annex K quantization tables scaled by
 // the IJG quality, standard (Annex K.3) or optimized Huffman tables, restart intervals, and a
-// rate-distortion optimized mode (trellis quantization, codec/jpeg_trellis.hpp).
+// rate-distortion optimized mode (trellis quantization, codec/jpeg_trellis.hpp), and
+// progressive files (spectral selection, codec/jpeg_progressive.hpp).
 #pragma once
 
 #include <cstdint>
@@ -20,6 +21,8 @@ struct JpegEncodeOptions {
     int quality = 75;                      // 1..100 (IJG scaling of the Annex K tables)
     JpegSubsampling subsampling = JpegSubsampling::s420;  // ignored for grey input
     bool optimize = false;                 // two passes: Huffman tables fitted to the image
+    bool progressive = false;              // SOF2, spectral selection scans (jpeg_progressive.hpp),
+                                           // tables fitted to each scan
     int restart_interval = 0;              // MCUs per restart interval, 0 = none (max 65535)
     bool rdo = false;                      // trellis quantization of the AC coefficients (with
                                            // optimized tables)

@@ -133,13 +133,15 @@ TEST(JpegInteropTest, OurFilesDecodeWithTurboJpegAndOpenImageIo) {
     for (Image& s : synthetic()) images.push_back(std::move(s));
     for (const Image& img : images) {
         for (auto sub : {JpegSubsampling::s444, JpegSubsampling::s422, JpegSubsampling::s420}) {
-            for (int mode : {0, 1, 2}) {  // standard tables, optimized + restarts, rdo
+            // standard tables, optimized + restarts, rdo, progressive, progressive + restarts
+            for (int mode : {0, 1, 2, 3, 4}) {
                 SCOPED_TRACE(shape(img) + " sub " + std::to_string(int(sub)) + " mode " + std::to_string(mode));
                 JpegEncodeOptions o;
                 o.subsampling = sub;
                 o.optimize = mode == 1;
                 o.rdo = mode == 2;
-                o.restart_interval = mode == 1 ? 5 : 0;
+                o.progressive = mode >= 3;
+                o.restart_interval = mode == 1 || mode == 4 ? 5 : 0;
                 auto bytes = encode_jpeg(img.view(), o);
                 ASSERT_TRUE(bytes.ok());
                 auto ours = decode_jpeg(*bytes);

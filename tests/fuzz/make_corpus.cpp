@@ -314,6 +314,14 @@ void jpeg_seeds() {
         if (!bytes) die(std::string(c.name) + ": " + bytes.error().describe());
         put("jpeg", c.name, *bytes);
     }
+    // A progressive file of the project's encoder, with restart intervals.
+    const Image img = picture(19, 14, 3, SampleType::uint8, ColorSpace::srgb, seed);
+    JpegEncodeOptions o;
+    o.progressive = true;
+    o.restart_interval = 2;
+    auto bytes = encode_jpeg(img.view(), o);
+    if (!bytes) die("ours-progressive-rst.jpg: " + bytes.error().describe());
+    put("jpeg", "ours-progressive-rst.jpg", *bytes);
 }
 
 }  // namespace
