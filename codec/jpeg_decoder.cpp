@@ -33,6 +33,7 @@ struct Parser {
     int restart_interval = 0;
     int scans = 0;
     ImageLimits limits;
+    std::size_t file_size = 0;
 
     // B.2.2 frame header.
     Status sof(std::span<const std::uint8_t> seg, int marker, std::size_t at) {
@@ -81,6 +82,7 @@ struct Parser {
         }
         frame.mcux = (w + 8 * frame.hmax - 1) / (8 * frame.hmax);
         frame.mcuy = (h + 8 * frame.vmax - 1) / (8 * frame.vmax);
+        std::uint64_t blocks = 0;
         for (FrameComponent& c : frame.comps) {
             c.width = int((std::int64_t(w) * c.h + frame.hmax - 1) / frame.hmax);
             c.height = int((std::int64_t(h) * c.v + frame.vmax - 1) / frame.vmax);
@@ -88,8 +90,14 @@ struct Parser {
             c.scan_bh = (c.height + 7) / 8;
             c.bw = frame.mcux * c.h;
             c.bh = frame.mcuy * c.v;
-            c.coef.assign(std::size_t(c.bw) * c.bh * 64, 0);
+            blocks += std::uint64_t(c.scan_bw) * std::uint64_t(c.scan_bh);
         }
+        // Every block costs at least one bit (its first DC code), so a file of N bytes holds at
+        // most 8·N blocks: a tiny file declaring a huge frame is refused before allocating.
+        if (blocks > 8 * std::uint64_t(file_size)) {
+            return corrupt("file too small for the frame size it declares", at);
+        }
+        for (FrameComponent& c : frame.comps) c.coef.assign(std::size_t(c.bw) * c.bh * 64, 0);
         have_frame = true;
         return Status::success();
     }
@@ -258,6 +266,7 @@ Result<Image> decode_jpeg(std::span<const std::uint8_t> bytes, const JpegDecodeO
     }
     Parser p;
     p.limits = o.limits;
+    p.file_size = bytes.size();
     std::size_t pos = 2;
     while (true) {
         // B.1.1.2: a marker is 0xFF (any number of fill 0xFF) and a code that is not 0 or 0xFF.

@@ -243,7 +243,7 @@ Result<Report> run_lossy_codec_bench(const LossyBenchOptions& options) {
                         r.area = "codec-lossy";
                         r.input = file;
                         r.operation = "bd-rate";
-                        r.variant = sub;
+                        r.variant = sub + " " + (std::string(test) == "imgtool" ? "std" : std::string(test).substr(10));
                         r.measured = {test, "%", *d, {}};
                         r.extra = {{"against", "libjpeg -optimize"}};
                         report.add(std::move(r));
@@ -292,7 +292,7 @@ Result<Report> run_lossy_codec_bench(const LossyBenchOptions& options) {
             r.area = "codec-lossy";
             r.input = "mean";
             r.operation = "bd-rate";
-            r.variant = sub;
+            r.variant = sub + " " + (test == "imgtool" ? "std" : test.substr(10));
             r.measured = {test, "%", m / double(values.size()), {}};
             r.extra = {{"against", "libjpeg -optimize"}, {"images", values.size()}};
             report.add(std::move(r));

@@ -216,6 +216,16 @@ TEST(JpegDecoderTest, HeaderSizeBeyondLimitIsRefusedBeforeAllocating) {
     EXPECT_EQ(r.error().kind, ErrorKind::limit_exceeded);
 }
 
+TEST(JpegDecoderTest, TinyFileDeclaringAHugeFrameIsRefused) {
+    // SOI, SOF0 16000×16000 grey, EOI: four million blocks in 17 bytes.
+    const std::vector<std::uint8_t> b = {0xFF, 0xD8, 0xFF, 0xC0, 0x00, 0x0B, 8,    0x3E, 0x80,
+                                         0x3E, 0x80, 1,    1,    0x11, 0,    0xFF, 0xD9};
+    auto r = decode_jpeg(b);
+    ASSERT_FALSE(r.ok());
+    EXPECT_EQ(r.error().kind, ErrorKind::corrupt_data);
+    EXPECT_NE(r.error().message.find("too small"), std::string::npos) << r.error().message;
+}
+
 TEST(JpegDecoderTest, EveryTruncationFailsCleanlyOrDecodes) {
     const Image img = make_test_image(40, 24, 3, Pattern::noise);
     const auto bytes = encode(img);
