@@ -110,8 +110,8 @@ int run_decode(const DecodeArgs& args) {
     const bool jpeg = codec::is_jpeg(*bytes);
     if (!jpeg && !codec::is_container(*bytes)) {
         return report(make_error(ErrorKind::unsupported_format,
-                                 "neither an imgtool container (.itc) nor a JPEG file; use "
-                                 "convert for other formats",
+                                 "not an imgtool container (.itc) or a JPEG file; use convert "
+                                 "for other formats",
                                  args.input));
     }
     auto img = jpeg ? codec::decode_jpeg(*bytes, args.jpeg.decode_options())
