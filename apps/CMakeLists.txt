@@ -6,6 +6,7 @@ add_executable(imgtool
   cmd_convert.cpp
   cmd_compare.cpp
   cmd_codec.cpp
+  jpeg_options.cpp
   cmd_seq.cpp
   seq_report.cpp
   cmd_bench.cpp
@@ -23,6 +24,9 @@ add_executable(imgtool
   bench/bench_seq.cpp
   bench/bench_render.cpp
   bench/embree_reference.cpp
+  bench/bench_jpeg.cpp
+  bench/reference_jpeg.cpp
+  bench/rd_curves.cpp
 )
 target_link_libraries(imgtool PRIVATE
   imgtool_color imgtool_codec imgtool_quantize imgtool_render
@@ -34,4 +38,11 @@ find_package(embree 3 CONFIG QUIET)
 if(embree_FOUND)
   target_link_libraries(imgtool PRIVATE embree)
   target_compile_definitions(imgtool PRIVATE IMGTOOL_HAVE_EMBREE=1)
+endif()
+
+# libjpeg-turbo (TurboJPEG and libjpeg APIs) as the reference of `bench codec --lossy`.
+pkg_check_modules(LIBJPEG IMPORTED_TARGET libjpeg)
+if(TURBOJPEG_FOUND AND LIBJPEG_FOUND)
+  target_link_libraries(imgtool PRIVATE PkgConfig::TURBOJPEG PkgConfig::LIBJPEG)
+  target_compile_definitions(imgtool PRIVATE IMGTOOL_HAVE_TURBOJPEG)
 endif()

@@ -11,6 +11,7 @@ imgtool_add_test(cli_test
   cli_seq_test.cpp
   cli_color_test.cpp
   cli_render_test.cpp
+  cli_jpeg_test.cpp
   LIBS imgtool_color nlohmann_json::nlohmann_json GTest::gmock)
 target_compile_definitions(cli_test PRIVATE
   IMGTOOL_BINARY="$<TARGET_FILE:imgtool>"
