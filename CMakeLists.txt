@@ -41,6 +41,10 @@ endif()
 # so OpenImageIO comes from its pkg-config file instead.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(OIIO REQUIRED IMPORTED_TARGET OpenImageIO)
+# OpenColorIO 2.1 (colour conversions through a config) and, optionally, lcms2 (the ICC reference
+# the colour tests and `bench color` compare against; skipped with a message when absent).
+pkg_check_modules(OCIO REQUIRED IMPORTED_TARGET GLOBAL OpenColorIO>=2.1)
+pkg_check_modules(LCMS2 IMPORTED_TARGET GLOBAL lcms2)
 find_package(PNG REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)

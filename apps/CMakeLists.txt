@@ -16,8 +16,14 @@ add_executable(imgtool
   bench/bench_codec.cpp
   bench/reference_codecs.cpp
   bench/bench_seq.cpp
+  bench/bench_color.cpp
 )
 target_link_libraries(imgtool PRIVATE
   imgtool_color imgtool_codec imgtool_quantize imgtool_render
   CLI11::CLI11 nlohmann_json::nlohmann_json PNG::PNG)
 target_compile_definitions(imgtool PRIVATE IMGTOOL_VERSION="${PROJECT_VERSION}")
+# `bench color` compares with lcms2 when it is installed.
+if(LCMS2_FOUND)
+  target_link_libraries(imgtool PRIVATE PkgConfig::LCMS2)
+  target_compile_definitions(imgtool PRIVATE IMGTOOL_HAVE_LCMS2=1)
+endif()

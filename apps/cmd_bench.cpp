@@ -1,10 +1,11 @@
 // imgtool bench AREA ...: run-time benchmarks, one sub-subcommand per area, all printing through
-// the shared harness (table, --json lines, --csv file). Areas: io (more arrive with their issues).
+// the shared harness (table, --json lines, --csv file). Areas: io, codec, seq, color.
 #include <malloc.h>
 
 #include <memory>
 
 #include "apps/bench/bench_codec.hpp"
+#include "apps/bench/bench_color.hpp"
 #include "apps/bench/bench_io.hpp"
 #include "apps/bench/bench_seq.hpp"
 #include "apps/cli.hpp"
@@ -101,12 +102,31 @@ Subcommand bench_command() {
                     ->capture_default_str();
                 add_output_options(*seq, *seq_out);
                 set_examples(*seq, {"imgtool bench seq data/sequence --step 8"});
+                CLI::App* color = sub.add_subcommand(
+                    "color", "Colour conversions of 8-bit sRGB images (linear, XYZ, Lab): MP/s "
+                             "and max error, with OpenColorIO and lcms2 in the same run");
+                auto color_args = std::make_shared<bench::ColorBenchOptions>();
+                auto color_out = std::make_shared<OutputArgs>();
+                color->add_option("DIR_OR_FILES", color_args->inputs, "Images, or folders of images")
+                    ->required();
+                color->add_option("--ocio-config", color_args->ocio_config,
+                                  "OpenColorIO config (default: $OCIO, else the shipped one)");
+                add_output_options(*color, *color_out);
+                set_examples(*color, {"imgtool bench color data/images",
+                                      "imgtool bench color data/images/kodim01.png --json",
+                                      "imgtool bench color data/images --runs 11 --csv color.csv"});
                 set_examples(sub, {"imgtool bench io data/images --json",
                                    "imgtool bench codec --lossless data/images",
                                    "imgtool bench seq data/sequence"});
                 return [io, io_args, io_out, codec, codec_args, codec_out, seq, seq_args,
-                        seq_out] {
+                        seq_out, color, color_args, color_out] {
                     steady_malloc();
+                    if (color->parsed()) {
+                        color_args->timing.runs = color_out->runs;
+                        auto report = bench::run_color_bench(*color_args);
+                        if (!report) return cli::report(report.error());
+                        return emit(*report, *color_out);
+                    }
                     if (seq->parsed()) {
                         seq_args->timing.runs = seq_out->runs;
                         auto report = bench::run_seq_bench(*seq_args);

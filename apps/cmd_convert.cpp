@@ -1,11 +1,14 @@
-// imgtool convert IN OUT [--type T] [--channels L]: change file format (by extension), sample
-// type and channel layout. Float -> integer clamps to [0, 1] and rounds half up.
+// imgtool convert IN OUT [--type T] [--channels L] [--from SPACE --to SPACE [--ocio-config F]]:
+// change file format (by extension), sample type and channel layout, and optionally the colour
+// space through OpenColorIO (config from --ocio-config, else $OCIO, else the shipped
+// data/ocio/config.ocio; color/ocio.hpp). Float -> integer clamps to [0, 1] and rounds half up.
 #include <iostream>
 #include <memory>
 
 #include "apps/cli.hpp"
 #include "color/image_convert.hpp"
 #include "color/image_io.hpp"
+#include "color/ocio.hpp"
 
 namespace imgtool::cli {
 
@@ -16,7 +19,39 @@ struct ConvertArgs {
     std::string type, channels;
     int quality = 95;
     std::string compression;
+    std::string from, to, ocio_config;  // colour conversion (both spaces or neither)
 };
+
+// "srgb8" is the project's name for 8-bit sRGB; in the OCIO config the space is "srgb" (the
+// sample type is the image's business).
+std::string ocio_name(const std::string& name) { return name == "srgb8" ? "srgb" : name; }
+
+// Applies the OCIO processor --from -> --to to `img` (made float RGB/RGBA first); the result is
+// tagged with --to when imgtool knows the name.
+Result<Image> convert_colors(const ConvertArgs& args, const Image& img) {
+    auto cfg = color::OcioConfig::load_default(args.ocio_config);
+    if (!cfg) return cfg.error();
+    auto proc = cfg->processor(ocio_name(args.from), ocio_name(args.to));
+    if (!proc) return proc.error();
+    if (args.from == "srgb8" && img.type() != SampleType::uint8) {
+        return make_error(ErrorKind::invalid_argument,
+                          "--from srgb8 needs 8-bit samples; this image holds " +
+                              std::string(to_string(img.type())) + " (use --from srgb)",
+                          args.input);
+    }
+    const ColorSpace tag = img.color_space();
+    const auto from_tag = parse_color_space(ocio_name(args.from));
+    if (tag != ColorSpace::unknown && from_tag && *from_tag != tag) {
+        warn(args.input + " is tagged " + std::string(to_string(tag)) + "; converting it as " +
+             args.from + " (--from)");
+    }
+    const int channels = img.channels() < 3 ? img.channels() + 2 : img.channels();
+    auto work = convert(img.view(), SampleType::float32, channels);
+    if (!work) return work.error();
+    if (Status st = proc->apply(work->view()); !st) return st.error();
+    work->set_color_space(parse_color_space(ocio_name(args.to)).value_or(ColorSpace::unknown));
+    return std::move(*work);
+}
 
 int channels_from_layout(const std::string& layout) {
     if (layout == "gray") return 1;
@@ -30,6 +65,12 @@ int run_convert(const ConvertArgs& args) {
     auto img = read_image(args.input);
     if (!img) return report(img.error());
     SampleType type = img->type();
+    if (!args.to.empty()) {
+        auto colored = convert_colors(args, *img);
+        if (!colored) return report(colored.error());
+        if (args.to == "srgb8") type = SampleType::uint8;
+        img = std::move(*colored);
+    }
     if (!args.type.empty()) type = *parse_sample_type(args.type);
     int channels = img->channels();
     if (!args.channels.empty()) channels = channels_from_layout(args.channels);
@@ -80,10 +121,30 @@ Subcommand convert_command() {
                     ->capture_default_str();
                 sub.add_option("--compression", args->compression,
                                "Compression of the writer (e.g. zip, piz for EXR; lzw for TIFF)");
+                auto* from = sub.add_option(
+                    "--from", args->from,
+                    "Colour space of the input (a name of the OCIO config: srgb, linear-srgb, "
+                    "acescg, xyz, p3, rec2020, adobe-rgb, cie-rgb, cie-rgb-course; srgb8 = srgb "
+                    "with 8-bit samples)");
+                auto* to = sub.add_option("--to", args->to,
+                                          "Colour space of the output, through OpenColorIO (the "
+                                          "sample type stays the input's unless --type; srgb8 "
+                                          "writes uint8)");
+                auto* cfg = sub.add_option("--ocio-config", args->ocio_config,
+                                           "OpenColorIO config (default: $OCIO, else the shipped "
+                                           "data/ocio/config.ocio)");
+                from->needs(to);
+                to->needs(from);
+                cfg->needs(to);
                 set_examples(sub, {"imgtool convert kodim01.png kodim01.exr --type float",
                                    "imgtool convert render.exr render.png --type uint8",
                                    "imgtool convert photo.png gray.pgm --channels gray",
-                                   "imgtool convert photo.png - | imgtool info -"});
+                                   "imgtool convert photo.png - | imgtool info -",
+                                   "imgtool convert kodim01.png k1-acescg.exr --from srgb --to "
+                                   "acescg --type float",
+                                   "imgtool convert k1-acescg.exr k1.png --from acescg --to srgb8",
+                                   "OCIO=/path/studio.ocio imgtool convert a.exr b.exr --from "
+                                   "ACEScg --to 'Linear Rec.709 (sRGB)'"});
                 return [args] { return run_convert(*args); };
             }};
 }

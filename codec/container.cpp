@@ -78,7 +78,7 @@ Result<ContainerPrefix> read_container_prefix(ByteReader& r, std::span<const std
         return container_error(20, "invalid channel count " + std::to_string(channels));
     }
     if (type > 2) return container_error(21, "unknown sample type " + std::to_string(type));
-    if (cs > std::uint8_t(ColorSpace::xyz)) {
+    if (cs > std::uint8_t(kLastColorSpace)) {
         return container_error(22, "unknown colour space " + std::to_string(cs));
     }
     if (p.flags > 1) return container_error(23, "unknown flags " + std::to_string(p.flags));

@@ -16,11 +16,16 @@ add_library(imgtool_color STATIC
   rgb_space.cpp
   lab.cpp
   delta_e.cpp
+  image_color.cpp
+  ocio.cpp
 )
 target_include_directories(imgtool_color PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(imgtool_color
   PUBLIC imgtool_options
-  PRIVATE PkgConfig::OIIO)
+  PRIVATE PkgConfig::OIIO PkgConfig::OCIO Threads::Threads)
+# Last place ocio.cpp looks for the shipped data/ocio/config.ocio (see color/ocio.hpp).
+set_source_files_properties(ocio.cpp PROPERTIES
+  COMPILE_DEFINITIONS "IMGTOOL_DATA_DIR=\"${PROJECT_SOURCE_DIR}/data\"")
 
 # The CIE 1931 colour-matching functions are compiled in from the one data file that ships them:
 # each data row "nm,x,y,z" becomes "{nm, x, y, z},".

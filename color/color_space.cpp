@@ -13,14 +13,19 @@ std::string_view to_string(ColorSpace cs) {
         case ColorSpace::srgb: return "srgb";
         case ColorSpace::linear_srgb: return "linear-srgb";
         case ColorSpace::xyz: return "xyz";
+        case ColorSpace::adobe_rgb: return "adobe-rgb";
+        case ColorSpace::p3: return "p3";
+        case ColorSpace::rec2020: return "rec2020";
+        case ColorSpace::acescg: return "acescg";
+        case ColorSpace::cie_rgb: return "cie-rgb";
+        case ColorSpace::cie_rgb_course: return "cie-rgb-course";
     }
     return "unknown";
 }
 
 std::optional<ColorSpace> parse_color_space(std::string_view name) {
-    for (ColorSpace cs : {ColorSpace::unknown, ColorSpace::srgb, ColorSpace::linear_srgb,
-                          ColorSpace::xyz}) {
-        if (name == to_string(cs)) return cs;
+    for (int v = 0; v <= int(kLastColorSpace); ++v) {
+        if (name == to_string(ColorSpace(v))) return ColorSpace(v);
     }
     return std::nullopt;
 }
@@ -42,6 +47,13 @@ std::string_view color_space_to_oiio(ColorSpace cs) {
         case ColorSpace::srgb: return "sRGB";
         case ColorSpace::linear_srgb: return "Linear";
         case ColorSpace::xyz: return "CIEXYZ";
+        // No OpenImageIO name of its own: only the imgtool:ColorSpace tag is written.
+        case ColorSpace::adobe_rgb:
+        case ColorSpace::p3:
+        case ColorSpace::rec2020:
+        case ColorSpace::acescg:
+        case ColorSpace::cie_rgb:
+        case ColorSpace::cie_rgb_course: return "";
     }
     return "";
 }

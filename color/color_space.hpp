@@ -12,8 +12,18 @@ enum class ColorSpace : std::uint8_t {
     unknown,      // "unknown": nothing is known about the encoding
     srgb,         // "srgb": sRGB primaries, D65, the IEC 61966-2-1 transfer curve
     linear_srgb,  // "linear-srgb": sRGB / Rec.709 primaries, D65, linear light
-    xyz,          // "xyz": CIE 1931 XYZ
+    xyz,          // "xyz": CIE 1931 XYZ (D65 white has Y = 1)
+    // The linear RGB family of color/rgb_space.hpp (values appended: stored in .itc files).
+    adobe_rgb,       // "adobe-rgb": Adobe RGB (1998), D65, gamma 563/256
+    p3,              // "p3": Display P3, D65, sRGB curve
+    rec2020,         // "rec2020": ITU-R BT.2020, D65, BT.709/2020 OETF
+    acescg,          // "acescg": ACEScg, AP1 primaries, ACES white, linear
+    cie_rgb,         // "cie-rgb": CIE 1931 RGB, white E, linear
+    cie_rgb_course,  // "cie-rgb-course": CIE RGB with the course notes' rounded matrix, linear
 };
+
+// The largest valid tag value (readers of stored tags check against it).
+inline constexpr ColorSpace kLastColorSpace = ColorSpace::cie_rgb_course;
 
 std::string_view to_string(ColorSpace cs);
 std::optional<ColorSpace> parse_color_space(std::string_view name);

@@ -423,7 +423,8 @@ TEST(ContainerHostile, UnknownSampleTypeIsRefused) {
 }
 
 TEST(ContainerHostile, UnknownColourSpaceIsRefused) {
-    for (std::uint8_t v : {4, 255}) expect_field_refused(kColorAt, v, "colour space");
+    for (std::uint8_t v : {std::uint8_t(int(kLastColorSpace) + 1), std::uint8_t(255)})
+        expect_field_refused(kColorAt, v, "colour space");
 }
 
 TEST(ContainerHostile, UnknownFlagsAreRefused) {
