@@ -23,6 +23,10 @@ target_include_directories(imgtool_color PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(imgtool_color
   PUBLIC imgtool_options
   PRIVATE PkgConfig::OIIO PkgConfig::OCIO Threads::Threads)
+# The whole-image colour loops select between both sides of piecewise formulas; GCC if-converts
+# and vectorises them only when it may assume that FP operations do not trap (no change to any
+# computed value).
+set_source_files_properties(image_color.cpp PROPERTIES COMPILE_OPTIONS -fno-trapping-math)
 # Last place ocio.cpp looks for the shipped data/ocio/config.ocio (see color/ocio.hpp).
 set_source_files_properties(ocio.cpp PROPERTIES
   COMPILE_DEFINITIONS "IMGTOOL_DATA_DIR=\"${PROJECT_SOURCE_DIR}/data\"")

@@ -137,39 +137,43 @@ void encode_rec709(float* v, int n) {
     }
 }
 
-// Cube root of x > 0 in double: a first guess from the float exponent bits (exponent / 3,
-// error < 4 %) and three Halley steps y ← y (y³ + 2x) / (2y³ + x), each cubing the relative
-// error (4e-2 → 6e-5 → 2e-13 → double rounding): branch-free and vectorisable, where
-// std::cbrt is a library call per value.
-inline double cbrt_positive(double x) {
-    const float xf = float(x);
-    std::uint32_t bits;
-    std::memcpy(&bits, &xf, 4);
-    bits = bits / 3 + 709921077u;
-    float yf;
-    std::memcpy(&yf, &bits, 4);
-    double y = yf;
-    for (int k = 0; k < 3; ++k) {
-        const double y3 = y * y * y;
-        y = y * (y3 + 2 * x) / (2 * y3 + x);
-    }
-    return x == double(INFINITY) ? x : y;
-}
-
 // f(t) of CIE L*a*b*: t^(1/3) above (6/29)³, else t / (3 (6/29)²) + 4/29.
+// The cube root without division or library call, so the loop vectorises: r ≈ t^(−1/3) from the
+// float exponent bits (bits(r) = 0x54a2fa8c − bits(t)/3, error < 4 %), four Newton steps
+// r ← r (4 − t r³) / 3 (each squares the error: 4e-2 → 3e-3 → 2e-5 → 1e-9 → double rounding),
+// then t^(1/3) = t r². The root is taken of max(t, (6/29)³), whose result is only used above
+// the knee (tiny t would make r³ overflow); t ≤ 0 and NaN take the linear side (NaN stays NaN),
+// +Inf is passed through.
 inline double lab_f(double t) {
     constexpr double d3 = (6.0 / 29) * (6.0 / 29) * (6.0 / 29);
     constexpr double k = 1.0 / (3 * (6.0 / 29) * (6.0 / 29)), c = 4.0 / 29;
-    const double lin = t * k + c;
-    return t > d3 ? cbrt_positive(t) : lin;
+    const double tc = t > d3 ? t : d3;
+    const float tf = float(tc);
+    std::int32_t bits;
+    std::memcpy(&bits, &tf, 4);
+    bits = 0x54a2fa8c - std::int32_t(float(bits) * (1.0f / 3));
+    float rf;
+    std::memcpy(&rf, &bits, 4);
+    double r = rf;
+    for (int step = 0; step < 4; ++step) r = r * (4 - tc * r * r * r) * (1.0 / 3);
+    double y = tc * r * r;
+    y = tc == double(INFINITY) ? tc : y;
+    return t > d3 ? y : t * k + c;
 }
 
 // XYZ → L*a*b*, in double: a* = 500 (f(X) − f(Y)) cancels, and float would lose 1e-4 there.
+// Three flat passes (scale, f, combine) so that the f pass vectorises.
 void xyz_to_lab_block(float* v, int n, const double* w) {
+    alignas(64) double f[3 * kBlock];
     const double ix = 1 / w[0], iy = 1 / w[1], iz = 1 / w[2];
     for (int i = 0; i < n; ++i) {
-        const double fx = lab_f(v[3 * i] * ix), fy = lab_f(v[3 * i + 1] * iy),
-                     fz = lab_f(v[3 * i + 2] * iz);
+        f[3 * i] = v[3 * i] * ix;
+        f[3 * i + 1] = v[3 * i + 1] * iy;
+        f[3 * i + 2] = v[3 * i + 2] * iz;
+    }
+    for (int i = 0; i < 3 * n; ++i) f[i] = lab_f(f[i]);
+    for (int i = 0; i < n; ++i) {
+        const double fx = f[3 * i], fy = f[3 * i + 1], fz = f[3 * i + 2];
         v[3 * i] = float(116 * fy - 16);
         v[3 * i + 1] = float(500 * (fx - fy));
         v[3 * i + 2] = float(200 * (fy - fz));
