@@ -265,13 +265,6 @@ Status OcioProcessor::apply(ConstImageView src, ImageView dst) const {
     return {};
 }
 
-void OcioProcessor::apply_rgb(float* rgb, std::size_t pixels) const {
-    if (pixels == 0) return;
-    // One "row" per call; OCIO's long width holds any image this project can allocate.
-    OCIO::PackedImageDesc desc(rgb, long(pixels), 1, 3);
-    impl_->f32->apply(desc);
-}
-
 bool OcioProcessor::is_noop() const { return impl_->processor->isNoOp(); }
 
 }  // namespace imgtool::color

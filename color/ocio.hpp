@@ -81,9 +81,6 @@ public:
     // Integer inputs are scaled to [0, 1] by OCIO (v/255, v/65535) before the transform; alpha
     // is copied (scaled) unchanged.
     Status apply(ConstImageView src, ImageView dst) const;
-    // Interleaved float RGB triples in place.
-    void apply_rgb(float* rgb, std::size_t pixels) const;
-
     // True when the processor changes nothing (from == to).
     bool is_noop() const;
 
