@@ -27,6 +27,7 @@ add_executable(imgtool
   bench/bench_jpeg.cpp
   bench/reference_jpeg.cpp
   bench/rd_curves.cpp
+  bench/bench_color.cpp
 )
 target_link_libraries(imgtool PRIVATE
   imgtool_color imgtool_codec imgtool_quantize imgtool_render
@@ -45,4 +46,10 @@ pkg_check_modules(LIBJPEG IMPORTED_TARGET libjpeg)
 if(TURBOJPEG_FOUND AND LIBJPEG_FOUND)
   target_link_libraries(imgtool PRIVATE PkgConfig::TURBOJPEG PkgConfig::LIBJPEG)
   target_compile_definitions(imgtool PRIVATE IMGTOOL_HAVE_TURBOJPEG)
+endif()
+
+# `bench color` compares with lcms2 when it is installed.
+if(LCMS2_FOUND)
+  target_link_libraries(imgtool PRIVATE PkgConfig::LCMS2)
+  target_compile_definitions(imgtool PRIVATE IMGTOOL_HAVE_LCMS2=1)
 endif()
