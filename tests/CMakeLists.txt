@@ -28,6 +28,7 @@ endif()
 
 add_subdirectory(color)
 add_subdirectory(codec)
+add_subdirectory(quantize)
 add_subdirectory(apps)
 add_subdirectory(fuzz)
 
