@@ -1,11 +1,12 @@
-// Distance spaces of the quantizer. Lab comes from color/lab.hpp (CIE 15:2004); linear RGB is
-// the IEC 61966-2-1 curve computed here (color/ has no sRGB transfer header yet).
+// Distance spaces of the quantizer. Lab comes from color/lab.hpp (CIE 15:2004), the sRGB curve
+// (IEC 61966-2-1) of linear RGB from color/transfer.hpp.
 #include "quantize/color_space_map.hpp"
 
 #include <algorithm>
 #include <cmath>
 
 #include "color/lab.hpp"
+#include "color/transfer.hpp"
 
 namespace imgtool::quantize {
 
@@ -20,22 +21,16 @@ std::uint8_t round_clamp(double v) {
     return std::uint8_t(v + 0.5);
 }
 
+std::uint8_t linear_to_srgb8(double linear) {
+    return round_clamp(color::srgb_encode(std::clamp(linear, 0.0, 1.0)) * 255.0);
+}
+
 }  // namespace
-
-float srgb8_to_linear(std::uint8_t v) {
-    const double c = v / 255.0;
-    return float(c <= 0.04045 ? c / 12.92 : std::pow((c + 0.055) / 1.055, 2.4));
-}
-
-std::uint8_t linear_to_srgb8(float linear) {
-    const double l = std::clamp(double(linear), 0.0, 1.0);
-    const double c = l <= 0.0031308 ? 12.92 * l : 1.055 * std::pow(l, 1 / 2.4) - 0.055;
-    return round_clamp(c * 255.0);
-}
 
 SpaceMap::SpaceMap(Space space, bool alpha)
     : space_(space), alpha_(alpha), alpha_scale_(space == Space::lab ? 100.0f / 255.0f : 1.0f) {
-    for (int v = 0; v < 256; ++v) linear_[v] = 255.0f * srgb8_to_linear(std::uint8_t(v));
+    const float* table = color::srgb8_to_linear_table();
+    for (int v = 0; v < 256; ++v) linear_[std::size_t(v)] = 255.0f * table[v];
 }
 
 Point SpaceMap::to_point(Rgba8 c) const {
@@ -59,8 +54,8 @@ Rgba8 SpaceMap::to_rgba(const Point& p) const {
         case Space::weighted:
             return {round_clamp(p[0] / kWr), round_clamp(p[1] / kWg), round_clamp(p[2] / kWb), a};
         case Space::linear:
-            return {linear_to_srgb8(p[0] / 255.0f), linear_to_srgb8(p[1] / 255.0f),
-                    linear_to_srgb8(p[2] / 255.0f), a};
+            return {linear_to_srgb8(p[0] / 255.0), linear_to_srgb8(p[1] / 255.0),
+                    linear_to_srgb8(p[2] / 255.0), a};
         case Space::lab: {
             const color::Vec3 s = color::lab_to_srgb({p[0], p[1], p[2]});
             return {round_clamp(s[0] * 255), round_clamp(s[1] * 255), round_clamp(s[2] * 255), a};

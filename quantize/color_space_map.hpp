@@ -17,12 +17,6 @@ inline float distance2(const Point& a, const Point& b) {
     return d0 * d0 + d1 * d1 + d2 * d2 + d3 * d3;
 }
 
-// sRGB (IEC 61966-2-1) decoding of an 8-bit value to linear light in [0, 1]:
-// c = v/255; linear = c/12.92 for c <= 0.04045, else ((c + 0.055)/1.055)^2.4.
-float srgb8_to_linear(std::uint8_t v);
-// The inverse, rounded to 8 bits: 12.92·l for l <= 0.0031308, else 1.055·l^(1/2.4) − 0.055.
-std::uint8_t linear_to_srgb8(float linear);
-
 class SpaceMap {
 public:
     // `alpha`: the image has an alpha channel (otherwise the 4th coordinate is always 0).
@@ -37,7 +31,7 @@ private:
     Space space_;
     bool alpha_;
     float alpha_scale_;
-    std::array<float, 256> linear_{};  // 255 · srgb8_to_linear(v)
+    std::array<float, 256> linear_{};  // 255 · sRGB-decoded v (color/transfer.hpp)
 };
 
 }  // namespace imgtool::quantize

@@ -77,12 +77,15 @@ void dither_image(ConstImageView src, Dither mode, const std::array<float, 3>& s
     }
     // Floyd–Steinberg, serpentine. err rows are indexed x + 1 so x − 1 and x + 1 stay inside.
     Picker pick = picker;
-    std::vector<float> cur(std::size_t(w + 2) * 3, 0.0f), next(cur.size(), 0.0f);
+    const std::size_t row_floats = std::size_t(w + 2) * 3;
+    std::vector<float> buffer(2 * row_floats, 0.0f);
+    float* cur = buffer.data();
+    float* next = buffer.data() + row_floats;
     for (int y = 0; y < h; ++y) {
         const auto* row = src.row_as<std::uint8_t>(y);
         const bool rtl = (y & 1) != 0;
         const int dir = rtl ? -1 : 1;
-        std::fill(next.begin(), next.end(), 0.0f);
+        std::fill(next, next + row_floats, 0.0f);
         for (int i = 0; i < w; ++i) {
             const int x = rtl ? w - 1 - i : i;
             const Rgba8 px = detail::load(row + std::size_t(x) * std::size_t(ch), ch);
@@ -107,7 +110,7 @@ void dither_image(ConstImageView src, Dither mode, const std::array<float, 3>& s
                 below_ahead[c] += err[c] * (1.0f / 16);
             }
         }
-        cur.swap(next);
+        std::swap(cur, next);
     }
 }
 

@@ -80,7 +80,7 @@ std::vector<Point> kmeans_centres(const WeightedPoints& pts, std::vector<Point> 
             }
         }
         parallel_for(n, options.threads, 4096, [&](std::size_t b, std::size_t e) {
-            std::vector<float> scratch(std::size_t(k));
+            std::vector<float> scratch(static_cast<std::size_t>(k), 0.0f);
             for (std::size_t i = b; i < e; ++i) {
                 int best;
                 float d1, d2;
@@ -151,7 +151,8 @@ std::vector<Point> kmeans_centres(const WeightedPoints& pts, std::vector<Point> 
             }
             full = true;
         }
-        const bool converged = !empty && (max_shift == 0 || prev_sse - sse <= options.tolerance * prev_sse);
+        const bool converged = !empty && (max_shift == 0 || (std::isfinite(prev_sse) &&
+                                                            prev_sse - sse <= options.tolerance * prev_sse));
         prev_sse = sse;
         if (converged || iter + 1 >= options.max_iterations) {
             if (stats) {

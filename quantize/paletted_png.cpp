@@ -81,12 +81,12 @@ Result<std::vector<std::uint8_t>> encode_paletted_png(const IndexedImage& image)
         image.indices.size() != std::size_t(image.width) * std::size_t(image.height))
         return make_error(ErrorKind::invalid_argument, "indexed image of inconsistent size");
     // Translucent entries first (stable), so tRNS ends at the last translucent entry.
-    std::vector<int> order(std::size_t(n));
+    std::vector<int> order(static_cast<std::size_t>(n));
     std::iota(order.begin(), order.end(), 0);
     const auto& e = image.palette.entries;
     if (image.palette.has_alpha)
         std::stable_partition(order.begin(), order.end(), [&](int i) { return e[std::size_t(i)].a < 255; });
-    std::vector<std::uint8_t> renumber(std::size_t(n));
+    std::vector<std::uint8_t> renumber(static_cast<std::size_t>(n));
     PngJob job;
     job.width = image.width;
     job.height = image.height;

@@ -9,20 +9,17 @@
 namespace imgtool::quantize {
 
 std::vector<int> bayer_matrix(int n) {
-    std::vector<int> m{0};
-    for (int size = 1; size < n; size *= 2) {
-        std::vector<int> next(std::size_t(4 * size * size));
-        const int s2 = 2 * size;
-        for (int y = 0; y < size; ++y) {
-            for (int x = 0; x < size; ++x) {
-                const int v = 4 * m[std::size_t(y * size + x)];
-                next[std::size_t(y * s2 + x)] = v;
-                next[std::size_t(y * s2 + x + size)] = v + 2;
-                next[std::size_t((y + size) * s2 + x)] = v + 3;
-                next[std::size_t((y + size) * s2 + x + size)] = v + 1;
+    // M_2n(x, y) = 4 M_n(x mod n, y mod n) + D(⌊x/n⌋, ⌊y/n⌋), D = [[0, 2], [3, 1]] (rows y).
+    constexpr int kD[2][2] = {{0, 2}, {3, 1}};
+    std::vector<int> m(std::size_t(n) * std::size_t(n), 0);
+    for (int y = 0; y < n; ++y) {
+        for (int x = 0; x < n; ++x) {
+            int v = 0;
+            for (int half = 1; half < n; half *= 2) {
+                v = 4 * v + kD[(y / half) % 2][(x / half) % 2];
             }
+            m[std::size_t(y * n + x)] = v;
         }
-        m.swap(next);
     }
     return m;
 }

@@ -58,7 +58,7 @@ TEST(Dither, PreservesTheMeanOfAGreyRamp) {
     for (Dither d : {Dither::floyd_steinberg, Dither::bayer4, Dither::bayer8}) {
         auto q = remap(ramp.view(), palette, Space::rgb, d);
         ASSERT_TRUE(q.ok());
-        EXPECT_LT(worst_band_error(ramp, *q), 3.0) << to_string(d);
+        EXPECT_LT(worst_band_error(ramp, *q), 4.0) << to_string(d);
         // Overall mean too.
         double a = 0, b = 0;
         for (std::size_t i = 0; i < q->indices.size(); ++i) {

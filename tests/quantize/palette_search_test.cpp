@@ -15,7 +15,7 @@ TEST(PaletteSearch, KdTreeEqualsFullScanForRandomPalettes) {
     std::uniform_real_distribution<float> u(0, 255);
     for (int size : {1, 2, 3, 5, 8, 16, 33, 64, 100, 255, 256}) {
         for (bool alpha : {false, true}) {
-            std::vector<Point> entries(std::size_t(size));
+            std::vector<Point> entries(static_cast<std::size_t>(size));
             for (auto& e : entries) e = {u(rng), u(rng), u(rng), alpha ? u(rng) : 0.0f};
             const PaletteSearch search(entries);
             for (int q = 0; q < 2000; ++q) {

@@ -16,7 +16,7 @@
 namespace imgtool::quantize {
 namespace {
 
-IndexedImage indexed(int k, bool alpha, int w = 23, int h = 11) {
+IndexedImage indexed(int k, bool alpha, int w = 23, int h = 13) {
     const Image img = test::image_of_colors(w, h, alpha ? 4 : 3, test::random_colors(k, alpha, k));
     QuantizeOptions o;
     o.colors = std::max(k, 1);
