@@ -7,6 +7,7 @@ add_executable(imgtool
   cmd_compare.cpp
   cmd_codec.cpp
   cmd_seq.cpp
+  cmd_quantize.cpp
   seq_report.cpp
   cmd_bench.cpp
   cmd_demo.cpp
@@ -16,8 +17,15 @@ add_executable(imgtool
   bench/bench_codec.cpp
   bench/reference_codecs.cpp
   bench/bench_seq.cpp
+  bench/bench_quantize.cpp
+  bench/libimagequant_ref.cpp
 )
 target_link_libraries(imgtool PRIVATE
   imgtool_color imgtool_codec imgtool_quantize imgtool_render
   CLI11::CLI11 nlohmann_json::nlohmann_json PNG::PNG)
 target_compile_definitions(imgtool PRIVATE IMGTOOL_VERSION="${PROJECT_VERSION}")
+# libimagequant is the reference of `bench quantize` (optional: without it the bench runs alone).
+pkg_check_modules(IMAGEQUANT IMPORTED_TARGET imagequant)
+if(IMAGEQUANT_FOUND)
+  target_link_libraries(imgtool PRIVATE PkgConfig::IMAGEQUANT)
+endif()

@@ -31,6 +31,7 @@ Subcommand compare_command();
 Subcommand encode_command();
 Subcommand decode_command();
 Subcommand seq_command();
+Subcommand quantize_command();
 Subcommand bench_command();
 Subcommand demo_command();
 

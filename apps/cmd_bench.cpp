@@ -6,6 +6,7 @@
 
 #include "apps/bench/bench_codec.hpp"
 #include "apps/bench/bench_io.hpp"
+#include "apps/bench/bench_quantize.hpp"
 #include "apps/bench/bench_seq.hpp"
 #include "apps/cli.hpp"
 
@@ -101,12 +102,54 @@ Subcommand bench_command() {
                     ->capture_default_str();
                 add_output_options(*seq, *seq_out);
                 set_examples(*seq, {"imgtool bench seq data/sequence --step 8"});
+                CLI::App* quant = sub.add_subcommand(
+                    "quantize", "Colour quantization: PSNR, mean ΔE00 and time per method, colour "
+                                "count and dithering, with libimagequant (speeds 1, 4, 10) in the "
+                                "same run");
+                auto quant_args = std::make_shared<bench::QuantizeBenchOptions>();
+                auto quant_out = std::make_shared<OutputArgs>();
+                quant->add_option("DIR_OR_FILES", quant_args->inputs, "Images, or folders of images")
+                    ->required();
+                quant->add_option("--colors", quant_args->colors, "Palette sizes (2-256)")
+                    ->delimiter(',')
+                    ->check(CLI::Range(2, 256))
+                    ->capture_default_str();
+                quant->add_option("--methods", quant_args->methods, "Methods to measure")
+                    ->delimiter(',')
+                    ->check(CLI::IsMember({"kmeans", "median-cut", "octree", "popularity"}))
+                    ->capture_default_str();
+                quant->add_option("--dithers", quant_args->dithers, "Dither modes to measure")
+                    ->delimiter(',')
+                    ->check(CLI::IsMember({"none", "fs", "bayer4", "bayer8"}))
+                    ->capture_default_str();
+                quant->add_option("--liq-speeds", quant_args->liq_speeds,
+                                  "libimagequant speeds (1-10)")
+                    ->delimiter(',')
+                    ->check(CLI::Range(1, 10))
+                    ->capture_default_str();
+                quant->add_option("--threads", quant_args->threads,
+                                  "imgtool threads (0 = all cores)")
+                    ->check(CLI::Range(0, 256))
+                    ->capture_default_str();
+                add_output_options(*quant, *quant_out);
+                set_examples(*quant, {"imgtool bench quantize data/images",
+                                      "imgtool bench quantize data/images --colors 256,64,16 "
+                                      "--json",
+                                      "imgtool bench quantize data/images/kodim01.png --methods "
+                                      "kmeans --dithers none --csv q.csv"});
                 set_examples(sub, {"imgtool bench io data/images --json",
                                    "imgtool bench codec --lossless data/images",
-                                   "imgtool bench seq data/sequence"});
+                                   "imgtool bench seq data/sequence",
+                                   "imgtool bench quantize data/images"});
                 return [io, io_args, io_out, codec, codec_args, codec_out, seq, seq_args,
-                        seq_out] {
+                        seq_out, quant, quant_args, quant_out] {
                     steady_malloc();
+                    if (quant->parsed()) {
+                        quant_args->timing.runs = quant_out->runs;
+                        auto report = bench::run_quantize_bench(*quant_args);
+                        if (!report) return cli::report(report.error());
+                        return emit(*report, *quant_out);
+                    }
                     if (seq->parsed()) {
                         seq_args->timing.runs = seq_out->runs;
                         auto report = bench::run_seq_bench(*seq_args);

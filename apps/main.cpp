@@ -22,9 +22,9 @@ int main(int argc, char** argv) {
                        "imgtool compare a.png b.png --metric all --json",
                        "imgtool bench io data/images --json", "imgtool <subcommand> --help"});
 
-    const Subcommand table[] = {info_command(),   convert_command(), compare_command(),
-                                encode_command(), decode_command(),  seq_command(),
-                                bench_command(),  demo_command()};
+    const Subcommand table[] = {info_command(),     convert_command(), compare_command(),
+                                encode_command(),   decode_command(),  seq_command(),
+                                quantize_command(), bench_command(),   demo_command()};
     std::vector<std::pair<CLI::App*, std::function<int()>>> runners;
     for (const Subcommand& s : table) {
         CLI::App* sub = app.add_subcommand(s.name, s.summary);
