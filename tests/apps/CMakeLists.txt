@@ -9,6 +9,7 @@ imgtool_add_test(cli_test
   cli_bench_demo_test.cpp
   cli_codec_test.cpp
   cli_seq_test.cpp
+  cli_quantize_test.cpp
   LIBS imgtool_color nlohmann_json::nlohmann_json GTest::gmock)
 target_compile_definitions(cli_test PRIVATE
   IMGTOOL_BINARY="$<TARGET_FILE:imgtool>"
