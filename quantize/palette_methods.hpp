@@ -18,6 +18,9 @@ struct WeightedPoints {
     std::size_t size() const { return points.size(); }
 };
 WeightedPoints to_points(const ColorHistogram& h, const SpaceMap& space);
+// The points merged per cell of a cube with `bits` bits per channel (of the 8-bit colours):
+// one point per occupied cell at the weighted mean of its colours, with their total weight.
+WeightedPoints reduce_points(const ColorHistogram& h, const WeightedPoints& pts, int bits);
 
 // Popularity (Heckbert 1982, §3): the colours are binned into a 5-bit-per-channel cube (4 bits
 // for alpha); the n most populated cells (ties by cell key) give the mean of their colours.
