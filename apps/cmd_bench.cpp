@@ -1,5 +1,5 @@
 // imgtool bench AREA ...: run-time benchmarks, one sub-subcommand per area, all printing through
-// the shared harness (table, --json lines, --csv file). Areas: io (more arrive with their issues).
+// the shared harness (table, --json lines, --csv file). Areas: io, codec, seq, quantize.
 #include <malloc.h>
 
 #include <memory>

@@ -1,6 +1,7 @@
 // imgtool quantize IN OUT --colors N [--method ...] [--dither ...] [--space ...]: colour
 // quantization to a palette (paletted PNG when OUT is .png, else the quantized image as a normal
 // file), or --bits 565 etc. for uniform depth reduction; PSNR, mean ΔE00 and time reported.
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
