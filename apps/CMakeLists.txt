@@ -8,6 +8,7 @@ add_executable(imgtool
   cmd_codec.cpp
   jpeg_options.cpp
   cmd_seq.cpp
+  cmd_quantize.cpp
   seq_report.cpp
   cmd_bench.cpp
   cmd_demo.cpp
@@ -28,6 +29,8 @@ add_executable(imgtool
   bench/reference_jpeg.cpp
   bench/rd_curves.cpp
   bench/bench_color.cpp
+  bench/bench_quantize.cpp
+  bench/libimagequant_ref.cpp
 )
 target_link_libraries(imgtool PRIVATE
   imgtool_color imgtool_codec imgtool_quantize imgtool_render
@@ -52,4 +55,10 @@ endif()
 if(LCMS2_FOUND)
   target_link_libraries(imgtool PRIVATE PkgConfig::LCMS2)
   target_compile_definitions(imgtool PRIVATE IMGTOOL_HAVE_LCMS2=1)
+endif()
+
+# libimagequant is the reference of `bench quantize` (optional: without it the bench runs alone).
+pkg_check_modules(IMAGEQUANT IMPORTED_TARGET imagequant)
+if(IMAGEQUANT_FOUND)
+  target_link_libraries(imgtool PRIVATE PkgConfig::IMAGEQUANT)
 endif()

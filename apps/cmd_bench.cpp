@@ -1,5 +1,6 @@
 // imgtool bench AREA ...: run-time benchmarks, one sub-subcommand per area, all printing through
-// the shared harness (table, --json lines, --csv file). Areas: io, codec, seq, color.
+// the shared harness (table, --json lines, --csv file). Areas: io, codec, seq, color, quantize,
+// render.
 #include <malloc.h>
 
 #include <memory>
@@ -9,6 +10,7 @@
 #include "apps/bench/bench_io.hpp"
 #include "apps/bench/bench_render.hpp"
 #include "apps/bench/bench_jpeg.hpp"
+#include "apps/bench/bench_quantize.hpp"
 #include "apps/bench/bench_seq.hpp"
 #include "apps/cli.hpp"
 
@@ -168,12 +170,51 @@ Subcommand bench_command() {
                 set_examples(*color, {"imgtool bench color data/images",
                                       "imgtool bench color data/images/kodim01.png --json",
                                       "imgtool bench color data/images --runs 11 --csv color.csv"});
+                CLI::App* quant = sub.add_subcommand(
+                    "quantize", "Colour quantization: PSNR, mean ΔE00 and time per method, colour "
+                                "count and dithering, with libimagequant (speeds 1, 4, 10) in the "
+                                "same run");
+                auto quant_args = std::make_shared<bench::QuantizeBenchOptions>();
+                auto quant_out = std::make_shared<OutputArgs>();
+                quant->add_option("DIR_OR_FILES", quant_args->inputs, "Images, or folders of images")
+                    ->required();
+                quant->add_option("--colors", quant_args->colors, "Palette sizes (2-256)")
+                    ->delimiter(',')
+                    ->check(CLI::Range(2, 256))
+                    ->capture_default_str();
+                quant->add_option("--methods", quant_args->methods, "Methods to measure")
+                    ->delimiter(',')
+                    ->check(CLI::IsMember({"kmeans", "median-cut", "octree", "popularity"}))
+                    ->capture_default_str();
+                quant->add_option("--dithers", quant_args->dithers, "Dither modes to measure")
+                    ->delimiter(',')
+                    ->check(CLI::IsMember({"none", "fs", "bayer4", "bayer8"}))
+                    ->capture_default_str();
+                quant->add_option("--liq-speeds", quant_args->liq_speeds,
+                                  "libimagequant speeds (1-10)")
+                    ->delimiter(',')
+                    ->check(CLI::Range(1, 10))
+                    ->capture_default_str();
+                quant->add_option("--threads", quant_args->threads,
+                                  "imgtool threads (0 = all cores)")
+                    ->check(CLI::Range(0, 256))
+                    ->capture_default_str();
+                add_output_options(*quant, *quant_out);
+                set_examples(*quant, {"imgtool bench quantize data/images",
+                                      "imgtool bench quantize data/images --colors 256,64,16 "
+                                      "--json",
+                                      "imgtool bench quantize data/images/kodim01.png --methods "
+                                      "kmeans --dithers none --csv q.csv"});
                 set_examples(sub, {"imgtool bench io data/images --json",
                                    "imgtool bench codec --lossless data/images",
                                    "imgtool bench codec --lossy data/images",
-                                   "imgtool bench seq data/sequence"});
+                                   "imgtool bench seq data/sequence",
+                                   "imgtool bench color data/images",
+                                   "imgtool bench quantize data/images",
+                                   "imgtool bench render"});
                 return [io, io_args, io_out, codec, codec_args, codec_out, lossy, lossy_args, seq,
-                        seq_args, seq_out, rnd, rnd_args, rnd_out, color, color_args, color_out] {
+                        seq_args, seq_out, rnd, rnd_args, rnd_out, color, color_args, color_out,
+                        quant, quant_args, quant_out] {
                     steady_malloc();
                     if (rnd->parsed()) {
                         rnd_args->timing.runs = rnd_out->runs;
@@ -186,6 +227,12 @@ Subcommand bench_command() {
                         auto report = bench::run_color_bench(*color_args);
                         if (!report) return cli::report(report.error());
                         return emit(*report, *color_out);
+                    }
+                    if (quant->parsed()) {
+                        quant_args->timing.runs = quant_out->runs;
+                        auto report = bench::run_quantize_bench(*quant_args);
+                        if (!report) return cli::report(report.error());
+                        return emit(*report, *quant_out);
                     }
                     if (seq->parsed()) {
                         seq_args->timing.runs = seq_out->runs;

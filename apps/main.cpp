@@ -32,6 +32,7 @@ int main(int argc, char** argv) {
         encode_command(),
         decode_command(),
         seq_command(),
+        quantize_command(),
         render_command(),
         bench_command(),
         demo_command(),
