@@ -12,6 +12,7 @@ add_executable(imgtool
   seq_report.cpp
   cmd_bench.cpp
   cmd_demo.cpp
+  demo_extras.cpp
   cmd_color.cpp
   cmd_gamut.cpp
   gamut_diagram.cpp

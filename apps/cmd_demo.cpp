@@ -1,8 +1,8 @@
-// imgtool demo: the main job's pipeline on shipped data. For now: read each image in
+// imgtool demo: the main job's pipeline on shipped data. Reads each image in
 // DATA/images, convert it through several formats, sample types and layouts, read it back,
 // compare with the original and print a table; code each image losslessly into the .itc
-// container; code DATA/sequence by temporal differences in its three modes. Later issues add
-// lossy coding and rendering.
+// container; code DATA/sequence by temporal differences in its three modes; then the extras of
+// demo_extras.hpp (own JPEG, quantization, gamut diagram, ray-traced scene).
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -12,6 +12,7 @@
 
 #include "apps/bench/inputs.hpp"
 #include "apps/cli.hpp"
+#include "apps/demo_extras.hpp"
 #include "apps/seq_report.hpp"
 #include "codec/container.hpp"
 #include "color/file_io.hpp"
@@ -191,7 +192,9 @@ int run_demo(const DemoArgs& args) {
             }
         }
     }
-    if (args.json) print_json({{"images", rows}, {"sequences", seq_rows}});
+    auto extras = run_demo_extras(*files, args.data, args.out, !args.json);
+    if (!extras) return report(extras.error());
+    if (args.json) print_json({{"images", rows}, {"sequences", seq_rows}, {"extras", *extras}});
     return kExitOk;
 }
 

@@ -211,8 +211,24 @@ TEST_F(Demo, JsonRowsForEveryStep) {
     EXPECT_EQ(steps, kDemoSteps);
     EXPECT_EQ(rows[0].value("step", ""), "png-8");
     EXPECT_EQ(rows[0]["psnr_db"], "inf");
-    EXPECT_EQ(entry_count(out_dir), kDemoSteps.size()) << "one file per step, no leftovers";
+    EXPECT_EQ(entry_count(out_dir), kDemoSteps.size() + 1)
+        << "one file per step and the extras folder, no leftovers";
     EXPECT_THAT(leftover_temporaries(out_dir), IsEmpty());
+    // The extras: own JPEG and 256-colour quantization of the image, a gamut diagram.
+    const auto extras = doc["extras"]["images"];
+    ASSERT_EQ(extras.size(), 2u) << r;
+    EXPECT_EQ(extras[0].value("step", ""), "own-jpeg-q75");
+    ASSERT_TRUE(extras[0]["psnr_db"].is_number());
+    EXPECT_GT(extras[0]["psnr_db"].get<double>(), 20.0);
+    EXPECT_EQ(extras[1].value("step", ""), "kmeans-256");
+    EXPECT_LT(extras[1].value("de2000_mean", 99.0), 2.0);  // a smooth image: 256 colours do well
+    for (const auto& e : extras) {
+        ASSERT_TRUE(fs::exists(e.value("output", ""))) << e.dump();
+        EXPECT_EQ(e.value("file_bytes", std::uint64_t{0}), fs::file_size(e.value("output", "")));
+    }
+    EXPECT_TRUE(fs::exists(doc["extras"]["gamut"].value("output", "")));
+    EXPECT_FALSE(doc["extras"].contains("render")) << "no scenes folder in this data";
+    EXPECT_THAT(leftover_temporaries(fs::path(out_dir) / "extras"), IsEmpty());
 }
 
 TEST_F(Demo, TextTableAndOutputFiles) {
@@ -220,7 +236,10 @@ TEST_F(Demo, TextTableAndOutputFiles) {
     auto r = imgtool({"demo", "--data", path("data"), "--out", out_dir});
     ASSERT_EQ(r.exit_code, 0) << r;
     const auto lines = r.out_lines();
-    ASSERT_EQ(lines.size(), 1 + kDemoSteps.size()) << r;
+    ASSERT_GE(lines.size(), 1 + kDemoSteps.size()) << r;
+    EXPECT_THAT(r.out, HasSubstr("own-jpeg-q75")) << r;
+    EXPECT_THAT(r.out, HasSubstr("kmeans-256")) << r;
+    EXPECT_THAT(r.out, HasSubstr("gamut diagram")) << r;
     EXPECT_THAT(lines[0], HasSubstr("PSNR")) << r;
     EXPECT_THAT(lines[0], HasSubstr("SSIM")) << r;
     for (std::size_t k = 0; k < kDemoSteps.size(); ++k) {
@@ -286,5 +305,22 @@ TEST_F(Demo, MissingDataFolderFails) {
     EXPECT_THAT(r.err, HasSubstr(path("nowhere"))) << r;
 }
 
+}  // namespace
+}  // namespace imgtool::clitest
+
+// With DATA/scenes/whitted.json the demo's extras also ray trace it.
+namespace imgtool::clitest {
+namespace {
+TEST_F(Demo, ScenesFolderRendersTheWhittedScene) {
+    fs::create_directories(path("data/scenes"));
+    fs::copy_file(repo_path("data/scenes/whitted.json"), path("data/scenes/whitted.json"));
+    auto r = imgtool({"demo", "--data", path("data"), "--out", path("out"), "--json"});
+    ASSERT_EQ(r.exit_code, 0) << r;
+    const auto render = parse_json(r)["extras"]["render"];
+    ASSERT_TRUE(render.is_object()) << r;
+    const ImageInfo info = probe(render.value("output", ""));
+    EXPECT_EQ(info.width, 320);
+    EXPECT_EQ(info.height, 240);
+}
 }  // namespace
 }  // namespace imgtool::clitest
