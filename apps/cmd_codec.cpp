@@ -62,7 +62,9 @@ void print_encode_summary(const EncodeArgs& args, const Image& img, std::size_t 
 int run_encode_jpeg(const EncodeArgs& args, const Image& src) {
     auto img = jpeg_input(src.view(), args.input);
     if (!img) return report(img.error());
-    const codec::JpegEncodeOptions o = args.jpeg.encode_options();
+    auto opts = args.jpeg.encode_options();
+    if (!opts) return report(opts.error());
+    const codec::JpegEncodeOptions& o = *opts;
     auto t0 = std::chrono::steady_clock::now();
     auto bytes = codec::encode_jpeg(img->view(), o);
     if (!bytes) return report(Error{bytes.error().kind, bytes.error().message, args.input, {}});
@@ -71,7 +73,7 @@ int run_encode_jpeg(const EncodeArgs& args, const Image& src) {
     std::string desc = "jpeg q" + std::to_string(o.quality) +
                        (img->channels() == 1 ? " gray" : " " + args.jpeg.subsampling) +
                        (o.progressive ? " progressive" : "") + (o.optimize ? " optimized" : "") +
-                       (o.rdo ? " rdo" : "") +
+                       (o.rdo ? " rdo" : "") + (o.base_tables ? " user tables" : "") +
                        (o.restart_interval ? " restart " + std::to_string(o.restart_interval) : "");
     print_encode_summary(args, *img, bytes->size(), desc, seconds, args.json);
     return kExitOk;

@@ -92,7 +92,9 @@ int run_convert(const ConvertArgs& args) {
     if (own_jpeg && has_jpeg_extension(args.output)) {
         JpegCliOptions jpeg;
         jpeg.quality = args.quality;
-        if (auto st = write_jpeg(args.output, out_view, jpeg.encode_options()); !st) {
+        auto opts = jpeg.encode_options();
+        if (!opts) return report(opts.error());
+        if (auto st = write_jpeg(args.output, out_view, *opts); !st) {
             return report(st.error());
         }
         return kExitOk;

@@ -4,13 +4,22 @@
 #include <algorithm>
 #include <cctype>
 
+#include "codec/jpeg_tables.hpp"
 #include "color/file_io.hpp"
 #include "color/image_convert.hpp"
 
 namespace imgtool::cli {
 
-codec::JpegEncodeOptions JpegCliOptions::encode_options() const {
+Result<codec::JpegEncodeOptions> JpegCliOptions::encode_options() const {
     codec::JpegEncodeOptions o;
+    if (!qtables.empty()) {
+        auto text = read_file_bytes(qtables);
+        if (!text) return text.error();
+        auto t = codec::jpeg::parse_quant_tables(
+            std::string_view(reinterpret_cast<const char*>(text->data()), text->size()));
+        if (!t) return Error{t.error().kind, t.error().message, qtables, {}};
+        o.base_tables = *t;
+    }
     o.quality = quality;
     o.subsampling = subsampling == "444"   ? codec::JpegSubsampling::s444
                     : subsampling == "422" ? codec::JpegSubsampling::s422
@@ -43,10 +52,14 @@ void add_jpeg_encode_options(CLI::App& sub, JpegCliOptions& opts) {
     sub.add_option("--restart", opts.restart, "JPEG: a restart marker every N MCUs (0 = none)")
         ->check(CLI::Range(0, 65535))
         ->capture_default_str();
+    sub.add_option("--qtables", opts.qtables,
+                   "JPEG: base quantization tables from FILE (cjpeg -qtables format: 64 or 128 "
+                   "integers, natural order), scaled by --quality (50 = as given)");
 }
 
 bool jpeg_encode_options_given(const CLI::App& sub) {
-    for (const char* name : {"--quality", "--subsampling", "--optimize", "--progressive", "--rdo", "--restart"}) {
+    for (const char* name : {"--quality", "--subsampling", "--optimize", "--progressive", "--rdo", "--restart",
+                             "--qtables"}) {
         if (sub.count(name) > 0) return true;
     }
     return false;

@@ -20,12 +20,14 @@ struct JpegCliOptions {
     bool progressive = false;
     int restart = 0;
     std::string upsampling = "fancy";
+    std::string qtables;  // file of base quantization tables (cjpeg -qtables format), or empty
 
-    codec::JpegEncodeOptions encode_options() const;
+    // The encoder options; reads --qtables (errors name the file).
+    Result<codec::JpegEncodeOptions> encode_options() const;
     codec::JpegDecodeOptions decode_options() const;
 };
 
-// --quality, --subsampling, --optimize, --progressive, --rdo, --restart.
+// --quality, --subsampling, --optimize, --progressive, --rdo, --restart, --qtables.
 void add_jpeg_encode_options(CLI::App& sub, JpegCliOptions& opts);
 // True when any of them was given on the command line.
 bool jpeg_encode_options_given(const CLI::App& sub);

@@ -196,8 +196,9 @@ Result<std::vector<std::uint8_t>> encode_jpeg(ConstImageView image, const JpegEn
         k.scan_bw = (cw + 7) / 8;
         k.scan_bh = (ch + 7) / 8;
     }
-    const std::array<std::uint16_t, 64> quant[2] = {scaled_quant_table(kLumaQuant, o.quality),
-                                                    scaled_quant_table(kChromaQuant, o.quality)};
+    const std::array<std::uint16_t, 64> quant[2] = {
+        scaled_quant_table(o.base_tables ? (*o.base_tables)[0] : kLumaQuant, o.quality),
+        scaled_quant_table(o.base_tables ? (*o.base_tables)[1] : kChromaQuant, o.quality)};
     make_planes(image, comps, hmax, vmax);
     for (Component& k : comps) transform(k, quant[k.tq]);
 

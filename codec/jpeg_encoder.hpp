@@ -6,7 +6,9 @@
 // progressive files (spectral selection, codec/jpeg_progressive.hpp).
 #pragma once
 
+#include <array>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <vector>
 
@@ -19,6 +21,9 @@ enum class JpegSubsampling { s444, s422, s420 };
 
 struct JpegEncodeOptions {
     int quality = 75;                      // 1..100 (IJG scaling of the Annex K tables)
+    // Base quantization tables (luma, chroma; natural order) instead of Annex K's, scaled by
+    // `quality` in the same way (jpeg_tables.hpp parse_quant_tables reads cjpeg's format).
+    std::optional<std::array<std::array<std::uint16_t, 64>, 2>> base_tables;
     JpegSubsampling subsampling = JpegSubsampling::s420;  // ignored for grey input
     bool optimize = false;                 // two passes: Huffman tables fitted to the image
     bool progressive = false;              // SOF2, spectral selection scans (jpeg_progressive.hpp),

@@ -2,6 +2,8 @@
 #include "codec/jpeg_tables.hpp"
 
 #include <algorithm>
+#include <string>
+#include <vector>
 
 namespace imgtool::codec::jpeg {
 
@@ -79,6 +81,47 @@ HuffmanSpec standard_ac_luma() {
 }
 HuffmanSpec standard_ac_chroma() {
     return {{0, 2, 1, 2, 4, 4, 3, 4, 7, 5, 4, 4, 0, 1, 2, 0x77}, kAcChromaValues};
+}
+
+Result<std::array<std::array<std::uint16_t, 64>, 2>> parse_quant_tables(std::string_view text) {
+    std::vector<std::uint16_t> values;
+    std::size_t line = 1;
+    for (std::size_t i = 0; i < text.size();) {
+        const char c = text[i];
+        if (c == '#') {
+            while (i < text.size() && text[i] != '\n') ++i;
+        } else if (c == '\n') {
+            ++line, ++i;
+        } else if (c == ' ' || c == '\t' || c == '\r' || c == ',') {
+            ++i;
+        } else if (c >= '0' && c <= '9') {
+            long v = 0;
+            while (i < text.size() && text[i] >= '0' && text[i] <= '9' && v <= 32767)
+                v = v * 10 + (text[i++] - '0');
+            if (v < 1 || v > 32767)
+                return make_error(ErrorKind::invalid_argument,
+                                  "quantization tables: line " + std::to_string(line) +
+                                      ": entries must be 1..32767");
+            if (values.size() == 128)
+                return make_error(ErrorKind::invalid_argument,
+                                  "quantization tables: more than two tables (128 entries)");
+            values.push_back(std::uint16_t(v));
+        } else {
+            return make_error(ErrorKind::invalid_argument,
+                              "quantization tables: line " + std::to_string(line) +
+                                  ": unexpected character '" + std::string(1, c) + "'");
+        }
+    }
+    if (values.size() != 64 && values.size() != 128)
+        return make_error(ErrorKind::invalid_argument,
+                          "quantization tables: need 64 (one table) or 128 (two) entries, got " +
+                              std::to_string(values.size()));
+    std::array<std::array<std::uint16_t, 64>, 2> t{};
+    for (std::size_t k = 0; k < 64; ++k) {
+        t[0][k] = values[k];
+        t[1][k] = values[values.size() == 128 ? 64 + k : k];
+    }
+    return t;
 }
 
 }  // namespace imgtool::codec::jpeg

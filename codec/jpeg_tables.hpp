@@ -6,6 +6,9 @@
 #include <array>
 #include <cstdint>
 #include <span>
+#include <string_view>
+
+#include "color/error.hpp"
 
 namespace imgtool::codec::jpeg {
 
@@ -22,6 +25,12 @@ extern const std::array<std::uint16_t, 64> kChromaQuant;
 int quality_scale(int quality);
 std::array<std::uint16_t, 64> scaled_quant_table(const std::array<std::uint16_t, 64>& base,
                                                  int quality);
+
+// User quantization tables in the text format of libjpeg's `cjpeg -qtables`: whitespace-separated
+// integers (1..32767, '#' starts a comment to the end of the line), 64 per table in natural
+// (row-major) order; one table (used for luma and chroma) or two (luma, chroma). The encoder
+// scales them by the quality like the Annex K tables (quality 50 = as given), as cjpeg does.
+Result<std::array<std::array<std::uint16_t, 64>, 2>> parse_quant_tables(std::string_view text);
 
 // A Huffman table as stored in DHT: bits[l] = number of codes of length l + 1 (l = 0..15) and
 // the symbols in order of increasing code length.

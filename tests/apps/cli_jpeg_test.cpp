@@ -78,6 +78,26 @@ TEST_F(JpegCli, DamagedJpegFailsWithoutOutput) {
     EXPECT_THAT(leftover_temporaries(scratch()), IsEmpty());
 }
 
+TEST_F(JpegCli, UserQuantTables) {
+    std::string flat;
+    for (int i = 0; i < 64; ++i) flat += "16 ";
+    write_bytes(path("flat.txt"), flat);
+    auto r = imgtool({"encode", kodim03(), "u.jpg", "--codec", "jpeg", "--qtables", "flat.txt",
+                      "--quality", "50", "--json"});
+    ASSERT_EQ(r.exit_code, 0) << r;
+    EXPECT_THAT(r.out, HasSubstr("user tables"));
+    write_bytes(path("bad.txt"), "1 2 3");
+    auto bad = imgtool({"encode", kodim03(), "v.jpg", "--codec", "jpeg", "--qtables", "bad.txt"});
+    EXPECT_EQ(bad.exit_code, 1) << bad;
+    EXPECT_THAT(bad.err, HasSubstr("bad.txt"));
+    EXPECT_THAT(bad.err, HasSubstr("need 64 (one table) or 128 (two) entries, got 3"));
+    EXPECT_FALSE(fs::exists(path("v.jpg")));
+    auto missing = imgtool({"encode", kodim03(), "w.jpg", "--codec", "jpeg", "--qtables", "no.txt"});
+    EXPECT_EQ(missing.exit_code, 1) << missing;
+    // Without --codec jpeg the JPEG options are a usage error.
+    EXPECT_EQ(imgtool({"encode", kodim03(), "x.itc", "--qtables", "flat.txt"}).exit_code, 2);
+}
+
 TEST_F(JpegCli, EncodeRefusesAlpha) {
     write_test_png(path("rgba.png"), 16, 16, 4);
     auto r = imgtool({"encode", "rgba.png", "a.jpg", "--codec", "jpeg"});

@@ -19,6 +19,7 @@
 
 #include "codec/jpeg_decoder.hpp"
 #include "codec/jpeg_encoder.hpp"
+#include "codec/jpeg_tables.hpp"
 #include "color/image_io.hpp"
 #include "jpeg_test_util.hpp"
 
@@ -191,6 +192,41 @@ TEST(JpegInteropTest, OurDecoderMatchesDjpegOnCjpegFiles) {
         }
     }
     EXPECT_EQ(cases, 12 * 9);
+}
+
+// User tables: our --qtables file and cjpeg -qtables with the same file and quality give the same
+// bytes (both scale the base tables by the IJG quality formula).
+TEST(JpegInteropTest, UserQuantTablesGiveCjpegsFile) {
+    const fs::path dir = scratch();
+    std::string text = "# coarse in the high frequencies\n";
+    std::array<std::array<std::uint16_t, 64>, 2> tables{};
+    for (int t = 0; t < 2; ++t)
+        for (int i = 0; i < 64; ++i) {
+            tables[t][i] = std::uint16_t(4 + (i / 8 + i % 8) * (t ? 9 : 5));
+            text += std::to_string(tables[t][i]) + (i % 8 == 7 ? "\n" : " ");
+        }
+    { std::ofstream(dir / "tables.txt") << text; }
+    const auto parsed = jpeg::parse_quant_tables(text);
+    ASSERT_TRUE(parsed.ok());
+    EXPECT_EQ(*parsed, tables);
+    for (const Image& img : kodak()) {
+        write_pnm(dir / "in.ppm", img);
+        for (int q : {50, 80}) {
+            SCOPED_TRACE(shape(img) + " q" + std::to_string(q));
+            JpegEncodeOptions o;
+            o.quality = q;
+            o.base_tables = tables;
+            auto ours = encode_jpeg(img.view(), o);
+            ASSERT_TRUE(ours.ok());
+            const fs::path jpg = dir / "user.jpg";
+            ASSERT_EQ(run("cjpeg -qtables " + (dir / "tables.txt").string() + " -quality " +
+                          std::to_string(q) + " -sample 2x2 " + (dir / "in.ppm").string() + " > " +
+                          jpg.string()),
+                      0);
+            EXPECT_TRUE(*ours == read_bytes(jpg)) << "sizes " << ours->size() << " vs "
+                                                  << read_bytes(jpg).size();
+        }
+    }
 }
 
 TEST(JpegInteropTest, SameTablesGiveLibjpegSizeAndPsnr) {

@@ -43,6 +43,51 @@ TEST(JpegTablesTest, IjgQualityScaling) {
     EXPECT_EQ(jpeg::quality_scale(10), 500);
 }
 
+TEST(JpegTablesTest, UserTablesInCjpegFormat) {
+    // One table: used for both; comments, commas and line breaks are allowed.
+    std::string one = "# flat table\n";
+    for (int i = 0; i < 64; ++i) one += std::to_string(i + 1) + (i % 8 == 7 ? "\n" : ", ");
+    auto t = jpeg::parse_quant_tables(one);
+    ASSERT_TRUE(t.ok()) << t.error().message;
+    EXPECT_EQ((*t)[0][0], 1);
+    EXPECT_EQ((*t)[0][63], 64);
+    EXPECT_EQ((*t)[1], (*t)[0]);
+    std::string two = one + one;
+    two.replace(two.rfind("64"), 2, "99");
+    auto t2 = jpeg::parse_quant_tables(two);
+    ASSERT_TRUE(t2.ok());
+    EXPECT_EQ((*t2)[1][63], 99);
+    EXPECT_EQ((*t2)[0][63], 64);
+    // Refusals: wrong count, zero, too large, garbage; the message names the line.
+    EXPECT_FALSE(jpeg::parse_quant_tables("1 2 3").ok());
+    EXPECT_FALSE(jpeg::parse_quant_tables(one + "5").ok());
+    std::string zero = one;
+    zero.replace(zero.find("1, "), 1, "0");
+    EXPECT_FALSE(jpeg::parse_quant_tables(zero).ok());
+    EXPECT_FALSE(jpeg::parse_quant_tables("40000 " + one.substr(one.find('\n') + 1)).ok());
+    auto bad = jpeg::parse_quant_tables("# x\n1 2 x");
+    ASSERT_FALSE(bad.ok());
+    EXPECT_NE(bad.error().message.find("line 2"), std::string::npos) << bad.error().message;
+}
+
+TEST(JpegCodecTest, AnnexKAsUserTablesGivesTheSameFile) {
+    const Image img = make_test_image(48, 40, 3, Pattern::noise);
+    JpegEncodeOptions o;
+    o.quality = 75;
+    auto standard = encode_jpeg(img.view(), o);
+    o.base_tables = std::array<std::array<std::uint16_t, 64>, 2>{jpeg::kLumaQuant, jpeg::kChromaQuant};
+    auto user = encode_jpeg(img.view(), o);
+    ASSERT_TRUE(standard.ok() && user.ok());
+    EXPECT_EQ(*standard, *user);
+    // Coarser user tables give a smaller file.
+    std::array<std::uint16_t, 64> coarse{};
+    coarse.fill(60);
+    o.base_tables = std::array<std::array<std::uint16_t, 64>, 2>{coarse, coarse};
+    auto small = encode_jpeg(img.view(), o);
+    ASSERT_TRUE(small.ok());
+    EXPECT_LT(small->size(), standard->size());
+}
+
 TEST(JpegTablesTest, ZigzagIsAPermutation) {
     std::vector<int> seen(64, 0);
     for (auto z : jpeg::kZigzag) ++seen[z];
