@@ -34,6 +34,7 @@ struct RenderArgs {
     double adaptive_threshold = 0.05;
     int adaptive_levels = 3;
     std::uint64_t seed = 0;
+    bool no_packets = false;
 };
 
 std::string extension(const std::string& path) {
@@ -95,6 +96,7 @@ int run_render(const RenderArgs& args, bool stats_given) {
     o.aov = aovs.any();
     o.frame = int(args.frame);
     o.seed = args.seed;
+    o.packets = !args.no_packets;
     o.adaptive_threshold = args.adaptive_threshold;
     o.adaptive_levels = args.adaptive_levels;
     o.accel = args.accel == "none"     ? render::AccelChoice::none
@@ -196,6 +198,8 @@ Subcommand render_command() {
                                   ->expected(0, 1);
                 sub.add_option("--frame", args->frame, "Frame of an animated scene")->capture_default_str();
                 sub.add_option("--seed", args->seed, "Seed of the per-pixel random numbers")->capture_default_str();
+                sub.add_flag("--no-packets", args->no_packets,
+                             "Trace every primary ray alone instead of in 8x8 packets (for comparison)");
                 sub.add_flag("--json", args->json, "Print a JSON summary (statistics) on stdout");
                 set_examples(sub, {"imgtool render data/scenes/whitted.json -o whitted.png",
                                    "imgtool render data/scenes/bunny.json -o bunny.exr --aov depth,normal,albedo",

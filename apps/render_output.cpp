@@ -30,6 +30,8 @@ nlohmann::json render_stats_json(const render::RenderResult& r) {
         {"total_internal_reflections", s.total_internal_reflections},
         {"cutoffs", {{"weight", s.weight_cutoffs}, {"depth", s.depth_cutoffs}}},
         {"adaptive_subdivisions", s.adaptive_subdivisions},
+        {"packets",
+         {{"packets", s.packets}, {"rays", s.packet_rays}, {"fallback_rays", s.packet_fallback_rays}}},
         {"acceleration", render::to_string(r.plan.accel)},
         {"acceleration_nodes", r.accel_nodes},
         {"plan",

@@ -14,6 +14,8 @@ add_library(imgtool_render STATIC
   bvh.cpp
   octree.cpp
   intersect.cpp
+  intersect_packet.cpp
+  packet.cpp
   plan.cpp
   shade.cpp
   sampling.cpp

@@ -16,6 +16,8 @@
 
 namespace imgtool::render {
 
+struct RayPacket;
+
 struct BvhNode {
     float lo[3], hi[3];
     std::uint32_t offset = 0;  // leaf: first primitive; inner: index of the second child
@@ -41,9 +43,15 @@ public:
 
     // Calls test(prim, leaf_position) for every primitive in a leaf whose box the ray enters before `best`
     // (test lowers best itself); nearer children first. `any` stops at the first true.
+    // `start` begins the traversal at a subtree (a packet's single-ray fallback).
     template <class Test>
     bool traverse(const Ray& ray, const RayPre& pre, double& best, bool any, Stats& stats,
-                  Test&& test) const;
+                  Test&& test, std::uint32_t start = 0) const;
+
+    // Packet traversal (render/bvh_packet.hpp): test(i, prim, leaf_position) tests ray i of
+    // the packet (lowering packet.best[i]); single(i, node) continues ray i alone from `node`.
+    template <class Test, class Single>
+    void traverse_packet(RayPacket& packet, Stats& stats, Test&& test, Single&& single) const;
 
     // Float slab test against a node (RayPre's float origin and inverse direction); the exit
     // distance is enlarged by 1 + 2^-20 so rounding never culls a box the ray touches.
@@ -76,15 +84,15 @@ namespace imgtool::render {
 
 template <class Test>
 bool Bvh::traverse([[maybe_unused]] const Ray& ray, const RayPre& pre, double& best, bool any, Stats& stats,
-                   Test&& test) const {
+                   Test&& test, std::uint32_t start) const {
     if (nodes_.empty()) return false;
     std::uint32_t stack[128];
     int sp = 0;
-    std::uint32_t cur = 0;
+    std::uint32_t cur = start;
     bool found = false;
     float t0;
     ++stats.node_visits;
-    if (!slab(nodes_[0], pre, best, t0)) return false;
+    if (!slab(nodes_[cur], pre, best, t0)) return false;
     for (;;) {
         const BvhNode& n = nodes_[cur];
         if (n.count > 0) {

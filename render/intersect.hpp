@@ -31,6 +31,10 @@ public:
     bool nearest(const Ray& ray, Hit& hit, Stats& stats) const;
     // True when anything lies in (ray.tmin, ray.tmax) — shadow rays.
     bool occluded(const Ray& ray, Stats& stats) const;
+    // Nearest hits of n ≤ kPacketMax rays at once (render/intersect_packet.cpp): traced as one
+    // packet through the BVH when they are coherent (render/packet.hpp), else one by one.
+    // Bit i of the result is set when rays[i] hit; hits[i] is then filled as by nearest().
+    std::uint64_t nearest_packet(const Ray* rays, int n, Hit* hits, Stats& stats) const;
 
 private:
     bool test(PrimRef p, const Ray& ray, const RayPre& pre, double& best, Hit& hit) const;

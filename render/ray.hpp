@@ -24,6 +24,7 @@ struct RayPre {
     double sx, sy, sz;
     // Float copies for the BVH's float slab test.
     float of[3], idf[3], tminf;
+    RayPre() = default;
     explicit RayPre(const Ray& r);
 };
 

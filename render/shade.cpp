@@ -50,6 +50,11 @@ Vec3 trace(const ShadeContext& ctx, const Ray& ray, int depth, double weight, Ra
     }
     Hit hit;
     if (!ctx.world.nearest(ray, hit, stats)) return ctx.scene.background;
+    return shade(ctx, ray, hit, depth, weight, stats, info);
+}
+
+Vec3 shade(const ShadeContext& ctx, const Ray& ray, const Hit& hit, int depth, double weight,
+           Stats& stats, SurfaceInfo* info) {
     const Material& m = ctx.scene.materials[hit.material];
     Vec3 kd = m.kd, ka = m.ka;
     if (m.texture >= 0) {

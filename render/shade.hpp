@@ -36,6 +36,10 @@ struct SurfaceInfo {
 // branch weight `weight` (product of kr / kt factors so far).
 Vec3 trace(const ShadeContext& ctx, const Ray& ray, int depth, double weight, RayKind kind,
            Stats& stats, SurfaceInfo* info = nullptr);
+// Radiance leaving the surface `hit` (the nearest hit of `ray`) towards the ray's origin:
+// the part of trace() after the intersection, for hits found by a ray packet.
+Vec3 shade(const ShadeContext& ctx, const Ray& ray, const Hit& hit, int depth, double weight,
+           Stats& stats, SurfaceInfo* info = nullptr);
 
 // Light arriving at `p` from light `light` before visibility: colour and the unit direction l
 // towards the light, and the distance to it (infinite for directional lights).

@@ -17,6 +17,9 @@ struct Stats {
     std::uint64_t adaptive_subdivisions = 0;
     std::uint64_t samples = 0;             // camera samples shaded
     std::uint64_t pixels = 0;
+    std::uint64_t packets = 0;             // coherent primary-ray packets traced together
+    std::uint64_t packet_rays = 0;         // rays traced in those packets
+    std::uint64_t packet_fallback_rays = 0;  // rays that left a diverging packet (single rays on)
 
     Stats& operator+=(const Stats& o) {
         primary_rays += o.primary_rays;
@@ -31,6 +34,9 @@ struct Stats {
         adaptive_subdivisions += o.adaptive_subdivisions;
         samples += o.samples;
         pixels += o.pixels;
+        packets += o.packets;
+        packet_rays += o.packet_rays;
+        packet_fallback_rays += o.packet_fallback_rays;
         return *this;
     }
 };

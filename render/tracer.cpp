@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "render/camera.hpp"
+#include "render/packet.hpp"
 #include "render/shade.hpp"
 #include "render/texture.hpp"
 
@@ -79,6 +80,36 @@ struct Renderer {
                 adaptive(x0 + h, y0 + h, h, q3, level + 1, st)) * 0.25;
     }
 
+    // Packets apply to pinhole cameras: a thin lens gives every ray its own origin.
+    bool use_packets() const { return opt.packets && !cam.thin_lens(); }
+
+    // Colours of a gw×gh grid of primary rays (ray_at(x, y) gives each), traced in 8×8
+    // packets; out[y·gw + x].
+    template <class RayAt>
+    void trace_grid(int gw, int gh, RayAt&& ray_at, Vec3* out, Stats& st) const {
+        constexpr int kBlock = 8;
+        Ray rays[kBlock * kBlock];
+        Hit hits[kBlock * kBlock];
+        for (int by = 0; by < gh; by += kBlock) {
+            for (int bx = 0; bx < gw; bx += kBlock) {
+                int n = 0;
+                std::size_t index[kBlock * kBlock];
+                for (int i = 0; i < kBlock * kBlock; ++i) {
+                    int x, y;
+                    packet_position(i, x, y);
+                    if (bx + x >= gw || by + y >= gh) continue;
+                    index[n] = std::size_t(by + y) * gw + (bx + x);
+                    rays[n++] = ray_at(bx + x, by + y);
+                }
+                st.samples += std::uint64_t(n);
+                st.primary_rays += std::uint64_t(n);
+                const std::uint64_t found = ctx.world.nearest_packet(rays, n, hits, st);
+                for (int i = 0; i < n; ++i)
+                    out[index[i]] = (found >> i & 1) ? shade(ctx, rays[i], hits[i], 0, 1.0, st) : scene.background;
+            }
+        }
+    }
+
     void aov_pixel(int x, int y, Stats& st) const {
         Ray r = cam.ray(x + 0.5, y + 0.5);
         Hit hit;
@@ -106,10 +137,22 @@ struct Renderer {
         if (opt.aa == AaMode::corners || opt.aa == AaMode::adaptive) {
             // The corner grid of the tile: (tw+1)·(th+1) rays for tw·th pixels.
             corners.resize(std::size_t(tw + 1) * (th + 1));
-            for (int y = 0; y <= th; ++y)
-                for (int x = 0; x <= tw; ++x)
-                    corners[std::size_t(y) * (tw + 1) + x] =
-                        shared_sample((long long)(x0 + x) << L, (long long)(y0 + y) << L, L, st);
+            if (use_packets()) {
+                // Without a lens a shared sample is the one ray through the corner point.
+                trace_grid(tw + 1, th + 1, [&](int x, int y) { return cam.ray(x0 + x, y0 + y); },
+                           corners.data(), st);
+            } else {
+                for (int y = 0; y <= th; ++y)
+                    for (int x = 0; x <= tw; ++x)
+                        corners[std::size_t(y) * (tw + 1) + x] =
+                            shared_sample((long long)(x0 + x) << L, (long long)(y0 + y) << L, L, st);
+            }
+        }
+        std::vector<Vec3> centre;
+        if (opt.aa == AaMode::center && opt.spp == 1 && use_packets()) {
+            centre.resize(std::size_t(tw) * th);
+            trace_grid(tw, th, [&](int x, int y) { return cam.ray(x0 + x + 0.5, y0 + y + 0.5); },
+                       centre.data(), st);
         }
         for (int y = y0; y < y1; ++y) {
             for (int x = x0; x < x1; ++x) {
@@ -117,6 +160,10 @@ struct Renderer {
                 Vec3 c{0};
                 switch (opt.aa) {
                     case AaMode::center: {
+                        if (!centre.empty()) {
+                            c = centre[std::size_t(y - y0) * tw + (x - x0)];
+                            break;
+                        }
                         Pcg32 rng(pixel_seed(opt.seed, x, y, opt.frame), 1);
                         const int n = std::max(1, opt.spp);
                         for (int i = 0; i < n; ++i) c += sample(x + 0.5, y + 0.5, rng, st);

@@ -27,6 +27,9 @@ struct RenderOptions {
     int threads = 0;            // 0: all hardware threads
     AccelChoice accel = AccelChoice::automatic;
     bool aov = false;           // also fill depth, normal, albedo
+    // Pinhole primary rays of the centre and corner grids are traced in 8×8 packets
+    // (render/packet.hpp); false traces every ray alone (same image up to hit ties).
+    bool packets = true;
     std::uint64_t seed = 0;
     int frame = 0;
     // Called from worker threads with (tiles done, tiles total); must be thread-safe.

@@ -11,6 +11,7 @@
 #include "render/camera.hpp"
 #include "render/intersect.hpp"
 #include "render/mesh.hpp"
+#include "render/packet.hpp"
 #include "render/scene_json.hpp"
 #include "render/tracer.hpp"
 
@@ -32,14 +33,13 @@ double rmse(const std::vector<float>& a, const std::vector<float>& b) {
 
 // Runs fn(begin, end) over [0, n) in chunks on `threads` threads (dynamic scheduling).
 template <class Fn>
-void parallel_chunks(std::size_t n, int threads, Fn&& fn) {
+void parallel_chunks(std::size_t n, int threads, Fn&& fn, std::size_t chunk = 4096) {
     std::atomic<std::size_t> next{0};
-    constexpr std::size_t kChunk = 4096;
     auto work = [&] {
         for (;;) {
-            std::size_t b = next.fetch_add(kChunk);
+            std::size_t b = next.fetch_add(chunk);
             if (b >= n) return;
-            fn(b, std::min(n, b + kChunk));
+            fn(b, std::min(n, b + chunk));
         }
     };
     std::vector<std::thread> pool;
@@ -82,14 +82,18 @@ Status primary_ray_bench(const std::string& name, Scene scene, const RenderBench
     progress.step(name + " build");
     SceneIntersector world(scene, AccelKind::bvh);
     std::vector<float> ours(rays.size()), theirs(rays.size());
+    Stats single_stats;
     Timing t_ours = time_operation([&] {
+        std::vector<Stats> per_chunk(rays.size() / 4096 + 1);
         parallel_chunks(rays.size(), o.threads, [&](std::size_t b, std::size_t e) {
-            Stats st;
+            Stats& st = per_chunk[b / 4096];
             for (std::size_t i = b; i < e; ++i) {
                 Hit h;
                 ours[i] = world.nearest(rays[i], h, st) ? float(h.t) : INFINITY;
             }
         });
+        single_stats = Stats{};
+        for (const Stats& st : per_chunk) single_stats += st;
     }, o.timing);
     Record r;
     r.area = "render";
@@ -100,7 +104,48 @@ Status primary_ray_bench(const std::string& name, Scene scene, const RenderBench
     std::size_t hits = 0;
     for (float t : ours) hits += std::isfinite(t);
     r.extra = {{"rays", rays.size()}, {"hit_fraction", double(hits) / rays.size()},
-               {"bvh_nodes", world.bvh().nodes().size()}, {"bvh_depth", world.bvh().depth()}};
+               {"bvh_nodes", world.bvh().nodes().size()}, {"bvh_depth", world.bvh().depth()},
+               {"node_tests_per_ray", double(single_stats.node_visits) / rays.size()}};
+    // The same rays in 8×8 packets (render/packet.hpp): block b holds the rays of pixels
+    // (8·bx .. 8·bx+7, 8·by .. 8·by+7).
+    std::vector<float> packed(rays.size());
+    const int bx_count = (cam.width + 7) / 8, by_count = (cam.height + 7) / 8;
+    Stats packet_stats;
+    Timing t_packet = time_operation([&] {
+        std::vector<Stats> per_chunk((std::size_t(bx_count) * by_count + 63) / 64);
+        parallel_chunks(std::size_t(bx_count) * by_count, o.threads, [&](std::size_t b, std::size_t e) {
+            Stats& st = per_chunk[b / 64];
+            Ray block[kPacketMax];
+            Hit hits[kPacketMax];
+            std::size_t index[kPacketMax];
+            for (std::size_t k = b; k < e; ++k) {
+                const int x0 = int(k % bx_count) * 8, y0 = int(k / bx_count) * 8;
+                int n = 0;
+                for (int i = 0; i < kPacketMax; ++i) {
+                    int x, y;
+                    packet_position(i, x, y);
+                    if (x0 + x >= cam.width || y0 + y >= cam.height) continue;
+                    index[n] = std::size_t(y0 + y) * cam.width + (x0 + x);
+                    block[n] = rays[index[n]];
+                    ++n;
+                }
+                const std::uint64_t found = world.nearest_packet(block, n, hits, st);
+                for (int i = 0; i < n; ++i) packed[index[i]] = (found >> i & 1) ? float(hits[i].t) : INFINITY;
+            }
+        }, 64);
+        packet_stats = Stats{};
+        for (const Stats& st : per_chunk) packet_stats += st;
+    }, o.timing);
+    std::size_t packet_mismatch = 0;
+    for (std::size_t i = 0; i < rays.size(); ++i)
+        if (!(packed[i] == ours[i])) ++packet_mismatch;
+    Record rp = r;
+    rp.variant = "bvh 8x8 packets " + std::to_string(o.threads) + "t";
+    rp.measured = {"imgtool", "Mrays/s", mrays / t_packet.median_s, t_packet};
+    rp.extra["speedup_over_single_rays"] = t_ours.median_s / t_packet.median_s;
+    rp.extra["rays_differing_from_single_rays"] = packet_mismatch;
+    rp.extra["packet_fallback_rays"] = std::uint64_t(packet_stats.packet_fallback_rays);
+    rp.extra["node_tests_per_ray"] = double(packet_stats.node_visits) / rays.size();
     if (EmbreeScene::available()) {
         progress.step(name + " embree");
         EmbreeScene emb(scene.triangles);
@@ -116,8 +161,10 @@ Status primary_ray_bench(const std::string& name, Scene scene, const RenderBench
             if (a != b || (a && std::abs(ours[i] - theirs[i]) > 1e-3f * std::max(1.0f, ours[i]))) ++disagree;
         }
         r.extra["rays_disagreeing_with_embree"] = disagree;
+        rp.reference = r.reference;
     }
     report.add(std::move(r));
+    report.add(std::move(rp));
     return {};
 }
 

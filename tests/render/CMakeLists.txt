@@ -6,6 +6,7 @@ imgtool_add_test(render_test
   shade_test.cpp
   scene_json_test.cpp
   tracer_test.cpp
+  packet_test.cpp
   golden_test.cpp
   ../color/test_util.cpp
   LIBS imgtool_render imgtool_color)

@@ -1,0 +1,204 @@
+// Packet (beam) tracing of coherent primary rays: the packet finds exactly the hits single rays
+// find, the interval cull never rejects a box a ray of the packet enters, incoherent bundles
+// fall back to single rays, and the renderer gives the same image with and without packets.
+#include <gtest/gtest.h>
+
+#include <random>
+#include <set>
+
+#include "render/camera.hpp"
+#include "render/intersect.hpp"
+#include "render/mesh.hpp"
+#include "render/packet.hpp"
+#include "render/scene_json.hpp"
+#include "render/tracer.hpp"
+#include "test_util.hpp"
+
+namespace imgtool::render {
+namespace {
+
+Scene bunny() {
+    auto d = load_scene(test::repo_path("data/scenes/bunny.json").string());
+    EXPECT_TRUE(d.ok()) << d.error().describe();
+    auto s = scene_at_frame(*d, 0);
+    EXPECT_TRUE(s.ok());
+    return std::move(*s);
+}
+
+// The rays of the 8×8 block at (x0, y0) of a w×h image in packet (Morton) order.
+int block_rays(const CameraModel& cam, int x0, int y0, int w, int h, Ray* out) {
+    int n = 0;
+    for (int i = 0; i < kPacketMax; ++i) {
+        int x, y;
+        packet_position(i, x, y);
+        if (x0 + x < w && y0 + y < h) out[n++] = cam.ray(x0 + x + 0.5, y0 + y + 0.5);
+    }
+    return n;
+}
+
+TEST(Packet, MortonPositionsCoverTheBlockOnce) {
+    std::set<std::pair<int, int>> seen;
+    for (int i = 0; i < kPacketMax; ++i) {
+        int x, y;
+        packet_position(i, x, y);
+        ASSERT_GE(x, 0);
+        ASSERT_LT(x, 8);
+        ASSERT_GE(y, 0);
+        ASSERT_LT(y, 8);
+        seen.insert({x, y});
+    }
+    EXPECT_EQ(seen.size(), 64u);
+    int x, y;
+    packet_position(3, x, y);  // the fourth ray closes the first 2×2 square
+    EXPECT_EQ(x, 1);
+    EXPECT_EQ(y, 1);
+}
+
+TEST(Packet, FindsExactlyTheHitsOfSingleRays) {
+    Scene s = bunny();
+    SceneIntersector world(s, AccelKind::bvh);
+    // Several views, some of which put the optical axis inside a block (direction signs
+    // differ there, so those blocks take the single-ray path).
+    const Vec3 eyes[] = {{0, 0.1, 0.45}, {0.3, 0.25, -0.2}, {-0.05, 0.6, 0.01}, {0.2, 0.1, 0.2}};
+    Stats packet_stats, single_stats;
+    std::uint64_t hits = 0, rays = 0;
+    for (const Vec3& eye : eyes) {
+        Camera c = s.camera;
+        c.eye = eye;
+        c.width = 61;  // not a multiple of 8: partial blocks at the edges
+        c.height = 45;
+        c.aperture = 0;
+        CameraModel cam(c);
+        for (int y0 = 0; y0 < c.height; y0 += 8) {
+            for (int x0 = 0; x0 < c.width; x0 += 8) {
+                Ray block[kPacketMax];
+                Hit ph[kPacketMax];
+                const int n = block_rays(cam, x0, y0, c.width, c.height, block);
+                const std::uint64_t found = world.nearest_packet(block, n, ph, packet_stats);
+                for (int i = 0; i < n; ++i) {
+                    Hit sh;
+                    const bool single = world.nearest(block[i], sh, single_stats);
+                    ++rays;
+                    ASSERT_EQ(single, bool(found >> i & 1)) << "ray " << i << " of block " << x0 << "," << y0;
+                    if (!single) continue;
+                    ++hits;
+                    // The nearest distance is unique; the primitive may differ only on an exact tie.
+                    EXPECT_EQ(sh.t, ph[i].t);
+                    if (sh.prim == ph[i].prim) {
+                        EXPECT_EQ(sh.normal, ph[i].normal);
+                        EXPECT_EQ(sh.point, ph[i].point);
+                    }
+                }
+            }
+        }
+    }
+    EXPECT_GT(hits, rays / 10);
+    EXPECT_GT(packet_stats.packets, 0u);
+    EXPECT_GT(packet_stats.packet_rays, packet_stats.packets * 8);
+    // Sharing the upper levels of the tree: far fewer node tests than ray-by-ray.
+    EXPECT_LT(packet_stats.node_visits * 2, single_stats.node_visits);
+}
+
+TEST(Packet, IncoherentBundlesFallBackToSingleRays) {
+    Scene s = bunny();
+    SceneIntersector world(s, AccelKind::bvh);
+    Ray rays[16];
+    std::mt19937 rng(5);
+    std::uniform_real_distribution<double> d(-0.05, 0.05);
+    for (Ray& r : rays) r = Ray{{d(rng), 0.1 + d(rng), 0.4}, normalize(Vec3{d(rng), d(rng), -1}), 0, INFINITY};
+    Hit hits[16];
+    Stats st;
+    const std::uint64_t found = world.nearest_packet(rays, 16, hits, st);
+    EXPECT_EQ(st.packets, 0u);  // different origins: not one packet
+    for (int i = 0; i < 16; ++i) {
+        Hit h;
+        Stats s1;
+        ASSERT_EQ(world.nearest(rays[i], h, s1), bool(found >> i & 1));
+        if (found >> i & 1) {
+            EXPECT_EQ(h.t, hits[i].t);
+        }
+    }
+    // A common origin but directions on both sides of an axis: also single rays.
+    for (int i = 0; i < 16; ++i) rays[i].origin = rays[0].origin;
+    rays[4].dir.x = std::abs(rays[4].dir.x) + 0.01;
+    rays[5].dir.x = -std::abs(rays[5].dir.x) - 0.01;
+    Stats st2;
+    world.nearest_packet(rays, 16, hits, st2);
+    EXPECT_EQ(st2.packets, 0u);
+}
+
+TEST(Packet, IntervalCullNeverRejectsABoxARayEnters) {
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<double> u(-1, 1);
+    int culled = 0, entered = 0;
+    for (int trial = 0; trial < 400; ++trial) {
+        // A packet of 64 rays from one origin inside a narrow cone.
+        const Vec3 origin{u(rng) * 5, u(rng) * 5, u(rng) * 5};
+        const Vec3 axis = normalize(Vec3{u(rng), u(rng), u(rng)} + Vec3{0.2, 0.2, 0.2});
+        Ray rays[kPacketMax];
+        for (Ray& r : rays) r = Ray{origin, normalize(axis + 0.08 * Vec3{u(rng), u(rng), u(rng)}), 0, INFINITY};
+        RayPacket pk;
+        if (!pk.prepare(rays, kPacketMax)) continue;
+        for (double& b : pk.best) b = INFINITY;
+        pk.update_max_best();
+        for (int box = 0; box < 50; ++box) {
+            BvhNode n;
+            for (int k = 0; k < 3; ++k) {
+                const double c = origin[k] + axis[k] * 6 + u(rng) * 3, e = 0.05 + std::abs(u(rng));
+                n.lo[k] = float(c - e);
+                n.hi[k] = float(c + e);
+            }
+            bool any = false;
+            for (int i = 0; i < kPacketMax; ++i) {
+                float t;
+                any |= Bvh::slab(n, pk.pre[i], pk.best[i], t);
+            }
+            const bool may = pk.may_enter(n.lo, n.hi);
+            if (any) {
+                ++entered;
+                ASSERT_TRUE(may) << "trial " << trial << " box " << box;
+            } else if (!may) {
+                ++culled;
+            }
+        }
+    }
+    // The test is not vacuous: many boxes are entered, and the cull rejects many of the rest.
+    EXPECT_GT(entered, 1000);
+    EXPECT_GT(culled, 1000);
+}
+
+TEST(Packet, RendererGivesTheSameImageWithAndWithoutPackets) {
+    Scene s = bunny();
+    for (AaMode aa : {AaMode::center, AaMode::corners, AaMode::adaptive}) {
+        RenderOptions o;
+        o.width = 100;
+        o.height = 75;
+        o.aa = aa;
+        o.threads = 2;
+        auto with = render(s, o);
+        o.packets = false;
+        auto without = render(s, o);
+        o.packets = true;
+        o.threads = 1;
+        auto one_thread = render(s, o);
+        ASSERT_TRUE(with.ok() && without.ok() && one_thread.ok());
+        EXPECT_EQ(with->rgb, one_thread->rgb) << to_string(aa);  // deterministic for any thread count
+        double max_diff = 0;
+        for (std::size_t i = 0; i < with->rgb.size(); ++i)
+            max_diff = std::max(max_diff, double(std::abs(with->rgb[i] - without->rgb[i])));
+        // Identical up to ties between primitives at exactly the same distance.
+        EXPECT_LT(max_diff, 1e-6) << to_string(aa);
+        EXPECT_GT(with->stats.packets, 0u);
+        EXPECT_EQ(without->stats.packets, 0u);
+        EXPECT_EQ(with->stats.primary_rays, without->stats.primary_rays);
+        EXPECT_LT(with->stats.node_visits, without->stats.node_visits);
+        if (aa == AaMode::center) {
+            // Every pixel's ray in a packet, except blocks the optical axis passes through.
+            EXPECT_LE(with->stats.packet_rays, 100u * 75u);
+            EXPECT_GE(with->stats.packet_rays, 100u * 75u * 8 / 10);
+        }
+    }
+}
+
+}  // namespace
+}  // namespace imgtool::render
