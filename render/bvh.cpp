@@ -29,6 +29,37 @@ void Bvh::build(std::vector<PrimRef> prims, const std::vector<Aabb>& bounds,
     for (std::uint32_t i : idx) prims_.push_back(input_[i]);
     input_.clear();
     input_.shrink_to_fit();
+    pair_layout();
+}
+
+void Bvh::pair_layout() {
+    // The build leaves the left child right after its parent and stores the right child's
+    // index. Re-emit the tree as: root, one unused slot (so that pairs start at even indices,
+    // i.e. on 64-byte boundaries), then each node's two children side by side, pairs in
+    // depth-first order so that a subtree stays contiguous.
+    NodeArray out;
+    out.reserve(nodes_.size() + 1);
+    out.push_back(nodes_[0]);
+    out.push_back(BvhNode{});
+    struct Item {
+        std::uint32_t old_index, new_index;
+    };
+    std::vector<Item> stack{{0, 0}};
+    while (!stack.empty()) {
+        const Item it = stack.back();
+        stack.pop_back();
+        const BvhNode& n = nodes_[it.old_index];
+        if (n.count > 0) continue;
+        const std::uint32_t left = it.old_index + 1, right = n.offset;
+        const std::uint32_t c = std::uint32_t(out.size());
+        out.push_back(nodes_[left]);
+        out.push_back(nodes_[right]);
+        out[it.new_index].offset = c;
+        // Right pushed first so the left subtree's pairs come next.
+        stack.push_back({right, c + 1});
+        stack.push_back({left, c});
+    }
+    nodes_ = std::move(out);
 }
 
 std::uint32_t Bvh::build_node(std::vector<std::uint32_t>& idx, std::size_t lo, std::size_t hi,

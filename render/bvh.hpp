@@ -3,11 +3,14 @@
 // C = C_trav + Σ A(child)/A(parent)·N(child)·C_isect), stored flattened in depth-first order
 // (the left child follows its parent, the node holds the right child's index), traversed
 // front-to-back with the nearer child first; occlusion queries stop at the first hit.
-// Node boxes are stored in float (32-byte nodes, two per cache line), rounded outwards so they
-// still contain their primitives; the slab test runs in float with a conservative exit bound.
+// Node boxes are stored in float (32-byte nodes), rounded outwards so they still contain their
+// primitives; the slab test runs in float with a conservative exit bound. After the build the
+// nodes are laid out so that the two children of a node are adjacent and share one 64-byte
+// cache line (both are tested together), in depth-first order of the pairs.
 #pragma once
 
 #include <cstdint>
+#include <new>
 #include <vector>
 
 #include "render/ray.hpp"
@@ -20,9 +23,25 @@ struct RayPacket;
 
 struct BvhNode {
     float lo[3], hi[3];
-    std::uint32_t offset = 0;  // leaf: first primitive; inner: index of the second child
+    std::uint32_t offset = 0;  // leaf: first primitive; inner: index of the first of its two children
     std::uint16_t count = 0;   // primitives in a leaf; 0 for inner nodes
     std::uint8_t axis = 0;     // split axis of an inner node
+};
+
+// Allocator for cache-line-aligned node arrays (a sibling pair of nodes fills one line).
+template <class T, std::size_t Align>
+struct AlignedAllocator {
+    using value_type = T;
+    AlignedAllocator() = default;
+    template <class U>
+    AlignedAllocator(const AlignedAllocator<U, Align>&) {}
+    T* allocate(std::size_t n) { return static_cast<T*>(::operator new(n * sizeof(T), std::align_val_t(Align))); }
+    void deallocate(T* p, std::size_t) { ::operator delete(p, std::align_val_t(Align)); }
+    template <class U>
+    struct rebind {
+        using other = AlignedAllocator<U, Align>;
+    };
+    friend bool operator==(const AlignedAllocator&, const AlignedAllocator&) { return true; }
 };
 
 struct BvhOptions {
@@ -36,19 +55,20 @@ public:
     // Builds over `prims` with their bounds; the primitives are reordered into leaf order.
     void build(std::vector<PrimRef> prims, const std::vector<Aabb>& bounds,
                const BvhOptions& options = {});
-    const std::vector<BvhNode>& nodes() const { return nodes_; }
+    using NodeArray = std::vector<BvhNode, AlignedAllocator<BvhNode, 64>>;
+    const NodeArray& nodes() const { return nodes_; }
     const std::vector<PrimRef>& prims() const { return prims_; }
     bool empty() const { return nodes_.empty(); }
     int depth() const { return depth_; }
 
-    // Calls test(prim, leaf_position) for every primitive in a leaf whose box the ray enters before `best`
+    // Calls test(leaf_position) — an index into prims() — for every primitive in a leaf whose box the ray enters before `best`
     // (test lowers best itself); nearer children first. `any` stops at the first true.
     // `start` begins the traversal at a subtree (a packet's single-ray fallback).
     template <class Test>
     bool traverse(const Ray& ray, const RayPre& pre, double& best, bool any, Stats& stats,
                   Test&& test, std::uint32_t start = 0) const;
 
-    // Packet traversal (render/bvh_packet.hpp): test(i, prim, leaf_position) tests ray i of
+    // Packet traversal (render/bvh_packet.hpp): test(i, leaf_position) tests ray i of
     // the packet (lowering packet.best[i]); single(i, node) continues ray i alone from `node`.
     template <class Test, class Single>
     void traverse_packet(RayPacket& packet, Stats& stats, Test&& test, Single&& single) const;
@@ -70,7 +90,8 @@ private:
     std::uint32_t build_node(std::vector<std::uint32_t>& idx, std::size_t lo, std::size_t hi,
                              const std::vector<Aabb>& bounds, const std::vector<Vec3>& centers,
                              const BvhOptions& options, int depth);
-    std::vector<BvhNode> nodes_;
+    void pair_layout();
+    NodeArray nodes_;
     std::vector<PrimRef> prims_;
     std::vector<PrimRef> input_;
     int depth_ = 0;
@@ -97,14 +118,14 @@ bool Bvh::traverse([[maybe_unused]] const Ray& ray, const RayPre& pre, double& b
         const BvhNode& n = nodes_[cur];
         if (n.count > 0) {
             for (std::uint32_t i = 0; i < n.count; ++i) {
-                if (test(prims_[n.offset + i], n.offset + i)) {
+                if (test(n.offset + i)) {
                     found = true;
                     if (any) return true;
                 }
             }
         } else {
             // Near child first: the left child holds the smaller coordinates on `axis`.
-            std::uint32_t first = cur + 1, second = n.offset;
+            std::uint32_t first = n.offset, second = n.offset + 1;
             if (pre.neg[n.axis]) std::swap(first, second);
             float ta, tb;
             stats.node_visits += 2;

@@ -44,7 +44,7 @@ void Bvh::traverse_packet(RayPacket& pk, Stats& stats, Test&& test, Single&& sin
                     float t;
                     if (!slab(n, pk.pre[i], pk.best[i], t)) continue;
                     for (std::uint32_t j = 0; j < n.count; ++j)
-                        any |= test(i, prims_[n.offset + j], n.offset + j);
+                        any |= test(i, n.offset + j);
                 }
                 if (any) pk.update_max_best();
             } else if (cur.last - cur.first < kPacketSingleRays) {
@@ -53,7 +53,7 @@ void Bvh::traverse_packet(RayPacket& pk, Stats& stats, Test&& test, Single&& sin
                 pk.update_max_best();
             } else {
                 // Near child first, by the packet's common direction sign on the split axis.
-                std::uint32_t first = cur.node + 1, second = n.offset;
+                std::uint32_t first = n.offset, second = n.offset + 1;
                 if (pk.neg[n.axis]) std::swap(first, second);
                 stack[sp++] = {second, cur.first, cur.last};
                 cur.node = first;

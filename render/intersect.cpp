@@ -62,12 +62,12 @@ SceneIntersector::SceneIntersector(const Scene& scene, AccelKind accel)
     add(PrimKind::plane, scene.planes.size());
     if (accel_ == AccelKind::bvh) {
         bvh_.build(bounded_, boxes);
-        slot_vertices_.resize(bvh_.prims().size());
+        slots_.resize(bvh_.prims().size());
         for (std::size_t i = 0; i < bvh_.prims().size(); ++i) {
             const PrimRef r = bvh_.prims()[i];
             if (r.kind == PrimKind::triangle) {
                 const Triangle& t = scene.triangles[r.index];
-                slot_vertices_[i] = {t.p[0], t.p[1], t.p[2]};
+                slots_[i] = {{t.p[0], t.p[1], t.p[2]}, r.index, true};
             }
         }
     }
@@ -91,12 +91,12 @@ bool SceneIntersector::test(PrimRef p, const Ray& ray, const RayPre& pre, double
     return h;
 }
 
-bool SceneIntersector::test_slot(PrimRef p, std::uint32_t slot, const Ray& ray, const RayPre& pre,
-                                 double& best, Hit& hit) const {
-    if (p.kind != PrimKind::triangle) return test(p, ray, pre, best, hit);
-    if (!intersect_triangle(slot_vertices_[slot].data(), ray, pre, best, hit)) return false;
-    hit.material = scene_.triangles[p.index].material;
-    hit.prim = (std::uint32_t(p.kind) << 28) | p.index;
+bool SceneIntersector::test_slot(std::uint32_t slot, const Ray& ray, const RayPre& pre, double& best,
+                                 Hit& hit) const {
+    const SlotTriangle& s = slots_[slot];
+    if (!s.triangle) return test(bvh_.prims()[slot], ray, pre, best, hit);
+    if (!intersect_triangle(s.p, ray, pre, best, hit)) return false;
+    hit.prim = (std::uint32_t(PrimKind::triangle) << 28) | s.index;  // material: finish()
     return true;
 }
 
@@ -108,9 +108,9 @@ bool SceneIntersector::nearest(const Ray& ray, Hit& hit, Stats& stats) const {
         ++stats.intersection_tests;
         return test(p, ray, pre, best, hit);
     };
-    auto slot = [&](PrimRef p, std::uint32_t s) {
+    auto slot = [&](std::uint32_t s) {
         ++stats.intersection_tests;
-        return test_slot(p, s, ray, pre, best, hit);
+        return test_slot(s, ray, pre, best, hit);
     };
     for (PrimRef p : unbounded_) found |= one(p);
     switch (accel_) {
@@ -132,9 +132,9 @@ bool SceneIntersector::occluded(const Ray& ray, Stats& stats) const {
         ++stats.intersection_tests;
         return test(p, ray, pre, best, scratch);
     };
-    auto slot = [&](PrimRef p, std::uint32_t s) {
+    auto slot = [&](std::uint32_t s) {
         ++stats.intersection_tests;
-        return test_slot(p, s, ray, pre, best, scratch);
+        return test_slot(s, ray, pre, best, scratch);
     };
     for (PrimRef p : unbounded_)
         if (one(p)) return true;
@@ -157,6 +157,7 @@ void SceneIntersector::finish(const Ray& ray, Hit& hit) const {
     switch (kind) {
         case PrimKind::triangle: {
             const Triangle& t = scene_.triangles[index];
+            hit.material = t.material;
             const double w0 = 1 - hit.u - hit.v;
             hit.geometric_normal = normalize(cross(t.p[1] - t.p[0], t.p[2] - t.p[0]));
             shading = t.has_normals ? normalize(w0 * t.n[0] + hit.u * t.n[1] + hit.v * t.n[2])

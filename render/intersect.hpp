@@ -41,13 +41,20 @@ private:
     void finish(const Ray& ray, Hit& hit) const;
     const Scene& scene_;
     AccelKind accel_;
-    bool test_slot(PrimRef p, std::uint32_t slot, const Ray& ray, const RayPre& pre, double& best,
-                   Hit& hit) const;
+    // Tests the primitive at BVH leaf position `slot`.
+    bool test_slot(std::uint32_t slot, const Ray& ray, const RayPre& pre, double& best, Hit& hit) const;
     std::vector<PrimRef> bounded_, unbounded_;
     Bvh bvh_;
-    // Triangle vertices in BVH leaf order (72 bytes per triangle, contiguous per leaf), so
-    // traversal touches only what the test needs; other slots stay empty.
-    std::vector<std::array<Vec3, 3>> slot_vertices_;
+    // Triangle vertices in BVH leaf order (80 bytes per triangle, contiguous per leaf), so
+    // traversal touches only what the test needs: neither the PrimRef nor the (large)
+    // Triangle record, which finish() reads once for the nearest hit. `triangle` is false for
+    // slots holding other kinds of primitive.
+    struct SlotTriangle {
+        Vec3 p[3];
+        std::uint32_t index = 0;
+        bool triangle = false;
+    };
+    std::vector<SlotTriangle> slots_;
     std::unique_ptr<Octree> octree_;
 };
 

@@ -24,15 +24,15 @@ std::uint64_t SceneIntersector::nearest_packet(const Ray* rays, int n, Hit* hits
         }
     }
     pk.update_max_best();
-    auto test_ray = [&](int i, PrimRef p, std::uint32_t slot) {
+    auto test_ray = [&](int i, std::uint32_t slot) {
         ++stats.intersection_tests;
-        if (!test_slot(p, slot, rays[i], pk.pre[i], pk.best[i], hits[i])) return false;
+        if (!test_slot(slot, rays[i], pk.pre[i], pk.best[i], hits[i])) return false;
         found |= std::uint64_t(1) << i;
         return true;
     };
     auto single = [&](int i, std::uint32_t node) {
         ++stats.packet_fallback_rays;
-        auto one = [&](PrimRef p, std::uint32_t slot) { return test_ray(i, p, slot); };
+        auto one = [&](std::uint32_t slot) { return test_ray(i, slot); };
         bvh_.traverse(rays[i], pk.pre[i], pk.best[i], false, stats, one, node);
     };
     bvh_.traverse_packet(pk, stats, test_ray, single);

@@ -105,7 +105,8 @@ Status primary_ray_bench(const std::string& name, Scene scene, const RenderBench
     for (float t : ours) hits += std::isfinite(t);
     r.extra = {{"rays", rays.size()}, {"hit_fraction", double(hits) / rays.size()},
                {"bvh_nodes", world.bvh().nodes().size()}, {"bvh_depth", world.bvh().depth()},
-               {"node_tests_per_ray", double(single_stats.node_visits) / rays.size()}};
+               {"node_tests_per_ray", double(single_stats.node_visits) / rays.size()},
+               {"triangle_tests_per_ray", double(single_stats.intersection_tests) / rays.size()}};
     // The same rays in 8×8 packets (render/packet.hpp): block b holds the rays of pixels
     // (8·bx .. 8·bx+7, 8·by .. 8·by+7).
     std::vector<float> packed(rays.size());
@@ -146,6 +147,7 @@ Status primary_ray_bench(const std::string& name, Scene scene, const RenderBench
     rp.extra["rays_differing_from_single_rays"] = packet_mismatch;
     rp.extra["packet_fallback_rays"] = std::uint64_t(packet_stats.packet_fallback_rays);
     rp.extra["node_tests_per_ray"] = double(packet_stats.node_visits) / rays.size();
+    rp.extra["triangle_tests_per_ray"] = double(packet_stats.intersection_tests) / rays.size();
     if (EmbreeScene::available()) {
         progress.step(name + " embree");
         EmbreeScene emb(scene.triangles);
