@@ -12,6 +12,7 @@ add_library(imgtool_render STATIC
   scene_json.cpp
   hierarchy.cpp
   bvh.cpp
+  bvh4.cpp
   octree.cpp
   intersect.cpp
   intersect_packet.cpp

@@ -8,18 +8,32 @@ namespace imgtool::render {
 
 namespace detail {
 
-// Shrinks [first, last] to the rays that enter node n: early hit on `first`, then the
-// interval cull, then a scan from both ends. False when no ray of the range enters.
+// Rays lo..hi of a group of four as a bit mask.
+inline unsigned lanes(int lo, int hi) { return (0xfu << lo) & (0xfu >> (3 - hi)); }
+
+// Shrinks [first, last] to the rays that enter node n: early hit on the group of `first`,
+// then the interval cull, then a scan, four rays at a time, from both ends. False when no
+// ray of the range enters.
 inline bool packet_enters(const BvhNode& n, const RayPacket& pk, int& first, int& last) {
-    float t;
-    if (!Bvh::slab(n, pk.pre[first], pk.best[first], t)) {
+    const int g_last = last >> 2;
+    int g = first >> 2;
+    unsigned m = pk.enter4(n.lo, n.hi, g) & lanes(first & 3, g == g_last ? last & 3 : 3);
+    if (!m) {
         if (!pk.may_enter(n.lo, n.hi)) return false;
         do {
-            if (++first > last) return false;
-        } while (!Bvh::slab(n, pk.pre[first], pk.best[first], t));
+            if (++g > g_last) return false;
+            m = pk.enter4(n.lo, n.hi, g) & lanes(0, g == g_last ? last & 3 : 3);
+        } while (!m);
     }
-    while (last > first && !Bvh::slab(n, pk.pre[last], pk.best[last], t)) --last;
-    return true;
+    first = 4 * g + __builtin_ctz(m);
+    // The last ray that enters: at the latest, `first` itself.
+    for (int h = g_last;; --h) {
+        unsigned mh = h == g ? m : pk.enter4(n.lo, n.hi, h) & lanes(0, h == g_last ? last & 3 : 3);
+        if (mh) {
+            last = 4 * h + 31 - __builtin_clz(mh);
+            return true;
+        }
+    }
 }
 
 }  // namespace detail
@@ -40,11 +54,20 @@ void Bvh::traverse_packet(RayPacket& pk, Stats& stats, Test&& test, Single&& sin
         if (detail::packet_enters(n, pk, cur.first, cur.last)) {
             if (n.count > 0) {
                 bool any = false;
-                for (int i = cur.first; i <= cur.last; ++i) {
-                    float t;
-                    if (!slab(n, pk.pre[i], pk.best[i], t)) continue;
-                    for (std::uint32_t j = 0; j < n.count; ++j)
-                        any |= test(i, n.offset + j);
+                for (int g = cur.first >> 2; g <= cur.last >> 2; ++g) {
+                    unsigned m = pk.enter4(n.lo, n.hi, g) &
+                                 detail::lanes(g == cur.first >> 2 ? cur.first & 3 : 0,
+                                               g == cur.last >> 2 ? cur.last & 3 : 3);
+                    while (m) {
+                        const int i = 4 * g + __builtin_ctz(m);
+                        m &= m - 1;
+                        bool hit = false;
+                        for (std::uint32_t j = 0; j < n.count; ++j) hit |= test(i, n.offset + j);
+                        if (hit) {
+                            pk.update_bound(i);
+                            any = true;
+                        }
+                    }
                 }
                 if (any) pk.update_max_best();
             } else if (cur.last - cur.first < kPacketSingleRays) {

@@ -62,6 +62,7 @@ SceneIntersector::SceneIntersector(const Scene& scene, AccelKind accel)
     add(PrimKind::plane, scene.planes.size());
     if (accel_ == AccelKind::bvh) {
         bvh_.build(bounded_, boxes);
+        bvh4_.build(bvh_);
         slots_.resize(bvh_.prims().size());
         for (std::size_t i = 0; i < bvh_.prims().size(); ++i) {
             const PrimRef r = bvh_.prims()[i];
@@ -117,7 +118,10 @@ bool SceneIntersector::nearest(const Ray& ray, Hit& hit, Stats& stats) const {
         case AccelKind::none:
             for (PrimRef p : bounded_) found |= one(p);
             break;
-        case AccelKind::bvh: found |= bvh_.traverse(ray, pre, best, false, stats, slot); break;
+        case AccelKind::bvh:
+            found |= wide_ ? bvh4_.traverse(pre, best, false, stats, slot)
+                           : bvh_.traverse(ray, pre, best, false, stats, slot);
+            break;
         case AccelKind::octree: found |= octree_->traverse(ray, pre, best, false, stats, one); break;
     }
     if (found) finish(ray, hit);
@@ -143,7 +147,9 @@ bool SceneIntersector::occluded(const Ray& ray, Stats& stats) const {
             for (PrimRef p : bounded_)
                 if (one(p)) return true;
             return false;
-        case AccelKind::bvh: return bvh_.traverse(ray, pre, best, true, stats, slot);
+        case AccelKind::bvh:
+            return wide_ ? bvh4_.traverse(pre, best, true, stats, slot)
+                         : bvh_.traverse(ray, pre, best, true, stats, slot);
         case AccelKind::octree: return octree_->traverse(ray, pre, best, true, stats, one);
     }
     return false;

@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "render/bvh.hpp"
+#include "render/bvh4.hpp"
 #include "render/ray.hpp"
 #include "render/scene.hpp"
 #include "render/stats.hpp"
@@ -26,6 +27,10 @@ public:
     std::size_t bounded_count() const { return bounded_.size(); }
     std::size_t unbounded_count() const { return unbounded_.size(); }
     const Bvh& bvh() const { return bvh_; }
+    const Bvh4& bvh4() const { return bvh4_; }
+    // Single rays traverse the 4-wide SSE BVH (default) or the binary one with the scalar
+    // slab test (the portable reference path, kept for tests and the bench).
+    void use_wide_bvh(bool on) { wide_ = on; }
 
     // Nearest hit in (ray.tmin, ray.tmax); fills point, normals (facing the ray), uv.
     bool nearest(const Ray& ray, Hit& hit, Stats& stats) const;
@@ -45,6 +50,8 @@ private:
     bool test_slot(std::uint32_t slot, const Ray& ray, const RayPre& pre, double& best, Hit& hit) const;
     std::vector<PrimRef> bounded_, unbounded_;
     Bvh bvh_;
+    Bvh4 bvh4_;
+    bool wide_ = true;
     // Triangle vertices in BVH leaf order (80 bytes per triangle, contiguous per leaf), so
     // traversal touches only what the test needs: neither the PrimRef nor the (large)
     // Triangle record, which finish() reads once for the nearest hit. `triangle` is false for

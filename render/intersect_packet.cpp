@@ -33,7 +33,13 @@ std::uint64_t SceneIntersector::nearest_packet(const Ray* rays, int n, Hit* hits
     auto single = [&](int i, std::uint32_t node) {
         ++stats.packet_fallback_rays;
         auto one = [&](std::uint32_t slot) { return test_ray(i, slot); };
-        bvh_.traverse(rays[i], pk.pre[i], pk.best[i], false, stats, one, node);
+        // From the 4-wide tree where the node has a counterpart there, else the binary one.
+        const std::uint32_t wide = wide_ ? bvh4_.from_binary(node) : Bvh4::kNone;
+        if (wide != Bvh4::kNone) {
+            bvh4_.traverse(pk.pre[i], pk.best[i], false, stats, one, wide);
+        } else {
+            bvh_.traverse(rays[i], pk.pre[i], pk.best[i], false, stats, one, node);
+        }
     };
     bvh_.traverse_packet(pk, stats, test_ray, single);
     for (int i = 0; i < n; ++i)

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <emmintrin.h>
+
 namespace imgtool::render {
 
 bool RayPacket::prepare(const Ray* r, int count) {
@@ -25,13 +27,38 @@ bool RayPacket::prepare(const Ray* r, int count) {
             idf_hi[k] = std::max(idf_hi[k], pre[i].idf[k]);
         }
     }
+    for (int k = 0; k < 3; ++k)
+        for (int i = 0; i < kPacketMax; ++i) idf_soa[k][i] = i < n ? pre[i].idf[k] : 0.0f;
+    for (int i = n; i < kPacketMax; ++i) bound[i] = -INFINITY;
     return true;
 }
 
 void RayPacket::update_max_best() {
     double m = 0;
-    for (int i = 0; i < n; ++i) m = std::max(m, best[i]);
+    for (int i = 0; i < n; ++i) {
+        m = std::max(m, best[i]);
+        update_bound(i);
+    }
     max_best = m > 3e38 ? INFINITY : float(m) * (1 + 0x1p-20f);
+}
+
+unsigned RayPacket::enter4(const float lo[3], const float hi[3], int g) const {
+    // The operations of Bvh::slab in the same order (std::min(a, b) is _mm_min_ps(b, a), and
+    // likewise for max), so each lane gives exactly the scalar result.
+    const int o = 4 * g;
+    __m128 t[3][2];
+    for (int k = 0; k < 3; ++k) {
+        const __m128 id = _mm_load_ps(&idf_soa[k][o]);
+        t[k][0] = _mm_mul_ps(_mm_set1_ps(lo[k] - of[k]), id);
+        t[k][1] = _mm_mul_ps(_mm_set1_ps(hi[k] - of[k]), id);
+    }
+    const __m128 near_xy = _mm_max_ps(_mm_min_ps(t[1][1], t[1][0]), _mm_min_ps(t[0][1], t[0][0]));
+    const __m128 near_zt = _mm_max_ps(_mm_set1_ps(pre[0].tminf), _mm_min_ps(t[2][1], t[2][0]));
+    const __m128 enter = _mm_max_ps(near_zt, near_xy);
+    const __m128 far_xy = _mm_min_ps(_mm_max_ps(t[1][1], t[1][0]), _mm_max_ps(t[0][1], t[0][0]));
+    const __m128 far_zb = _mm_min_ps(_mm_load_ps(&bound[o]), _mm_max_ps(t[2][1], t[2][0]));
+    const __m128 exit = _mm_min_ps(far_zb, far_xy);
+    return unsigned(_mm_movemask_ps(_mm_cmple_ps(enter, _mm_mul_ps(exit, _mm_set1_ps(1 + 0x1p-20f)))));
 }
 
 bool RayPacket::may_enter(const float lo[3], const float hi[3]) const {

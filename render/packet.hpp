@@ -41,6 +41,11 @@ struct RayPacket {
     const Ray* rays = nullptr;
     alignas(32) RayPre pre[kPacketMax];
     double best[kPacketMax];
+    // The float inverse directions and the float exit bound of each ray (Bvh::slab's values),
+    // by axis, so that four rays are slab-tested at once with SSE; lanes past n are padding
+    // that never enters a box (bound −∞).
+    alignas(16) float idf_soa[3][kPacketMax];
+    alignas(16) float bound[kPacketMax];
     // Common origin (float) and the interval of the float inverse direction per axis.
     float of[3], idf_lo[3], idf_hi[3];
     int neg[3];
@@ -49,7 +54,12 @@ struct RayPacket {
     // Precomputes the rays; false when they are not coherent enough to be traced together
     // (different origins, a direction component of differing sign or zero, tmin differing).
     bool prepare(const Ray* r, int count);
+    // After best[i] dropped: the float exit bound of ray i.
+    void update_bound(int i) { bound[i] = best[i] > 3e38 ? INFINITY : float(best[i]) * (1 + 0x1p-20f); }
+    // All bounds and max_best from best[].
     void update_max_best();
+    // Bit j set when ray 4g + j enters the box (lo, hi) before its best: Bvh::slab for four rays.
+    unsigned enter4(const float lo[3], const float hi[3], int g) const;
 
     // Interval test: false only when no ray of the packet can enter the box before its best.
     bool may_enter(const float lo[3], const float hi[3]) const;

@@ -7,7 +7,9 @@
 
 namespace imgtool::render {
 
-struct Stats {
+// Cache-line aligned: per-thread counters that sit side by side in a vector must not share a
+// line (false sharing would serialise the threads on every increment).
+struct alignas(64) Stats {
     std::uint64_t primary_rays = 0, shadow_rays = 0, reflection_rays = 0, refraction_rays = 0;
     std::uint64_t intersection_tests = 0;  // ray–primitive tests
     std::uint64_t node_visits = 0;         // BVH / octree nodes whose box was tested

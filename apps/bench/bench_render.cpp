@@ -81,25 +81,34 @@ Status primary_ray_bench(const std::string& name, Scene scene, const RenderBench
     cli::Progress progress("bench render rays", 2);
     progress.step(name + " build");
     SceneIntersector world(scene, AccelKind::bvh);
-    std::vector<float> ours(rays.size()), theirs(rays.size());
-    Stats single_stats;
-    Timing t_ours = time_operation([&] {
-        std::vector<Stats> per_chunk(rays.size() / 4096 + 1);
-        parallel_chunks(rays.size(), o.threads, [&](std::size_t b, std::size_t e) {
-            Stats& st = per_chunk[b / 4096];
-            for (std::size_t i = b; i < e; ++i) {
-                Hit h;
-                ours[i] = world.nearest(rays[i], h, st) ? float(h.t) : INFINITY;
-            }
-        });
-        single_stats = Stats{};
-        for (const Stats& st : per_chunk) single_stats += st;
-    }, o.timing);
+    std::vector<float> ours(rays.size()), binary(rays.size()), theirs(rays.size());
+    // Single rays one by one, through the 4-wide SSE BVH (wide) or the binary scalar one.
+    auto single_rays = [&](bool wide, std::vector<float>& out, Stats& stats) {
+        world.use_wide_bvh(wide);
+        Timing t = time_operation([&] {
+            std::vector<Stats> per_chunk(rays.size() / 4096 + 1);
+            parallel_chunks(rays.size(), o.threads, [&](std::size_t b, std::size_t e) {
+                Stats st;  // counted locally, stored once: no cache line shared while tracing
+                for (std::size_t i = b; i < e; ++i) {
+                    Hit h;
+                    out[i] = world.nearest(rays[i], h, st) ? float(h.t) : INFINITY;
+                }
+                per_chunk[b / 4096] = st;
+            });
+            stats = Stats{};
+            for (const Stats& st : per_chunk) stats += st;
+        }, o.timing);
+        world.use_wide_bvh(true);
+        return t;
+    };
+    Stats single_stats, binary_stats;
+    const Timing t_ours = single_rays(true, ours, single_stats);
+    const Timing t_binary = single_rays(false, binary, binary_stats);
     Record r;
     r.area = "render";
     r.input = name + " " + std::to_string(scene.triangles.size()) + " tri";
     r.operation = "primary";
-    r.variant = "bvh " + std::to_string(o.threads) + "t";
+    r.variant = "bvh4 sse " + std::to_string(o.threads) + "t";
     r.measured = {"imgtool", "Mrays/s", mrays / t_ours.median_s, t_ours};
     std::size_t hits = 0;
     for (float t : ours) hits += std::isfinite(t);
@@ -107,6 +116,16 @@ Status primary_ray_bench(const std::string& name, Scene scene, const RenderBench
                {"bvh_nodes", world.bvh().nodes().size()}, {"bvh_depth", world.bvh().depth()},
                {"node_tests_per_ray", double(single_stats.node_visits) / rays.size()},
                {"triangle_tests_per_ray", double(single_stats.intersection_tests) / rays.size()}};
+    Record rb = r;
+    rb.variant = "bvh2 scalar " + std::to_string(o.threads) + "t";
+    rb.measured = {"imgtool", "Mrays/s", mrays / t_binary.median_s, t_binary};
+    rb.extra["node_tests_per_ray"] = double(binary_stats.node_visits) / rays.size();
+    rb.extra["triangle_tests_per_ray"] = double(binary_stats.intersection_tests) / rays.size();
+    std::size_t binary_mismatch = 0;
+    for (std::size_t i = 0; i < rays.size(); ++i)
+        if (!(binary[i] == ours[i])) ++binary_mismatch;
+    r.extra["rays_differing_from_bvh2"] = binary_mismatch;
+    r.extra["speedup_over_bvh2"] = t_binary.median_s / t_ours.median_s;
     // The same rays in 8×8 packets (render/packet.hpp): block b holds the rays of pixels
     // (8·bx .. 8·bx+7, 8·by .. 8·by+7).
     std::vector<float> packed(rays.size());
@@ -141,9 +160,11 @@ Status primary_ray_bench(const std::string& name, Scene scene, const RenderBench
     for (std::size_t i = 0; i < rays.size(); ++i)
         if (!(packed[i] == ours[i])) ++packet_mismatch;
     Record rp = r;
+    rp.extra.erase("rays_differing_from_bvh2");
+    rp.extra.erase("speedup_over_bvh2");
     rp.variant = "bvh 8x8 packets " + std::to_string(o.threads) + "t";
     rp.measured = {"imgtool", "Mrays/s", mrays / t_packet.median_s, t_packet};
-    rp.extra["speedup_over_single_rays"] = t_ours.median_s / t_packet.median_s;
+    rp.extra["speedup_over_bvh4_single_rays"] = t_ours.median_s / t_packet.median_s;
     rp.extra["rays_differing_from_single_rays"] = packet_mismatch;
     rp.extra["packet_fallback_rays"] = std::uint64_t(packet_stats.packet_fallback_rays);
     rp.extra["node_tests_per_ray"] = double(packet_stats.node_visits) / rays.size();
@@ -164,7 +185,9 @@ Status primary_ray_bench(const std::string& name, Scene scene, const RenderBench
         }
         r.extra["rays_disagreeing_with_embree"] = disagree;
         rp.reference = r.reference;
+        rb.reference = r.reference;
     }
+    report.add(std::move(rb));
     report.add(std::move(r));
     report.add(std::move(rp));
     return {};
