@@ -151,6 +151,12 @@ Subcommand bench_command() {
                                 "Triangles of the generated mesh")
                     ->check(CLI::Range(100, 20000000))
                     ->capture_default_str();
+                rnd->add_option("--ray-width", rnd_args->ray_width, "Image width of the primary-ray throughput")
+                    ->check(CLI::Range(8, 8192))
+                    ->capture_default_str();
+                rnd->add_option("--ray-height", rnd_args->ray_height, "Image height of the primary-ray throughput")
+                    ->check(CLI::Range(8, 8192))
+                    ->capture_default_str();
                 rnd->add_flag("--skip-aa", rnd_args->skip_aa, "Only the primary-ray throughput");
                 rnd->add_flag("--skip-rays", rnd_args->skip_rays, "Only the AA measurements");
                 add_output_options(*rnd, *rnd_out);

@@ -68,7 +68,7 @@ SceneIntersector::SceneIntersector(const Scene& scene, AccelKind accel)
             const PrimRef r = bvh_.prims()[i];
             if (r.kind == PrimKind::triangle) {
                 const Triangle& t = scene.triangles[r.index];
-                slots_[i] = {{t.p[0], t.p[1], t.p[2]}, r.index, true};
+                slots_[i] = {{t.p[0], t.p[1], t.p[2]}, r.index | (t.has_normals ? kSmooth : 0u), t.material};
             }
         }
     }
@@ -95,9 +95,11 @@ bool SceneIntersector::test(PrimRef p, const Ray& ray, const RayPre& pre, double
 bool SceneIntersector::test_slot(std::uint32_t slot, const Ray& ray, const RayPre& pre, double& best,
                                  Hit& hit) const {
     const SlotTriangle& s = slots_[slot];
-    if (!s.triangle) return test(bvh_.prims()[slot], ray, pre, best, hit);
+    if (s.index & kNotTriangle) return test(bvh_.prims()[slot], ray, pre, best, hit);
     if (!intersect_triangle(s.p, ray, pre, best, hit)) return false;
-    hit.prim = (std::uint32_t(PrimKind::triangle) << 28) | s.index;  // material: finish()
+    hit.prim = (std::uint32_t(PrimKind::triangle) << 28) | (s.index & kIndexMask);
+    hit.material = s.material;
+    hit.slot = slot;
     return true;
 }
 
@@ -163,15 +165,26 @@ void SceneIntersector::finish(const Ray& ray, Hit& hit) const {
     switch (kind) {
         case PrimKind::triangle: {
             const Triangle& t = scene_.triangles[index];
-            hit.material = t.material;
+            // The slot (in cache from the test) has the vertices, the material and the
+            // smooth flag; the Triangle record is read only for what is needed.
+            const SlotTriangle* s = hit.slot < slots_.size() && (slots_[hit.slot].index & kIndexMask) == index &&
+                                            !(slots_[hit.slot].index & kNotTriangle)
+                                        ? &slots_[hit.slot]
+                                        : nullptr;
+            const Vec3* p = s ? s->p : t.p;
+            hit.material = s ? s->material : t.material;
+            const bool smooth = s ? (s->index & kSmooth) != 0 : t.has_normals;
             const double w0 = 1 - hit.u - hit.v;
-            hit.geometric_normal = normalize(cross(t.p[1] - t.p[0], t.p[2] - t.p[0]));
-            shading = t.has_normals ? normalize(w0 * t.n[0] + hit.u * t.n[1] + hit.v * t.n[2])
-                                    : hit.geometric_normal;
-            double u = w0 * t.uv[0][0] + hit.u * t.uv[1][0] + hit.v * t.uv[2][0];
-            double v = w0 * t.uv[0][1] + hit.u * t.uv[1][1] + hit.v * t.uv[2][1];
-            hit.u = u;
-            hit.v = v;
+            hit.geometric_normal = normalize(cross(p[1] - p[0], p[2] - p[0]));
+            shading = smooth ? normalize(w0 * t.n[0] + hit.u * t.n[1] + hit.v * t.n[2]) : hit.geometric_normal;
+            if (scene_.materials[hit.material].texture >= 0) {
+                const double u = w0 * t.uv[0][0] + hit.u * t.uv[1][0] + hit.v * t.uv[2][0];
+                const double v = w0 * t.uv[0][1] + hit.u * t.uv[1][1] + hit.v * t.uv[2][1];
+                hit.u = u;
+                hit.v = v;
+            } else {
+                hit.u = hit.v = 0;  // untextured: the texture coordinates are not needed
+            }
             break;
         }
         case PrimKind::sphere: {

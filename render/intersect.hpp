@@ -53,15 +53,17 @@ private:
     Bvh4 bvh4_;
     bool wide_ = true;
     // Triangle vertices in BVH leaf order (80 bytes per triangle, contiguous per leaf), so
-    // traversal touches only what the test needs: neither the PrimRef nor the (large)
-    // Triangle record, which finish() reads once for the nearest hit. `triangle` is false for
-    // slots holding other kinds of primitive.
+    // traversal touches only what the test needs: neither the PrimRef nor the (200-byte)
+    // Triangle record. finish() takes the geometric normal and material from here too and
+    // reads the Triangle only for vertex normals (smooth meshes) and texture coordinates
+    // (textured materials).
+    static constexpr std::uint32_t kNotTriangle = 1u << 31, kSmooth = 1u << 30, kIndexMask = kSmooth - 1;
     struct SlotTriangle {
         Vec3 p[3];
-        std::uint32_t index = 0;
-        bool triangle = false;
+        std::uint32_t index = kNotTriangle;  // triangle index | kSmooth, or kNotTriangle
+        std::int32_t material = 0;
     };
-    std::vector<SlotTriangle> slots_;
+    std::vector<SlotTriangle, AlignedAllocator<SlotTriangle, 64>> slots_;
     std::unique_ptr<Octree> octree_;
 };
 

@@ -37,6 +37,7 @@ struct Hit {
     int material = -1;
     bool front_face = true;  // the ray arrived from the side the surface's outward normal faces
     std::uint32_t prim = 0;
+    std::uint32_t slot = 0xffffffffu;  // BVH leaf position of a triangle hit (internal to the intersector)
 };
 
 }  // namespace imgtool::render

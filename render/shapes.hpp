@@ -10,6 +10,7 @@
 
 #include "render/ray.hpp"
 #include "render/scene.hpp"
+#include "render/triangle_test.hpp"
 
 namespace imgtool::render {
 
@@ -25,8 +26,7 @@ bool intersect(const Polygon& p, const Ray& ray, double& best, Hit& hit);
 // Watertight ray/triangle test (Woop, Benthin, Wald 2013); hit.u, hit.v get barycentrics of
 // p[1] and p[2].
 bool intersect(const Triangle& t, const Ray& ray, const RayPre& pre, double& best, Hit& hit);
-// The same on three vertices alone (hit.material is not set).
-bool intersect_triangle(const Vec3* p, const Ray& ray, const RayPre& pre, double& best, Hit& hit);
+// intersect_triangle (render/triangle_test.hpp) is the same test on three vertices alone.
 
 // Point-in-polygon by the crossing test on 2-D points: a ray from (px, py) along +x crosses
 // an odd number of edges exactly when the point is inside (even-odd rule; concave polygons

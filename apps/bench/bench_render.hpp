@@ -20,7 +20,7 @@ struct RenderBenchOptions {
     int ref_spp = 256;
     int threads = 2;
     int mesh_triangles = 2000000;
-    int ray_width = 512, ray_height = 512;
+    int ray_width = 1024, ray_height = 768;  // the resolution of the Whitted target
     bool skip_aa = false, skip_rays = false;
     TimingOptions timing;
 };

@@ -161,5 +161,66 @@ TEST(Obj, LoadsTheBunnyAndReportsMissingFiles) {
     EXPECT_EQ(missing.error().kind, ErrorKind::file_not_found);
 }
 
+TEST(Acceleration, FourWideBvhFindsTheHitsOfTheBinaryOne) {
+    Scene s = random_scene(300, 3000);
+    SceneIntersector world(s, AccelKind::bvh);
+    ASSERT_GT(world.bvh4().size(), 10u);
+    // Every binary node with a 4-wide counterpart is a subtree root of the same primitives.
+    std::size_t mapped = 0;
+    for (std::uint32_t i = 0; i < world.bvh().nodes().size(); ++i)
+        mapped += world.bvh4().from_binary(i) != Bvh4::kNone;
+    EXPECT_EQ(mapped, world.bvh4().size());
+    std::mt19937 rng(4);
+    std::uniform_real_distribution<double> d(-1, 1);
+    Stats wide_stats, binary_stats;
+    int hits = 0;
+    for (int i = 0; i < 5000; ++i) {
+        // Rays from all sides, some starting inside the cloud, some axis-parallel.
+        Vec3 o{d(rng) * 14, d(rng) * 14, d(rng) * 14};
+        Vec3 dir{d(rng), d(rng), d(rng)};
+        if (i % 7 == 0) dir = {0, 0, d(rng) < 0 ? -1.0 : 1.0};
+        Ray r{o, normalize(dir), 0, INFINITY};
+        Hit a, b;
+        world.use_wide_bvh(true);
+        const bool ha = world.nearest(r, a, wide_stats);
+        const bool oa = world.occluded(r, wide_stats);
+        world.use_wide_bvh(false);
+        const bool hb = world.nearest(r, b, binary_stats);
+        const bool ob = world.occluded(r, binary_stats);
+        ASSERT_EQ(ha, hb) << "ray " << i;
+        EXPECT_EQ(oa, ha);
+        EXPECT_EQ(ob, hb);
+        if (ha) {
+            ++hits;
+            EXPECT_EQ(a.t, b.t);
+        }
+    }
+    EXPECT_GT(hits, 500);
+    EXPECT_GT(wide_stats.node_visits, 0u);
+    EXPECT_EQ(wide_stats.intersection_tests > 0, binary_stats.intersection_tests > 0);
+}
+
+TEST(Acceleration, SiblingNodesShareACacheLine) {
+    Scene s = random_scene(100, 500);
+    SceneIntersector world(s, AccelKind::bvh);
+    const auto& nodes = world.bvh().nodes();
+    ASSERT_GT(nodes.size(), 50u);
+    EXPECT_EQ(reinterpret_cast<std::uintptr_t>(nodes.data()) % 64, 0u);
+    std::size_t inner = 0;
+    for (const BvhNode& n : nodes) {
+        if (n.count > 0 || &n == &nodes[1]) continue;  // leaves; slot 1 is padding
+        ++inner;
+        EXPECT_EQ(n.offset % 2, 0u);  // the pair starts a 64-byte line
+        ASSERT_LT(n.offset + 1, nodes.size());
+        // The children lie inside their parent.
+        for (std::uint32_t c : {n.offset, n.offset + 1})
+            for (int k = 0; k < 3; ++k) {
+                EXPECT_GE(nodes[c].lo[k], n.lo[k]);
+                EXPECT_LE(nodes[c].hi[k], n.hi[k]);
+            }
+    }
+    EXPECT_GT(inner, 20u);
+}
+
 }  // namespace
 }  // namespace imgtool::render
