@@ -10,6 +10,7 @@ add_library(imgtool_render STATIC
   shapes/triangle.cpp
   mesh.cpp
   scene_json.cpp
+  scene_fields.cpp
   hierarchy.cpp
   bvh.cpp
   bvh4.cpp

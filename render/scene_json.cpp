@@ -11,6 +11,7 @@
 
 #include "color/file_io.hpp"
 #include "render/mesh.hpp"
+#include "render/scene_fields.hpp"
 #include "render/shapes.hpp"
 #include "render/texture.hpp"
 
@@ -18,114 +19,7 @@ namespace imgtool::render {
 
 namespace {
 
-using json = nlohmann::json;
-
-// Thrown inside the parser only, turned into an Error at its boundary.
-struct SceneError {
-    ErrorKind kind;
-    std::string message;
-};
-
-[[noreturn]] void fail(const std::string& path, const std::string& what,
-                       ErrorKind kind = ErrorKind::invalid_argument) {
-    throw SceneError{kind, path + ": " + what};
-}
-
-std::string key_path(const std::string& p, const std::string& k) { return p + "." + k; }
-std::string index_path(const std::string& p, std::size_t i) { return p + "[" + std::to_string(i) + "]"; }
-
-void expect_object(const json& j, const std::string& path) {
-    if (!j.is_object()) fail(path, "expected an object");
-}
-
-// Rejects keys outside `allowed`.
-void check_keys(const json& j, const std::string& path, std::initializer_list<const char*> allowed) {
-    expect_object(j, path);
-    for (auto it = j.begin(); it != j.end(); ++it) {
-        bool ok = false;
-        for (const char* a : allowed) ok = ok || it.key() == a;
-        if (!ok) fail(key_path(path, it.key()), "unknown key");
-    }
-}
-
-double number(const json& j, const std::string& path) {
-    if (!j.is_number()) fail(path, "expected a number");
-    double v = j.get<double>();
-    if (!std::isfinite(v)) fail(path, "expected a finite number");
-    return v;
-}
-
-double opt_number(const json& obj, const char* key, const std::string& path, double def) {
-    auto it = obj.find(key);
-    return it == obj.end() ? def : number(*it, key_path(path, key));
-}
-
-double req_number(const json& obj, const char* key, const std::string& path) {
-    auto it = obj.find(key);
-    if (it == obj.end()) fail(key_path(path, key), "missing");
-    return number(*it, key_path(path, key));
-}
-
-int integer(const json& j, const std::string& path, int lo, int hi) {
-    if (!j.is_number_integer()) fail(path, "expected an integer");
-    long long v = j.get<long long>();
-    if (v < lo || v > hi) fail(path, "expected an integer in " + std::to_string(lo) + ".." + std::to_string(hi));
-    return int(v);
-}
-
-Vec3 vec3(const json& j, const std::string& path) {
-    if (!j.is_array() || j.size() != 3) fail(path, "expected an array of 3 numbers");
-    return {number(j[0], index_path(path, 0)), number(j[1], index_path(path, 1)),
-            number(j[2], index_path(path, 2))};
-}
-
-Vec3 req_vec3(const json& obj, const char* key, const std::string& path) {
-    auto it = obj.find(key);
-    if (it == obj.end()) fail(key_path(path, key), "missing");
-    return vec3(*it, key_path(path, key));
-}
-
-Vec3 opt_vec3(const json& obj, const char* key, const std::string& path, Vec3 def) {
-    auto it = obj.find(key);
-    return it == obj.end() ? def : vec3(*it, key_path(path, key));
-}
-
-// A colour: [r, g, b] or one number for grey; components must be >= 0.
-Vec3 color(const json& obj, const char* key, const std::string& path, Vec3 def) {
-    auto it = obj.find(key);
-    if (it == obj.end()) return def;
-    const std::string p = key_path(path, key);
-    Vec3 c = it->is_number() ? Vec3(number(*it, p)) : vec3(*it, p);
-    if (c.x < 0 || c.y < 0 || c.z < 0) fail(p, "colour components must be >= 0");
-    return c;
-}
-
-std::string string(const json& obj, const char* key, const std::string& path, const char* def = nullptr) {
-    auto it = obj.find(key);
-    if (it == obj.end()) {
-        if (def) return def;
-        fail(key_path(path, key), "missing");
-    }
-    if (!it->is_string()) fail(key_path(path, key), "expected a string");
-    return it->get<std::string>();
-}
-
-bool boolean(const json& obj, const char* key, const std::string& path, bool def) {
-    auto it = obj.find(key);
-    if (it == obj.end()) return def;
-    if (!it->is_boolean()) fail(key_path(path, key), "expected true or false");
-    return it->get<bool>();
-}
-
-const json& array(const json& obj, const char* key, const std::string& path) {
-    static const json empty = json::array();
-    auto it = obj.find(key);
-    if (it == obj.end()) return empty;
-    if (!it->is_array()) fail(key_path(path, key), "expected an array");
-    return *it;
-}
-
-double radians(double deg) { return deg * std::numbers::pi / 180.0; }
+using namespace scene_fields;
 
 struct Parser {
     SceneDesc desc;
