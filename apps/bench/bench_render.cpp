@@ -233,6 +233,15 @@ Result<Report> run_render_bench(const RenderBenchOptions& o) {
                 r.operation = "render";
                 r.variant = std::string(to_string(m.aa)) + "/" + std::to_string(opt.spp);
                 r.measured = {"imgtool", "ms", t.median_s * 1e3, t};
+                if (!lens && (m.aa == AaMode::center || m.aa == AaMode::corners)) {
+                    // The same render with every primary ray traced alone (no 8×8 packets):
+                    // ratio = packet time / single-ray time.
+                    RenderOptions single = opt;
+                    single.packets = false;
+                    Timing ts = time_operation([&] { (void)render::render(*scene, single); }, o.timing);
+                    r.reference = Measurement{"single rays", "ms", ts.median_s * 1e3, ts};
+                    r.extra["packets"] = std::uint64_t(last.stats.packets);
+                }
                 r.extra = {{"rmse_vs_reference", rmse(last.rgb, ref->rgb)},
                            {"size", std::to_string(o.width) + "x" + std::to_string(o.height)},
                            {"reference_render", "jitter/" + std::to_string(o.ref_spp)},
