@@ -100,6 +100,12 @@ bool SceneIntersector::test_slot(std::uint32_t slot, const Ray& ray, const RayPr
     hit.prim = (std::uint32_t(PrimKind::triangle) << 28) | (s.index & kIndexMask);
     hit.material = s.material;
     hit.slot = slot;
+    if (s.index & kSmooth) {
+        // finish() will read the vertex normals: start loading them while traversal goes on.
+        const char* n = reinterpret_cast<const char*>(scene_.triangles[s.index & kIndexMask].n);
+        __builtin_prefetch(n);
+        __builtin_prefetch(n + sizeof(Vec3) * 3 - 1);
+    }
     return true;
 }
 
