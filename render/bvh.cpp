@@ -5,31 +5,12 @@
 #include <cmath>
 #include <numeric>
 
-#include <sys/mman.h>
-
 namespace imgtool::render {
 
 namespace {
 constexpr int kMaxBins = 32;
 constexpr int kMaxDepth = 100;  // traversal stack holds 128 entries
 }  // namespace
-
-void* allocate_accel(std::size_t bytes, std::size_t align) {
-    constexpr std::size_t kHuge = std::size_t(2) << 20;
-    if (bytes >= 2 * kHuge) {
-        void* p = ::operator new(bytes, std::align_val_t(kHuge));
-#ifdef MADV_HUGEPAGE
-        madvise(p, (bytes + kHuge - 1) / kHuge * kHuge, MADV_HUGEPAGE);  // advice only: errors are harmless
-#endif
-        return p;
-    }
-    return ::operator new(bytes, std::align_val_t(align));
-}
-
-void free_accel(void* p, std::size_t bytes, std::size_t align) {
-    constexpr std::size_t kHuge = std::size_t(2) << 20;
-    ::operator delete(p, std::align_val_t(bytes >= 2 * kHuge ? kHuge : align));
-}
 
 void Bvh::build(std::vector<PrimRef> prims, const std::vector<Aabb>& bounds,
                 const BvhOptions& options) {

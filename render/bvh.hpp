@@ -28,21 +28,15 @@ struct BvhNode {
     std::uint8_t axis = 0;     // split axis of an inner node
 };
 
-// Memory for acceleration-structure arrays: aligned to `align`; blocks of 4 MiB and more are
-// aligned to 2 MiB and marked for transparent huge pages (madvise), because traversal reads
-// them at random and 4 KiB pages would cost a TLB miss on nearly every node or leaf.
-void* allocate_accel(std::size_t bytes, std::size_t align);
-void free_accel(void* p, std::size_t bytes, std::size_t align);
-
-// Allocator for such arrays (cache-line aligned: a sibling pair of nodes fills one line).
+// Allocator for cache-line-aligned arrays (a sibling pair of nodes fills one line).
 template <class T, std::size_t Align>
 struct AlignedAllocator {
     using value_type = T;
     AlignedAllocator() = default;
     template <class U>
     AlignedAllocator(const AlignedAllocator<U, Align>&) {}
-    T* allocate(std::size_t n) { return static_cast<T*>(allocate_accel(n * sizeof(T), Align)); }
-    void deallocate(T* p, std::size_t n) { free_accel(p, n * sizeof(T), Align); }
+    T* allocate(std::size_t n) { return static_cast<T*>(::operator new(n * sizeof(T), std::align_val_t(Align))); }
+    void deallocate(T* p, std::size_t) { ::operator delete(p, std::align_val_t(Align)); }
     template <class U>
     struct rebind {
         using other = AlignedAllocator<U, Align>;

@@ -11,7 +11,6 @@ namespace imgtool::render {
 bool RayPacket::prepare(const Ray* r, int count) {
     if (count < 2 || count > kPacketMax) return false;
     n = count;
-    rays = r;
     for (int i = 0; i < n; ++i) {
         if (!(r[i].origin == r[0].origin) || r[i].tmin != r[0].tmin) return false;
         pre[i] = RayPre(r[i]);

@@ -36,9 +36,21 @@ inline void packet_position(int i, int& x, int& y) {
     y = (i >> 1 & 1) | (i >> 2 & 2) | (i >> 3 & 4);
 }
 
+// Calls f(i, x, y) for the pixels (x, y) of the 8×8 block with top-left (bx, by) that lie in a
+// w×h grid, in packet order, i counting from 0; returns how many there were.
+template <class F>
+int for_each_in_block(int bx, int by, int w, int h, F&& f) {
+    int n = 0;
+    for (int i = 0; i < kPacketMax; ++i) {
+        int x, y;
+        packet_position(i, x, y);
+        if (bx + x < w && by + y < h) f(n++, bx + x, by + y);
+    }
+    return n;
+}
+
 struct RayPacket {
     int n = 0;
-    const Ray* rays = nullptr;
     alignas(32) RayPre pre[kPacketMax];
     double best[kPacketMax];
     // The float inverse directions and the float exit bound of each ray (Bvh::slab's values),

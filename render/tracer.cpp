@@ -92,15 +92,11 @@ struct Renderer {
         Hit hits[kBlock * kBlock];
         for (int by = 0; by < gh; by += kBlock) {
             for (int bx = 0; bx < gw; bx += kBlock) {
-                int n = 0;
                 std::size_t index[kBlock * kBlock];
-                for (int i = 0; i < kBlock * kBlock; ++i) {
-                    int x, y;
-                    packet_position(i, x, y);
-                    if (bx + x >= gw || by + y >= gh) continue;
-                    index[n] = std::size_t(by + y) * gw + (bx + x);
-                    rays[n++] = ray_at(bx + x, by + y);
-                }
+                const int n = for_each_in_block(bx, by, gw, gh, [&](int i, int x, int y) {
+                    index[i] = std::size_t(y) * gw + x;
+                    rays[i] = ray_at(x, y);
+                });
                 st.samples += std::uint64_t(n);
                 st.primary_rays += std::uint64_t(n);
                 const std::uint64_t found = ctx.world.nearest_packet(rays, n, hits, st);

@@ -140,15 +140,10 @@ Status primary_ray_bench(const std::string& name, Scene scene, const RenderBench
             std::size_t index[kPacketMax];
             for (std::size_t k = b; k < e; ++k) {
                 const int x0 = int(k % bx_count) * 8, y0 = int(k / bx_count) * 8;
-                int n = 0;
-                for (int i = 0; i < kPacketMax; ++i) {
-                    int x, y;
-                    packet_position(i, x, y);
-                    if (x0 + x >= cam.width || y0 + y >= cam.height) continue;
-                    index[n] = std::size_t(y0 + y) * cam.width + (x0 + x);
-                    block[n] = rays[index[n]];
-                    ++n;
-                }
+                const int n = for_each_in_block(x0, y0, cam.width, cam.height, [&](int i, int x, int y) {
+                    index[i] = std::size_t(y) * cam.width + x;
+                    block[i] = rays[index[i]];
+                });
                 const std::uint64_t found = world.nearest_packet(block, n, hits, st);
                 for (int i = 0; i < n; ++i) packed[index[i]] = (found >> i & 1) ? float(hits[i].t) : INFINITY;
             }

@@ -27,13 +27,7 @@ Scene bunny() {
 
 // The rays of the 8×8 block at (x0, y0) of a w×h image in packet (Morton) order.
 int block_rays(const CameraModel& cam, int x0, int y0, int w, int h, Ray* out) {
-    int n = 0;
-    for (int i = 0; i < kPacketMax; ++i) {
-        int x, y;
-        packet_position(i, x, y);
-        if (x0 + x < w && y0 + y < h) out[n++] = cam.ray(x0 + x + 0.5, y0 + y + 0.5);
-    }
-    return n;
+    return for_each_in_block(x0, y0, w, h, [&](int i, int x, int y) { out[i] = cam.ray(x + 0.5, y + 0.5); });
 }
 
 TEST(Packet, MortonPositionsCoverTheBlockOnce) {
