@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "color/error.hpp"
+#include "color/core/error.hpp"
 
 namespace imgtool::cli {
 

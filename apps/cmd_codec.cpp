@@ -1,5 +1,5 @@
 // imgtool encode IN OUT --codec CHAIN and imgtool decode IN OUT: lossless coding of an image
-// into the .itc container (codec/FORMAT.md) and back, bit-exact; `--codec jpeg` writes a JFIF
+// into the .itc container (codec/lossless/FORMAT.md) and back, bit-exact; `--codec jpeg` writes a JFIF
 // file with the project's own JPEG encoder, and decode reads JPEG files with its own decoder.
 #include <chrono>
 #include <iomanip>
@@ -8,9 +8,9 @@
 
 #include "apps/cli.hpp"
 #include "apps/jpeg_options.hpp"
-#include "codec/container.hpp"
-#include "color/file_io.hpp"
-#include "color/image_io.hpp"
+#include "codec/lossless/container.hpp"
+#include "color/core/file_io.hpp"
+#include "color/core/image_io.hpp"
 
 namespace imgtool::cli {
 

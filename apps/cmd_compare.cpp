@@ -9,9 +9,9 @@
 
 #include "apps/cli.hpp"
 #include "color/delta_e.hpp"
-#include "color/image_convert.hpp"
-#include "color/image_io.hpp"
-#include "color/metrics.hpp"
+#include "color/core/image_convert.hpp"
+#include "color/core/image_io.hpp"
+#include "color/core/metrics.hpp"
 
 namespace imgtool::cli {
 

@@ -9,8 +9,8 @@
 
 #include "apps/cli.hpp"
 #include "apps/jpeg_options.hpp"
-#include "color/image_convert.hpp"
-#include "color/image_io.hpp"
+#include "color/core/image_convert.hpp"
+#include "color/core/image_io.hpp"
 #include "color/ocio.hpp"
 
 namespace imgtool::cli {

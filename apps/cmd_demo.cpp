@@ -14,11 +14,11 @@
 #include "apps/cli.hpp"
 #include "apps/demo_extras.hpp"
 #include "apps/seq_report.hpp"
-#include "codec/container.hpp"
-#include "color/file_io.hpp"
-#include "color/image_convert.hpp"
-#include "color/image_io.hpp"
-#include "color/metrics.hpp"
+#include "codec/lossless/container.hpp"
+#include "color/core/file_io.hpp"
+#include "color/core/image_convert.hpp"
+#include "color/core/image_io.hpp"
+#include "color/core/metrics.hpp"
 
 namespace imgtool::cli {
 

@@ -10,8 +10,8 @@
 #include "apps/gamut_diagram.hpp"
 #include "apps/gamut_job.hpp"
 #include "color/gamut.hpp"
-#include "color/image_convert.hpp"
-#include "color/image_io.hpp"
+#include "color/core/image_convert.hpp"
+#include "color/core/image_io.hpp"
 
 namespace imgtool::cli {
 namespace {

@@ -5,7 +5,7 @@
 #include <memory>
 
 #include "apps/cli.hpp"
-#include "color/image_io.hpp"
+#include "color/core/image_io.hpp"
 
 namespace imgtool::cli {
 

@@ -12,8 +12,8 @@
 
 #include "apps/cli.hpp"
 #include "color/delta_e.hpp"
-#include "color/image_io.hpp"
-#include "color/metrics.hpp"
+#include "color/core/image_io.hpp"
+#include "color/core/metrics.hpp"
 #include "quantize/depth.hpp"
 #include "quantize/paletted_png.hpp"
 #include "quantize/quantizer.hpp"

@@ -11,8 +11,8 @@
 
 #include "apps/cli.hpp"
 #include "apps/render_output.hpp"
-#include "color/file_io.hpp"
-#include "color/image_io.hpp"
+#include "color/core/file_io.hpp"
+#include "color/core/image_io.hpp"
 #include "render/scene_json.hpp"
 #include "render/tracer.hpp"
 

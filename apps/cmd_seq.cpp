@@ -10,10 +10,10 @@
 
 #include "apps/cli.hpp"
 #include "apps/seq_report.hpp"
-#include "codec/sequence.hpp"
-#include "color/file_io.hpp"
-#include "color/image_io.hpp"
-#include "color/metrics.hpp"
+#include "codec/lossless/sequence.hpp"
+#include "color/core/file_io.hpp"
+#include "color/core/image_io.hpp"
+#include "color/core/metrics.hpp"
 
 namespace imgtool::cli {
 

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "color/chromaticity.hpp"
-#include "color/image.hpp"
+#include "color/core/image.hpp"
 
 namespace imgtool::cli {
 

@@ -4,9 +4,9 @@
 #include <algorithm>
 #include <cctype>
 
-#include "codec/jpeg_tables.hpp"
-#include "color/file_io.hpp"
-#include "color/image_convert.hpp"
+#include "codec/jpeg/jpeg_tables.hpp"
+#include "color/core/file_io.hpp"
+#include "color/core/image_convert.hpp"
 
 namespace imgtool::cli {
 

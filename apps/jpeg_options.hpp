@@ -1,4 +1,4 @@
-// The CLI side of the project's own JPEG codec (codec/jpeg_encoder.hpp, codec/jpeg_decoder.hpp):
+// The CLI side of the project's own JPEG codec (codec/jpeg/jpeg_encoder.hpp, codec/jpeg/jpeg_decoder.hpp):
 // the encoder options of `imgtool encode --codec jpeg` (and their use by convert), preparing an
 // image for the encoder, and reading/writing .jpg files with it.
 #pragma once
@@ -6,9 +6,9 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
-#include "codec/jpeg_decoder.hpp"
-#include "codec/jpeg_encoder.hpp"
-#include "color/image.hpp"
+#include "codec/jpeg/jpeg_decoder.hpp"
+#include "codec/jpeg/jpeg_encoder.hpp"
+#include "color/core/image.hpp"
 
 namespace imgtool::cli {
 
@@ -38,7 +38,7 @@ void add_jpeg_decode_options(CLI::App& sub, JpegCliOptions& opts);
 bool has_jpeg_extension(const std::string& path);
 
 // The image as the encoder takes it: 8-bit (16-bit and float are converted with the rounding of
-// color/sample_type.hpp) grey or RGB; images with alpha are refused (JPEG has none).
+// color/core/sample_type.hpp) grey or RGB; images with alpha are refused (JPEG has none).
 Result<Image> jpeg_input(ConstImageView image, const std::string& path);
 
 // Encodes with the project's encoder and writes the file atomically.

@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "color/file_io.hpp"
+#include "color/core/file_io.hpp"
 
 namespace imgtool::cli {
 

@@ -1,13 +1,13 @@
 // Output of `imgtool render`: the statistics as JSON, and an OpenEXR writer for the colour plus
 // the AOV channels (depth Z, normal N.x/N.y/N.z, albedo albedo.R/G/B). color/image_io stores at
 // most 4 channels per image, so the multi-channel EXR is written here with OpenImageIO
-// directly, into a temporary file that is renamed over the target (color/file_io.hpp).
+// directly, into a temporary file that is renamed over the target (color/core/file_io.hpp).
 #pragma once
 
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "color/error.hpp"
+#include "color/core/error.hpp"
 #include "render/tracer.hpp"
 
 namespace imgtool::cli {

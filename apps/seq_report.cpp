@@ -5,7 +5,7 @@
 #include <cmath>
 #include <iomanip>
 
-#include "color/metrics.hpp"
+#include "color/core/metrics.hpp"
 
 namespace imgtool::cli {
 

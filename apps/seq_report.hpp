@@ -7,7 +7,7 @@
 #include <ostream>
 #include <vector>
 
-#include "codec/sequence.hpp"
+#include "codec/lossless/sequence.hpp"
 
 namespace imgtool::cli {
 

@@ -1,22 +1,23 @@
 # codec: lossless and DCT coding; depends on color only.
 add_library(imgtool_codec STATIC
-  bit_io.cpp
-  huffman.cpp
-  rle.cpp
-  predict.cpp
-  deflate.cpp
-  chain.cpp
-  container.cpp
-  sequence.cpp
-  dct.cpp
-  dct_avx2.cpp
-  jpeg_tables.cpp
-  jpeg_huffman.cpp
-  jpeg_color.cpp
-  jpeg_trellis.cpp
-  jpeg_encoder.cpp
-  jpeg_progressive.cpp
-  jpeg_scan.cpp
-  jpeg_decoder.cpp
+  entropy/bit_io.cpp
+  entropy/huffman.cpp
+  entropy/checksum.cpp
+  lossless/rle.cpp
+  lossless/predict.cpp
+  lossless/deflate.cpp
+  lossless/chain.cpp
+  lossless/container.cpp
+  lossless/sequence.cpp
+  jpeg/dct.cpp
+  jpeg/dct_avx2.cpp
+  jpeg/jpeg_tables.cpp
+  jpeg/jpeg_huffman.cpp
+  jpeg/jpeg_color.cpp
+  jpeg/jpeg_trellis.cpp
+  jpeg/jpeg_encoder.cpp
+  jpeg/jpeg_progressive.cpp
+  jpeg/jpeg_scan.cpp
+  jpeg/jpeg_decoder.cpp
 )
 target_link_libraries(imgtool_codec PUBLIC imgtool_color PRIVATE ZLIB::ZLIB)

@@ -1,15 +1,15 @@
 # color: the base library — Image, sample types, colour-space tags, conversions, file I/O, metrics.
 add_library(imgtool_color STATIC
-  error.cpp
-  sample_type.cpp
-  color_space.cpp
-  image.cpp
-  image_convert.cpp
-  file_io.cpp
-  image_io.cpp
-  exr_header_guard.cpp
-  metrics.cpp
-  ssim.cpp
+  core/error.cpp
+  core/sample_type.cpp
+  core/color_space.cpp
+  core/image.cpp
+  core/image_convert.cpp
+  core/file_io.cpp
+  core/image_io.cpp
+  core/exr_header_guard.cpp
+  core/metrics.cpp
+  core/ssim.cpp
   transfer.cpp
   chromaticity.cpp
   spectral.cpp

@@ -13,7 +13,7 @@
 #include <span>
 #include <string_view>
 
-#include "color/error.hpp"
+#include "color/core/error.hpp"
 #include "color/rgb_space.hpp"
 
 namespace imgtool::color {

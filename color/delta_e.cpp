@@ -5,9 +5,9 @@
 #include <numbers>
 #include <vector>
 
-#include "color/image_convert.hpp"
+#include "color/core/image_convert.hpp"
 #include "color/lab.hpp"
-#include "color/metrics.hpp"
+#include "color/core/metrics.hpp"
 
 namespace imgtool::color {
 namespace {

@@ -5,8 +5,8 @@
 #pragma once
 
 #include "color/color_math.hpp"
-#include "color/error.hpp"
-#include "color/image.hpp"
+#include "color/core/error.hpp"
+#include "color/core/image.hpp"
 
 namespace imgtool::color {
 

@@ -14,7 +14,7 @@
 
 #include "color/lab.hpp"
 #include "color/rgb_space.hpp"
-#include "color/sample_type.hpp"
+#include "color/core/sample_type.hpp"
 #include "color/transfer.hpp"
 
 namespace imgtool::color {

@@ -27,7 +27,7 @@
 #include <string_view>
 #include <vector>
 
-#include "color/image.hpp"
+#include "color/core/image.hpp"
 
 namespace imgtool::color {
 

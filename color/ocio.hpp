@@ -13,8 +13,8 @@
 #include <string_view>
 #include <vector>
 
-#include "color/error.hpp"
-#include "color/image.hpp"
+#include "color/core/error.hpp"
+#include "color/core/image.hpp"
 
 namespace imgtool::color {
 

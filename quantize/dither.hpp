@@ -22,7 +22,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "color/image.hpp"
+#include "color/core/image.hpp"
 #include "quantize/palette.hpp"
 #include "quantize/parallel.hpp"
 

@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "color/image.hpp"
+#include "color/core/image.hpp"
 #include "quantize/palette.hpp"
 
 namespace imgtool::quantize {

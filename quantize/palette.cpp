@@ -1,6 +1,6 @@
 #include "quantize/palette.hpp"
 
-#include "color/image_convert.hpp"
+#include "color/core/image_convert.hpp"
 
 namespace imgtool::quantize {
 

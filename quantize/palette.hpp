@@ -9,8 +9,8 @@
 #include <string_view>
 #include <vector>
 
-#include "color/error.hpp"
-#include "color/image.hpp"
+#include "color/core/error.hpp"
+#include "color/core/image.hpp"
 
 namespace imgtool::quantize {
 
@@ -78,7 +78,7 @@ Result<Dither> parse_dither(std::string_view name);
 Status validate(const QuantizeOptions& options);
 
 // The input every quantizer works on: uint8 RGB, or RGBA when the image has alpha (grey is
-// replicated, 16-bit and float samples are rounded as in color/sample_type.hpp).
+// replicated, 16-bit and float samples are rounded as in color/core/sample_type.hpp).
 Result<Image> to_rgb8(ConstImageView src);
 
 // The image an IndexedImage stands for: uint8 RGB, or RGBA when the palette has alpha.

@@ -7,7 +7,7 @@
 #include <cstring>
 #include <numeric>
 
-#include "color/file_io.hpp"
+#include "color/core/file_io.hpp"
 
 namespace imgtool::quantize {
 

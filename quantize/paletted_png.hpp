@@ -18,7 +18,7 @@ int png_bit_depth(int palette_size);
 // renumbered) so tRNS stays short; the decoded pixels are the same.
 Result<std::vector<std::uint8_t>> encode_paletted_png(const IndexedImage& image);
 
-// Encodes and writes atomically (color/file_io.hpp: temporary file, fsync, rename).
+// Encodes and writes atomically (color/core/file_io.hpp: temporary file, fsync, rename).
 Status write_paletted_png(const std::string& path, const IndexedImage& image);
 
 }  // namespace imgtool::quantize

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "color/error.hpp"
+#include "color/core/error.hpp"
 #include "render/scene.hpp"
 
 namespace imgtool::render {

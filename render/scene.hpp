@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "color/image.hpp"
+#include "color/core/image.hpp"
 #include "render/vec.hpp"
 
 namespace imgtool::render {

@@ -8,7 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "color/error.hpp"
+#include "color/core/error.hpp"
 #include "render/vec.hpp"
 
 namespace imgtool::render::scene_fields {

@@ -9,7 +9,7 @@
 #include <numbers>
 #include <set>
 
-#include "color/file_io.hpp"
+#include "color/core/file_io.hpp"
 #include "render/mesh.hpp"
 #include "render/scene_fields.hpp"
 #include "render/shapes.hpp"

@@ -5,7 +5,7 @@
 
 #include <string>
 
-#include "color/error.hpp"
+#include "color/core/error.hpp"
 #include "render/scene.hpp"
 
 namespace imgtool::render {

@@ -3,8 +3,8 @@
 
 #include <cmath>
 
-#include "color/image_convert.hpp"
-#include "color/image_io.hpp"
+#include "color/core/image_convert.hpp"
+#include "color/core/image_io.hpp"
 
 namespace imgtool::render {
 

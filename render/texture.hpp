@@ -3,7 +3,7 @@
 // addressing. The rasterizer will extend this module (mipmaps) later.
 #pragma once
 
-#include "color/error.hpp"
+#include "color/core/error.hpp"
 #include "render/scene.hpp"
 
 namespace imgtool::render {

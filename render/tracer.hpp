@@ -7,8 +7,8 @@
 #include <functional>
 #include <vector>
 
-#include "color/error.hpp"
-#include "color/image.hpp"
+#include "color/core/error.hpp"
+#include "color/core/image.hpp"
 #include "render/plan.hpp"
 #include "render/sampling.hpp"
 #include "render/scene.hpp"

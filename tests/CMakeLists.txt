@@ -33,12 +33,13 @@ add_subdirectory(render)
 add_subdirectory(apps)
 add_subdirectory(fuzz)
 
-# codec, quantize and render include color/ only; only apps/ joins the libraries.
+# The folder rules of tests/architecture/check_includes.cmake: color/core below colour science,
+# codec/jpeg and codec/lossless apart, detail/ headers private, only apps/ joins the libraries.
 add_test(NAME architecture.include_rules
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
           -P ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_includes.cmake)
-# The check itself must be able to fail: run it on a tree that breaks the rule.
+# The check itself must be able to fail: on a tree with one violating file per rule, every file
+# must be reported.
 add_test(NAME architecture.include_rules_catch_violations
   COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/architecture/violating_tree
-          -P ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_includes.cmake)
-set_tests_properties(architecture.include_rules_catch_violations PROPERTIES WILL_FAIL TRUE)
+          -DEXPECT_ALL=ON -P ${CMAKE_CURRENT_SOURCE_DIR}/architecture/check_includes.cmake)

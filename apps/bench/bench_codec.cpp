@@ -10,9 +10,9 @@
 #include "apps/bench/inputs.hpp"
 #include "apps/bench/reference_codecs.hpp"
 #include "apps/cli.hpp"
-#include "codec/container.hpp"
-#include "codec/deflate.hpp"
-#include "color/image_io.hpp"
+#include "codec/lossless/container.hpp"
+#include "codec/lossless/deflate.hpp"
+#include "color/core/image_io.hpp"
 
 namespace imgtool::bench {
 

@@ -12,9 +12,9 @@
 
 #include "apps/bench/inputs.hpp"
 #include "apps/cli.hpp"
-#include "color/file_io.hpp"
-#include "color/image_convert.hpp"
-#include "color/image_io.hpp"
+#include "color/core/file_io.hpp"
+#include "color/core/image_convert.hpp"
+#include "color/core/image_io.hpp"
 
 namespace imgtool::bench {
 

@@ -11,12 +11,12 @@
 #include "apps/bench/rd_curves.hpp"
 #include "apps/bench/reference_jpeg.hpp"
 #include "apps/cli.hpp"
-#include "codec/jpeg_decoder.hpp"
-#include "codec/jpeg_encoder.hpp"
-#include "color/file_io.hpp"
-#include "color/image_convert.hpp"
-#include "color/image_io.hpp"
-#include "color/metrics.hpp"
+#include "codec/jpeg/jpeg_decoder.hpp"
+#include "codec/jpeg/jpeg_encoder.hpp"
+#include "color/core/file_io.hpp"
+#include "color/core/image_convert.hpp"
+#include "color/core/image_io.hpp"
+#include "color/core/metrics.hpp"
 
 namespace imgtool::bench {
 

@@ -1,6 +1,6 @@
 // The quantization bench. Every timed run does the whole job alone: palette generation and the
 // mapping of every pixel (imgtool: quantize_image; libimagequant: attr + image + quantize +
-// remap). PSNR is over the RGB(A) samples (color/metrics.hpp), ΔE00 the CIEDE2000 mean
+// remap). PSNR is over the RGB(A) samples (color/core/metrics.hpp), ΔE00 the CIEDE2000 mean
 // (color/delta_e.hpp); both are computed outside the timed runs.
 #include "apps/bench/bench_quantize.hpp"
 
@@ -11,8 +11,8 @@
 #include "apps/bench/libimagequant_ref.hpp"
 #include "apps/cli.hpp"
 #include "color/delta_e.hpp"
-#include "color/image_io.hpp"
-#include "color/metrics.hpp"
+#include "color/core/image_io.hpp"
+#include "color/core/metrics.hpp"
 #include "quantize/quantizer.hpp"
 
 namespace imgtool::bench {

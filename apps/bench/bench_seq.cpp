@@ -4,7 +4,7 @@
 #include "apps/bench/inputs.hpp"
 #include "apps/cli.hpp"
 #include "apps/seq_report.hpp"
-#include "color/image_io.hpp"
+#include "color/core/image_io.hpp"
 
 namespace imgtool::bench {
 

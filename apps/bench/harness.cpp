@@ -8,7 +8,7 @@
 #include <iostream>
 #include <sstream>
 
-#include "color/file_io.hpp"
+#include "color/core/file_io.hpp"
 
 namespace imgtool::bench {
 

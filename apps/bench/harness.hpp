@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "color/error.hpp"
+#include "color/core/error.hpp"
 
 namespace imgtool::bench {
 

@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "color/error.hpp"
+#include "color/core/error.hpp"
 
 namespace imgtool::bench {
 

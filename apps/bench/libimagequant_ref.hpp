@@ -7,7 +7,7 @@
 #include <optional>
 #include <vector>
 
-#include "color/image.hpp"
+#include "color/core/image.hpp"
 
 namespace imgtool::bench {
 

@@ -14,9 +14,9 @@
 #include <sstream>
 #include <thread>
 
-#include "color/image.hpp"
-#include "color/image_convert.hpp"
-#include "color/image_io.hpp"
+#include "color/core/image.hpp"
+#include "color/core/image_convert.hpp"
+#include "color/core/image_io.hpp"
 
 extern char** environ;
 

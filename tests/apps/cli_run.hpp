@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-#include "color/image_io.hpp"
+#include "color/core/image_io.hpp"
 
 namespace imgtool::clitest {
 

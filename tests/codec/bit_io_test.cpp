@@ -7,7 +7,7 @@
 #include <utility>
 #include <vector>
 
-#include "codec/bit_io.hpp"
+#include "codec/entropy/bit_io.hpp"
 
 namespace imgtool::codec {
 namespace {

@@ -12,10 +12,10 @@
 #include <string>
 #include <vector>
 
-#include "codec/chain.hpp"
-#include "codec/container.hpp"
-#include "color/image.hpp"
-#include "color/image_io.hpp"
+#include "codec/lossless/chain.hpp"
+#include "codec/lossless/container.hpp"
+#include "color/core/image.hpp"
+#include "color/core/image_io.hpp"
 
 namespace imgtool::codec {
 namespace {

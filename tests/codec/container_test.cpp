@@ -1,4 +1,4 @@
-// The .itc container (codec/FORMAT.md): the header fields and byte layout round-trip through
+// The .itc container (codec/lossless/FORMAT.md): the header fields and byte layout round-trip through
 // read_container_info, and hostile input — every truncation, every single-bit flip, wrong magic,
 // unknown version / kind / stage ids / sample types / channel counts / flags (patched with a
 // re-computed CRC, so that the field check itself is reached), trailing bytes, oversized
@@ -16,10 +16,10 @@
 #include <string>
 #include <vector>
 
-#include "codec/chain.hpp"
-#include "codec/container.hpp"
-#include "codec/deflate.hpp"
-#include "color/image.hpp"
+#include "codec/lossless/chain.hpp"
+#include "codec/lossless/container.hpp"
+#include "codec/entropy/checksum.hpp"
+#include "color/core/image.hpp"
 
 // ---- allocation probe ---------------------------------------------------------------------------
 
@@ -134,7 +134,7 @@ Bytes patched(Bytes b, std::size_t at, std::uint64_t v, int n = 1) {
     return b;
 }
 
-// Field offsets (codec/FORMAT.md).
+// Field offsets (codec/lossless/FORMAT.md).
 constexpr std::size_t kVersionAt = 8, kKindAt = 10, kReservedAt = 11, kWidthAt = 12,
                       kHeightAt = 16, kChannelsAt = 20, kTypeAt = 21, kColorAt = 22,
                       kFlagsAt = 23, kStageCountAt = 24, kStageIdsAt = 25;

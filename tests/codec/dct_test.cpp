@@ -1,6 +1,6 @@
-// The 8×8 DCTs of codec/dct.hpp: the factored and separable transforms against the direct
+// The 8×8 DCTs of codec/jpeg/dct.hpp: the factored and separable transforms against the direct
 // double sums, and the IEEE 1180-1990 accuracy test of the inverse transforms.
-#include "codec/dct.hpp"
+#include "codec/jpeg/detail/dct_impl.hpp"
 
 #include <gtest/gtest.h>
 

@@ -4,7 +4,8 @@
 
 #include <random>
 
-#include "codec/deflate.hpp"
+#include "codec/entropy/checksum.hpp"
+#include "codec/lossless/deflate.hpp"
 
 namespace imgtool::codec {
 namespace {

@@ -18,8 +18,8 @@
 #include <string>
 #include <vector>
 
-#include "codec/bit_io.hpp"
-#include "codec/huffman.hpp"
+#include "codec/entropy/bit_io.hpp"
+#include "codec/entropy/huffman.hpp"
 
 namespace imgtool::codec {
 namespace {

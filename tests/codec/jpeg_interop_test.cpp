@@ -17,10 +17,10 @@
 #include <iterator>
 #include <string>
 
-#include "codec/jpeg_decoder.hpp"
-#include "codec/jpeg_encoder.hpp"
-#include "codec/jpeg_tables.hpp"
-#include "color/image_io.hpp"
+#include "codec/jpeg/jpeg_decoder.hpp"
+#include "codec/jpeg/jpeg_encoder.hpp"
+#include "codec/jpeg/jpeg_tables.hpp"
+#include "color/core/image_io.hpp"
 #include "jpeg_test_util.hpp"
 
 namespace imgtool::codec {

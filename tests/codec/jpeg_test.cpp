@@ -7,11 +7,11 @@
 #include <numeric>
 #include <random>
 
-#include "codec/jpeg_color.hpp"
-#include "codec/jpeg_decoder.hpp"
-#include "codec/jpeg_encoder.hpp"
-#include "codec/jpeg_huffman.hpp"
-#include "codec/jpeg_tables.hpp"
+#include "codec/jpeg/detail/jpeg_color.hpp"
+#include "codec/jpeg/jpeg_decoder.hpp"
+#include "codec/jpeg/jpeg_encoder.hpp"
+#include "codec/jpeg/detail/jpeg_huffman.hpp"
+#include "codec/jpeg/jpeg_tables.hpp"
 #include "jpeg_test_util.hpp"
 
 namespace imgtool::codec {
@@ -351,8 +351,8 @@ TEST(JpegColorTest, FancyUpsamplingFollowsTheTriangleFilter) {
 }  // namespace
 }  // namespace imgtool::codec
 
-#include "codec/dct.hpp"
-#include "codec/jpeg_trellis.hpp"
+#include "codec/jpeg/detail/dct_impl.hpp"
+#include "codec/jpeg/detail/jpeg_trellis.hpp"
 
 namespace imgtool::codec {
 namespace {

@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <cstdlib>
 
-#include "color/image.hpp"
+#include "color/core/image.hpp"
 
 namespace imgtool::codec::jpegtest {
 

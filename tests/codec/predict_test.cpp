@@ -13,8 +13,9 @@
 #include <string>
 #include <vector>
 
-#include "codec/predict.hpp"
-#include "codec/rle.hpp"
+#include "codec/lossless/predict.hpp"
+#include "codec/lossless/detail/predict_kernels.hpp"
+#include "codec/lossless/rle.hpp"
 
 namespace imgtool::codec {
 namespace {

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "codec/rle.hpp"
+#include "codec/lossless/rle.hpp"
 
 namespace imgtool::codec {
 namespace {

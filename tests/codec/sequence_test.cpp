@@ -5,11 +5,11 @@
 #include <filesystem>
 #include <random>
 
-#include "codec/container.hpp"
-#include "codec/deflate.hpp"
-#include "codec/sequence.hpp"
-#include "color/image_io.hpp"
-#include "color/metrics.hpp"
+#include "codec/lossless/container.hpp"
+#include "codec/lossless/deflate.hpp"
+#include "codec/lossless/sequence.hpp"
+#include "color/core/image_io.hpp"
+#include "color/core/metrics.hpp"
 
 namespace imgtool::codec {
 namespace {

@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "color/file_io.hpp"
+#include "color/core/file_io.hpp"
 #include "test_util.hpp"
 
 namespace imgtool {

@@ -11,7 +11,7 @@
 #include "color/image_color.hpp"
 #include "color/lab.hpp"
 #include "color/rgb_space.hpp"
-#include "color/sample_type.hpp"
+#include "color/core/sample_type.hpp"
 #include "test_util.hpp"
 
 namespace imgtool::color {

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <limits>
 
-#include "color/image_convert.hpp"
+#include "color/core/image_convert.hpp"
 #include "test_util.hpp"
 
 namespace imgtool {

@@ -7,10 +7,10 @@
 #include <fstream>
 #include <random>
 
-#include "color/file_io.hpp"
-#include "color/image_convert.hpp"
-#include "color/image_io.hpp"
-#include "color/metrics.hpp"
+#include "color/core/file_io.hpp"
+#include "color/core/image_convert.hpp"
+#include "color/core/image_io.hpp"
+#include "color/core/metrics.hpp"
 #include "test_util.hpp"
 
 namespace imgtool {

@@ -3,8 +3,8 @@
 
 #include <cstring>
 
-#include "color/checked_math.hpp"
-#include "color/image.hpp"
+#include "color/core/checked_math.hpp"
+#include "color/core/image.hpp"
 #include "test_util.hpp"
 
 namespace imgtool {

@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include "color/delta_e.hpp"
-#include "color/image_convert.hpp"
+#include "color/core/image_convert.hpp"
 #include "color/lab.hpp"
 #include "test_util.hpp"
 

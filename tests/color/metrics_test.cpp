@@ -1,7 +1,7 @@
 // Tests of psnr_from_mse and error_stats: hand-worked values, peaks of every sample type,
 // identical images, strided views, accuracy on a large image, NaN handling, error rules, and a
 // cross-check against ImageMagick's `compare` when it is installed.
-#include "color/metrics.hpp"
+#include "color/core/metrics.hpp"
 
 #include <gtest/gtest.h>
 
@@ -14,7 +14,7 @@
 #include <string>
 #include <vector>
 
-#include "color/image.hpp"
+#include "color/core/image.hpp"
 #include "test_util.hpp"
 
 namespace imgtool {

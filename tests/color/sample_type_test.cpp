@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#include "color/sample_type.hpp"
+#include "color/core/sample_type.hpp"
 
 namespace imgtool {
 namespace {

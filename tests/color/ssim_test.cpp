@@ -8,8 +8,8 @@
 #include <cstdint>
 #include <vector>
 
-#include "color/image.hpp"
-#include "color/metrics.hpp"
+#include "color/core/image.hpp"
+#include "color/core/metrics.hpp"
 #include "test_util.hpp"
 
 namespace imgtool {

@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <string>
 
-#include "color/image.hpp"
+#include "color/core/image.hpp"
 
 namespace imgtool::test {
 

@@ -1,4 +1,4 @@
-// Fuzz target: decode_container (codec/container.hpp), the whole .itc reader: header, stage
+// Fuzz target: decode_container (codec/lossless/container.hpp), the whole .itc reader: header, stage
 // table, CRC, and every stage decoder behind it.
 //
 // Each input is decoded twice: as given (so the header and CRC checks are fuzzed), and, when it
@@ -16,9 +16,9 @@
 #include <span>
 #include <vector>
 
-#include "codec/chain.hpp"
-#include "codec/container.hpp"
-#include "codec/deflate.hpp"
+#include "codec/lossless/chain.hpp"
+#include "codec/lossless/container.hpp"
+#include "codec/entropy/checksum.hpp"
 #include "fuzz_check.hpp"
 
 namespace {

@@ -1,4 +1,4 @@
-// Fuzz target: deflate_decode (codec/deflate.hpp), the zlib stage with its exact-size contract.
+// Fuzz target: deflate_decode (codec/lossless/deflate.hpp), the zlib stage with its exact-size contract.
 //
 // Input: bytes 0..1 → expected_bytes (little-endian, 0..65535); the rest is the zlib stream.
 // Invariants of a successful decode: exactly expected_bytes; the encoder's output for them
@@ -8,7 +8,7 @@
 #include <span>
 #include <vector>
 
-#include "codec/deflate.hpp"
+#include "codec/lossless/deflate.hpp"
 #include "fuzz_check.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -1,4 +1,4 @@
-// Fuzz target: diff_decode (codec/predict.hpp), difference decoding with per-row predictors,
+// Fuzz target: diff_decode (codec/lossless/predict.hpp), difference decoding with per-row predictors,
 // zigzag residual planes and the inverse RCT.
 //
 // Input: byte 0 → width = b0 mod 65 (0..64), byte 1 → height = b1 mod 65, byte 2 → bits 0..1
@@ -16,7 +16,7 @@
 #include <span>
 #include <vector>
 
-#include "codec/predict.hpp"
+#include "codec/lossless/predict.hpp"
 #include "fuzz_check.hpp"
 
 namespace {

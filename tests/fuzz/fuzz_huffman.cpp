@@ -1,4 +1,4 @@
-// Fuzz target: huffman_decode_bytes (codec/huffman.hpp), the Huffman byte-stream stage: LEB128
+// Fuzz target: huffman_decode_bytes (codec/entropy/huffman.hpp), the Huffman byte-stream stage: LEB128
 // length, per-block code-length headers (run-length coded) and table-driven decoding.
 //
 // The whole input is the encoded stream; max_output_bytes = 1 << 22.
@@ -10,7 +10,7 @@
 #include <span>
 #include <vector>
 
-#include "codec/huffman.hpp"
+#include "codec/entropy/huffman.hpp"
 #include "fuzz_check.hpp"
 
 namespace {

@@ -1,4 +1,4 @@
-// Fuzz target: decode_image (color/image_io.hpp), imgtool's in-memory reader on top of
+// Fuzz target: decode_image (color/core/image_io.hpp), imgtool's in-memory reader on top of
 // OpenImageIO's readers (and libpng, libjpeg-turbo, libtiff, OpenEXR behind them).
 //
 // Input: byte 0 mod 8 picks the format, in the order png, jpeg, tiff, openexr, pnm, bmp, hdr,
@@ -16,7 +16,7 @@
 #include <span>
 #include <string>
 
-#include "color/image_io.hpp"
+#include "color/core/image_io.hpp"
 #include "fuzz_check.hpp"
 
 namespace {

@@ -1,4 +1,4 @@
-// Fuzz target: decode_jpeg (codec/jpeg_decoder.hpp), the project's JPEG decoder: markers,
+// Fuzz target: decode_jpeg (codec/jpeg/jpeg_decoder.hpp), the project's JPEG decoder: markers,
 // frame and scan headers, Huffman and quantization tables, sequential and progressive entropy
 // decoding with restart intervals, upsampling and colour conversion.
 //
@@ -10,8 +10,8 @@
 #include <cstdint>
 #include <span>
 
-#include "codec/jpeg_decoder.hpp"
-#include "codec/jpeg_encoder.hpp"
+#include "codec/jpeg/jpeg_decoder.hpp"
+#include "codec/jpeg/jpeg_encoder.hpp"
 #include "fuzz_check.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -1,4 +1,4 @@
-// Fuzz target: rle_escape_decode and packbits_decode (codec/rle.hpp).
+// Fuzz target: rle_escape_decode and packbits_decode (codec/lossless/rle.hpp).
 //
 // Input: byte 0 selects the decoder (bit 0: 0 escape RLE, 1 PackBits) and the element size
 // (bits 1..3: element_bytes = 1..8); the rest is the encoded stream. max_output_bytes = 1 << 22.
@@ -10,7 +10,7 @@
 #include <span>
 #include <vector>
 
-#include "codec/rle.hpp"
+#include "codec/lossless/rle.hpp"
 #include "fuzz_check.hpp"
 
 namespace {

@@ -1,4 +1,4 @@
-// Fuzz target: the frame-sequence reader (codec/sequence.hpp): header, frame table, CRC, and the
+// Fuzz target: the frame-sequence reader (codec/lossless/sequence.hpp): header, frame table, CRC, and the
 // keyframe and delta decoders behind it. As for the container target, each input that starts with
 // the magic is decoded once as given and once with a corrected CRC, so mutations reach the frame
 // decoders. Limits: ImageLimits{1 << 20} pixels per frame.
@@ -11,8 +11,8 @@
 #include <span>
 #include <vector>
 
-#include "codec/deflate.hpp"
-#include "codec/sequence.hpp"
+#include "codec/entropy/checksum.hpp"
+#include "codec/lossless/sequence.hpp"
 #include "fuzz_check.hpp"
 
 namespace {

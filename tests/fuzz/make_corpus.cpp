@@ -13,14 +13,14 @@
 #include <string>
 #include <vector>
 
-#include "codec/chain.hpp"
-#include "codec/container.hpp"
-#include "codec/deflate.hpp"
-#include "codec/huffman.hpp"
-#include "codec/jpeg_encoder.hpp"
-#include "codec/predict.hpp"
-#include "codec/rle.hpp"
-#include "color/image_io.hpp"
+#include "codec/lossless/chain.hpp"
+#include "codec/lossless/container.hpp"
+#include "codec/lossless/deflate.hpp"
+#include "codec/entropy/huffman.hpp"
+#include "codec/jpeg/jpeg_encoder.hpp"
+#include "codec/lossless/predict.hpp"
+#include "codec/lossless/rle.hpp"
+#include "color/core/image_io.hpp"
 
 namespace {
 

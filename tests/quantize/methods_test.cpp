@@ -5,7 +5,7 @@
 
 #include <set>
 
-#include "color/metrics.hpp"
+#include "color/core/metrics.hpp"
 #include "quantize/palette_methods.hpp"
 #include "quantize/quantizer.hpp"
 #include "quantize_test_util.hpp"

@@ -1,12 +1,12 @@
 // Paletted PNG output: header (colour type 3, bit depth by palette size), PLTE and tRNS, and
-// the pixels read back through OpenImageIO (color/image_io.hpp) and through libpng directly.
+// the pixels read back through OpenImageIO (color/core/image_io.hpp) and through libpng directly.
 #include <gtest/gtest.h>
 #include <png.h>
 
 #include <filesystem>
 
-#include "color/file_io.hpp"
-#include "color/image_io.hpp"
+#include "color/core/file_io.hpp"
+#include "color/core/image_io.hpp"
 #include "quantize/paletted_png.hpp"
 #include "quantize/quantizer.hpp"
 #include "quantize/swatch.hpp"

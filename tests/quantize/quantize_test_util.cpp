@@ -4,7 +4,7 @@
 
 #include <random>
 
-#include "color/image_io.hpp"
+#include "color/core/image_io.hpp"
 #include "test_util.hpp"
 
 namespace imgtool::quantize::test {

@@ -6,8 +6,8 @@
 
 #include <cstdlib>
 
-#include "color/image_io.hpp"
-#include "color/metrics.hpp"
+#include "color/core/image_io.hpp"
+#include "color/core/metrics.hpp"
 #include "render/scene_json.hpp"
 #include "render/tracer.hpp"
 #include "test_util.hpp"

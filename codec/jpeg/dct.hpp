@@ -1,0 +1,46 @@
+// The 8×8 two-dimensional DCT-II of ITU-T T.81 §A.3.3 and its inverse:
+//   F(u,v) = 1/4 C(u) C(v) Σx Σy f(x,y) cos((2x+1)uπ/16) cos((2y+1)vπ/16),  C(0) = 1/√2, else 1
+//   f(x,y) = 1/4 Σu Σv C(u) C(v) F(u,v) cos((2x+1)uπ/16) cos((2y+1)vπ/16)
+// - *_islow (this header): the factored integer transform of Loeffler, Ligtenberg and Moschytz (ICASSP 1989,
+//   12 multiplies and 32 adds per 1-D transform) in 13-bit fixed point with 2 extra bits between
+//   the passes — the arithmetic of the IJG "accurate integer" DCT (libjpeg jfdctint/jidctint),
+//   so that the decoder's output equals libjpeg-turbo's `-dct int` bit for bit.
+// The direct double-precision sums and a separable float version (the tests' references) and the
+// scalar/AVX2 switches are in detail/dct_impl.hpp.
+// Blocks are 64 values in natural (row-major) order: index = 8·y + x (y = row, v = vertical
+// frequency).
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+
+namespace imgtool::codec::jpeg {
+
+// Forward: `data` holds level-shifted samples (−128..127) and receives the coefficients scaled
+// up by 8 (as libjpeg's jpeg_fdct_islow; quantize with divisor 8·Q).
+void fdct_islow(std::int32_t data[64]);
+
+// Inverse: out[i] = round(f) of the dequantized block coef[i]·quant[i], no level shift, no
+// clamping (the IEEE 1180 form).
+void idct_islow(const std::int16_t coef[64], const std::uint16_t quant[64], std::int32_t out[64]);
+
+// Inverse for decoding: dequantize, transform, add 128 and clamp to 0..255; row r of the block
+// goes to out + r·stride.
+void idct_islow_u8(const std::int16_t coef[64], const std::uint16_t quant[64], std::uint8_t* out,
+                   std::ptrdiff_t stride);
+
+// Quantization divisors for fdct_quantize: d = 8·Q (the FDCT output is 8× the coefficient),
+// |q| = (|v| + d/2) / d computed as ((|v| + d/2) · m) >> 32 with m = ceil(2^32 / d), which is
+// exact for |v| + d/2 < 2^32 / d (always so for 8-bit samples). Natural order.
+struct QuantDivisors {
+    std::uint32_t half[64];
+    std::uint32_t recip[64];
+    explicit QuantDivisors(const std::uint16_t quant[64]);
+};
+
+// Encoder block stage: level shift of the 8×8 samples at src (row stride `stride`), fdct_islow,
+// quantization with rounding to nearest (libjpeg jcdctmgr.c); coefficients in natural order.
+void fdct_quantize(const std::uint8_t* src, std::ptrdiff_t stride, const QuantDivisors& q,
+                   std::int16_t out[64]);
+
+}  // namespace imgtool::codec::jpeg

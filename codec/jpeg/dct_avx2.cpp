@@ -1,0 +1,182 @@
+// AVX2 versions of the accurate integer DCTs of dct.cpp (same LLM flow graph, same constants,
+// same descaling), eight 32-bit lanes per register: one register holds a row of the block, a 1-D
+// pass runs on all eight rows or columns at once, and 8×8 transposes switch between them. Only
+// called after __builtin_cpu_supports("avx2") (dct.cpp dispatches); the arithmetic wraps in
+// 32 bits, which gives exactly the 64-bit scalar results for every block of valid 8-bit JPEG
+// data (|dequantized coefficient| < 2^13, tested against the scalar path in dct_test).
+#include <immintrin.h>
+
+#include <cstddef>
+#include <cstdint>
+
+#include "codec/jpeg/detail/dct_impl.hpp"
+
+namespace imgtool::codec::jpeg::detail {
+
+namespace {
+
+#define IMGTOOL_AVX2 __attribute__((target("avx2")))
+
+using V = __m256i;
+
+IMGTOOL_AVX2 inline V add(V a, V b) { return _mm256_add_epi32(a, b); }
+IMGTOOL_AVX2 inline V sub(V a, V b) { return _mm256_sub_epi32(a, b); }
+IMGTOOL_AVX2 inline V mul(V a, int c) { return _mm256_mullo_epi32(a, _mm256_set1_epi32(c)); }
+IMGTOOL_AVX2 inline V shl(V a, int n) { return _mm256_slli_epi32(a, n); }
+IMGTOOL_AVX2 inline V descale(V a, int n) {
+    return _mm256_srai_epi32(_mm256_add_epi32(a, _mm256_set1_epi32(1 << (n - 1))), n);
+}
+
+IMGTOOL_AVX2 inline void transpose8(V r[8]) {
+    const V t0 = _mm256_unpacklo_epi32(r[0], r[1]), t1 = _mm256_unpackhi_epi32(r[0], r[1]);
+    const V t2 = _mm256_unpacklo_epi32(r[2], r[3]), t3 = _mm256_unpackhi_epi32(r[2], r[3]);
+    const V t4 = _mm256_unpacklo_epi32(r[4], r[5]), t5 = _mm256_unpackhi_epi32(r[4], r[5]);
+    const V t6 = _mm256_unpacklo_epi32(r[6], r[7]), t7 = _mm256_unpackhi_epi32(r[6], r[7]);
+    const V u0 = _mm256_unpacklo_epi64(t0, t2), u1 = _mm256_unpackhi_epi64(t0, t2);
+    const V u2 = _mm256_unpacklo_epi64(t1, t3), u3 = _mm256_unpackhi_epi64(t1, t3);
+    const V u4 = _mm256_unpacklo_epi64(t4, t6), u5 = _mm256_unpackhi_epi64(t4, t6);
+    const V u6 = _mm256_unpacklo_epi64(t5, t7), u7 = _mm256_unpackhi_epi64(t5, t7);
+    r[0] = _mm256_permute2x128_si256(u0, u4, 0x20);
+    r[1] = _mm256_permute2x128_si256(u1, u5, 0x20);
+    r[2] = _mm256_permute2x128_si256(u2, u6, 0x20);
+    r[3] = _mm256_permute2x128_si256(u3, u7, 0x20);
+    r[4] = _mm256_permute2x128_si256(u0, u4, 0x31);
+    r[5] = _mm256_permute2x128_si256(u1, u5, 0x31);
+    r[6] = _mm256_permute2x128_si256(u2, u6, 0x31);
+    r[7] = _mm256_permute2x128_si256(u3, u7, 0x31);
+}
+
+constexpr int kConstBits = 13, kPass1Bits = 2;
+constexpr int F0_298631336 = 2446, F0_390180644 = 3196, F0_541196100 = 4433, F0_765366865 = 6270,
+              F0_899976223 = 7373, F1_175875602 = 9633, F1_501321110 = 12299,
+              F1_847759065 = 15137, F1_961570560 = 16069, F2_053119869 = 16819,
+              F2_562915447 = 20995, F3_072711026 = 25172;
+
+// Inverse 1-D pass on eight lanes: v[k] = input k, returns outputs (scaled by 2^13) in v.
+IMGTOOL_AVX2 inline void idct_pass(V v[8]) {
+    const V z1 = mul(add(v[2], v[6]), F0_541196100);
+    const V tmp2 = sub(z1, mul(v[6], F1_847759065));
+    const V tmp3 = add(z1, mul(v[2], F0_765366865));
+    const V tmp0 = shl(add(v[0], v[4]), kConstBits);
+    const V tmp1 = shl(sub(v[0], v[4]), kConstBits);
+    const V tmp10 = add(tmp0, tmp3), tmp13 = sub(tmp0, tmp3);
+    const V tmp11 = add(tmp1, tmp2), tmp12 = sub(tmp1, tmp2);
+    V z3 = add(v[7], v[3]), z4 = add(v[5], v[1]);
+    const V z5 = mul(add(z3, z4), F1_175875602);
+    const V zo1 = mul(add(v[7], v[1]), -F0_899976223);
+    const V zo2 = mul(add(v[5], v[3]), -F2_562915447);
+    z3 = add(mul(z3, -F1_961570560), z5);
+    z4 = add(mul(z4, -F0_390180644), z5);
+    const V t0 = add(add(mul(v[7], F0_298631336), zo1), z3);
+    const V t1 = add(add(mul(v[5], F2_053119869), zo2), z4);
+    const V t2 = add(add(mul(v[3], F3_072711026), zo2), z3);
+    const V t3 = add(add(mul(v[1], F1_501321110), zo1), z4);
+    v[0] = add(tmp10, t3), v[7] = sub(tmp10, t3);
+    v[1] = add(tmp11, t2), v[6] = sub(tmp11, t2);
+    v[2] = add(tmp12, t1), v[5] = sub(tmp12, t1);
+    v[3] = add(tmp13, t0), v[4] = sub(tmp13, t0);
+}
+
+// Forward 1-D pass on eight lanes, in place; Final selects the second pass's descaling.
+template <bool Final>
+IMGTOOL_AVX2 inline void fdct_pass(V v[8]) {
+    const V tmp0 = add(v[0], v[7]), tmp7 = sub(v[0], v[7]);
+    const V tmp1 = add(v[1], v[6]), tmp6 = sub(v[1], v[6]);
+    const V tmp2 = add(v[2], v[5]), tmp5 = sub(v[2], v[5]);
+    const V tmp3 = add(v[3], v[4]), tmp4 = sub(v[3], v[4]);
+    const V tmp10 = add(tmp0, tmp3), tmp13 = sub(tmp0, tmp3);
+    const V tmp11 = add(tmp1, tmp2), tmp12 = sub(tmp1, tmp2);
+    constexpr int kOdd = Final ? kConstBits + kPass1Bits : kConstBits - kPass1Bits;
+    if constexpr (Final) {
+        v[0] = descale(add(tmp10, tmp11), kPass1Bits);
+        v[4] = descale(sub(tmp10, tmp11), kPass1Bits);
+    } else {
+        v[0] = shl(add(tmp10, tmp11), kPass1Bits);
+        v[4] = shl(sub(tmp10, tmp11), kPass1Bits);
+    }
+    const V z1 = mul(add(tmp12, tmp13), F0_541196100);
+    v[2] = descale(add(z1, mul(tmp13, F0_765366865)), kOdd);
+    v[6] = descale(sub(z1, mul(tmp12, F1_847759065)), kOdd);
+    V z3 = add(tmp4, tmp6), z4 = add(tmp5, tmp7);
+    const V z5 = mul(add(z3, z4), F1_175875602);
+    const V z1o = mul(add(tmp4, tmp7), -F0_899976223);
+    const V z2o = mul(add(tmp5, tmp6), -F2_562915447);
+    z3 = add(mul(z3, -F1_961570560), z5);
+    z4 = add(mul(z4, -F0_390180644), z5);
+    v[7] = descale(add(add(mul(tmp4, F0_298631336), z1o), z3), kOdd);
+    v[5] = descale(add(add(mul(tmp5, F2_053119869), z2o), z4), kOdd);
+    v[3] = descale(add(add(mul(tmp6, F3_072711026), z2o), z3), kOdd);
+    v[1] = descale(add(add(mul(tmp7, F1_501321110), z1o), z4), kOdd);
+}
+
+}  // namespace
+
+IMGTOOL_AVX2 void idct_islow_u8_avx2(const std::int16_t* coef, const std::uint16_t* quant,
+                                     std::uint8_t* out, std::ptrdiff_t stride) {
+    V v[8];
+    for (int r = 0; r < 8; ++r) {
+        const __m128i c = _mm_loadu_si128(reinterpret_cast<const __m128i*>(coef + 8 * r));
+        const __m128i q = _mm_loadu_si128(reinterpret_cast<const __m128i*>(quant + 8 * r));
+        v[r] = _mm256_mullo_epi32(_mm256_cvtepi16_epi32(c), _mm256_cvtepu16_epi32(q));
+    }
+    idct_pass(v);  // columns: lane = column
+    for (V& x : v) x = descale(x, kConstBits - kPass1Bits);
+    transpose8(v);
+    idct_pass(v);  // rows: lane = row
+    for (V& x : v) x = descale(x, kConstBits + kPass1Bits + 3);
+    transpose8(v);
+    const V bias = _mm256_set1_epi32(128);
+    for (int r = 0; r < 8; r += 2) {
+        // Saturating packs clamp to 0..255 like the scalar path.
+        const V p = _mm256_packs_epi32(add(v[r], bias), add(v[r + 1], bias));  // per 128-bit lane
+        const __m128i lo = _mm256_castsi256_si128(p), hi = _mm256_extracti128_si256(p, 1);
+        const __m128i w0 = _mm_unpacklo_epi64(lo, hi), w1 = _mm_unpackhi_epi64(lo, hi);
+        const __m128i b = _mm_packus_epi16(w0, w1);
+        _mm_storel_epi64(reinterpret_cast<__m128i*>(out + r * stride), b);
+        _mm_storel_epi64(reinterpret_cast<__m128i*>(out + (r + 1) * stride), _mm_srli_si128(b, 8));
+    }
+}
+
+IMGTOOL_AVX2 void fdct_islow_avx2(std::int32_t* data) {
+    V v[8];
+    for (int r = 0; r < 8; ++r) v[r] = _mm256_loadu_si256(reinterpret_cast<const V*>(data + 8 * r));
+    transpose8(v);      // lane = row
+    fdct_pass<false>(v);  // rows
+    transpose8(v);      // lane = column
+    fdct_pass<true>(v);   // columns
+    for (int r = 0; r < 8; ++r) _mm256_storeu_si256(reinterpret_cast<V*>(data + 8 * r), v[r]);
+}
+
+IMGTOOL_AVX2 void fdct_quantize_avx2(const std::uint8_t* src, std::ptrdiff_t stride,
+                                     const QuantDivisors& q, std::int16_t* out) {
+    V v[8];
+    const V shift = _mm256_set1_epi32(128);
+    for (int r = 0; r < 8; ++r) {
+        const __m128i b = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(src + r * stride));
+        v[r] = sub(_mm256_cvtepu8_epi32(b), shift);
+    }
+    transpose8(v);
+    fdct_pass<false>(v);
+    transpose8(v);
+    fdct_pass<true>(v);
+    const V hi_mask = _mm256_set1_epi64x(static_cast<long long>(0xFFFFFFFF00000000ull));
+    for (int r = 0; r < 8; r += 2) {
+        V qv[2];
+        for (int k = 0; k < 2; ++k) {
+            const V x = v[r + k];
+            const V a = add(_mm256_abs_epi32(x),
+                            _mm256_loadu_si256(reinterpret_cast<const V*>(q.half + 8 * (r + k))));
+            const V m = _mm256_loadu_si256(reinterpret_cast<const V*>(q.recip + 8 * (r + k)));
+            // High 32 bits of the 32×32 products, even and odd lanes separately.
+            const V even = _mm256_srli_epi64(_mm256_mul_epu32(a, m), 32);
+            const V odd = _mm256_and_si256(
+                _mm256_mul_epu32(_mm256_srli_epi64(a, 32), _mm256_srli_epi64(m, 32)), hi_mask);
+            qv[k] = _mm256_sign_epi32(_mm256_or_si256(even, odd), x);
+        }
+        // Pack two rows to int16 (the values fit) and undo packs' 128-bit lane interleave.
+        const V p = _mm256_permute4x64_epi64(_mm256_packs_epi32(qv[0], qv[1]), 0xD8);
+        _mm256_storeu_si256(reinterpret_cast<V*>(out + 8 * r), p);
+    }
+}
+
+}  // namespace imgtool::codec::jpeg::detail

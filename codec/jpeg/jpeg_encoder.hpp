@@ -1,0 +1,42 @@
+// JFIF baseline JPEG encoder (ITU-T T.81 Annex F.1, sequential DCT, Huffman, 8-bit): RGB or grey
+// uint8 input, JFIF YCbCr (detail/jpeg_color.hpp), 4:4:4 / 4:2:2 / 4:2:0, edge replication to
+// whole MCUs, the accurate integer FDCT (codec/jpeg/dct.hpp), Annex K quantization tables scaled by
+// the IJG quality, standard (Annex K.3) or optimized Huffman tables, restart intervals, and a
+// rate-distortion optimized mode (trellis quantization, codec/jpeg/detail/jpeg_trellis.hpp), and
+// progressive files (spectral selection, codec/jpeg/detail/jpeg_progressive.hpp).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <vector>
+
+#include "color/core/error.hpp"
+#include "color/core/image.hpp"
+
+namespace imgtool::codec {
+
+enum class JpegSubsampling { s444, s422, s420 };
+
+struct JpegEncodeOptions {
+    int quality = 75;                      // 1..100 (IJG scaling of the Annex K tables)
+    // Base quantization tables (luma, chroma; natural order) instead of Annex K's, scaled by
+    // `quality` in the same way (jpeg_tables.hpp parse_quant_tables reads cjpeg's format).
+    std::optional<std::array<std::array<std::uint16_t, 64>, 2>> base_tables;
+    JpegSubsampling subsampling = JpegSubsampling::s420;  // ignored for grey input
+    bool optimize = false;                 // two passes: Huffman tables fitted to the image
+    bool progressive = false;              // SOF2, spectral selection scans (jpeg_progressive.hpp),
+                                           // tables fitted to each scan
+    int restart_interval = 0;              // MCUs per restart interval, 0 = none (max 65535)
+    bool rdo = false;                      // trellis quantization of the AC coefficients (with
+                                           // optimized tables)
+    double rdo_alpha = 0.05;               // its λ = rdo_alpha · (mean AC luma step)²,
+                                           // divided by hmax·vmax for chroma (tuned on Kodak)
+};
+
+// Encodes a uint8 image of 1 (grey) or 3 (RGB) channels (other layouts: invalid-argument).
+Result<std::vector<std::uint8_t>> encode_jpeg(ConstImageView image,
+                                              const JpegEncodeOptions& options = {});
+
+}  // namespace imgtool::codec

@@ -1,0 +1,391 @@
+// Difference coding: PNG's filters (PNG spec 2nd ed., section 9) including Paeth, the MED
+// predictor of LOCO-I / JPEG-LS (Weinberger, Seroussi, Sapiro, IEEE TIP 2000), the HP1
+// reversible colour transform of JPEG-LS part 2 (R−G, G, B−G modulo 2^bits, centred), per-row
+// predictor choice and modular zigzag residuals in planes. Layout and conventions:
+// codec/lossless/predict.hpp.
+//
+// Work is done a row at a time on planar copies of the current and the previous row (after the
+// RCT), so every inner loop is a plain loop over x with the predictor a template parameter.
+#include "codec/lossless/predict.hpp"
+#include "codec/lossless/detail/predict_kernels.hpp"
+
+#include <algorithm>
+#include <cstring>
+#include <string>
+
+#include "color/core/checked_math.hpp"
+
+namespace imgtool::codec {
+
+namespace {
+
+template <class T>
+constexpr int kBits = int(sizeof(T)) * 8;
+
+// Residuals of row `cur` under predictor P (zigzagged) into out; returns their sum. The sum is
+// kept in 32 bits over blocks of 2^15 samples (at most 2^15 · 65535 < 2^31), so the loop
+// vectorizes with 32-bit lanes.
+template <class T, Predictor P>
+std::uint64_t residual_row(const T* __restrict cur, const T* __restrict prev, T* __restrict out,
+                           int w) {
+    constexpr int bits = kBits<T>;
+    if (w <= 0) return 0;
+    const int pred0 = predictor_value(P, 0, prev[0], 0);
+    out[0] = T(zigzag(std::uint32_t(T(cur[0] - pred0)), bits));
+    std::uint64_t cost = out[0];
+    for (int x0 = 1, x1; x0 < w; x0 = x1) {
+        x1 = x0 + std::min(w - x0, 1 << 15);
+        std::uint32_t block = 0;
+        for (int x = x0; x < x1; ++x) {
+            const int pred = predictor_value(P, cur[x - 1], prev[x], prev[x - 1]);
+            const T z = T(zigzag(std::uint32_t(T(cur[x] - pred)), bits));
+            out[x] = z;
+            block += z;
+        }
+        cost += block;
+    }
+    return cost;
+}
+
+template <class T>
+std::uint64_t residual_row(Predictor p, const T* cur, const T* prev, T* out, int w) {
+    switch (p) {
+        case Predictor::none: return residual_row<T, Predictor::none>(cur, prev, out, w);
+        case Predictor::left: return residual_row<T, Predictor::left>(cur, prev, out, w);
+        case Predictor::up: return residual_row<T, Predictor::up>(cur, prev, out, w);
+        case Predictor::average: return residual_row<T, Predictor::average>(cur, prev, out, w);
+        case Predictor::paeth: return residual_row<T, Predictor::paeth>(cur, prev, out, w);
+        case Predictor::med: return residual_row<T, Predictor::med>(cur, prev, out, w);
+    }
+    return 0;
+}
+
+// Reconstructs the C planar rows cur[k·n + x] from their residuals under predictor P, given the
+// previous rows prev. Residual plane k of the row is lo[k] (uint8), or hi[k] << 8 | lo[k]
+// (uint16). With a left neighbour the work is a serial chain per channel, so the channels are
+// interleaved in one loop over x (C independent chains), with the left and up-left neighbours
+// held in registers rather than stored and reloaded.
+template <class T, Predictor P, int C>
+void reconstruct_row(const std::uint8_t* const* hi, const std::uint8_t* const* lo,
+                     const T* __restrict prev, T* __restrict cur, std::size_t n) {
+    constexpr int bits = kBits<T>;
+    const std::uint8_t* h[C];
+    const std::uint8_t* l[C];
+    for (int k = 0; k < C; ++k) {
+        h[k] = hi[k];
+        l[k] = lo[k];
+    }
+    auto residual = [&](int k, std::size_t x) -> std::uint32_t {
+        if constexpr (sizeof(T) == 1) {
+            return unzigzag(l[k][x], bits);
+        } else {
+            return unzigzag(std::uint32_t(h[k][x]) << 8 | l[k][x], bits);
+        }
+    };
+    if (n == 0) return;
+    if constexpr (P == Predictor::none || P == Predictor::up) {
+        for (int k = 0; k < C; ++k) {  // no dependence on the left neighbour: vectorizes
+            const T* pk = prev + k * n;
+            T* ck = cur + k * n;
+            for (std::size_t x = 0; x < n; ++x) {
+                ck[x] = T(std::uint32_t(predictor_value(P, 0, pk[x], 0)) + residual(k, x));
+            }
+        }
+    } else {
+        int a[C], c[C];
+        for (int k = 0; k < C; ++k) {
+            c[k] = prev[k * n];
+            a[k] = T(std::uint32_t(predictor_value(P, 0, c[k], 0)) + residual(k, 0));
+            cur[k * n] = T(a[k]);
+        }
+        for (std::size_t x = 1; x < n; ++x) {
+            for (int k = 0; k < C; ++k) {
+                const int b = prev[k * n + x];
+                a[k] = T(std::uint32_t(predictor_value(P, a[k], b, c[k])) + residual(k, x));
+                cur[k * n + x] = T(a[k]);
+                c[k] = b;
+            }
+        }
+    }
+}
+
+template <class T, int C>
+void reconstruct_row(Predictor p, const std::uint8_t* const* hi, const std::uint8_t* const* lo,
+                     const T* prev, T* cur, std::size_t n) {
+    switch (p) {
+        case Predictor::none:
+            return reconstruct_row<T, Predictor::none, C>(hi, lo, prev, cur, n);
+        case Predictor::left:
+            return reconstruct_row<T, Predictor::left, C>(hi, lo, prev, cur, n);
+        case Predictor::up: return reconstruct_row<T, Predictor::up, C>(hi, lo, prev, cur, n);
+        case Predictor::average:
+            return reconstruct_row<T, Predictor::average, C>(hi, lo, prev, cur, n);
+        case Predictor::paeth:
+            return reconstruct_row<T, Predictor::paeth, C>(hi, lo, prev, cur, n);
+        case Predictor::med: return reconstruct_row<T, Predictor::med, C>(hi, lo, prev, cur, n);
+    }
+}
+
+template <class T>
+void reconstruct_row(Predictor p, int channels, const std::uint8_t* const* hi,
+                     const std::uint8_t* const* lo, const T* prev, T* cur, std::size_t n) {
+    switch (channels) {
+        case 1: return reconstruct_row<T, 1>(p, hi, lo, prev, cur, n);
+        case 2: return reconstruct_row<T, 2>(p, hi, lo, prev, cur, n);
+        case 3: return reconstruct_row<T, 3>(p, hi, lo, prev, cur, n);
+        default: return reconstruct_row<T, 4>(p, hi, lo, prev, cur, n);
+    }
+}
+
+// Interleaved row src (C channels) → planes[k·w + x], then the forward RCT.
+template <class T, int C>
+void load_row(const T* src, int w, bool rct, T* planes) {
+    const std::size_t n = std::size_t(w);
+    for (std::size_t x = 0; x < n; ++x) {
+        for (int k = 0; k < C; ++k) planes[k * n + x] = src[x * C + k];
+    }
+    if constexpr (C >= 3) {
+        if (rct) {
+            constexpr std::uint32_t h = std::uint32_t{1} << (kBits<T> - 1);
+            T* p0 = planes;
+            T* p1 = planes + n;
+            T* p2 = planes + 2 * n;
+            for (std::size_t x = 0; x < n; ++x) {
+                const std::uint32_t r = p0[x], g = p1[x], b = p2[x];
+                p0[x] = T(g);
+                p1[x] = T(r - g + h);
+                p2[x] = T(b - g + h);
+            }
+        }
+    } else {
+        (void)rct;
+    }
+}
+
+// planes → interleaved row dst, undoing the RCT on the way.
+template <class T, int C>
+void store_row(const T* planes, int w, bool rct, T* dst) {
+    const std::size_t n = std::size_t(w);
+    if constexpr (C >= 3) {
+        if (rct) {
+            constexpr std::uint32_t h = std::uint32_t{1} << (kBits<T> - 1);
+            const T* p0 = planes;
+            const T* p1 = planes + n;
+            const T* p2 = planes + 2 * n;
+            for (std::size_t x = 0; x < n; ++x) {
+                const std::uint32_t g = p0[x];
+                dst[x * C + 0] = T(p1[x] + g - h);
+                dst[x * C + 1] = T(g);
+                dst[x * C + 2] = T(p2[x] + g - h);
+                if constexpr (C == 4) dst[x * C + 3] = planes[3 * n + x];
+            }
+            return;
+        }
+    } else {
+        (void)rct;
+    }
+    for (std::size_t x = 0; x < n; ++x) {
+        for (int k = 0; k < C; ++k) dst[x * C + k] = planes[k * n + x];
+    }
+}
+
+template <class T>
+void load_row(const T* src, int w, int channels, bool rct, T* planes) {
+    switch (channels) {
+        case 1: return load_row<T, 1>(src, w, rct, planes);
+        case 2: return load_row<T, 2>(src, w, rct, planes);
+        case 3: return load_row<T, 3>(src, w, rct, planes);
+        default: return load_row<T, 4>(src, w, rct, planes);
+    }
+}
+
+template <class T>
+void store_row(const T* planes, int w, int channels, bool rct, T* dst) {
+    switch (channels) {
+        case 1: return store_row<T, 1>(planes, w, rct, dst);
+        case 2: return store_row<T, 2>(planes, w, rct, dst);
+        case 3: return store_row<T, 3>(planes, w, rct, dst);
+        default: return store_row<T, 4>(planes, w, rct, dst);
+    }
+}
+
+template <class T>
+void encode_impl(ConstImageView image, const DiffOptions& options, std::uint8_t* out) {
+    const int w = image.width(), h = image.height(), channels = image.channels();
+    const std::size_t n = std::size_t(w);
+    const std::size_t plane = n * std::size_t(h);  // W·H
+    const bool rct = options.rct && channels >= 3;
+    std::vector<T> rows(2 * channels * n + 1, T(0));  // current and previous row, planar
+    T* cur = rows.data();
+    T* prev = rows.data() + channels * n;  // zero: the row above row 0
+    const int candidates = options.fixed ? 1 : kPredictorCount;
+    std::vector<T> scratch(std::size_t(candidates) * channels * n + 1);
+
+    std::uint8_t* const ids = out;
+    std::uint8_t* const planes = out + h;
+    for (int y = 0; y < h; ++y) {
+        load_row<T>(image.row_as<T>(y), w, channels, rct, cur);
+        int best = 0;
+        std::uint64_t best_cost = UINT64_MAX;
+        for (int i = 0; i < candidates; ++i) {
+            const Predictor p = options.fixed ? *options.fixed : Predictor(i);
+            std::uint64_t cost = 0;
+            for (int k = 0; k < channels; ++k) {
+                cost += residual_row<T>(p, cur + k * n, prev + k * n,
+                                        scratch.data() + (std::size_t(i) * channels + k) * n, w);
+            }
+            if (cost < best_cost) {
+                best = i;
+                best_cost = cost;
+            }
+        }
+        ids[y] = std::uint8_t(options.fixed ? *options.fixed : Predictor(best));
+        const T* res = scratch.data() + std::size_t(best) * channels * n;
+        for (int k = 0; k < channels; ++k) {
+            const T* r = res + k * n;
+            if constexpr (sizeof(T) == 1) {
+                if (n != 0) std::memcpy(planes + k * plane + y * n, r, n);
+            } else {
+                std::uint8_t* hi = planes + 2 * k * plane + y * n;
+                std::uint8_t* lo = hi + plane;
+                for (std::size_t x = 0; x < n; ++x) {
+                    hi[x] = std::uint8_t(r[x] >> 8);
+                    lo[x] = std::uint8_t(r[x]);
+                }
+            }
+        }
+        std::swap(cur, prev);
+    }
+}
+
+template <class T>
+void decode_impl(std::span<const std::uint8_t> data, bool rct, ImageView image) {
+    const int w = image.width(), h = image.height(), channels = image.channels();
+    const std::size_t n = std::size_t(w);
+    const std::size_t plane = n * std::size_t(h);
+    std::vector<T> rows(2 * channels * n + 1, T(0));
+    T* cur = rows.data();
+    T* prev = rows.data() + channels * n;
+    const std::uint8_t* const ids = data.data();
+    const std::uint8_t* const planes = data.data() + h;
+    for (int y = 0; y < h; ++y) {
+        const std::uint8_t* hi[kMaxChannels] = {};
+        const std::uint8_t* lo[kMaxChannels] = {};
+        for (int k = 0; k < channels; ++k) {
+            if constexpr (sizeof(T) == 1) {
+                hi[k] = lo[k] = planes + k * plane + y * n;
+            } else {
+                hi[k] = planes + 2 * k * plane + y * n;
+                lo[k] = hi[k] + plane;
+            }
+        }
+        reconstruct_row<T>(Predictor(ids[y]), channels, hi, lo, prev, cur, n);
+        store_row<T>(cur, w, channels, rct, image.row_as<T>(y));
+        std::swap(cur, prev);
+    }
+}
+
+[[gnu::cold]] Error corrupt_at(std::size_t at, std::string message) {
+    Error e = make_error(ErrorKind::corrupt_data, std::move(message));
+    e.offset = at;
+    return e;
+}
+
+}  // namespace
+
+std::string_view to_string(Predictor p) {
+    switch (p) {
+        case Predictor::none: return "none";
+        case Predictor::left: return "left";
+        case Predictor::up: return "up";
+        case Predictor::average: return "average";
+        case Predictor::paeth: return "paeth";
+        case Predictor::med: return "med";
+    }
+    return "invalid";
+}
+
+std::optional<Predictor> parse_predictor(std::string_view name) {
+    for (int i = 0; i < kPredictorCount; ++i) {
+        if (to_string(Predictor(i)) == name) return Predictor(i);
+    }
+    return std::nullopt;
+}
+
+Result<std::size_t> diff_encoded_size(int width, int height, int channels, SampleType type,
+                                      const ImageLimits& limits) {
+    if (width < 0 || height < 0) {
+        return make_error(ErrorKind::invalid_argument, "negative image dimensions " +
+                                                           std::to_string(width) + "x" +
+                                                           std::to_string(height));
+    }
+    if (type != SampleType::uint8 && type != SampleType::uint16) {
+        return make_error(ErrorKind::invalid_argument,
+                          "difference coding needs uint8 or uint16 samples, not " +
+                              std::string(to_string(type)));
+    }
+    auto bytes = checked_image_bytes(std::uint64_t(width), std::uint64_t(height), channels, type,
+                                     limits);
+    if (!bytes) return bytes.error();
+    auto total = checked_add(*bytes, std::size_t(height));
+    if (!total) return make_error(ErrorKind::limit_exceeded, "encoded size overflows");
+    return *total;
+}
+
+std::vector<std::uint8_t> diff_encode(ConstImageView image, const DiffOptions& options) {
+    const int channels = image.channels();
+    if (channels < 1 || channels > kMaxChannels) return {};
+    if (options.fixed && std::uint8_t(*options.fixed) >= kPredictorCount) return {};
+    const std::size_t s = sample_bytes(image.type());
+    if (image.type() != SampleType::uint8 && image.type() != SampleType::uint16) return {};
+    const std::size_t total = std::size_t(image.height()) +
+                              std::size_t(image.width()) * image.height() * channels * s;
+    std::vector<std::uint8_t> out(total);
+    if (image.type() == SampleType::uint8) {
+        encode_impl<std::uint8_t>(image, options, out.data());
+    } else {
+        encode_impl<std::uint16_t>(image, options, out.data());
+    }
+    return out;
+}
+
+Result<Image> diff_decode(std::span<const std::uint8_t> data, int width, int height,
+                          int channels, SampleType type, const DiffOptions& options,
+                          const ImageLimits& limits) {
+    auto expected = diff_encoded_size(width, height, channels, type, limits);
+    if (!expected) return expected.error();
+    if (data.size() < *expected) {
+        return corrupt_at(data.size(),
+                          "truncated at byte " + std::to_string(data.size()) +
+                              ": difference-coded data of a " + std::to_string(width) + "x" +
+                              std::to_string(height) + " " + std::to_string(channels) +
+                              "-channel " + std::string(to_string(type)) + " image needs " +
+                              std::to_string(*expected) + " bytes");
+    }
+    if (data.size() > *expected) {
+        return corrupt_at(*expected, std::to_string(data.size() - *expected) +
+                                         " trailing bytes after the " +
+                                         std::to_string(*expected) +
+                                         " bytes of difference-coded data, at byte " +
+                                         std::to_string(*expected));
+    }
+    for (int y = 0; y < height; ++y) {
+        if (data[std::size_t(y)] >= kPredictorCount) {
+            return corrupt_at(std::size_t(y), "unknown predictor id " +
+                                                  std::to_string(data[std::size_t(y)]) +
+                                                  " for row " + std::to_string(y) +
+                                                  " at byte " + std::to_string(y));
+        }
+    }
+    auto image = Image::create(width, height, channels, type, ColorSpace::unknown, limits);
+    if (!image) return image.error();
+    const bool rct = options.rct && channels >= 3;
+    if (type == SampleType::uint8) {
+        decode_impl<std::uint8_t>(data, rct, image->view());
+    } else {
+        decode_impl<std::uint16_t>(data, rct, image->view());
+    }
+    return image;
+}
+
+}  // namespace imgtool::codec

@@ -1,0 +1,2 @@
+// Fixture (never compiled): codec/jpeg must not include codec/lossless
+#include "codec/lossless/rle.hpp"

@@ -1,0 +1,2 @@
+// Fixture (never compiled): codec/lossless must not include codec/jpeg
+#include "codec/jpeg/dct.hpp"

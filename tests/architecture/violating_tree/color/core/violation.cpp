@@ -1,0 +1,2 @@
+// Fixture (never compiled): the image core must not include colour science
+#include "color/lab.hpp"

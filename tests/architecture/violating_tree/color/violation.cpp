@@ -1,0 +1,2 @@
+// Fixture (never compiled): color must not include codec/
+#include "codec/lossless/container.hpp"

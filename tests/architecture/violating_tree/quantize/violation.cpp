@@ -1,0 +1,2 @@
+// Fixture (never compiled): quantize must not include render/
+#include "render/scene.hpp"

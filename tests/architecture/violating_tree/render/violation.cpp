@@ -1,0 +1,2 @@
+// Fixture (never compiled): render must not include quantize/
+#include "quantize/palette.hpp"
