@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <numeric>
+#include <optional>
 #include <random>
 
 #include "codec/jpeg/detail/jpeg_color.hpp"
@@ -287,22 +288,54 @@ TEST(JpegDecoderTest, EveryTruncationFailsCleanlyOrDecodes) {
     }
 }
 
+// The frame header (SOF0/1/2) as the marker syntax of B.1.1.2 finds it: width, height and
+// component count, or nullopt when no SOF precedes the first SOS. Independent of the decoder.
+struct FrameSize {
+    int width, height, components;
+};
+std::optional<FrameSize> frame_size(const std::vector<std::uint8_t>& b) {
+    std::size_t pos = 2;
+    while (pos < b.size() && b[pos] == 0xFF) {
+        while (pos < b.size() && b[pos] == 0xFF) ++pos;  // fill bytes
+        if (pos + 3 > b.size()) return std::nullopt;
+        const int m = b[pos++];
+        if (m == 0xDA || m == 0xD9) return std::nullopt;
+        if (m >= 0xD0 && m <= 0xD7) continue;
+        const std::size_t len = std::size_t(b[pos]) << 8 | b[pos + 1];
+        if ((m == 0xC0 || m == 0xC1 || m == 0xC2) && len >= 8 && pos + 8 <= b.size())
+            return FrameSize{b[pos + 5] << 8 | b[pos + 6], b[pos + 3] << 8 | b[pos + 4], b[pos + 7]};
+        pos += len;
+    }
+    return std::nullopt;
+}
+
 TEST(JpegDecoderTest, DamagedBytesNeverCrash) {
     const Image img = make_test_image(48, 32, 3, Pattern::gradient);
     const auto bytes = encode(img);
     std::mt19937 gen(11);
-    int failures = 0;
+    int failures = 0, decoded = 0;
     for (int trial = 0; trial < 300; ++trial) {
         auto b = bytes;
         for (int k = 0; k < 3; ++k) b[gen() % b.size()] = static_cast<std::uint8_t>(gen());
         auto r = decode_jpeg(b);
         if (r.ok()) {
-            EXPECT_EQ(r->width() * r->height() > 0, true);
+            // A damaged file that still decodes gives an image of exactly the size its frame
+            // header declares (48×32×3 unless the damage hit the header), never a stale or
+            // partial buffer.
+            ++decoded;
+            const auto f = frame_size(b);
+            ASSERT_TRUE(f.has_value()) << trial << ": decoded without a frame header";
+            EXPECT_EQ(r->width(), f->width) << trial;
+            EXPECT_EQ(r->height(), f->height) << trial;
+            EXPECT_EQ(r->channels(), f->components) << trial;
+            EXPECT_EQ(r->type(), SampleType::uint8) << trial;
+            EXPECT_EQ(r->size_bytes(), std::size_t(f->width) * f->height * f->components) << trial;
         } else {
             ++failures;
         }
     }
     EXPECT_GT(failures, 0);  // some damage must be detected
+    EXPECT_GT(decoded, 0);   // and some damage (in the entropy-coded data) is decoded through
 }
 
 }  // namespace
