@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <numbers>
 
+#include "render/scene_fields.hpp"
 #include "render/scene_json.hpp"
 #include "render/shapes.hpp"
 
@@ -19,6 +20,26 @@ struct SceneFail {
 };
 
 constexpr std::size_t kMaxFlatPrimitives = std::size_t(1) << 23;
+
+// The parser bounds every number as written (scene_fields::range); transforms multiply them,
+// so world-space geometry is bounded again: coordinates in range::coordinate, quadric
+// coefficients within kMaxWorldQuadric (render/SCENE.md, "Bounds").
+void check_world(const Vec3& p, const std::string& path) {
+    const double m = scene_fields::range::kMaxCoordinate;
+    for (int k = 0; k < 3; ++k)
+        if (!(std::abs(p[k]) <= m))
+            throw SceneFail{path + ": world-space coordinate outside " +
+                            scene_fields::describe(scene_fields::range::coordinate) + " after transforms"};
+}
+void check_world(const Aabb& b, const std::string& path) {
+    if (b.lo == Vec3(-INFINITY) && b.hi == Vec3(INFINITY)) return;  // unclipped quadric
+    check_world(b.lo, path);
+    check_world(b.hi, path);
+}
+void check_unit(const Vec3& n, const std::string& path) {
+    if (!(std::isfinite(n.x) && std::isfinite(n.y) && std::isfinite(n.z)))
+        throw SceneFail{path + ": normal is not finite after transforms"};
+}
 
 // Keyframe matrix T·R·S at `frame`, interpolating the neighbours linearly (clamped outside).
 Mat4 key_matrix(const std::vector<TransformKey>& keys, double frame) {
@@ -80,7 +101,16 @@ bool axis_aligned(const Mat4& m) {
     return m(0, 1) == 0 && m(0, 2) == 0 && m(1, 0) == 0 && m(1, 2) == 0 && m(2, 0) == 0 && m(2, 1) == 0;
 }
 
-void add_quadric(Scene& s, const double* q, const Aabb& clip, const Mat4& m, int material) {
+void push_quadric(Scene& s, const Quadric& q, const std::string& path) {
+    for (double c : q.q)
+        if (!(std::abs(c) <= scene_fields::range::kMaxWorldQuadric))
+            throw SceneFail{path + ": quadric coefficient beyond 1e100 after transforms"};
+    check_world(q.clip, path);
+    s.quadrics.push_back(q);
+}
+
+void add_quadric(Scene& s, const double* q, const Aabb& clip, const Mat4& m, int material,
+                 const std::string& path) {
     // F'(P) = F(M⁻¹P): Q' = M⁻ᵀ Q M⁻¹.
     Mat4 inv = m.inverse_affine();
     Mat4 qm = inv.transposed() * quadric_matrix(q) * inv;
@@ -88,10 +118,11 @@ void add_quadric(Scene& s, const double* q, const Aabb& clip, const Mat4& m, int
     quadric_coefficients(qm, out.q);
     out.clip = transform_box(clip, m);
     out.material = material;
-    s.quadrics.push_back(out);
+    push_quadric(s, out, path);
 }
 
 void add_polygon(Scene& s, Polygon p, const std::string& path) {
+    for (const Vec3& v : p.vertices) check_world(v, path);
     if (!prepare_polygon(p)) throw SceneFail{path + ": polygon is degenerate after its transform"};
     s.polygons.push_back(std::move(p));
 }
@@ -102,20 +133,26 @@ void add_shape(Scene& s, const LocalShape& sh, const Mat4& m) {
         case PrimKind::sphere: {
             double k;
             if (similarity(m, k)) {
-                s.spheres.push_back({m.point(sh.sphere.center), sh.sphere.radius * k, sh.sphere.material});
+                Sphere w{m.point(sh.sphere.center), sh.sphere.radius * k, sh.sphere.material};
+                check_world(w.center, sh.path);
+                check_world(Vec3(w.radius), sh.path);
+                s.spheres.push_back(w);
             } else {
                 // (P − C)² − r² as a quadric, then transformed.
                 const Vec3 c = sh.sphere.center;
                 const double r = sh.sphere.radius;
                 double q[10] = {1, 1, 1, 0, 0, 0, -2 * c.x, -2 * c.y, -2 * c.z, dot(c, c) - r * r};
                 Aabb clip{c - Vec3(r * 1.0001), c + Vec3(r * 1.0001)};
-                add_quadric(s, q, clip, m, sh.sphere.material);
+                add_quadric(s, q, clip, m, sh.sphere.material, sh.path);
             }
             break;
         }
         case PrimKind::plane: {
             Vec3 n = normalize(m.inverse_affine().transposed().vector(sh.plane.normal));
-            s.planes.push_back({m.point(sh.plane.point), n, sh.plane.material});
+            Plane w{m.point(sh.plane.point), n, sh.plane.material};
+            check_world(w.point, sh.path);
+            check_unit(w.normal, sh.path);
+            s.planes.push_back(w);
             break;
         }
         case PrimKind::box: {
@@ -123,6 +160,7 @@ void add_shape(Scene& s, const LocalShape& sh, const Mat4& m) {
                 Aabb b;
                 b.extend(m.point(sh.box.box.lo));
                 b.extend(m.point(sh.box.box.hi));
+                check_world(b, sh.path);
                 s.boxes.push_back({b, sh.box.material});
             } else {
                 // Six faces, counter-clockwise seen from outside.
@@ -146,8 +184,8 @@ void add_shape(Scene& s, const LocalShape& sh, const Mat4& m) {
             break;
         }
         case PrimKind::quadric:
-            if (identity) s.quadrics.push_back(sh.quadric);
-            else add_quadric(s, sh.quadric.q, sh.quadric.clip, m, sh.quadric.material);
+            if (identity) push_quadric(s, sh.quadric, sh.path);
+            else add_quadric(s, sh.quadric.q, sh.quadric.clip, m, sh.quadric.material, sh.path);
             break;
         case PrimKind::polygon: {
             Polygon p = sh.polygon;
@@ -164,6 +202,7 @@ void add_shape(Scene& s, const LocalShape& sh, const Mat4& m) {
                         t.n[k] = normalize(nm.vector(t.n[k]));
                     }
                 }
+                for (const Vec3& p : t.p) check_world(p, sh.path);
                 s.triangles.push_back(t);
             }
             break;

@@ -41,12 +41,12 @@ struct Parser {
         c.eye = req_vec3(j, "eye", path);
         c.look_at = req_vec3(j, "look_at", path);
         c.up = opt_vec3(j, "up", path, {0, 1, 0});
-        c.fov_deg = opt_number(j, "fov", path, 45);
+        c.fov_deg = opt_number(j, "fov", path, 45, range::degrees);
         if (!(c.fov_deg > 0 && c.fov_deg < 180)) fail(key_path(path, "fov"), "expected degrees in (0, 180)");
         if (j.contains("width")) c.width = integer(j["width"], key_path(path, "width"), 1, 16384);
         if (j.contains("height")) c.height = integer(j["height"], key_path(path, "height"), 1, 16384);
-        c.aperture = opt_number(j, "aperture", path, 0);
-        c.focal_distance = opt_number(j, "focal_distance", path, 0);
+        c.aperture = opt_number(j, "aperture", path, 0, range::coordinate);
+        c.focal_distance = opt_number(j, "focal_distance", path, 0, range::coordinate);
         if (c.aperture < 0) fail(key_path(path, "aperture"), "must be >= 0");
         if (c.focal_distance < 0) fail(key_path(path, "focal_distance"), "must be >= 0");
         Vec3 w = c.look_at - c.eye;
@@ -63,8 +63,7 @@ struct Parser {
             t.kind = TextureKind::checker;
             t.color_a = color(j, "color_a", path, Vec3(1));
             t.color_b = color(j, "color_b", path, Vec3(0));
-            t.scale = opt_number(j, "scale", path, 1);
-            if (!(t.scale > 0)) fail(key_path(path, "scale"), "must be > 0");
+            t.scale = opt_number(j, "scale", path, 1, range::checker_scale);
             std::string space = string(j, "space", path, "world");
             if (space != "world" && space != "uv") fail(key_path(path, "space"), "expected \"world\" or \"uv\"");
             t.use_uv = space == "uv";
@@ -73,6 +72,10 @@ struct Parser {
             std::string file = resolve(string(j, "file", path));
             if (auto st = load_image_texture(file, t); !st)
                 fail(key_path(path, "file"), st.error().describe(), st.error().kind);
+            // Texels multiply kd and ka like colours do (a float EXR may hold anything).
+            for (float v : *t.pixels)
+                if (!(v >= range::colour.lo && v <= range::colour.hi))
+                    fail(key_path(path, "file"), "texel values must be in " + describe(range::colour));
             std::string f = string(j, "filter", path, "bilinear");
             if (f == "nearest") t.filter = TextureFilter::nearest;
             else if (f == "bilinear") t.filter = TextureFilter::bilinear;
@@ -81,7 +84,7 @@ struct Parser {
             if (w == "repeat") t.wrap = TextureWrap::repeat;
             else if (w == "clamp") t.wrap = TextureWrap::clamp;
             else fail(key_path(path, "wrap"), "expected \"repeat\" or \"clamp\"");
-            t.uv_scale = opt_number(j, "scale", path, 1);
+            t.uv_scale = opt_number(j, "scale", path, 1, range::uv_scale);
         } else {
             fail(key_path(path, "type"), "unknown texture type \"" + type + "\" (checker, image)");
         }
@@ -96,14 +99,13 @@ struct Parser {
         m.ka = color(j, "ka", path, m.ka);
         m.kd = color(j, "kd", path, m.kd);
         m.ks = color(j, "ks", path, m.ks);
-        m.shininess = opt_number(j, "shininess", path, m.shininess);
-        m.kr = opt_number(j, "kr", path, 0);
-        m.kt = opt_number(j, "kt", path, 0);
-        m.ior = opt_number(j, "ior", path, 1);
-        if (m.shininess < 0) fail(key_path(path, "shininess"), "must be >= 0");
-        if (m.kr < 0 || m.kr > 1) fail(key_path(path, "kr"), "must be in [0, 1]");
-        if (m.kt < 0 || m.kt > 1) fail(key_path(path, "kt"), "must be in [0, 1]");
-        if (!(m.ior > 0)) fail(key_path(path, "ior"), "must be > 0");
+        m.shininess = opt_number(j, "shininess", path, m.shininess, range::exponent);
+        m.kr = opt_number(j, "kr", path, 0, range::unit);
+        m.kt = opt_number(j, "kt", path, 0, range::unit);
+        m.ior = opt_number(j, "ior", path, 1, range::ior);
+        // Energy: a surface does not send on more than it receives, so a path's weight never
+        // grows and radiance stays within (depth + 1)·(largest local term) (SCENE.md, "Bounds").
+        if (m.kr + m.kt > 1) fail(path, "kr + kt must be <= 1");
         if (j.contains("texture")) {
             std::string t = string(j, "texture", path);
             auto it = textures.find(t);
@@ -117,15 +119,17 @@ struct Parser {
     void light(const json& j, const std::string& path) {
         Light l;
         std::string type = string(j, "type", path);
-        const double intensity = opt_number(j, "intensity", path, 1);
-        if (intensity < 0) fail(key_path(path, "intensity"), "must be >= 0");
+        const double intensity = opt_number(j, "intensity", path, 1, range::intensity);
         l.color = color(j, "color", path, Vec3(1)) * intensity;
         auto attenuation = [&] {
             if (!j.contains("attenuation")) return;
-            Vec3 a = vec3(j["attenuation"], key_path(path, "attenuation"));
-            if (a.x < 0 || a.y < 0 || a.z < 0 || !(a.x + a.y + a.z > 0))
-                fail(key_path(path, "attenuation"), "[constant, linear, quadratic] must be >= 0, not all 0");
-            l.att_c = a.x; l.att_l = a.y; l.att_q = a.z;
+            const std::string ap = key_path(path, "attenuation");
+            const json& a = j["attenuation"];
+            if (!a.is_array() || a.size() != 3) fail(ap, "expected [constant, linear, quadratic]");
+            // The constant term bounds 1/(c + l·d + q·d²) also where the light touches a surface.
+            l.att_c = number(a[0], index_path(ap, 0), range::attenuation_constant);
+            l.att_l = number(a[1], index_path(ap, 1), range::attenuation);
+            l.att_q = number(a[2], index_path(ap, 2), range::attenuation);
         };
         if (type == "point") {
             check_keys(j, path, {"type", "position", "color", "intensity", "attenuation"});
@@ -145,11 +149,10 @@ struct Parser {
             Vec3 d = req_vec3(j, "direction", path);
             if (!(length(d) > 0)) fail(key_path(path, "direction"), "zero vector");
             l.direction = normalize(d);
-            double cut = req_number(j, "cutoff_deg", path);
+            double cut = req_number(j, "cutoff_deg", path, range::degrees);
             if (!(cut > 0 && cut <= 180)) fail(key_path(path, "cutoff_deg"), "expected degrees in (0, 180]");
             l.cutoff_cos = std::cos(radians(cut));
-            l.exponent = opt_number(j, "exponent", path, 1);
-            if (l.exponent < 0) fail(key_path(path, "exponent"), "must be >= 0");
+            l.exponent = opt_number(j, "exponent", path, 1, range::exponent);
             attenuation();
         } else {
             fail(key_path(path, "type"), "unknown light type \"" + type + "\" (point, directional, spot)");
@@ -170,17 +173,18 @@ struct Parser {
                 step = Mat4::translate(vec3(s["translate"], p + ".translate"));
             } else if (s.contains("scale")) {
                 const json& v = s["scale"];
-                step = Mat4::scale(v.is_number() ? Vec3(number(v, p + ".scale")) : vec3(v, p + ".scale"));
+                step = Mat4::scale(v.is_number() ? Vec3(number(v, p + ".scale", range::scale))
+                                                  : vec3(v, p + ".scale", range::scale));
             } else if (s.contains("rotate")) {
                 const json& r = s["rotate"];
                 check_keys(r, p + ".rotate", {"axis", "angle_deg"});
                 Vec3 axis = req_vec3(r, "axis", p + ".rotate");
                 if (!(length(axis) > 0)) fail(p + ".rotate.axis", "zero vector");
-                step = Mat4::rotate(axis, radians(req_number(r, "angle_deg", p + ".rotate")));
+                step = Mat4::rotate(axis, radians(req_number(r, "angle_deg", p + ".rotate", range::degrees)));
             } else if (s.contains("matrix")) {
                 const json& a = s["matrix"];
                 if (!a.is_array() || a.size() != 16) fail(p + ".matrix", "expected 16 numbers (row-major 4x4)");
-                for (int k = 0; k < 16; ++k) step.m[k] = number(a[k], index_path(p + ".matrix", k));
+                for (int k = 0; k < 16; ++k) step.m[k] = number(a[k], index_path(p + ".matrix", k), range::coordinate);
                 if (step(3, 0) != 0 || step(3, 1) != 0 || step(3, 2) != 0 || step(3, 3) != 1)
                     fail(p + ".matrix", "last row must be 0 0 0 1 (affine)");
             } else {
@@ -199,12 +203,12 @@ struct Parser {
             const std::string p = index_path(path, i);
             check_keys(j[i], p, {"frame", "translate", "rotate", "scale"});
             TransformKey k;
-            k.frame = req_number(j[i], "frame", p);
+            k.frame = req_number(j[i], "frame", p, range::frame);
             if (!keys.empty() && !(k.frame > keys.back().frame)) fail(key_path(p, "frame"), "frames must increase");
             k.translate = opt_vec3(j[i], "translate", p, Vec3(0));
             if (j[i].contains("scale")) {
                 const json& v = j[i]["scale"];
-                k.scale = v.is_number() ? Vec3(number(v, p + ".scale")) : vec3(v, p + ".scale");
+                k.scale = v.is_number() ? Vec3(number(v, p + ".scale", range::scale)) : vec3(v, p + ".scale", range::scale);
                 if (k.scale.x == 0 || k.scale.y == 0 || k.scale.z == 0) fail(p + ".scale", "singular scale");
             }
             if (j[i].contains("rotate")) {
@@ -212,7 +216,7 @@ struct Parser {
                 check_keys(r, p + ".rotate", {"axis", "angle_deg"});
                 k.rotate_axis = req_vec3(r, "axis", p + ".rotate");
                 if (!(length(k.rotate_axis) > 0)) fail(p + ".rotate.axis", "zero vector");
-                k.rotate_deg = req_number(r, "angle_deg", p + ".rotate");
+                k.rotate_deg = req_number(r, "angle_deg", p + ".rotate", range::degrees);
             }
             keys.push_back(k);
         }
@@ -249,7 +253,7 @@ LocalShape Parser::shape(const json& j, const std::string& path, const std::stri
     if (type == "sphere") {
         check_keys(j, path, {"type", "material", "transform", "keyframes", "center", "radius"});
         s.kind = PrimKind::sphere;
-        s.sphere = {req_vec3(j, "center", path), req_number(j, "radius", path), mat};
+        s.sphere = {req_vec3(j, "center", path), req_number(j, "radius", path, range::coordinate), mat};
         if (!(s.sphere.radius > 0)) fail(key_path(path, "radius"), "must be > 0");
     } else if (type == "plane") {
         check_keys(j, path, {"type", "material", "transform", "keyframes", "point", "normal"});
@@ -272,7 +276,7 @@ LocalShape Parser::shape(const json& j, const std::string& path, const std::stri
         if (!c.is_array() || c.size() != 10) fail(key_path(path, "coefficients"), "expected 10 numbers A..J");
         bool any = false;
         for (int k = 0; k < 10; ++k) {
-            s.quadric.q[k] = number(c[k], index_path(key_path(path, "coefficients"), k));
+            s.quadric.q[k] = number(c[k], index_path(key_path(path, "coefficients"), k), range::quadric);
             any = any || (k < 6 && s.quadric.q[k] != 0);
         }
         if (!any) fail(key_path(path, "coefficients"), "degenerate: no quadratic term");
@@ -321,14 +325,15 @@ LocalShape Parser::shape(const json& j, const std::string& path, const std::stri
         const double pi = std::numbers::pi;
         if (surf == "torus") {
             // F(u,v) = ((R + r cos v) cos u, r sin v, (R + r cos v) sin u)
-            double R = req_number(j, "major_radius", path), r = req_number(j, "minor_radius", path);
+            double R = req_number(j, "major_radius", path, range::coordinate),
+                   r = req_number(j, "minor_radius", path, range::coordinate);
             if (!(R > 0 && r > 0)) fail(path, "torus radii must be > 0");
             s.mesh = tessellate([R, r](double u, double v) {
                 return Vec3{(R + r * std::cos(v)) * std::cos(u), r * std::sin(v), (R + r * std::cos(v)) * std::sin(u)};
             }, 0, 2 * pi, 0, 2 * pi, nu, nv, mat);
         } else if (surf == "sphere") {
             // F(u,v) = r (cos u sin v, cos v, sin u sin v)
-            double r = req_number(j, "radius", path);
+            double r = req_number(j, "radius", path, range::coordinate);
             if (!(r > 0)) fail(key_path(path, "radius"), "must be > 0");
             s.mesh = tessellate([r](double u, double v) {
                 return Vec3{r * std::cos(u) * std::sin(v), r * std::cos(v), r * std::sin(u) * std::sin(v)};
@@ -407,8 +412,7 @@ SceneDesc parse(const json& root, const std::string& base_dir) {
         const json& s = root["settings"];
         check_keys(s, "scene.settings", {"max_depth", "min_weight"});
         if (s.contains("max_depth")) p.desc.base.max_depth = integer(s["max_depth"], "scene.settings.max_depth", 0, 64);
-        p.desc.base.min_weight = opt_number(s, "min_weight", "scene.settings", 0.01);
-        if (p.desc.base.min_weight < 0) fail("scene.settings.min_weight", "must be >= 0");
+        p.desc.base.min_weight = opt_number(s, "min_weight", "scene.settings", 0.01, range::unit);
     }
     if (root.contains("frames")) p.desc.frames = integer(root["frames"], "scene.frames", 1, 100000);
     if (root.contains("textures")) {
@@ -422,6 +426,8 @@ SceneDesc parse(const json& root, const std::string& base_dir) {
             p.material(it.key(), it.value(), "scene.materials." + it.key());
     }
     const json& lights = array(root, "lights", path);
+    if (lights.size() > range::kMaxLights)
+        fail("scene.lights", "more than " + std::to_string(range::kMaxLights) + " lights", ErrorKind::limit_exceeded);
     for (std::size_t i = 0; i < lights.size(); ++i) p.light(lights[i], index_path("scene.lights", i));
     if (root.contains("camera_keyframes")) {
         const json& ck = root["camera_keyframes"];
@@ -429,7 +435,7 @@ SceneDesc parse(const json& root, const std::string& base_dir) {
         for (std::size_t i = 0; i < ck.size(); ++i) {
             const std::string kp = index_path("scene.camera_keyframes", i);
             check_keys(ck[i], kp, {"frame", "eye", "look_at"});
-            CameraKey k{req_number(ck[i], "frame", kp), req_vec3(ck[i], "eye", kp), req_vec3(ck[i], "look_at", kp)};
+            CameraKey k{req_number(ck[i], "frame", kp, range::frame), req_vec3(ck[i], "eye", kp), req_vec3(ck[i], "look_at", kp)};
             if (!p.desc.camera_keys.empty() && !(k.frame > p.desc.camera_keys.back().frame))
                 fail(key_path(kp, "frame"), "frames must increase");
             if (!(length(k.look_at - k.eye) > 0)) fail(kp, "eye and look_at coincide");
