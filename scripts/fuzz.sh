@@ -5,7 +5,8 @@
 # inputs in build/fuzz/runs/<target>/corpus (tests/fuzz/corpus is never modified).
 #
 # Usage: scripts/fuzz.sh [SECONDS_PER_TARGET [TARGET...]]   (default 60 s, every target;
-# FUZZ_SEED=N picks the libFuzzer seed, default 1, so CI runs are repeatable)
+# FUZZ_SEED=N picks the libFuzzer seed, default 1; .ci/run derives it from the commit hash and
+# prints it, so a CI finding replays with the same FUZZ_SEED)
 #
 # A crash, sanitizer report, leak, timeout (> 10 s per input) or out-of-memory (> 2048 MB) is
 # copied into tests/fuzz/regressions/<target>/, which CTest replays in every build
@@ -14,6 +15,11 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 seconds="${1:-60}"
+seed="${FUZZ_SEED:-1}"
+if ! [[ "$seed" =~ ^[1-9][0-9]*$ ]] || [ "$seed" -gt 4294967295 ]; then
+  echo "fuzz.sh: FUZZ_SEED must be a positive integer below 2^32 (got '$seed')" >&2
+  exit 2
+fi
 if ! [[ "$seconds" =~ ^[1-9][0-9]*$ ]]; then
   echo "usage: scripts/fuzz.sh [SECONDS_PER_TARGET]   (a positive integer, default 60)" >&2
   exit 2
@@ -43,9 +49,9 @@ for t in "${targets[@]}"; do
   find "tests/fuzz/corpus/$t" "tests/fuzz/regressions/$t" -type f ! -name '.*' ! -name 'README*' \
     -exec cp {} "$work/corpus/" \; 2>/dev/null || true
   seeds="$(find "$work/corpus" -type f | wc -l)"
-  echo "fuzz: fuzz_$t for ${seconds} s from $seeds inputs (log: $work/fuzz.log)" >&2
+  echo "fuzz: fuzz_$t for ${seconds} s, seed $seed, from $seeds inputs (log: $work/fuzz.log)" >&2
   rc=0
-  "$exe" -seed="${FUZZ_SEED:-1}" -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=10 -print_final_stats=1 \
+  "$exe" -seed="$seed" -max_total_time="$seconds" -rss_limit_mb=2048 -timeout=10 -print_final_stats=1 \
     -artifact_prefix="$work/artifacts/" "$work/corpus" >"$work/fuzz.log" 2>&1 || rc=$?
 
   # The last status line: "#N  DONE|pulse|NEW  cov: C ft: F corp: U/S ... exec/s: E rss: R".
@@ -80,7 +86,7 @@ for t in "${targets[@]}"; do
   fi
 done
 
-echo "fuzz: ${seconds} s per target" >&2
+echo "fuzz: ${seconds} s per target, seed $seed (replay: FUZZ_SEED=$seed bash scripts/fuzz.sh $seconds TARGET)" >&2
 printf 'fuzz: %s\n' "${summary[@]}" >&2
 if [ ${#failed[@]} -gt 0 ]; then
   echo "fuzz: FAILED: ${failed[*]} (crash inputs are in tests/fuzz/regressions/<target>/)" >&2
