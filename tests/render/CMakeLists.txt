@@ -8,6 +8,8 @@ imgtool_add_test(render_test
   tracer_test.cpp
   packet_test.cpp
   golden_test.cpp
+  specular_test.cpp
+  analytic_test.cpp
   ../color/test_util.cpp
   LIBS imgtool_render imgtool_color)
 target_include_directories(render_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/color)
