@@ -222,6 +222,22 @@ TEST(SceneBounds, EveryKindOfNumberHasARangeAndThePathOfTheValue) {
     for (const auto& [text, message] : cases) EXPECT_EQ(error_of(text), message) << text;
 }
 
+TEST(SceneBounds, TheFuzzSeedAtTheBoundsParsesAndRendersFinitePixels) {
+    // tests/fuzz/corpus/scene/bounds.json puts values at the edges of their ranges, so that the
+    // fuzzer starts next to them; it must stay a valid scene.
+    auto d = load_scene(test::repo_path("tests/fuzz/corpus/scene/bounds.json").string());
+    ASSERT_TRUE(d.ok()) << d.error().describe();
+    auto s = scene_at_frame(*d, 0);
+    ASSERT_TRUE(s.ok()) << s.error().describe();
+    EXPECT_EQ(s->quadrics.size(), 2u);  // the written one and the squashed sphere
+    RenderOptions o;
+    o.threads = 1;
+    o.max_depth = 8;
+    auto r = render(*s, o);
+    ASSERT_TRUE(r.ok());
+    for (float v : r->rgb) EXPECT_TRUE(std::isfinite(v) && v >= 0) << v;
+}
+
 TEST(SceneBounds, TooManyLightsIsALimitError) {
     std::string lights;
     for (int i = 0; i <= 65536; ++i) lights += std::string(i ? "," : "") + R"({"type":"directional","direction":[0,-1,0]})";
