@@ -1,5 +1,5 @@
 // imgtool color VALUE --from SPACE [--to LIST] [--json]: one colour in every representation of
-// the project's name set (color/color_model.hpp), with out-of-gamut results flagged.
+// the project's name set (color/model_registry.hpp), with out-of-gamut results flagged.
 #include <cmath>
 #include <iomanip>
 #include <iostream>
@@ -7,7 +7,7 @@
 #include <sstream>
 
 #include "apps/cli.hpp"
-#include "color/color_model.hpp"
+#include "color/model_registry.hpp"
 #include "color/gamut.hpp"
 
 namespace imgtool::cli {
@@ -98,7 +98,7 @@ int run_color(const ColorArgs& args) {
     opt.ucr = args.ucr;
     auto xyz = color::to_xyz(*value, *from, opt);
     if (!xyz) return report(xyz.error());
-    const auto in_srgb = color::in_gamut(*xyz, color::rgb_space(color::RgbSpaceId::srgb));
+    const auto in_srgb = color::in_gamut(*xyz, color::rgb_space(ColorSpace::srgb));
 
     nlohmann::json j{{"input", {{"space", args.from}, {"value", std::vector<double>(
                                     value->v.begin(), value->v.begin() + value->n)}}},

@@ -72,9 +72,11 @@ Result<nlohmann::json> gamut_job(const GamutJob& args) {
             return make_error(ErrorKind::invalid_argument, "gamut: the image must be RGB or RGBA",
                               args.image);
         image_space = args.image_space;
-        if (image_space.empty())
-            image_space = img->color_space() == ColorSpace::linear_srgb ? "linear-srgb" : "srgb";
-        const color::RgbSpace* s = color::find_rgb_space(image_space);
+        // Without --image-space: the space of the image's tag, sRGB when the tag is no RGB space.
+        const color::RgbSpace* s = image_space.empty() ? color::find_rgb_space(img->color_space())
+                                                       : color::find_rgb_space(image_space);
+        if (!s && image_space.empty()) s = &color::rgb_space(ColorSpace::srgb);
+        if (image_space.empty()) image_space = s->name;
         if (!s)
             return make_error(ErrorKind::invalid_argument,
                               "gamut: unknown --image-space '" + image_space + "'");

@@ -134,7 +134,7 @@ Image draw_chromaticity_diagram(int size, const std::vector<DiagramOutline>& out
     // The locus 380..700 nm (beyond 700 the chromaticity barely moves) closed by the purple line.
     std::vector<color::Chromaticity> locus;
     for (double nm = 380; nm <= 700; nm += 1) locus.push_back(color::spectral_chromaticity(nm));
-    const color::RgbSpace& srgb = color::rgb_space(color::RgbSpaceId::srgb);
+    const color::RgbSpace& srgb = color::rgb_space(ColorSpace::srgb);
     for (int y = 0; y < size; ++y)
         for (int x = 0; x < size; ++x) {
             const double cx = (x + 0.5 - f.left) / (f.right - f.left) * kXMax;

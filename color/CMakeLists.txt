@@ -16,8 +16,8 @@ add_library(imgtool_color STATIC
   rgb_space.cpp
   lab.cpp
   delta_e.cpp
-  color_models.cpp
-  color_model.cpp
+  device_models.cpp
+  model_registry.cpp
   gamut.cpp
   image_color.cpp
   ocio.cpp

@@ -61,7 +61,7 @@ double gamut_area_uv(const RgbSpace& s) {
 }
 
 PrinterModel PrinterModel::typical() {
-    const RgbSpace& srgb = rgb_space(RgbSpaceId::srgb);
+    const RgbSpace& srgb = rgb_space(ColorSpace::srgb);
     auto from_srgb = [&](double r, double g, double b) {
         return srgb.to_xyz * Vec3{srgb_decode(r), srgb_decode(g), srgb_decode(b)};
     };

@@ -32,7 +32,7 @@ struct Endpoint {
 };
 
 std::optional<Endpoint> parse(std::string_view name) {
-    if (name == "srgb8") return Endpoint{Endpoint::rgb, &rgb_space(RgbSpaceId::srgb), true};
+    if (name == "srgb8") return Endpoint{Endpoint::rgb, &rgb_space(ColorSpace::srgb), true};
     if (name == "xyz") return Endpoint{Endpoint::xyz, nullptr, false};
     if (name == "lab") return Endpoint{Endpoint::lab, nullptr, false};
     if (const RgbSpace* s = find_rgb_space(name)) return Endpoint{Endpoint::rgb, s, false};

@@ -2,8 +2,9 @@
 // color/rgb_space.hpp, 8-bit sRGB, CIE XYZ and CIE L*a*b*, in float.
 //
 // Names (the project-wide ones): "srgb8" (uint8 samples, sRGB-encoded), every RgbSpace name
-// ("srgb", "linear-srgb", "cie-rgb", "cie-rgb-course", "adobe-rgb", "p3", "rec2020",
-// "acescg"; encoded with the space's transfer function), "xyz", "lab".
+// (the registry's RGB spaces in tag order: "srgb", "linear-srgb", "adobe-rgb", "p3", "rec2020",
+// "acescg", "cie-rgb", "cie-rgb-course"; encoded with the space's transfer function), "xyz",
+// "lab".
 //
 // Conventions:
 //  - "xyz" is CIE 1931 XYZ relative to D65 (white Y = 1): spaces whose white is not D65

@@ -46,20 +46,20 @@ Vec3 lch_to_lab(const Vec3& lch) {
 }
 
 Vec3 srgb_to_lab(const Vec3& srgb) {
-    const RgbSpace& s = rgb_space(RgbSpaceId::srgb);
+    const RgbSpace& s = rgb_space(ColorSpace::srgb);
     const Vec3 lin{srgb_decode(srgb[0]), srgb_decode(srgb[1]), srgb_decode(srgb[2])};
     return xyz_to_lab(s.to_xyz * lin);
 }
 
 Vec3 lab_to_srgb(const Vec3& lab) {
-    const RgbSpace& s = rgb_space(RgbSpaceId::srgb);
+    const RgbSpace& s = rgb_space(ColorSpace::srgb);
     const Vec3 lin = s.from_xyz * lab_to_xyz(lab);
     return {srgb_encode(lin[0]), srgb_encode(lin[1]), srgb_encode(lin[2])};
 }
 
 Vec3 srgb8_to_lab(std::uint8_t r, std::uint8_t g, std::uint8_t b) {
     const double* lin = srgb8_to_linear_table_f64();
-    return xyz_to_lab(rgb_space(RgbSpaceId::srgb).to_xyz * Vec3{lin[r], lin[g], lin[b]});
+    return xyz_to_lab(rgb_space(ColorSpace::srgb).to_xyz * Vec3{lin[r], lin[g], lin[b]});
 }
 
 }  // namespace imgtool::color

@@ -45,6 +45,18 @@ float srgb_decode(float encoded) {
     });
 }
 
+double srgb_encode_clamped(double linear) {
+    if (!(linear > 0)) return 0;
+    if (linear >= 1) return 1;
+    return srgb_encode(linear);
+}
+
+double srgb_decode_clamped(double encoded) {
+    if (!(encoded > 0)) return 0;
+    if (encoded >= 1) return 1;
+    return srgb_decode(encoded);
+}
+
 // BT.709-6 item 1.2 prints α = 1.099, β = 0.018, whose two pieces miss each other by 2.5e-4 at
 // the knee. ITU-R BT.2020-2 Table 4 gives the exact constants of the same curve (the straight
 // piece of slope 4.5 is tangent to the power piece): α = 1.09929682680944, β = 0.018053968510807.

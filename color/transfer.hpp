@@ -40,6 +40,10 @@ double srgb_encode(double linear);
 double srgb_decode(double encoded);
 float srgb_encode(float linear);
 float srgb_decode(float encoded);
+// The same curve limited to [0, 1]: values ≤ 0 and NaN give 0, values ≥ 1 give exactly 1 (for
+// renderers writing display values and decoders of integer texels, which want no extension).
+double srgb_encode_clamped(double linear);
+double srgb_decode_clamped(double encoded);
 double rec709_encode(double linear);
 double rec709_decode(double encoded);
 

@@ -5,20 +5,9 @@
 
 #include "color/core/image_convert.hpp"
 #include "color/core/image_io.hpp"
+#include "color/transfer.hpp"
 
 namespace imgtool::render {
-
-double srgb_encode(double l) {
-    if (!(l > 0)) return 0;
-    if (l >= 1) return 1;
-    return l <= 0.0031308 ? 12.92 * l : 1.055 * std::pow(l, 1 / 2.4) - 0.055;
-}
-
-double srgb_decode(double e) {
-    if (!(e > 0)) return 0;
-    if (e >= 1) return 1;
-    return e <= 0.04045 ? e / 12.92 : std::pow((e + 0.055) / 1.055, 2.4);
-}
 
 namespace {
 
@@ -83,7 +72,7 @@ Status load_image_texture(const std::string& path, Texture& t) {
         const float* row = rgb->row_as<float>(y);
         for (int i = 0; i < rgb->width() * 3; ++i) {
             (*px)[std::size_t(y) * rgb->width() * 3 + i] =
-                encoded ? float(srgb_decode(row[i])) : row[i];
+                encoded ? float(color::srgb_decode_clamped(row[i])) : row[i];
         }
     }
     t.kind = TextureKind::image;

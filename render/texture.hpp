@@ -15,11 +15,8 @@ Vec3 sample_texture(const Texture& t, const Vec3& point, double u, double v);
 Vec3 sample_image(const Texture& t, double u, double v);
 
 // Loads an image file (through color/image_io, i.e. OpenImageIO) as linear RGB floats; 8- and
-// 16-bit files are taken as sRGB-encoded and decoded with the IEC 61966-2-1 curve.
+// 16-bit files are taken as sRGB-encoded and decoded with the IEC 61966-2-1 curve
+// (color::srgb_decode_clamped of color/transfer.hpp).
 Status load_image_texture(const std::string& path, Texture& t);
-
-// sRGB transfer curve (IEC 61966-2-1): encode linear [0,1] -> non-linear and back.
-double srgb_encode(double linear);
-double srgb_decode(double encoded);
 
 }  // namespace imgtool::render

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <thread>
 
+#include "color/transfer.hpp"
 #include "render/camera.hpp"
 #include "render/packet.hpp"
 #include "render/shade.hpp"
@@ -269,7 +270,7 @@ Result<Image> to_srgb8(const RenderResult& r) {
         std::uint8_t* row = img->row_as<std::uint8_t>(y);
         const float* src = &r.rgb[std::size_t(y) * r.width * 3];
         for (int i = 0; i < r.width * 3; ++i)
-            row[i] = std::uint8_t(std::lround(srgb_encode(src[i]) * 255.0));
+            row[i] = std::uint8_t(std::lround(color::srgb_encode_clamped(src[i]) * 255.0));
     }
     return img;
 }

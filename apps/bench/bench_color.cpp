@@ -41,7 +41,7 @@ constexpr color::Chromaticity kIccD50{0.9642 / (0.9642 + 1 + 0.8249), 1 / (0.964
 
 std::vector<double> reference(ConstImageView src, Target t) {
     const double* lin = color::srgb8_to_linear_table_f64();
-    const Mat3 m = color::rgb_space(color::RgbSpaceId::srgb).to_xyz;
+    const Mat3 m = color::rgb_space(ColorSpace::srgb).to_xyz;
     const Mat3 m50 = color::bradford(color::kWhiteD65, kIccD50) * m;
     std::vector<double> out(src.pixel_count() * 3);
     std::size_t k = 0;

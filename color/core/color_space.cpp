@@ -1,61 +1,41 @@
-// Colour-space tag names and their mapping to OpenImageIO's "oiio:ColorSpace" attribute.
+// Colour-space tag names and their mapping to OpenImageIO's "oiio:ColorSpace" attribute, all
+// read from kColorSpaceNames (color_space.hpp).
 #include "color/core/color_space.hpp"
 
-#include <algorithm>
-#include <cctype>
-#include <string>
-
 namespace imgtool {
+namespace {
 
-std::string_view to_string(ColorSpace cs) {
-    switch (cs) {
-        case ColorSpace::unknown: return "unknown";
-        case ColorSpace::srgb: return "srgb";
-        case ColorSpace::linear_srgb: return "linear-srgb";
-        case ColorSpace::xyz: return "xyz";
-        case ColorSpace::adobe_rgb: return "adobe-rgb";
-        case ColorSpace::p3: return "p3";
-        case ColorSpace::rec2020: return "rec2020";
-        case ColorSpace::acescg: return "acescg";
-        case ColorSpace::cie_rgb: return "cie-rgb";
-        case ColorSpace::cie_rgb_course: return "cie-rgb-course";
+bool equal_ignoring_case(std::string_view a, std::string_view b) {
+    if (a.size() != b.size()) return false;
+    for (std::size_t i = 0; i < a.size(); ++i) {
+        auto lower = [](char c) { return c >= 'A' && c <= 'Z' ? char(c - 'A' + 'a') : c; };
+        if (lower(a[i]) != lower(b[i])) return false;
     }
-    return "unknown";
+    return true;
 }
 
+}  // namespace
+
+std::string_view to_string(ColorSpace cs) { return color_space_names(cs).name; }
+
 std::optional<ColorSpace> parse_color_space(std::string_view name) {
-    for (int v = 0; v <= int(kLastColorSpace); ++v) {
-        if (name == to_string(ColorSpace(v))) return ColorSpace(v);
-    }
+    for (const ColorSpaceNames& row : kColorSpaceNames)
+        if (name == row.name) return row.id;
     return std::nullopt;
 }
 
 ColorSpace color_space_from_oiio(std::string_view oiio_name) {
-    std::string n(oiio_name);
-    std::transform(n.begin(), n.end(), n.begin(), [](unsigned char c) { return std::tolower(c); });
-    if (n == "srgb" || n == "srgb_texture" || n == "srgb_rec709_scene") return ColorSpace::srgb;
-    if (n == "linear" || n == "lin_srgb" || n == "lin_rec709" || n == "scene_linear" ||
-        n == "linear-srgb")
-        return ColorSpace::linear_srgb;
-    if (n == "xyz" || n == "ciexyz" || n == "lin_ciexyzd65") return ColorSpace::xyz;
+    if (oiio_name.empty()) return ColorSpace::unknown;
+    for (const ColorSpaceNames& row : kColorSpaceNames) {
+        if (equal_ignoring_case(oiio_name, row.name) ||
+            (!row.oiio_name.empty() && equal_ignoring_case(oiio_name, row.oiio_name)))
+            return row.id;
+        for (std::string_view alias : row.oiio_aliases)
+            if (!alias.empty() && equal_ignoring_case(oiio_name, alias)) return row.id;
+    }
     return ColorSpace::unknown;
 }
 
-std::string_view color_space_to_oiio(ColorSpace cs) {
-    switch (cs) {
-        case ColorSpace::unknown: return "";
-        case ColorSpace::srgb: return "sRGB";
-        case ColorSpace::linear_srgb: return "Linear";
-        case ColorSpace::xyz: return "CIEXYZ";
-        // No OpenImageIO name of its own: only the imgtool:ColorSpace tag is written.
-        case ColorSpace::adobe_rgb:
-        case ColorSpace::p3:
-        case ColorSpace::rec2020:
-        case ColorSpace::acescg:
-        case ColorSpace::cie_rgb:
-        case ColorSpace::cie_rgb_course: return "";
-    }
-    return "";
-}
+std::string_view color_space_to_oiio(ColorSpace cs) { return color_space_names(cs).oiio_name; }
 
 }  // namespace imgtool

@@ -11,6 +11,7 @@ imgtool_add_test(color_test
   lab_delta_e_test.cpp
   transfer_test.cpp
   color_models_test.cpp
+  space_registry_test.cpp
   gamut_test.cpp
   image_color_test.cpp
   ocio_config_test.cpp

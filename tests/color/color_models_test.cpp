@@ -6,8 +6,8 @@
 #include <limits>
 #include <random>
 
-#include "color/color_model.hpp"
-#include "color/color_models.hpp"
+#include "color/model_registry.hpp"
+#include "color/device_models.hpp"
 
 namespace imgtool::color {
 namespace {

@@ -19,7 +19,7 @@ TEST(RgbSpace, SrgbMatrixMatchesIec61966) {
     const Mat3 published{{{{0.4124, 0.3576, 0.1805},
                            {0.2126, 0.7152, 0.0722},
                            {0.0193, 0.1192, 0.9505}}}};
-    expect_matrix_near(rgb_space(RgbSpaceId::srgb).to_xyz, published, 1e-4, "sRGB to XYZ");
+    expect_matrix_near(rgb_space(ColorSpace::srgb).to_xyz, published, 1e-4, "sRGB to XYZ");
     // The standard's inverse (3.2406, -1.5372, ...) was computed from the rounded forward
     // matrix: inverting the printed matrix reproduces it to 1e-4, while the exact inverse of
     // the derived matrix differs from it by up to 4e-4.
@@ -27,30 +27,30 @@ TEST(RgbSpace, SrgbMatrixMatchesIec61966) {
                                  {-0.9689, 1.8758, 0.0415},
                                  {0.0557, -0.2040, 1.0570}}}};
     expect_matrix_near(inverse(published), printed_inverse, 1e-4, "inverse of printed");
-    const double d = max_abs_difference(rgb_space(RgbSpaceId::srgb).from_xyz, printed_inverse);
+    const double d = max_abs_difference(rgb_space(ColorSpace::srgb).from_xyz, printed_inverse);
     EXPECT_GT(d, 1e-4);
     EXPECT_LT(d, 5e-4);
 }
 
 TEST(RgbSpace, OtherPublishedMatrices) {
     // ITU-R BT.2087-0, Rec.2020 RGB -> XYZ.
-    expect_matrix_near(rgb_space(RgbSpaceId::rec2020).to_xyz,
+    expect_matrix_near(rgb_space(ColorSpace::rec2020).to_xyz,
                        {{{{0.6370, 0.1446, 0.1689}, {0.2627, 0.6780, 0.0593},
                           {0.0000, 0.0281, 1.0610}}}},
                        1e-4, "Rec.2020");
     // Academy S-2014-004, AP1 -> XYZ (10 decimals; same chromaticities, so to 1e-9).
-    expect_matrix_near(rgb_space(RgbSpaceId::acescg).to_xyz,
+    expect_matrix_near(rgb_space(ColorSpace::acescg).to_xyz,
                        {{{{0.6624541811, 0.1340042065, 0.1561876870},
                           {0.2722287168, 0.6740817658, 0.0536895174},
                           {-0.0055746495, 0.0040607335, 1.0103391003}}}},
                        1e-9, "ACEScg");
     // SMPTE EG 432-1 (P3-D65).
-    expect_matrix_near(rgb_space(RgbSpaceId::p3).to_xyz,
+    expect_matrix_near(rgb_space(ColorSpace::p3).to_xyz,
                        {{{{0.4866, 0.2657, 0.1982}, {0.2290, 0.6917, 0.0793},
                           {0.0000, 0.0451, 1.0439}}}},
                        1e-4, "P3");
     // Adobe RGB (1998) specification, 4.3.4.1 (D65 white, 5 decimals).
-    expect_matrix_near(rgb_space(RgbSpaceId::adobe_rgb).to_xyz,
+    expect_matrix_near(rgb_space(ColorSpace::adobe_rgb).to_xyz,
                        {{{{0.57667, 0.18556, 0.18823}, {0.29734, 0.62736, 0.07529},
                           {0.02703, 0.07069, 0.99134}}}},
                        2e-4, "Adobe RGB");
@@ -58,7 +58,7 @@ TEST(RgbSpace, OtherPublishedMatrices) {
 
 TEST(RgbSpace, WhiteMapsToWhiteAndMatricesInvert) {
     for (const RgbSpace& s : rgb_spaces()) {
-        if (s.id == RgbSpaceId::cie_rgb_course) continue;  // its rounded matrix misses E: below
+        if (s.id == ColorSpace::cie_rgb_course) continue;  // its rounded matrix misses E: below
         const Vec3 w = s.to_xyz * Vec3{1, 1, 1};
         const Vec3 want = xy_to_xyz(s.primaries.white);
         for (int k = 0; k < 3; ++k) EXPECT_NEAR(w[std::size_t(k)], want[std::size_t(k)], 1e-12) << s.name;
@@ -71,7 +71,7 @@ TEST(RgbSpace, CieRgbFromSpectralPrimariesReproducesTheClassicMatrix) {
     const Mat3 classic{{{{2.3647, -0.8966, -0.4681},
                          {-0.5152, 1.4264, 0.0887},
                          {0.0052, -0.0144, 1.0092}}}};
-    expect_matrix_near(rgb_space(RgbSpaceId::cie_rgb).from_xyz, classic, 5e-4, "CIE RGB");
+    expect_matrix_near(rgb_space(ColorSpace::cie_rgb).from_xyz, classic, 5e-4, "CIE RGB");
     // The adopted primaries lie on the spectral locus of the CMF table at their wavelengths.
     const double nm[3] = {700, 546.1, 435.8};
     for (int k = 0; k < 3; ++k) {
@@ -82,8 +82,8 @@ TEST(RgbSpace, CieRgbFromSpectralPrimariesReproducesTheClassicMatrix) {
 }
 
 TEST(RgbSpace, CourseVariantDiffersFromTheClassicMatrixByUpTo0035) {
-    const Mat3 classic = rgb_space(RgbSpaceId::cie_rgb).from_xyz;
-    const Mat3 course = rgb_space(RgbSpaceId::cie_rgb_course).from_xyz;
+    const Mat3 classic = rgb_space(ColorSpace::cie_rgb).from_xyz;
+    const Mat3 course = rgb_space(ColorSpace::cie_rgb_course).from_xyz;
     expect_matrix_near(course, course_cie_xyz_to_rgb(), 0, "course variant is the printed one");
     const double d = max_abs_difference(course, classic);
     EXPECT_GT(d, 0.030);  // the notes' rounding is not a 3-decimal rounding of the classic one
@@ -154,7 +154,7 @@ TEST(Spectral, SpectralColoursNeedNegativeWeightsInEveryRgbSpace) {
         EXPECT_GT(negative, 10) << s.name;
     }
     // 500 nm in CIE RGB: a large negative red weight (the classic r̄ dip).
-    const Vec3 rgb = rgb_space(RgbSpaceId::cie_rgb).from_xyz * spectral_xyz(500);
+    const Vec3 rgb = rgb_space(ColorSpace::cie_rgb).from_xyz * spectral_xyz(500);
     EXPECT_LT(rgb[0], -0.05);
 }
 

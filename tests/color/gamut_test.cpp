@@ -9,31 +9,31 @@
 namespace imgtool::color {
 namespace {
 
-const RgbSpace& srgb() { return rgb_space(RgbSpaceId::linear_srgb); }
+const RgbSpace& srgb() { return rgb_space(ColorSpace::linear_srgb); }
 
 TEST(Gamut, InsideOutsideAndDistance) {
     const Vec3 white = srgb().to_xyz * Vec3{1, 1, 1};
     EXPECT_TRUE(in_gamut(white, srgb()));
     EXPECT_NEAR(gamut_distance(white, srgb()), 0, 1e-12);  // on the surface
     EXPECT_NEAR(gamut_distance(srgb().to_xyz * Vec3{0.5, 0.5, 0.5}, srgb()), -0.5, 1e-12);
-    const Vec3 p3_green = rgb_space(RgbSpaceId::p3).to_xyz * Vec3{0, 1, 0};
+    const Vec3 p3_green = rgb_space(ColorSpace::p3).to_xyz * Vec3{0, 1, 0};
     EXPECT_FALSE(in_gamut(p3_green, srgb()));
     EXPECT_GT(gamut_distance(p3_green, srgb()), 0.2);  // linear sRGB red of P3 green ≈ −0.23
-    EXPECT_TRUE(in_gamut(p3_green, rgb_space(RgbSpaceId::rec2020)));
+    EXPECT_TRUE(in_gamut(p3_green, rgb_space(ColorSpace::rec2020)));
     // Tolerance: a hair outside counts as inside only with slack.
     const Vec3 hair = srgb().to_xyz * Vec3{1 + 1e-7, 0.5, 0.5};
     EXPECT_FALSE(in_gamut(hair, srgb(), 1e-9));
     EXPECT_TRUE(in_gamut(hair, srgb(), 1e-6));
     // Every spectral colour lies outside every RGB space.
     for (const RgbSpace& s : rgb_spaces()) {
-        if (s.id == RgbSpaceId::cie_rgb || s.id == RgbSpaceId::cie_rgb_course) continue;
+        if (s.id == ColorSpace::cie_rgb || s.id == ColorSpace::cie_rgb_course) continue;
         for (double nm = 420; nm <= 680; nm += 20)
             EXPECT_FALSE(in_gamut(spectral_xyz(nm), s)) << s.name << " " << nm;
     }
 }
 
 TEST(Gamut, ClipAndChromaMapping) {
-    const Vec3 p3_green = rgb_space(RgbSpaceId::p3).to_xyz * Vec3{0, 0.8, 0};
+    const Vec3 p3_green = rgb_space(ColorSpace::p3).to_xyz * Vec3{0, 0.8, 0};
     for (GamutMapping m : {GamutMapping::clip, GamutMapping::chroma}) {
         const Vec3 mapped = map_to_gamut(p3_green, srgb(), m);
         EXPECT_TRUE(in_gamut(mapped, srgb(), 1e-9));
@@ -57,11 +57,11 @@ TEST(Gamut, ClipAndChromaMapping) {
 }
 
 TEST(Gamut, Areas) {
-    const double a709 = gamut_area_xy(rgb_space(RgbSpaceId::srgb));
+    const double a709 = gamut_area_xy(rgb_space(ColorSpace::srgb));
     EXPECT_NEAR(a709, 0.1121, 1e-4);  // ½|(0.30−0.64)(0.06−0.33) − (0.15−0.64)(0.60−0.33)|
-    EXPECT_GT(gamut_area_xy(rgb_space(RgbSpaceId::p3)), a709);
-    EXPECT_GT(gamut_area_xy(rgb_space(RgbSpaceId::rec2020)), gamut_area_xy(rgb_space(RgbSpaceId::p3)));
-    EXPECT_GT(gamut_area_uv(rgb_space(RgbSpaceId::rec2020)), gamut_area_uv(rgb_space(RgbSpaceId::srgb)));
+    EXPECT_GT(gamut_area_xy(rgb_space(ColorSpace::p3)), a709);
+    EXPECT_GT(gamut_area_xy(rgb_space(ColorSpace::rec2020)), gamut_area_xy(rgb_space(ColorSpace::p3)));
+    EXPECT_GT(gamut_area_uv(rgb_space(ColorSpace::rec2020)), gamut_area_uv(rgb_space(ColorSpace::srgb)));
     EXPECT_NEAR(polygon_area({{0, 0}, {1, 0}, {0, 1}}), 0.5, 1e-15);
 }
 
@@ -81,7 +81,7 @@ TEST(Gamut, PrinterModel) {
     const double area = polygon_area(outline);
     EXPECT_GT(area, 0.02);
     // A CMY press covers less than sRGB here, but reaches cyans that sRGB cannot.
-    EXPECT_LT(area, gamut_area_xy(rgb_space(RgbSpaceId::srgb)));
+    EXPECT_LT(area, gamut_area_xy(rgb_space(ColorSpace::srgb)));
 }
 
 }  // namespace

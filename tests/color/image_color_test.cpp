@@ -75,7 +75,7 @@ TEST(ImageColor, Srgb8ToLinearXyzLabMatchTheDoubleFunctions) {
         for (int x = 0; x < 256; ++x) {
             const std::uint8_t* p = img.row_as<std::uint8_t>(y) + 3 * x;
             const Vec3 l{table[p[0]], table[p[1]], table[p[2]]};
-            const Vec3 X = rgb_space(RgbSpaceId::srgb).to_xyz * l;
+            const Vec3 X = rgb_space(ColorSpace::srgb).to_xyz * l;
             const Vec3 L = srgb8_to_lab(p[0], p[1], p[2]);
             for (int c = 0; c < 3; ++c) {
                 EXPECT_NEAR(lin->row_as<float>(y)[3 * x + c], l[std::size_t(c)], 1e-6);

@@ -115,19 +115,19 @@ TEST(OcioConfig, ShippedConfigIsValidAndNamesTheProjectSpaces) {
     std::vector<std::string> names;
     for (int i = 0; i < cfg->getNumColorSpaces(); ++i) names.emplace_back(cfg->getColorSpaceNameByIndex(i));
     std::vector<std::string> expected{"xyz"};
-    for (const RgbSpace& s : rgb_spaces()) expected.emplace_back(s.name);
+    for (const RgbSpace& s : rgb_spaces()) expected.emplace_back(s.ocio_name);
     EXPECT_THAT(names, ::testing::UnorderedElementsAreArray(expected));
 }
 
 TEST(OcioConfig, EveryMatrixAndCurveIsTheLibrarys) {
     auto cfg = OCIO::Config::CreateFromFile(shipped().c_str());
-    const RgbSpace& ref = rgb_space(RgbSpaceId::linear_srgb);
+    const RgbSpace& ref = rgb_space(ColorSpace::linear_srgb);
     for (const RgbSpace& s : rgb_spaces()) {
-        const std::string name(s.name);
+        const std::string name(s.ocio_name);
         SCOPED_TRACE(name);
         auto ts = to_reference(cfg, name);
         const bool curve = s.transfer.kind != TransferKind::linear;
-        const bool matrix = &s != &ref && s.id != RgbSpaceId::srgb;
+        const bool matrix = &s != &ref && s.id != ColorSpace::srgb;  // Rec.709 primaries
         ASSERT_EQ(ts.size(), std::size_t(curve) + std::size_t(matrix));
         if (curve) expect_curve(ts[0], s.transfer, name);
         if (matrix) expect_matrix(ts.back(), rgb_to_rgb_matrix(s, ref), name);
@@ -152,7 +152,7 @@ TEST(OcioConfig, DriftIsDetected) {
     auto mt = OCIO::DynamicPtrCast<const OCIO::MatrixTransform>(ts[0]);
     double m[16];
     mt->getMatrix(m);
-    const Mat3 lib = rgb_to_rgb_matrix(rgb_space(RgbSpaceId::acescg), rgb_space(RgbSpaceId::linear_srgb));
+    const Mat3 lib = rgb_to_rgb_matrix(rgb_space(ColorSpace::acescg), rgb_space(ColorSpace::linear_srgb));
     EXPECT_GT(std::fabs(m[0] - lib[0][0]), 1e-9);
 }
 

@@ -168,8 +168,8 @@ TEST(LabVsLcms2, SrgbToLabD50OnA33CubedGrid) {
     ASSERT_NE(xf, nullptr);
     const cmsCIEXYZ* d50 = cmsD50_XYZ();
     const Chromaticity d50_icc = xyz_to_xy({d50->X, d50->Y, d50->Z});
-    const Mat3 adapt_icc = bradford(kWhiteD65, d50_icc) * rgb_space(RgbSpaceId::srgb).to_xyz;
-    const Mat3 adapt_own = bradford(kWhiteD65, kWhiteD50) * rgb_space(RgbSpaceId::srgb).to_xyz;
+    const Mat3 adapt_icc = bradford(kWhiteD65, d50_icc) * rgb_space(ColorSpace::srgb).to_xyz;
+    const Mat3 adapt_own = bradford(kWhiteD65, kWhiteD50) * rgb_space(ColorSpace::srgb).to_xyz;
     double worst = 0, worst_own = 0;
     for (int r = 0; r < kGrid; ++r)
         for (int g = 0; g < kGrid; ++g)

@@ -59,6 +59,29 @@ TEST(Transfer, OutOfRangeNanAndInfinity) {
     EXPECT_EQ(decode(Transfer::pure_gamma(2.2), -inf), -inf);
 }
 
+// The renderer's curve (film output, texture decoding): the same values inside (0, 1), exactly 0
+// and 1 outside, NaN → 0. It replaced render/texture.cpp's private copy, whose formula it equals.
+TEST(Transfer, SrgbClampedIsTheCurveLimitedToZeroOne) {
+    for (int i = 1; i < 4096; ++i) {
+        const double x = i / 4096.0;
+        EXPECT_EQ(srgb_encode_clamped(x), srgb_encode(x)) << x;
+        EXPECT_EQ(srgb_decode_clamped(x), srgb_decode(x)) << x;
+        // The former private copy, written out: bit-identical.
+        const double copy = x <= 0.0031308 ? 12.92 * x : 1.055 * std::pow(x, 1 / 2.4) - 0.055;
+        EXPECT_EQ(srgb_encode_clamped(x), copy) << x;
+    }
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    const double inf = std::numeric_limits<double>::infinity();
+    for (double v : {0.0, -0.0, -0.5, -inf, nan}) {
+        EXPECT_EQ(srgb_encode_clamped(v), 0.0) << v;
+        EXPECT_EQ(srgb_decode_clamped(v), 0.0) << v;
+    }
+    for (double v : {1.0, 1.5, inf}) {
+        EXPECT_EQ(srgb_encode_clamped(v), 1.0) << v;
+        EXPECT_EQ(srgb_decode_clamped(v), 1.0) << v;
+    }
+}
+
 TEST(Transfer, Srgb8Table) {
     const float* t = srgb8_to_linear_table();
     const double* d = srgb8_to_linear_table_f64();

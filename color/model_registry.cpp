@@ -1,10 +1,10 @@
-#include "color/color_model.hpp"
+#include "color/model_registry.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <string>
 
-#include "color/color_models.hpp"
+#include "color/device_models.hpp"
 #include "color/lab.hpp"
 
 namespace imgtool::color {
@@ -13,17 +13,13 @@ namespace {
 using M = ColorModel;
 constexpr std::array<std::string_view, 4> kRgb{"R", "G", "B", ""};
 
-constexpr ColorModelInfo kModels[] = {
-    {M::srgb8, "srgb8", "8-bit sRGB-encoded, 0..255", 3, kRgb, RgbSpaceId::srgb, true},
-    {M::srgb, "srgb", "sRGB-encoded float, 0..1", 3, kRgb, RgbSpaceId::srgb, true},
-    {M::linear_srgb, "linear-srgb", "linear sRGB / Rec.709, D65", 3, kRgb, RgbSpaceId::linear_srgb, true},
-    {M::cie_rgb, "cie-rgb", "CIE 1931 RGB (700/546.1/435.8 nm, white E), linear", 3, kRgb, RgbSpaceId::cie_rgb, true},
-    {M::cie_rgb_course, "cie-rgb-course", "CIE RGB with the course notes' rounded matrix", 3, kRgb, RgbSpaceId::cie_rgb_course, true},
-    {M::adobe_rgb, "adobe-rgb", "Adobe RGB (1998), encoded", 3, kRgb, RgbSpaceId::adobe_rgb, true},
-    {M::p3, "p3", "Display P3, encoded", 3, kRgb, RgbSpaceId::p3, true},
-    {M::rec2020, "rec2020", "ITU-R BT.2020, encoded", 3, kRgb, RgbSpaceId::rec2020, true},
-    {M::acescg, "acescg", "ACEScg (AP1), linear", 3, kRgb, RgbSpaceId::acescg, true},
-    {M::xyz, "xyz", "CIE 1931 XYZ (white Y = 1)", 3, {"X", "Y", "Z", ""}, std::nullopt, false},
+constexpr std::string_view to_name(ColorSpace cs) { return color_space_names(cs).name; }
+
+constexpr std::array<std::string_view, 4> kXyz{"X", "Y", "Z", ""};
+
+// The models after the RGB spaces, by hand (xyz is named by its tag).
+constexpr ColorModelInfo kOtherModels[] = {
+    {M::xyz, to_name(ColorSpace::xyz), "CIE 1931 XYZ (white Y = 1)", 3, kXyz, std::nullopt, false},
     {M::xyy, "xyy", "CIE xyY", 3, {"x", "y", "Y", ""}, std::nullopt, false},
     {M::lab, "lab", "CIE L*a*b*, D65 white", 3, {"L*", "a*", "b*", ""}, std::nullopt, false},
     {M::lch, "lch", "CIE LCh(ab), D65 white", 3, {"L*", "C*", "h", ""}, std::nullopt, false},
@@ -37,6 +33,36 @@ constexpr ColorModelInfo kModels[] = {
     {M::rgb555, "rgb555", "HighColor 5-5-5 packed 15-bit value", 1, {"value", "", "", ""}, std::nullopt, true},
 };
 
+// srgb8, the registry's RGB spaces (tag order), the others.
+constexpr std::array<ColorModelInfo, kColorModelCount> build_models() {
+    std::array<ColorModelInfo, kColorModelCount> out{};
+    std::size_t k = 0;
+    out[k++] = {M::srgb8, "srgb8", "8-bit sRGB-encoded, 0..255", 3, kRgb, ColorSpace::srgb, true};
+    for (const ColorSpaceScience& s : kColorSpaceScience) {
+        if (s.kind != SpaceKind::rgb) continue;
+        out[k] = {ColorModel(k), to_name(s.id), s.description, 3, kRgb, s.id, true};
+        ++k;
+    }
+    for (const ColorModelInfo& m : kOtherModels) out[k++] = m;
+    return out;
+}
+
+constexpr std::array<ColorModelInfo, kColorModelCount> kModels = build_models();
+
+constexpr bool models_are_consistent() {
+    for (std::size_t k = 0; k < kModels.size(); ++k) {
+        if (kModels[k].id != ColorModel(k) || kModels[k].name.empty()) return false;
+        // An RGB model names its space as the tag does (srgb8 excepted).
+        if (k > 0 && kModels[k].rgb && kModels[k].name != to_name(*kModels[k].rgb)) return false;
+        for (std::size_t j = 0; j < k; ++j)
+            if (kModels[j].name == kModels[k].name) return false;
+    }
+    return true;
+}
+static_assert(models_are_consistent(),
+              "kModels: row k must be ColorModel(k), names distinct, RGB names their tags'");
+static_assert(kModels[std::size_t(M::xyz)].name == "xyz" && kModels.back().id == M::rgb555);
+
 bool in01(double v, double tol) { return v >= -tol && v <= 1 + tol; }
 bool rgb_in01(const Vec3& v, double tol) {
     return in01(v[0], tol) && in01(v[1], tol) && in01(v[2], tol);
@@ -46,7 +72,7 @@ Vec3 clip01(const Vec3& v) {
 }
 std::uint8_t to8(double v) { return std::uint8_t(std::lround(std::clamp(v, 0.0, 1.0) * 255)); }
 
-const RgbSpace& srgb() { return rgb_space(RgbSpaceId::srgb); }
+const RgbSpace& srgb() { return rgb_space(ColorSpace::srgb); }
 Vec3 encoded_rgb_to_xyz(const RgbSpace& s, const Vec3& e) {
     return s.to_xyz * Vec3{decode(s.transfer, e[0]), decode(s.transfer, e[1]),
                            decode(s.transfer, e[2])};

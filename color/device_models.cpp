@@ -1,4 +1,4 @@
-#include "color/color_models.hpp"
+#include "color/device_models.hpp"
 
 #include <algorithm>
 #include <cmath>
