@@ -1,16 +1,30 @@
 # apps: the imgtool executable, the only place that joins color, codec, quantize and render.
+#
+# The benchmarks and their reference libraries (Embree, TurboJPEG/libjpeg, lcms2, libimagequant)
+# are the module imgtool_bench.so, which main.cpp dlopen()s only for `imgtool bench` (and
+# --help-all), so every other subcommand starts without loading them; OpenImageIO is
+# color/'s module imgtool_oiio.so. Both modules are built beside the executable.
+
+# What the executable and the bench module share.
+add_library(imgtool_cli_common OBJECT
+  cli.cpp
+  image_formats.cpp
+  jpeg_options.cpp
+  seq_report.cpp
+  bench/inputs.cpp
+)
+target_link_libraries(imgtool_cli_common PUBLIC
+  imgtool_color imgtool_codec imgtool_quantize imgtool_render
+  CLI11::CLI11 nlohmann_json::nlohmann_json)
+
 add_executable(imgtool
   main.cpp
-  cli.cpp
   cmd_info.cpp
   cmd_convert.cpp
   cmd_compare.cpp
   cmd_codec.cpp
-  jpeg_options.cpp
   cmd_seq.cpp
   cmd_quantize.cpp
-  seq_report.cpp
-  cmd_bench.cpp
   cmd_demo.cpp
   demo_extras.cpp
   cmd_color.cpp
@@ -18,8 +32,16 @@ add_executable(imgtool
   gamut_diagram.cpp
   cmd_render.cpp
   render_output.cpp
+)
+target_link_libraries(imgtool PRIVATE imgtool_cli_common
+  imgtool_color imgtool_codec imgtool_quantize imgtool_render
+  CLI11::CLI11 nlohmann_json::nlohmann_json PNG::PNG)
+target_compile_definitions(imgtool PRIVATE IMGTOOL_VERSION="${PROJECT_VERSION}")
+add_dependencies(imgtool imgtool_oiio imgtool_bench)
+
+add_library(imgtool_bench MODULE
+  cmd_bench.cpp
   bench/harness.cpp
-  bench/inputs.cpp
   bench/bench_io.cpp
   bench/bench_codec.cpp
   bench/reference_codecs.cpp
@@ -32,34 +54,39 @@ add_executable(imgtool
   bench/bench_color.cpp
   bench/bench_quantize.cpp
   bench/libimagequant_ref.cpp
+  bench/bench_startup.cpp
 )
-target_link_libraries(imgtool PRIVATE
+set_target_properties(imgtool_bench PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${IMGTOOL_MODULE_DIR})
+target_link_libraries(imgtool_bench PRIVATE imgtool_cli_common
   imgtool_color imgtool_codec imgtool_quantize imgtool_render
-  CLI11::CLI11 nlohmann_json::nlohmann_json PNG::PNG PkgConfig::OIIO)
-target_compile_definitions(imgtool PRIVATE IMGTOOL_VERSION="${PROJECT_VERSION}")
+  CLI11::CLI11 nlohmann_json::nlohmann_json PNG::PNG)
+target_compile_definitions(imgtool_bench PRIVATE IMGTOOL_VERSION="${PROJECT_VERSION}")
 
 # Embree is the reference of `imgtool bench render` (primary-ray throughput); optional.
 find_package(embree 3 CONFIG QUIET)
 if(embree_FOUND)
-  target_link_libraries(imgtool PRIVATE embree)
-  target_compile_definitions(imgtool PRIVATE IMGTOOL_HAVE_EMBREE=1)
+  target_link_libraries(imgtool_bench PRIVATE embree)
+  target_compile_definitions(imgtool_bench PRIVATE IMGTOOL_HAVE_EMBREE=1)
 endif()
 
 # libjpeg-turbo (TurboJPEG and libjpeg APIs) as the reference of `bench codec --lossy`.
 pkg_check_modules(LIBJPEG IMPORTED_TARGET libjpeg)
 if(TURBOJPEG_FOUND AND LIBJPEG_FOUND)
-  target_link_libraries(imgtool PRIVATE PkgConfig::TURBOJPEG PkgConfig::LIBJPEG)
-  target_compile_definitions(imgtool PRIVATE IMGTOOL_HAVE_TURBOJPEG)
+  target_link_libraries(imgtool_bench PRIVATE PkgConfig::TURBOJPEG PkgConfig::LIBJPEG)
+  target_compile_definitions(imgtool_bench PRIVATE IMGTOOL_HAVE_TURBOJPEG)
 endif()
 
 # `bench color` compares with lcms2 when it is installed.
 if(LCMS2_FOUND)
-  target_link_libraries(imgtool PRIVATE PkgConfig::LCMS2)
-  target_compile_definitions(imgtool PRIVATE IMGTOOL_HAVE_LCMS2=1)
+  target_link_libraries(imgtool_bench PRIVATE PkgConfig::LCMS2)
+  target_compile_definitions(imgtool_bench PRIVATE IMGTOOL_HAVE_LCMS2=1)
 endif()
 
 # libimagequant is the reference of `bench quantize` (optional: without it the bench runs alone).
 pkg_check_modules(IMAGEQUANT IMPORTED_TARGET imagequant)
 if(IMAGEQUANT_FOUND)
-  target_link_libraries(imgtool PRIVATE PkgConfig::IMAGEQUANT)
+  target_link_libraries(imgtool_bench PRIVATE PkgConfig::IMAGEQUANT)
 endif()
+
+install(TARGETS imgtool RUNTIME DESTINATION bin)
+install(TARGETS imgtool_oiio imgtool_bench LIBRARY DESTINATION lib/imgtool)

@@ -32,11 +32,18 @@ Subcommand encode_command();
 Subcommand decode_command();
 Subcommand seq_command();
 Subcommand quantize_command();
-Subcommand bench_command();
+Subcommand bench_command();  // in the module imgtool_bench.so (see main.cpp)
 Subcommand demo_command();
 Subcommand color_command();
 Subcommand gamut_command();
 Subcommand render_command();
+
+// The bench module's entry point: `extern "C" BenchModuleEntry imgtool_bench_command_v1`,
+// returning bench_command.
+using BenchModuleEntry = Subcommand (*(*)())();
+inline constexpr const char* kBenchModuleSymbol = "imgtool_bench_command_v1";
+inline constexpr const char* kBenchSummary =
+    "Benchmarks: run time (median of >= 5 runs) against a reference library";
 
 // Prints "imgtool: error: <path>: <message>" on stderr; returns kExitFailure.
 int report(const Error& error);

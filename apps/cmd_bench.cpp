@@ -12,6 +12,7 @@
 #include "apps/bench/bench_jpeg.hpp"
 #include "apps/bench/bench_quantize.hpp"
 #include "apps/bench/bench_seq.hpp"
+#include "apps/bench/bench_startup.hpp"
 #include "apps/cli.hpp"
 
 namespace imgtool::cli {
@@ -56,7 +57,7 @@ int emit(const bench::Report& report, const OutputArgs& out) {
 }  // namespace
 
 Subcommand bench_command() {
-    return {"bench", "Benchmarks: run time (median of >= 5 runs) against a reference library",
+    return {"bench", kBenchSummary,
             [](CLI::App& sub) -> std::function<int()> {
                 sub.require_subcommand(1);
                 CLI::App* io = sub.add_subcommand(
@@ -211,17 +212,35 @@ Subcommand bench_command() {
                                       "--json",
                                       "imgtool bench quantize data/images/kodim01.png --methods "
                                       "kmeans --dithers none --csv q.csv"});
+                CLI::App* startup = sub.add_subcommand(
+                    "startup", "Whole-process time of one-shot commands (--version, decode "
+                               "JPEG to PPM, convert PNG to PPM) against djpeg, ImageMagick and "
+                               "oiiotool in the same run");
+                auto startup_args = std::make_shared<bench::StartupBenchOptions>();
+                auto startup_out = std::make_shared<OutputArgs>();
+                startup->add_option("--image", startup_args->image,
+                                    "8-bit RGB photograph the commands work on")
+                    ->capture_default_str();
+                startup_out->runs = 11;
+                add_output_options(*startup, *startup_out);
+                set_examples(*startup, {"imgtool bench startup", "imgtool bench startup --json"});
                 set_examples(sub, {"imgtool bench io data/images --json",
                                    "imgtool bench codec --lossless data/images",
                                    "imgtool bench codec --lossy data/images",
                                    "imgtool bench seq data/sequence",
                                    "imgtool bench color data/images",
                                    "imgtool bench quantize data/images",
-                                   "imgtool bench render"});
+                                   "imgtool bench render", "imgtool bench startup"});
                 return [io, io_args, io_out, codec, codec_args, codec_out, lossy, lossy_args, seq,
                         seq_args, seq_out, rnd, rnd_args, rnd_out, color, color_args, color_out,
-                        quant, quant_args, quant_out] {
+                        quant, quant_args, quant_out, startup, startup_args, startup_out] {
                     steady_malloc();
+                    if (startup->parsed()) {
+                        startup_args->runs = startup_out->runs;
+                        auto report = bench::run_startup_bench(*startup_args);
+                        if (!report) return cli::report(report.error());
+                        return emit(*report, *startup_out);
+                    }
                     if (rnd->parsed()) {
                         rnd_args->timing.runs = rnd_out->runs;
                         auto report = bench::run_render_bench(*rnd_args);
@@ -271,3 +290,8 @@ Subcommand bench_command() {
 }
 
 }  // namespace imgtool::cli
+
+// The module's entry point (apps/main.cpp loads it for `imgtool bench`).
+extern "C" __attribute__((visibility("default"))) imgtool::cli::Subcommand (*imgtool_bench_command_v1())() {
+    return &imgtool::cli::bench_command;
+}

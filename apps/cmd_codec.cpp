@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "apps/cli.hpp"
+#include "apps/image_formats.hpp"
 #include "apps/jpeg_options.hpp"
 #include "codec/lossless/container.hpp"
 #include "color/core/file_io.hpp"
@@ -17,13 +18,14 @@ namespace imgtool::cli {
 namespace {
 
 struct EncodeArgs {
-    std::string input, output, codec = "lossless";
+    std::string input, output, codec;  // codec "" = by the output's extension
+    std::string format;
     bool json = false;
     JpegCliOptions jpeg;
 };
 
 struct DecodeArgs {
-    std::string input, output;
+    std::string input, output, format, decoder = "own";
     JpegCliOptions jpeg;
 };
 
@@ -79,13 +81,36 @@ int run_encode_jpeg(const EncodeArgs& args, const Image& src) {
     return kExitOk;
 }
 
-int run_encode(const EncodeArgs& args, bool jpeg_options_given) {
+// The codec of `encode`: --codec, else the output's format (.jpg → jpeg, .itc or '-' → the
+// lossless chain); a contradiction between both, or an output that is neither, is an error.
+Result<std::string> encode_codec(const EncodeArgs& args) {
+    WriteRequest w;
+    w.format = args.format;
+    w.codec = args.codec;
+    if (!args.codec.empty()) {
+        if (auto st = check_codec_matches(args.output, w); !st) return st.error();
+        return args.codec;
+    }
+    auto format = output_format(args.output, w);
+    if (!format) return format.error();
+    if (*format == kJpeg) return std::string("jpeg");
+    if (*format == kItc || (args.output == "-" && args.format.empty())) return std::string("lossless");
+    return make_error(ErrorKind::invalid_argument,
+                      "encode writes the .itc container or JPEG (.jpg), not ." + *format +
+                          "; use `imgtool convert` for other formats",
+                      args.output);
+}
+
+int run_encode(EncodeArgs args, bool jpeg_options_given) {
+    auto codec = encode_codec(args);
+    if (!codec) return report(codec.error());
+    args.codec = *codec;
     if (args.codec != "jpeg" && jpeg_options_given) {
         std::cerr << "imgtool: --quality, --subsampling, --optimize, --progressive, --rdo and "
-                     "--restart need --codec jpeg\n";
+                     "--restart need --codec jpeg (or a .jpg output)\n";
         return kExitUsage;
     }
-    auto img = read_image(args.input);
+    auto img = load_image(args.input);
     if (!img) return report(img.error());
     if (args.codec == "jpeg") return run_encode_jpeg(args, *img);
     auto t0 = std::chrono::steady_clock::now();
@@ -107,23 +132,14 @@ int run_encode(const EncodeArgs& args, bool jpeg_options_given) {
 }
 
 int run_decode(const DecodeArgs& args) {
-    auto bytes = read_file_bytes(args.input);
-    if (!bytes) return report(bytes.error());
-    const bool jpeg = codec::is_jpeg(*bytes);
-    if (!jpeg && !codec::is_container(*bytes)) {
-        return report(make_error(ErrorKind::unsupported_format,
-                                 "not an imgtool container (.itc) or a JPEG file; use convert "
-                                 "for other formats",
-                                 args.input));
-    }
-    auto img = jpeg ? codec::decode_jpeg(*bytes, args.jpeg.decode_options())
-                    : codec::decode_container(*bytes);
-    if (!img) {
-        Error e = img.error();
-        e.path = args.input == "-" ? "<stdin>" : args.input;
-        return report(e);
-    }
-    if (Status st = write_image(args.output, img->view()); !st) return report(st.error());
+    ReadRequest r;
+    r.decoder = args.decoder;
+    r.jpeg = args.jpeg.decode_options();
+    auto img = load_image(args.input, r);
+    if (!img) return report(img.error());
+    WriteRequest w;
+    w.format = args.format;
+    if (Status st = save_image(args.output, img->view(), w); !st) return report(st.error());
     return kExitOk;
 }
 
@@ -133,15 +149,19 @@ Subcommand encode_command() {
     return {"encode", "Code an image losslessly into the imgtool container (.itc), or as JPEG",
             [](CLI::App& sub) -> std::function<int()> {
                 auto args = std::make_shared<EncodeArgs>();
-                sub.add_option("IN", args->input, "Input image (any format imgtool reads)")
+                sub.add_option("IN", args->input, "Input image: " + read_formats_help())
                     ->required();
-                sub.add_option("OUT", args->output, "Output container ('-' for stdout)")
+                sub.add_option("OUT", args->output,
+                               "Output: .itc container or .jpg ('-' for stdout: the container "
+                               "unless --codec jpeg or --format jpeg)")
                     ->required();
                 sub.add_option("--codec", args->codec,
                                "Chain of stages joined with '+' (rle, rle-packbits, diff, "
-                               "huffman, deflate), 'lossless' for the best chain, or 'jpeg' "
-                               "(the project's own baseline JPEG encoder, a JFIF file)")
-                    ->capture_default_str();
+                               "huffman, deflate) or 'lossless' for the best chain (an .itc "
+                               "output), or 'jpeg' (the project's own baseline JPEG encoder, a "
+                               "JFIF file); default: by OUT's extension (.itc: lossless)");
+                sub.add_option("--format", args->format, "Output format for '-': itc or jpeg")
+                    ->check(CLI::IsMember({"itc", "jpeg", "jpg"}));
                 add_jpeg_encode_options(sub, args->jpeg);
                 sub.add_flag("--json", args->json, "Print one JSON object");
                 set_examples(sub, {"imgtool encode kodim01.png k1.itc",
@@ -161,10 +181,19 @@ Subcommand decode_command() {
     return {"decode", "Decode an imgtool container (bit-exactly) or a JPEG file to an image file",
             [](CLI::App& sub) -> std::function<int()> {
                 auto args = std::make_shared<DecodeArgs>();
-                sub.add_option("IN", args->input, "Container or JPEG file ('-' for stdin)")
+                sub.add_option("IN", args->input,
+                               "Container, sequence (frame 0), JPEG or any image: " +
+                                   read_formats_help())
                     ->required();
-                sub.add_option("OUT", args->output, "Output image, format from the extension")
+                sub.add_option("OUT", args->output,
+                               "Output image, format from the extension or --format: " +
+                                   write_formats_help())
                     ->required();
+                sub.add_option("--format", args->format, "Output format (needed for '-' unless PNM)");
+                sub.add_option("--decoder", args->decoder,
+                               "JPEG input: imgtool's own decoder or OpenImageIO's libjpeg")
+                    ->check(CLI::IsMember({"own", "oiio"}))
+                    ->capture_default_str();
                 add_jpeg_decode_options(sub, args->jpeg);
                 set_examples(sub, {"imgtool decode k1.itc k1.png",
                                    "imgtool decode photo.jpg photo.png",

@@ -1,13 +1,15 @@
 // imgtool convert IN OUT [--type T] [--channels L] [--from SPACE --to SPACE [--ocio-config F]]
-// [--codec jpeg]: change file format (by extension), sample type and channel layout, and
-// optionally the colour space through OpenColorIO (config from --ocio-config, else $OCIO,
-// else the shipped data/ocio/config.ocio; color/ocio.hpp). Float -> integer clamps to [0, 1]
-// and rounds half up. With --codec jpeg, .jpg files are read and written by the project's
-// own JPEG codec instead of OpenImageIO (libjpeg-turbo).
+// [--format F] [--decoder own|oiio] [--encoder own|oiio]: change file format (by extension or
+// --format), sample type and channel layout, and optionally the colour space through
+// OpenColorIO (config from --ocio-config, else $OCIO, else the shipped data/ocio/config.ocio;
+// color/ocio.hpp). Float -> integer clamps to [0, 1] and rounds half up. Files are read and
+// written through the CLI's format registry (apps/image_formats.hpp): JPEG by the project's own
+// codec unless --decoder/--encoder oiio, .itc by the container.
 #include <iostream>
 #include <memory>
 
 #include "apps/cli.hpp"
+#include "apps/image_formats.hpp"
 #include "apps/jpeg_options.hpp"
 #include "color/core/image_convert.hpp"
 #include "color/core/image_io.hpp"
@@ -22,7 +24,8 @@ struct ConvertArgs {
     std::string type, channels;
     int quality = 95;
     std::string compression;
-    std::string codec;  // "" = OpenImageIO for every format; "jpeg" = own codec for .jpg
+    std::string codec;  // "" or "jpeg" (must agree with the output's format)
+    std::string format, input_format, decoder = "own", encoder = "own";
     std::string from, to, ocio_config;  // colour conversion (both spaces or neither)
 };
 
@@ -66,9 +69,26 @@ int channels_from_layout(const std::string& layout) {
 }
 
 int run_convert(const ConvertArgs& args) {
-    const bool own_jpeg = args.codec == "jpeg";
-    auto img = own_jpeg && has_jpeg_extension(args.input) ? read_jpeg(args.input, {})
-                                                          : read_image(args.input);
+    WriteRequest out;
+    out.format = args.format;
+    out.codec = args.codec;
+    out.encoder = args.encoder;
+    out.image.quality = args.quality;
+    out.image.compression = args.compression;
+    JpegCliOptions jpeg;
+    jpeg.quality = args.quality;
+    auto jopts = jpeg.encode_options();
+    if (!jopts) return report(jopts.error());
+    out.jpeg = *jopts;
+    // A contradiction between --codec and the output is found before any work is done.
+    if (auto st = check_codec_matches(args.output, out); !st) return report(st.error());
+    auto format = output_format(args.output, out);
+    if (!format) return report(format.error());
+
+    ReadRequest in;
+    in.format = args.input_format;
+    in.decoder = args.decoder;
+    auto img = load_image(args.input, in);
     if (!img) return report(img.error());
     SampleType type = img->type();
     if (!args.to.empty()) {
@@ -89,28 +109,17 @@ int run_convert(const ConvertArgs& args) {
         converted = std::move(*c);
         out_view = converted.view();
     }
-    if (own_jpeg && has_jpeg_extension(args.output)) {
-        JpegCliOptions jpeg;
-        jpeg.quality = args.quality;
-        auto opts = jpeg.encode_options();
-        if (!opts) return report(opts.error());
-        if (auto st = write_jpeg(args.output, out_view, *opts); !st) {
-            return report(st.error());
-        }
-        return kExitOk;
-    }
-    WriteOptions options;
-    options.quality = args.quality;
-    options.compression = args.compression;
-    if (auto caps = format_capabilities(args.output); caps) {
-        SampleType stored = storable_type(*caps, out_view.type());
-        if (stored != out_view.type()) {
-            warn(caps->name + " stores no " + std::string(to_string(out_view.type())) +
-                 " samples; writing " + std::string(to_string(stored)) +
-                 (out_view.type() == SampleType::float32 ? " (clamped to [0, 1])" : ""));
+    if (*format != kJpeg && *format != kItc) {
+        if (auto caps = format_capabilities(*format); caps) {
+            SampleType stored = storable_type(*caps, out_view.type());
+            if (stored != out_view.type()) {
+                warn(caps->name + " stores no " + std::string(to_string(out_view.type())) +
+                     " samples; writing " + std::string(to_string(stored)) +
+                     (out_view.type() == SampleType::float32 ? " (clamped to [0, 1])" : ""));
+            }
         }
     }
-    if (auto st = write_image(args.output, out_view, options); !st) return report(st.error());
+    if (auto st = save_image(args.output, out_view, out); !st) return report(st.error());
     return kExitOk;
 }
 
@@ -120,12 +129,26 @@ Subcommand convert_command() {
     return {"convert", "Convert an image between file formats, sample types and channel layouts",
             [](CLI::App& sub) -> std::function<int()> {
                 auto args = std::make_shared<ConvertArgs>();
-                sub.add_option("IN", args->input, "Input image ('-' reads PNM from stdin)")
+                sub.add_option("IN", args->input, "Input image: " + read_formats_help())
                     ->required();
                 sub.add_option("OUT", args->output,
-                               "Output image, format from the extension ('-' writes PNM to "
-                               "stdout)")
+                               "Output image, format from the extension or --format: " +
+                                   write_formats_help())
                     ->required();
+                sub.add_option("--format", args->format,
+                               "Output format, overriding the extension (png, jpeg, itc, pnm, "
+                               "exr, tiff, ...); needed to write anything but PNM to '-'");
+                sub.add_option("--input-format", args->input_format,
+                               "Input format instead of recognising it by content");
+                sub.add_option("--decoder", args->decoder,
+                               "JPEG input: imgtool's own decoder, or OpenImageIO's libjpeg")
+                    ->check(CLI::IsMember({"own", "oiio"}))
+                    ->capture_default_str();
+                sub.add_option("--encoder", args->encoder,
+                               "JPEG output: imgtool's own encoder (baseline 4:2:0), or "
+                               "OpenImageIO's libjpeg")
+                    ->check(CLI::IsMember({"own", "oiio"}))
+                    ->capture_default_str();
                 sub.add_option("--type", args->type, "Sample type of the output")
                     ->check(CLI::IsMember({"uint8", "uint16", "float"}));
                 sub.add_option("--channels", args->channels,
@@ -138,8 +161,8 @@ Subcommand convert_command() {
                 sub.add_option("--compression", args->compression,
                                "Compression of the writer (e.g. zip, piz for EXR; lzw for TIFF)");
                 sub.add_option("--codec", args->codec,
-                               "'jpeg': read and write .jpg files with imgtool's own JPEG codec "
-                               "(baseline, 4:2:0) instead of OpenImageIO")
+                               "'jpeg': the output is a JPEG file (an error when its extension "
+                               "or --format says otherwise)")
                     ->check(CLI::IsMember({"jpeg"}));
                 auto* from = sub.add_option(
                     "--from", args->from,
@@ -160,6 +183,9 @@ Subcommand convert_command() {
                                    "imgtool convert render.exr render.png --type uint8",
                                    "imgtool convert photo.png gray.pgm --channels gray",
                                    "imgtool convert photo.png - | imgtool info -",
+                                   "cat photo.png | imgtool convert - out.exr --type float",
+                                   "imgtool convert photo.png - --format png > copy.png",
+                                   "imgtool convert k1.itc k1.tif",
                                    "imgtool convert photo.png photo.jpg --codec jpeg --quality 80",
                                    "imgtool convert kodim01.png k1-acescg.exr --from srgb --to "
                                    "acescg --type float",

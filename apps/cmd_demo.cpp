@@ -12,6 +12,7 @@
 
 #include "apps/bench/inputs.hpp"
 #include "apps/cli.hpp"
+#include "apps/image_formats.hpp"
 #include "apps/demo_extras.hpp"
 #include "apps/seq_report.hpp"
 #include "codec/lossless/container.hpp"
@@ -58,7 +59,7 @@ Result<Image> write_and_read(const std::string& path, ConstImageView image, int 
     WriteOptions wopt;
     wopt.quality = quality;
     if (Status st = write_image(path, image, wopt); !st) return st.error();
-    return read_image(path);
+    return load_image(path);
 }
 
 // The codec round trip: the `lossless` preset into an .itc container, decoded again.
@@ -97,7 +98,7 @@ int run_demo(const DemoArgs& args) {
     }
     Progress progress("demo", files->size() * std::size(kSteps));
     for (const std::string& file : *files) {
-        auto original = read_image(file);
+        auto original = load_image(file);
         if (!original) return report(original.error());
         const std::string stem = fs::path(file).stem().string();
         for (const Step& step : kSteps) {
@@ -161,7 +162,7 @@ int run_demo(const DemoArgs& args) {
         if (!seq_files) return report(seq_files.error());
         std::vector<Image> frames;
         for (const std::string& f : *seq_files) {
-            auto img = read_image(f);
+            auto img = load_image(f);
             if (!img) return report(img.error());
             frames.push_back(std::move(*img));
         }

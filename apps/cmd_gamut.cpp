@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "apps/cli.hpp"
+#include "apps/image_formats.hpp"
 #include "apps/gamut_diagram.hpp"
 #include "apps/gamut_job.hpp"
 #include "color/gamut.hpp"
@@ -66,7 +67,7 @@ Result<nlohmann::json> gamut_job(const GamutJob& args) {
     std::vector<color::Vec3> pixels;
     std::string image_space;
     if (!args.image.empty()) {
-        auto img = read_image(args.image);
+        auto img = load_image(args.image);
         if (!img) return img.error();
         if (img->channels() < 3)
             return make_error(ErrorKind::invalid_argument, "gamut: the image must be RGB or RGBA",
@@ -133,7 +134,7 @@ Result<nlohmann::json> gamut_job(const GamutJob& args) {
                 .push_back(color::xyz_to_xy(p));
         }
         Image diagram = draw_chromaticity_diagram(args.size, outlines, points);
-        if (Status s = write_image(args.output, diagram.view()); !s) return s.error();
+        if (Status s = save_image(args.output, diagram.view(), {}); !s) return s.error();
         j["output"] = args.output;
     }
     return j;

@@ -1,11 +1,12 @@
 // imgtool info FILE... [--json]: what each file's header says (size, channels, sample type,
-// colour space, format, file size), without decoding pixels.
+// colour space, format, file size), without decoding pixels where the format allows (JPEG is
+// decoded by the project's decoder to be checked).
 #include <iomanip>
 #include <iostream>
 #include <memory>
 
 #include "apps/cli.hpp"
-#include "color/core/image_io.hpp"
+#include "apps/image_formats.hpp"
 
 namespace imgtool::cli {
 
@@ -16,8 +17,10 @@ struct InfoArgs {
     bool json = false;
 };
 
-nlohmann::json info_json(const std::string& path, const ImageInfo& i) {
+nlohmann::json info_json(const std::string& path, const ProbedFile& p) {
+    const ImageInfo& i = p.info;
     return {{"path", path},
+            {"frames", p.frames},
             {"width", i.width},
             {"height", i.height},
             {"channels", i.channels},
@@ -37,16 +40,18 @@ int run_info(const InfoArgs& args) {
     int status = kExitOk;
     nlohmann::json all = nlohmann::json::array();
     for (const std::string& path : args.files) {
-        auto info = probe_image(path);
-        if (!info) {
-            status = report(info.error());
-            if (args.json) all.push_back({{"path", path}, {"error", to_json(info.error())}});
+        auto probed = probe_file(path);
+        if (!probed) {
+            Error e = probed.error();
+            status = report(e);
+            if (args.json) all.push_back({{"path", path}, {"error", to_json(e)}});
             continue;
         }
         if (args.json) {
-            all.push_back(info_json(path, *info));
+            all.push_back(info_json(path, *probed));
             continue;
         }
+        const ImageInfo* info = &probed->info;
         std::string channels = std::to_string(info->channels) + " (" +
                                std::string(layout_name(info->channels)) + ")";
         if (info->file_channels != info->channels) {
@@ -61,6 +66,8 @@ int run_info(const InfoArgs& args) {
                   << "  format       " << info->format
                   << (info->subimages > 1 ? ", " + std::to_string(info->subimages) + " subimages"
                                           : std::string())
+                  << (probed->frames > 1 ? ", " + std::to_string(probed->frames) + " frames"
+                                         : std::string())
                   << "\n"
                   << "  file size    " << info->file_bytes << " bytes\n";
     }
@@ -74,7 +81,8 @@ Subcommand info_command() {
     return {"info", "Show size, channels, sample type, colour space and format of image files",
             [](CLI::App& sub) -> std::function<int()> {
                 auto args = std::make_shared<InfoArgs>();
-                sub.add_option("FILE", args->files, "Image files to describe")->required();
+                sub.add_option("FILE", args->files, "Image files to describe: " + read_formats_help())
+                    ->required();
                 sub.add_flag("--json", args->json, "Print one JSON array of objects");
                 set_examples(sub, {"imgtool info data/images/kodim01.png",
                                    "imgtool info data/images/*.png --json"});

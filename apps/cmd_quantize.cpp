@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "apps/cli.hpp"
+#include "apps/image_formats.hpp"
 #include "color/delta_e.hpp"
 #include "color/core/image_io.hpp"
 #include "color/core/metrics.hpp"
@@ -45,7 +46,7 @@ nlohmann::json number(double v) {
 
 int run_quantize(const QuantizeArgs& args, bool depth_mode) {
     namespace q = quantize;
-    auto img = read_image(args.input);
+    auto img = load_image(args.input);
     if (!img) return report(img.error());
     auto rgb = q::to_rgb8(img->view());
     if (!rgb) return report(Error{rgb.error().kind, rgb.error().message, args.input, {}});
@@ -85,14 +86,14 @@ int run_quantize(const QuantizeArgs& args, bool depth_mode) {
     if (!args.palette_out.empty()) {
         auto swatch = q::palette_swatch(indexed->palette);
         if (!swatch) return report(swatch.error());
-        if (Status st = write_image(args.palette_out, swatch->view()); !st)
+        if (Status st = save_image(args.palette_out, swatch->view(), {}); !st)
             return report(st.error());
     }
     const bool paletted = indexed && is_png(args.output) && !args.truecolor;
     if (paletted) {
         if (Status st = q::write_paletted_png(args.output, *indexed); !st)
             return report(st.error());
-    } else if (Status st = write_image(args.output, out.view()); !st) {
+    } else if (Status st = save_image(args.output, out.view(), {}); !st) {
         return report(st.error());
     }
 

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "apps/cli.hpp"
+#include "apps/image_formats.hpp"
 #include "apps/render_output.hpp"
 #include "color/core/file_io.hpp"
 #include "color/core/image_io.hpp"
@@ -21,7 +22,7 @@ namespace imgtool::cli {
 namespace {
 
 struct RenderArgs {
-    std::string scene, output;
+    std::string scene, output, format;
     std::string renderer = "ray";
     int width = 0, height = 0, spp = 1, max_depth = -1, threads = 0;
     std::string aa = "center";
@@ -37,11 +38,6 @@ struct RenderArgs {
     bool no_packets = false;
 };
 
-std::string extension(const std::string& path) {
-    std::string e = std::filesystem::path(path).extension().string();
-    for (char& c : e) c = char(std::tolower((unsigned char)c));
-    return e;
-}
 
 int run_render(const RenderArgs& args, bool stats_given) {
     using Clock = std::chrono::steady_clock;
@@ -50,11 +46,13 @@ int run_render(const RenderArgs& args, bool stats_given) {
                      "is a later issue); use --renderer ray\n";
         return kExitUsage;
     }
-    const std::string ext = extension(args.output);
-    if (ext != ".png" && ext != ".exr") {
-        std::cerr << "imgtool: render: the output must be .png or .exr, not '" << args.output << "'\n";
-        return kExitUsage;
-    }
+    WriteRequest out;
+    out.format = args.format;
+    auto format = output_format(args.output, out);
+    if (!format) return report(format.error());
+    // Float formats get the linear render, every other format 8-bit sRGB.
+    const bool linear = *format == "exr" || *format == "openexr" || *format == "hdr";
+    const std::string ext = linear && (*format == "exr" || *format == "openexr") ? ".exr" : "";
     AovSelection aovs;
     for (const std::string& a : args.aov) {
         if (a == "depth") aovs.depth = true;
@@ -119,18 +117,18 @@ int run_render(const RenderArgs& args, bool stats_given) {
     result->times.load_s = load_s;
     const auto tw = Clock::now();
     Status st;
-    if (ext == ".exr") {
+    if (linear) {
         if (aovs.any()) {
             st = write_exr_with_aovs(args.output, *result, aovs);
         } else {
             auto img = render::to_linear_float(*result);
             if (!img) return report(img.error());
-            st = write_image(args.output, img->view());
+            st = save_image(args.output, img->view(), out);
         }
     } else {
         auto img = render::to_srgb8(*result);
         if (!img) return report(img.error());
-        st = write_image(args.output, img->view());
+        st = save_image(args.output, img->view(), out);
     }
     if (!st) return report(st.error());
     result->times.write_s = std::chrono::duration<double>(Clock::now() - tw).count();
@@ -161,7 +159,11 @@ Subcommand render_command() {
             [](CLI::App& sub) -> std::function<int()> {
                 auto args = std::make_shared<RenderArgs>();
                 sub.add_option("SCENE", args->scene, "Scene file (JSON, see render/SCENE.md)")->required();
-                sub.add_option("-o,--output", args->output, "Output image: .png (sRGB) or .exr (linear)")
+                sub.add_option("--format", args->format,
+                               "Output format instead of the extension (needed for '-' unless PNM)");
+                sub.add_option("-o,--output", args->output,
+                               "Output image: .exr/.hdr (linear float, .exr with --aov), any other "
+                               "format 8-bit sRGB (.png, .jpg, .ppm, .tif, ...); '-' = stdout")
                     ->required();
                 sub.add_option("--renderer", args->renderer, "ray (the default) or raster")
                     ->check(CLI::IsMember({"ray", "raster"}))

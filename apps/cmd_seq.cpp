@@ -9,6 +9,7 @@
 #include <memory>
 
 #include "apps/cli.hpp"
+#include "apps/image_formats.hpp"
 #include "apps/seq_report.hpp"
 #include "codec/lossless/sequence.hpp"
 #include "color/core/file_io.hpp"
@@ -55,7 +56,7 @@ int run_seq_encode(const SeqEncodeArgs& args) {
     Progress progress("seq encode: reading", args.frames.size());
     for (const std::string& f : args.frames) {
         progress.step(f);
-        auto img = read_image(f);
+        auto img = load_image(f);
         if (!img) return report(img.error());
         frames.push_back(std::move(*img));
     }
@@ -101,7 +102,7 @@ int run_seq_decode(const SeqDecodeArgs& args) {
         auto img = codec::decode_sequence_frame(*bytes, *info, args.frame);
         if (!img) return named(img.error());
         auto path = frame_path(args.pattern, args.frame);
-        if (Status st = write_image(*path, img->view()); !st) return report(st.error());
+        if (Status st = save_image(*path, img->view(), {}); !st) return report(st.error());
         return kExitOk;
     }
     // Decode everything first: a damaged frame writes no outputs at all.
@@ -111,7 +112,7 @@ int run_seq_decode(const SeqDecodeArgs& args) {
     for (int i = 0; i < count; ++i) {
         auto path = frame_path(args.pattern, i);
         progress.step(*path);
-        if (Status st = write_image(*path, (*frames)[std::size_t(i)].view()); !st) {
+        if (Status st = save_image(*path, (*frames)[std::size_t(i)].view(), {}); !st) {
             return report(st.error());
         }
     }

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "apps/gamut_job.hpp"
+#include "apps/image_formats.hpp"
 #include "codec/jpeg/jpeg_decoder.hpp"
 #include "codec/jpeg/jpeg_encoder.hpp"
 #include "color/delta_e.hpp"
@@ -73,7 +74,7 @@ Result<nlohmann::json> run_demo_extras(const std::vector<std::string>& images,
                   << std::setw(10) << "PSNR dB" << " ΔE00 mean" << std::setw(9)
                   << "ms" << "\n";
     for (const std::string& file : images) {
-        auto img = read_image(file);
+        auto img = load_image(file);
         if (!img) return img.error();
         auto rgb = convert(img->view(), SampleType::uint8, 3);  // both steps work on 8-bit RGB
         if (!rgb) return rgb.error();
@@ -153,7 +154,7 @@ Result<nlohmann::json> run_demo_extras(const std::vector<std::string>& images,
         auto rgb = render::to_srgb8(*r);
         if (!rgb) return rgb.error();
         const std::string png = (out / "whitted.png").string();
-        if (Status s = write_image(png, rgb->view()); !s) return s.error();
+        if (Status s = save_image(png, rgb->view(), {}); !s) return s.error();
         const double ms = ms_since(t0);
         result["render"] = {{"scene", scene.string()}, {"output", png}, {"width", 320},
                             {"height", 240}, {"milliseconds", ms}};

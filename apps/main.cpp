@@ -1,13 +1,41 @@
 // imgtool: entry point. Builds the CLI from the subcommand table and maps outcomes to exit codes
 // (0 ok, 1 bad input or failed operation, 2 usage error).
+#include <cstring>
 #include <iostream>
 #include <string_view>
 
 #include "apps/cli.hpp"
+#include "color/core/module_loader.hpp"
 
 #ifndef IMGTOOL_VERSION
 #define IMGTOOL_VERSION "unknown"
 #endif
+
+namespace {
+
+// `imgtool bench` lives in the module imgtool_bench.so with the reference libraries it links
+// (apps/CMakeLists.txt). It is loaded only when the command line asks for the benchmarks or for
+// every subcommand's help; otherwise a stand-in with the same name and summary is listed.
+imgtool::cli::Subcommand bench_entry(int argc, char** argv) {
+    using namespace imgtool::cli;
+    bool wanted = argc > 1 && std::string_view(argv[1]) == "bench";
+    for (int i = 1; i < argc; ++i) wanted = wanted || std::strcmp(argv[i], "--help-all") == 0;
+    if (wanted) {
+        auto symbol = imgtool::load_module_symbol("imgtool_bench.so", kBenchModuleSymbol);
+        if (symbol) return reinterpret_cast<BenchModuleEntry>(*symbol)()();
+        imgtool::Error error = symbol.error();
+        return {"bench", kBenchSummary, [error](CLI::App& sub) -> std::function<int()> {
+                    sub.allow_extras();
+                    return [error] { return report(error); };
+                }};
+    }
+    return {"bench", kBenchSummary, [](CLI::App& sub) -> std::function<int()> {
+                sub.allow_extras();
+                return [] { return kExitUsage; };
+            }};
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
     using namespace imgtool::cli;
@@ -34,7 +62,7 @@ int main(int argc, char** argv) {
         seq_command(),
         quantize_command(),
         render_command(),
-        bench_command(),
+        bench_entry(argc, argv),
         demo_command(),
     };
     std::vector<std::pair<CLI::App*, std::function<int()>>> runners;

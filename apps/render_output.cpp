@@ -1,11 +1,9 @@
 // Render statistics JSON and the multi-channel EXR writer (see render_output.hpp).
 #include "apps/render_output.hpp"
 
-#include <OpenImageIO/imageio.h>
-
 #include <cmath>
 
-#include "color/core/file_io.hpp"
+#include "color/core/image_io.hpp"
 
 namespace imgtool::cli {
 
@@ -64,27 +62,16 @@ Status write_exr_with_aovs(const std::string& path, const render::RenderResult& 
         if (aovs.albedo)
             for (int k = 0; k < 3; ++k) o[c++] = r.albedo[3 * i + k];
     }
-    OIIO::ImageSpec spec(r.width, r.height, nc, OIIO::TypeDesc::FLOAT);
-    spec.channelnames = names;
-    spec.channelformats.assign(nc, OIIO::TypeDesc::FLOAT);
-    for (int c = 0; c < 3; ++c) spec.channelformats[c] = OIIO::TypeDesc::HALF;
-    spec.alpha_channel = -1;
-    spec.z_channel = aovs.depth ? 3 : -1;
-    spec.attribute("compression", "zip");
-    spec.attribute("oiio:ColorSpace", "Linear");
-    spec.attribute("Software", "imgtool render");
-    auto temp = TempFile::create_beside(path, ".exr");
-    if (!temp) return temp.error();
-    auto out = OIIO::ImageOutput::create("x.exr");
-    if (!out) return make_error(ErrorKind::unsupported_format, "no OpenEXR writer", path);
-    bool ok = out->open(temp->path(), spec) &&
-              out->write_image(OIIO::TypeDesc::FLOAT, px.data()) && out->close();
-    if (!ok) {
-        return make_error(ErrorKind::write_failed,
-                          "cannot write EXR: " + out->geterror() + " (the existing file, if any, is unchanged)",
-                          path);
-    }
-    return temp->commit(path, AtomicWriteOptions{});
+    LayeredImage layered;
+    layered.width = r.width;
+    layered.height = r.height;
+    layered.channel_names = names;
+    layered.half.assign(nc, false);
+    for (int c = 0; c < 3; ++c) layered.half[c] = true;
+    layered.samples = std::move(px);
+    layered.color_space = ColorSpace::linear_srgb;
+    layered.software = "imgtool render";
+    return write_layered_exr(path, layered);
 }
 
 }  // namespace imgtool::cli

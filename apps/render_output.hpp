@@ -1,7 +1,6 @@
 // Output of `imgtool render`: the statistics as JSON, and an OpenEXR writer for the colour plus
-// the AOV channels (depth Z, normal N.x/N.y/N.z, albedo albedo.R/G/B). color/image_io stores at
-// most 4 channels per image, so the multi-channel EXR is written here with OpenImageIO
-// directly, into a temporary file that is renamed over the target (color/core/file_io.hpp).
+// the AOV channels (depth Z, normal N.x/N.y/N.z, albedo albedo.R/G/B) as a LayeredImage
+// (color/core/image_io.hpp: any number of named channels, written atomically and verified).
 #pragma once
 
 #include <nlohmann/json.hpp>

@@ -7,7 +7,10 @@ add_library(imgtool_color STATIC
   core/image_convert.cpp
   core/file_io.cpp
   core/image_io.cpp
-  core/exr_header_guard.cpp
+  core/pnm_io.cpp
+  core/png_io.cpp
+  core/module_loader.cpp
+  core/oiio_loader.cpp
   core/metrics.cpp
   core/ssim.cpp
   transfer.cpp
@@ -20,12 +23,24 @@ add_library(imgtool_color STATIC
   model_registry.cpp
   gamut.cpp
   image_color.cpp
+  image_difference.cpp
   ocio.cpp
 )
 target_include_directories(imgtool_color PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(imgtool_color
-  PUBLIC imgtool_options
-  PRIVATE PkgConfig::OIIO PkgConfig::OCIO Threads::Threads)
+  PUBLIC imgtool_options ${CMAKE_DL_LIBS}
+  PRIVATE PNG::PNG PkgConfig::OCIO Threads::Threads)
+
+# OpenImageIO lives in a module that image_io.cpp dlopen()s on first use (see
+# core/detail/oiio_backend.hpp): linking it into the programs would load its whole dependency
+# stack at every start. The module sits beside the imgtool executable in the build tree, and in
+# lib/imgtool/ of an install; module_loader.cpp also knows this folder for the test programs.
+set(IMGTOOL_MODULE_DIR ${CMAKE_BINARY_DIR}/apps CACHE INTERNAL "where imgtool's modules are built")
+add_library(imgtool_oiio MODULE core/oiio_backend.cpp core/exr_header_guard.cpp)
+target_link_libraries(imgtool_oiio PRIVATE imgtool_color PkgConfig::OIIO)
+set_target_properties(imgtool_oiio PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${IMGTOOL_MODULE_DIR})
+set_source_files_properties(core/module_loader.cpp PROPERTIES
+  COMPILE_DEFINITIONS "IMGTOOL_MODULE_BUILD_DIR=\"${IMGTOOL_MODULE_DIR}\"")
 # The whole-image colour loops select between both sides of piecewise formulas; GCC if-converts
 # and vectorises them only when it may assume that FP operations do not trap (no change to any
 # computed value).

@@ -12,6 +12,7 @@ function(imgtool_add_test name)
   target_compile_definitions(${name} PRIVATE
     IMGTOOL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     IMGTOOL_TEST_TMP="${CMAKE_BINARY_DIR}/test-tmp")
+  add_dependencies(${name} imgtool_oiio)  # image files beyond PNG/PNM are read through it
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
     PROPERTIES TIMEOUT 300 ENVIRONMENT "${IMGTOOL_TEST_ENVIRONMENT}")
 endfunction()

@@ -1,12 +1,19 @@
-// Reading and writing image files through OpenImageIO: PNG, JPEG, TIFF, OpenEXR, PNM, BMP, HDR,
-// Targa, WebP, GIF, ... chosen by the file's extension. "-" reads stdin / writes stdout as PNM
-// (binary P5/P6, 8-bit: see format_capabilities), unless the options name another format.
+// Reading and writing image files: PNG (libpng, detail/png_io.hpp) and PNM (imgtool's own,
+// detail/pnm_io.hpp) directly; every other format OpenImageIO has here (JPEG, TIFF, OpenEXR,
+// BMP, HDR, Targa, WebP, GIF, ...) through the OpenImageIO module, loaded on first use
+// (detail/oiio_backend.hpp), so a process that only touches PNG and PNM never loads OIIO's
+// dependency stack. The format is chosen by the options, else the file's extension, else (for
+// reading, and for "-" = stdin) by the content's signature. "-" writes PNM to stdout unless the
+// options name another format.
 //
-// Every write is atomic (color/core/file_io.hpp): the image is encoded in memory, written to a
-// temporary file in the destination folder and renamed over the destination.
+// Every write is atomic and verified (color/core/file_io.hpp): the image is encoded, written to
+// a temporary file in the destination folder whose every write(2), flush and close is checked —
+// files written by OIIO are decoded again before they count — and only then renamed over the
+// destination. A failed write leaves the old file intact and no temporary file behind.
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -65,6 +72,26 @@ Result<Image> decode_image(std::span<const std::uint8_t> bytes, const std::strin
 
 Status write_image(const std::string& path, ConstImageView image,
                    const WriteOptions& options = {});
+
+// An image of any number of named float channels (a render with AOVs: R, G, B, Z, N.x, ...),
+// interleaved, for OpenEXR, which stores them all; `half` marks channels stored as half floats.
+struct LayeredImage {
+    int width = 0, height = 0;
+    std::vector<std::string> channel_names;
+    std::vector<bool> half;
+    std::vector<float> samples;  // width · height · channel_names.size(), pixel-interleaved
+    ColorSpace color_space = ColorSpace::linear_srgb;
+    std::string compression = "zip";
+    std::string software = "imgtool";
+};
+// Writes an OpenEXR file (the path's extension must be .exr) atomically, verified like
+// write_image.
+Status write_layered_exr(const std::string& path, const LayeredImage& image);
+
+// True when the format is coded without OpenImageIO (png, pnm); for tests and diagnostics.
+bool is_native_format(const std::string& format_name);
+// True once the OpenImageIO module has been loaded in this process.
+bool oiio_module_loaded();
 // Encode into memory; `name` gives the format as for write_image.
 Result<std::vector<std::uint8_t>> encode_image(ConstImageView image, const std::string& name,
                                                const WriteOptions& options = {});

@@ -303,11 +303,20 @@ TEST_F(CodecDamaged, TruncatedOnStdinNamesStdin) {
     EXPECT_FALSE(exists("back.png")) << r;
 }
 
-TEST_F(CodecDecode, PngIsNotAContainer) {
-    auto r = imgtool({"decode", kodim03(), "back.png"});
+// decode reads through the format registry like every subcommand: a PNG is decoded as it is.
+TEST_F(CodecDecode, PngIsReadThroughTheRegistry) {
+    auto r = imgtool({"decode", kodim03(), "back.ppm"});
+    EXPECT_EQ(r.exit_code, 0) << r;
+    auto c = imgtool({"compare", kodim03(), "back.ppm", "--json"});
+    ASSERT_EQ(c.exit_code, 0) << c;
+    EXPECT_EQ(parse_json(c).value("mse", -1.0), 0.0) << c;
+}
+
+TEST_F(CodecDecode, GarbageIsNoImage) {
+    write_bytes(path("junk.itc"), "this is not an image file at all");
+    auto r = imgtool({"decode", path("junk.itc"), "back.png"});
     EXPECT_EQ(r.exit_code, 1) << r;
-    EXPECT_THAT(r.err, HasSubstr(kodim03())) << r;
-    EXPECT_THAT(r.err, HasSubstr("not an imgtool container")) << r;
+    EXPECT_THAT(r.err, HasSubstr("junk.itc")) << r;
     EXPECT_FALSE(exists("back.png")) << r;
 }
 

@@ -30,8 +30,8 @@ const Lossless kLossless[] = {
     {"png", {SampleType::uint8, SampleType::uint16}, {1, 2, 3, 4}},
     {"tif", {SampleType::uint8, SampleType::uint16, SampleType::float32}, {1, 2, 3, 4}},
     {"exr", {SampleType::float32}, {1, 2, 3, 4}},
-    {"ppm", {SampleType::uint8}, {3}},  // 16-bit PNM: see format_capabilities
-    {"pgm", {SampleType::uint8}, {1}},
+    {"ppm", {SampleType::uint8, SampleType::uint16}, {3}},  // imgtool's own PNM codec
+    {"pgm", {SampleType::uint8, SampleType::uint16}, {1}},
     {"bmp", {SampleType::uint8}, {3, 4}},
     {"tga", {SampleType::uint8}, {3, 4}},
 };

@@ -36,6 +36,7 @@ foreach(target IN LISTS IMGTOOL_FUZZ_TARGETS)
   add_executable(fuzz_${target}_replay fuzz_${target}.cpp replay_main.cpp)
   target_link_libraries(fuzz_${target}_replay PRIVATE imgtool_options imgtool_codec imgtool_render imgtool_color)
   target_include_directories(fuzz_${target}_replay PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  add_dependencies(fuzz_${target}_replay imgtool_oiio)
   add_test(NAME fuzz.${target}.replay
     COMMAND fuzz_${target}_replay corpus/${target} regressions/${target}
     WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
@@ -47,6 +48,7 @@ foreach(target IN LISTS IMGTOOL_FUZZ_TARGETS)
     target_link_libraries(fuzz_${target} PRIVATE imgtool_options imgtool_codec imgtool_render imgtool_color)
     target_include_directories(fuzz_${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
     target_link_options(fuzz_${target} PRIVATE -fsanitize=fuzzer)
+    add_dependencies(fuzz_${target} imgtool_oiio)
   endif()
 endforeach()
 
