@@ -367,6 +367,9 @@ TEST_F(CompareSpaces, UntaggedImagesKeepTheOldAssumption) {
 
 // Sharma, Wu & Dalal (2005), Table 1: each L*a*b* pair as one pixel of two linear-srgb float
 // EXR images (out-of-gamut values stay in float); ΔE00 per pixel through --delta-e-map.
+// Pairs 10 and 14 lie exactly on CIEDE2000's discontinuity (Δh = 180°, where the next pair is
+// 0.04 / 0.06 away): the float samples could put them on either side; they land on the published
+// one (deviation 2.8e-5 and 2.7e-5; 4.6e-5 is the largest of all 34).
 TEST_F(CompareSpaces, SharmaPairsThroughTheCli) {
     std::ifstream in(repo_path("tests/color/data/ciede2000_sharma2005.csv"));
     ASSERT_TRUE(in) << "missing Sharma data";
