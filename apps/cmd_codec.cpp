@@ -18,7 +18,8 @@ namespace imgtool::cli {
 namespace {
 
 struct EncodeArgs {
-    std::string input, output, codec;  // codec "" = by the output's extension
+    std::string input, output, codec;  // not given: by the output's extension
+    bool codec_given = false;
     std::string format;
     bool json = false;
     JpegCliOptions jpeg;
@@ -87,7 +88,11 @@ Result<std::string> encode_codec(const EncodeArgs& args) {
     WriteRequest w;
     w.format = args.format;
     w.codec = args.codec;
-    if (!args.codec.empty()) {
+    if (args.codec_given) {
+        if (args.codec.empty()) {
+            return make_error(ErrorKind::invalid_argument,
+                              "--codec is empty: name a chain (e.g. diff+huffman), lossless or jpeg");
+        }
         if (auto st = check_codec_matches(args.output, w); !st) return st.error();
         return args.codec;
     }
@@ -155,7 +160,7 @@ Subcommand encode_command() {
                                "Output: .itc container or .jpg ('-' for stdout: the container "
                                "unless --codec jpeg or --format jpeg)")
                     ->required();
-                sub.add_option("--codec", args->codec,
+                CLI::Option* codec_opt = sub.add_option("--codec", args->codec,
                                "Chain of stages joined with '+' (rle, rle-packbits, diff, "
                                "huffman, deflate) or 'lossless' for the best chain (an .itc "
                                "output), or 'jpeg' (the project's own baseline JPEG encoder, a "
@@ -173,7 +178,10 @@ Subcommand encode_command() {
                                    "imgtool encode kodim01.png k1.jpg --codec jpeg --rdo",
                                    "imgtool encode kodim01.png k1.jpg --codec jpeg --progressive"});
                 CLI::App* app = &sub;
-                return [args, app] { return run_encode(*args, jpeg_encode_options_given(*app)); };
+                return [args, app, codec_opt] {
+                    args->codec_given = codec_opt->count() > 0;
+                    return run_encode(*args, jpeg_encode_options_given(*app));
+                };
             }};
 }
 

@@ -21,6 +21,7 @@
 #include <sstream>
 
 #include "apps/cli.hpp"
+#include "apps/image_formats.hpp"
 #include "color/core/image_convert.hpp"
 #include "color/core/image_io.hpp"
 #include "color/core/metrics.hpp"
@@ -57,7 +58,7 @@ std::string db(double v) {
 std::string tag_name(ColorSpace cs) { return std::string(to_string(cs)); }
 
 // The one place compare reads its inputs.
-Result<Image> read_input(const std::string& path) { return read_image(path); }
+Result<Image> read_input(const std::string& path) { return load_image(path); }
 
 // Where PSNR, MSE, max error and SSIM are computed, and the images brought there.
 struct ComparisonSpace {
@@ -273,7 +274,7 @@ Subcommand compare_command() {
     return {"compare", "Compare two images: MSE, PSNR, maximum error, SSIM, CIEDE2000",
             [](CLI::App& sub) -> std::function<int()> {
                 auto args = std::make_shared<CompareArgs>();
-                sub.add_option("A", args->a, "Reference image")->required();
+                sub.add_option("A", args->a, "Reference image: " + read_formats_help())->required();
                 sub.add_option("B", args->b, "Test image")->required();
                 sub.add_option("--metric", args->metric, "Which metric to report")
                     ->check(CLI::IsMember({"psnr", "ssim", "mse", "maxerr", "de2000", "all"}))

@@ -176,7 +176,8 @@ Subcommand gamut_command() {
                                "decides which scatter points count as outside")
                     ->delimiter(',')
                     ->capture_default_str();
-                sub.add_option("--image", args->image, "Plot this image's pixel chromaticities");
+                sub.add_option("--image", args->image,
+                               "Plot this image's pixel chromaticities; reads " + read_formats_help());
                 sub.add_option("--image-space", args->image_space,
                                "RGB space of the image's samples (default: from its tag, sRGB)");
                 sub.add_option("-o,--output", args->output, "Diagram image to write (PNG, ...)");

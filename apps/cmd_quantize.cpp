@@ -91,7 +91,7 @@ int run_quantize(const QuantizeArgs& args, bool depth_mode) {
     }
     const bool paletted = indexed && is_png(args.output) && !args.truecolor;
     if (paletted) {
-        if (Status st = q::write_paletted_png(args.output, *indexed); !st)
+        if (Status st = save_indexed_image(args.output, *indexed, {}); !st)
             return report(st.error());
     } else if (Status st = save_image(args.output, out.view(), {}); !st) {
         return report(st.error());
@@ -160,7 +160,7 @@ Subcommand quantize_command() {
     return {"quantize", "Reduce colours to a palette (paletted PNG) or reduce the bit depth",
             [](CLI::App& sub) -> std::function<int()> {
                 auto args = std::make_shared<QuantizeArgs>();
-                sub.add_option("IN", args->input, "Input image (any format imgtool reads)")
+                sub.add_option("IN", args->input, "Input image: " + read_formats_help())
                     ->required();
                 sub.add_option("OUT", args->output,
                                "Output: .png gives a paletted PNG, other formats the quantized "

@@ -127,7 +127,7 @@ Subcommand seq_command() {
                 sub.require_subcommand(1);
                 CLI::App* enc = sub.add_subcommand("encode", "Code frames into one .itc sequence");
                 auto ea = std::make_shared<SeqEncodeArgs>();
-                enc->add_option("FRAME", ea->frames, "Frames in order (uint8, equal size)")
+                enc->add_option("FRAME", ea->frames, "Frames in order (uint8, equal size): " + read_formats_help())
                     ->required();
                 enc->add_option("-o,--output", ea->output, "Output container")->required();
                 enc->add_option("--keyframe-interval", ea->keyframe_interval,

@@ -9,6 +9,7 @@
 #include "codec/lossless/container.hpp"
 #include "codec/lossless/sequence.hpp"
 #include "color/core/file_io.hpp"
+#include "quantize/paletted_png.hpp"
 
 namespace imgtool::cli {
 
@@ -136,16 +137,8 @@ Result<ProbedFile> probe_file(const std::string& path, const ReadRequest& reques
     ReadOptions ro;
     ro.limits = request.limits;
     ro.format = format;
-    if (path == "-") {
-        // stdin is read once, above: decode the bytes held.
-        auto img = decode_image(*bytes, path, ro);
-        if (!img) return img.error();
-        fill(img->width(), img->height(), img->channels(), img->type(), img->color_space(),
-             int(8 * sample_bytes(img->type())));
-        p.format = p.info.format = "image";
-        return p;
-    }
-    auto info = probe_image(path, ro);
+    // stdin is read once, above: probe the bytes held.
+    auto info = probe_image_data(*bytes, path, ro);
     if (!info) return info.error();
     p.info = *info;
     p.format = info->format;
@@ -212,6 +205,20 @@ Status save_image(const std::string& path, ConstImageView image, const WriteRequ
     WriteOptions wo = request.image;
     if (!request.format.empty() || path == "-") wo.format = *format;
     return write_image(path, image, wo);
+}
+
+Status save_indexed_image(const std::string& path, const quantize::IndexedImage& image,
+                          const WriteRequest& request) {
+    auto format = output_format(path, request);
+    if (!format) return format.error();
+    if (*format == "png") {
+        auto bytes = quantize::encode_paletted_png(image);
+        if (!bytes) return with_path(bytes.error(), path);
+        return write_file_atomic(path, *bytes);
+    }
+    auto expanded = quantize::expand(image);
+    if (!expanded) return with_path(expanded.error(), path);
+    return save_image(path, expanded->view(), request);
 }
 
 std::string read_formats_help() {

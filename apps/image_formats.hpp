@@ -24,6 +24,7 @@
 #include "codec/jpeg/jpeg_encoder.hpp"
 #include "color/core/image.hpp"
 #include "color/core/image_io.hpp"
+#include "quantize/palette.hpp"
 
 namespace imgtool::cli {
 
@@ -66,6 +67,11 @@ Result<std::string> output_format(const std::string& path, const WriteRequest& r
 Status check_codec_matches(const std::string& path, const WriteRequest& request);
 
 Status save_image(const std::string& path, ConstImageView image, const WriteRequest& request);
+
+// A palette image: a paletted PNG (colour type 3, written by quantize/paletted_png with libpng)
+// when the output is PNG, else the expanded true-colour image in the output's format.
+Status save_indexed_image(const std::string& path, const quantize::IndexedImage& image,
+                          const WriteRequest& request);
 
 // For --help texts.
 std::string read_formats_help();

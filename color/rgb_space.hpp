@@ -133,8 +133,6 @@ constexpr std::size_t rgb_space_index(ColorSpace cs) {
     return n;
 }
 
-// The former name of the RGB-space key: the RGB spaces are keyed by their tag.
-using RgbSpaceId = ColorSpace;
 
 // An RGB space of the registry with its derived matrices.
 struct RgbSpace {

@@ -45,20 +45,28 @@ Vec3 sample_image(const Texture& t, double u, double v) {
     return lerp(top, bot, ay);
 }
 
+// Parity of the cell index ⌊c⌋, without converting to an integer (far hits at grazing angles
+// give cell indices beyond any integer type): fmod of the floored value by 2 is exact.
+// NaN counts as even.
+static bool odd_cell(double c) {
+    const double f = std::floor(c);
+    return std::isfinite(f) && std::fmod(f, 2.0) != 0.0;
+}
+
 Vec3 sample_texture(const Texture& t, const Vec3& p, double u, double v) {
     if (t.kind == TextureKind::image) return sample_image(t, u * t.uv_scale, v * t.uv_scale);
     // Checkerboard: parity of the cell indices ⌊x/s⌋ + ⌊y/s⌋ + ⌊z/s⌋. The tiny bias keeps
     // points exactly on a cell face (a plane through y = 0) from flickering between cells.
     const double s = t.scale;
-    long long k;
+    bool odd;
     if (t.use_uv) {
-        k = (long long)std::floor(u / s) + (long long)std::floor(v / s);
+        odd = odd_cell(u / s) != odd_cell(v / s);
     } else {
         const double eps = 1e-9 * s;
-        k = (long long)std::floor((p.x + eps) / s) + (long long)std::floor((p.y + eps) / s) +
-            (long long)std::floor((p.z + eps) / s);
+        odd = (odd_cell((p.x + eps) / s) != odd_cell((p.y + eps) / s)) !=
+              odd_cell((p.z + eps) / s);
     }
-    return (k & 1) ? t.color_b : t.color_a;
+    return odd ? t.color_b : t.color_a;
 }
 
 Status load_image_texture(const std::string& path, Texture& t) {

@@ -170,17 +170,22 @@ SampleType storable_type(const FormatCapabilities& caps, SampleType type) {
     return type;
 }
 
+Result<ImageInfo> probe_image_data(std::span<const std::uint8_t> bytes, const std::string& path,
+                                   const ReadOptions& options) {
+    const std::string shown = display_name(path);
+    if (bytes.empty()) return make_error(ErrorKind::corrupt_data, "file is empty", shown);
+    const std::string native = sniff(bytes);
+    if (native == "png") return detail::png_probe(bytes, shown, options.limits);
+    if (native == "pnm") return detail::pnm_probe(bytes, shown, options.limits);
+    auto backend = backend_for(shown);
+    if (!backend) return backend.error();
+    return (*backend)->probe(bytes, path, options);
+}
+
 Result<ImageInfo> probe_image(const std::string& path, const ReadOptions& options) {
     auto bytes = read_file_bytes(path);
     if (!bytes) return bytes.error();
-    const std::string shown = display_name(path);
-    if (bytes->empty()) return make_error(ErrorKind::corrupt_data, "file is empty", shown);
-    const std::string native = sniff(*bytes);
-    if (native == "png") return detail::png_probe(*bytes, shown, options.limits);
-    if (native == "pnm") return detail::pnm_probe(*bytes, shown, options.limits);
-    auto backend = backend_for(shown);
-    if (!backend) return backend.error();
-    return (*backend)->probe(*bytes, path, options);
+    return probe_image_data(*bytes, path, options);
 }
 
 Result<Image> decode_image(std::span<const std::uint8_t> bytes, const std::string& path,

@@ -64,6 +64,9 @@ Result<FormatCapabilities> format_capabilities(const std::string& path_or_format
 SampleType storable_type(const FormatCapabilities& caps, SampleType type);
 
 Result<ImageInfo> probe_image(const std::string& path, const ReadOptions& options = {});
+// The same for a file already in memory (stdin); `name` appears in errors.
+Result<ImageInfo> probe_image_data(std::span<const std::uint8_t> bytes, const std::string& name,
+                                   const ReadOptions& options = {});
 Result<Image> read_image(const std::string& path, const ReadOptions& options = {});
 // Decode an in-memory file; `name` gives the format by its extension or OIIO format name and
 // appears in error messages.

@@ -46,8 +46,8 @@ TEST_F(ColorConvert, SrgbPngToAcescgExrMatchesTheLibrary) {
     EXPECT_EQ(out->color_space(), ColorSpace::acescg);
     EXPECT_EQ(probe(path("k.exr")).color_space, ColorSpace::acescg);
     ASSERT_EQ(out->type(), SampleType::float32);
-    const color::Mat3 m = color::rgb_to_rgb_matrix(color::rgb_space(color::RgbSpaceId::srgb),
-                                                   color::rgb_space(color::RgbSpaceId::acescg));
+    const color::Mat3 m = color::rgb_to_rgb_matrix(color::rgb_space(ColorSpace::srgb),
+                                                   color::rgb_space(ColorSpace::acescg));
     const double* lin = color::srgb8_to_linear_table_f64();
     double worst = 0;
     for (int y = 0; y < src->height(); y += 7)

@@ -53,8 +53,13 @@ TEST_F(JpegCli, DecodeJpegWithBothUpsamplings) {
 TEST_F(JpegCli, ConvertWithOwnCodecBothWays) {
     auto w = imgtool({"convert", kodim03(), "c.jpg", "--codec", "jpeg", "--quality", "60"});
     ASSERT_EQ(w.exit_code, 0) << w;
-    auto r = imgtool({"convert", "c.jpg", "c.png", "--codec", "jpeg"});
+    // Reading: .jpg files are decoded by the project's own decoder by default.
+    auto r = imgtool({"convert", "c.jpg", "c.png"});
     ASSERT_EQ(r.exit_code, 0) << r;
+    // --codec names the output's codec: jpeg into a .png is a contradiction, not a silent mix.
+    auto bad = imgtool({"convert", "c.jpg", "d.png", "--codec", "jpeg"});
+    EXPECT_EQ(bad.exit_code, 1) << bad;
+    EXPECT_FALSE(fs::exists(path("d.png")));
     auto img = read_image(path("c.png"));
     ASSERT_TRUE(img.ok());
     EXPECT_EQ(img->height(), 512);

@@ -69,8 +69,11 @@ TEST_F(Render, UsageErrors) {
     auto raster = imgtool({"render", scene("whitted"), "-o", path("o.png"), "--renderer", "raster"});
     EXPECT_EQ(raster.exit_code, 2) << raster;
     EXPECT_THAT(raster.err, HasSubstr("not implemented yet"));
-    auto ext = imgtool({"render", scene("whitted"), "-o", path("o.jpg")});
-    EXPECT_EQ(ext.exit_code, 2) << ext;
+    // The output goes through the format registry: an unknown extension is an error naming it.
+    auto ext = imgtool({"render", scene("whitted"), "-o", path("o.xyz123")});
+    EXPECT_EQ(ext.exit_code, 1) << ext;
+    EXPECT_THAT(ext.err, HasSubstr("o.xyz123")) << ext;
+    EXPECT_FALSE(fs::exists(path("o.xyz123")));
     auto aov = imgtool({"render", scene("whitted"), "-o", path("o.png"), "--aov", "depth"});
     EXPECT_EQ(aov.exit_code, 2) << aov;
     auto aa = imgtool({"render", scene("whitted"), "-o", path("o.png"), "--aa", "fxaa"});

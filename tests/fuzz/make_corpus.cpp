@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "codec/lossless/chain.hpp"
@@ -283,6 +284,34 @@ void image_io_seeds() {
     }
 }
 
+// PNM (P1..P6, odd maxvals, comments) and PNG seeds of fuzz_pnm_png (byte 0: 0 = PNM, 1 = PNG).
+void pnm_png_seeds() {
+    auto text = [](const std::string& s) { return Bytes(s.begin(), s.end()); };
+    put("pnm_png", "p1-ascii-bitmap", prefixed({0}, text("P1\n# a comment\n3 2\n0 1 0\n101\n")));
+    put("pnm_png", "p2-maxval-1000", prefixed({0}, text("P2\n2 2\n1000\n0 1000\n500 999\n")));
+    put("pnm_png", "p3-maxval-15", prefixed({0}, text("P3 1 2 15 15 0 7 0 15 3\n")));
+    put("pnm_png", "p4-bitmap", prefixed({0}, Bytes{'P', '4', '\n', '9', ' ', '2', '\n', 0xA5, 0x80, 0x0F, 0x00}));
+    Bytes p6 = text("P6\n2 1\n65535\n");
+    for (std::uint8_t b : {0x12, 0x34, 0xFF, 0xFF, 0x00, 0x01, 0x80, 0x00, 0x00, 0x00, 0x7F, 0xFE}) p6.push_back(b);
+    put("pnm_png", "p6-16bit", prefixed({0}, p6));
+    std::uint32_t seed = 400;
+    for (auto [name, c, type] : {std::tuple{"pnm-pgm8", 1, SampleType::uint8},
+                                 std::tuple{"pnm-ppm16", 3, SampleType::uint16}}) {
+        const Image img = picture(5, 4, c, type, ColorSpace::unknown, seed++);
+        auto bytes = encode_image(img.view(), "ppm");
+        if (!bytes) die(std::string(name) + ": " + bytes.error().describe());
+        put("pnm_png", name, prefixed({0}, *bytes));
+    }
+    for (auto [name, c, type] : {std::tuple{"png-gray8", 1, SampleType::uint8},
+                                 std::tuple{"png-ya16", 2, SampleType::uint16},
+                                 std::tuple{"png-rgba8", 4, SampleType::uint8}}) {
+        const Image img = picture(6, 5, c, type, ColorSpace::srgb, seed++);
+        auto bytes = encode_image(img.view(), "png");
+        if (!bytes) die(std::string(name) + ": " + bytes.error().describe());
+        put("pnm_png", name, prefixed({1}, *bytes));
+    }
+}
+
 // JPEGs from the project's encoder. The committed cjpeg-*.jpg seeds beside them come from
 // libjpeg-turbo's cjpeg on a 16×12 RGB gradient (progressive 4:2:0 q80, progressive 4:4:4 q95,
 // progressive grey, progressive 4:2:2 -restart 1, -optimize -restart 2, -sample 1x2 q20), so
@@ -339,6 +368,7 @@ int main(int argc, char** argv) {
     deflate_seeds();
     jpeg_seeds();
     image_io_seeds();
+    pnm_png_seeds();
     std::printf("make_corpus: %d files, %ju bytes in %s\n", g_files, g_bytes, g_out.string().c_str());
     return 0;
 }
