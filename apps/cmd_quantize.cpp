@@ -32,12 +32,6 @@ struct QuantizeArgs {
     bool truecolor = false, json = false;
 };
 
-bool is_png(const std::string& path) {
-    std::string ext = std::filesystem::path(path).extension().string();
-    for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
-    return ext == ".png";
-}
-
 nlohmann::json number(double v) {
     if (std::isfinite(v)) return v;
     if (std::isnan(v)) return nullptr;
@@ -89,8 +83,10 @@ int run_quantize(const QuantizeArgs& args, bool depth_mode) {
         if (Status st = save_image(args.palette_out, swatch->view(), {}); !st)
             return report(st.error());
     }
-    const bool paletted = indexed && is_png(args.output) && !args.truecolor;
-    if (paletted) {
+    // A palette image is written as a paletted PNG when the output is PNG (the registry decides).
+    auto out_format = output_format(args.output, {});
+    const bool paletted = indexed && !args.truecolor && out_format && *out_format == "png";
+    if (indexed && !args.truecolor) {
         if (Status st = save_indexed_image(args.output, *indexed, {}); !st)
             return report(st.error());
     } else if (Status st = save_image(args.output, out.view(), {}); !st) {

@@ -1,10 +1,6 @@
 // The CLI's format registry (see image_formats.hpp).
 #include "apps/image_formats.hpp"
 
-#include <algorithm>
-#include <cctype>
-#include <filesystem>
-
 #include "apps/jpeg_options.hpp"
 #include "codec/lossless/container.hpp"
 #include "codec/lossless/sequence.hpp"
@@ -15,22 +11,12 @@ namespace imgtool::cli {
 
 namespace {
 
-std::string lower(std::string s) {
-    std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
-    return s;
-}
-
 std::string shown(const std::string& path) { return path == "-" ? "<stdin>" : path; }
-
-std::string extension_of(const std::string& path) {
-    const std::string ext = std::filesystem::path(path).extension().string();
-    return ext.empty() ? std::string() : lower(ext.substr(1));
-}
 
 // A format word (--format, or an extension) in the registry's own names: "jpeg" and "itc",
 // else the word as given (image_io maps png, ppm, exr, tif, ...).
 std::string canonical(const std::string& word) {
-    const std::string w = lower(word);
+    const std::string w = ascii_lower(word);
     if (w == "jpg" || w == "jpeg" || w == "jpe" || w == "jfif") return kJpeg;
     if (w == "itc") return kItc;
     return w;
@@ -53,14 +39,27 @@ Error with_path(Error e, const std::string& path) {
     return e;
 }
 
-}  // namespace
-
-Result<Image> load_image(const std::string& path, const ReadRequest& request) {
+// The whole input and the format it is read as: --format, else the registry's own formats by
+// content, else "" (image_io decides by content and extension).
+struct Input {
+    std::vector<std::uint8_t> bytes;
+    std::string format;
+};
+Result<Input> open_input(const std::string& path, const ReadRequest& request) {
     auto bytes = read_file_bytes(path);
     if (!bytes) return bytes.error();
     const std::string forced = canonical(request.format);
-    const std::string found = sniff(*bytes);
-    const std::string format = forced.empty() ? found : forced;
+    std::string format = forced.empty() ? sniff(*bytes) : forced;
+    return Input{std::move(*bytes), std::move(format)};
+}
+
+}  // namespace
+
+Result<Image> load_image(const std::string& path, const ReadRequest& request) {
+    auto in = open_input(path, request);
+    if (!in) return in.error();
+    const std::vector<std::uint8_t>* bytes = &in->bytes;
+    const std::string& format = in->format;
     if (format == kJpeg && request.decoder == "own") {
         auto img = codec::decode_jpeg(*bytes, request.jpeg);
         if (!img) return with_path(img.error(), path);
@@ -91,11 +90,10 @@ Result<Image> load_image(const std::string& path, const ReadRequest& request) {
 }
 
 Result<ProbedFile> probe_file(const std::string& path, const ReadRequest& request) {
-    auto bytes = read_file_bytes(path);
-    if (!bytes) return bytes.error();
-    const std::string forced = canonical(request.format);
-    const std::string found = sniff(*bytes);
-    const std::string format = forced.empty() ? found : forced;
+    auto in = open_input(path, request);
+    if (!in) return in.error();
+    const std::vector<std::uint8_t>* bytes = &in->bytes;
+    const std::string& format = in->format;
     ProbedFile p;
     auto fill = [&](int w, int h, int ch, SampleType t, ColorSpace cs, int bits) {
         p.info.width = w;
@@ -150,7 +148,7 @@ Result<std::string> output_format(const std::string& path, const WriteRequest& r
     if (path == "-") {
         return std::string(request.codec.empty() ? "pnm" : request.codec == kJpeg ? kJpeg : kItc);
     }
-    const std::string ext = extension_of(path);
+    const std::string ext = file_extension(path);
     if (ext.empty()) {
         return make_error(ErrorKind::invalid_argument,
                           "has no extension to choose the output format by; add one (" +

@@ -72,14 +72,6 @@ void add_jpeg_decode_options(CLI::App& sub, JpegCliOptions& opts) {
         ->capture_default_str();
 }
 
-bool has_jpeg_extension(const std::string& path) {
-    const auto dot = path.find_last_of('.');
-    if (dot == std::string::npos) return false;
-    std::string ext = path.substr(dot + 1);
-    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
-    return ext == "jpg" || ext == "jpeg" || ext == "jpe" || ext == "jfif";
-}
-
 Result<Image> jpeg_input(ConstImageView image, const std::string& path) {
     if (has_alpha(image.channels())) {
         return Error{ErrorKind::invalid_argument,
@@ -97,16 +89,5 @@ Status write_jpeg(const std::string& path, ConstImageView image, const codec::Jp
     return write_file_atomic(path, *bytes);
 }
 
-Result<Image> read_jpeg(const std::string& path, const codec::JpegDecodeOptions& o) {
-    auto bytes = read_file_bytes(path);
-    if (!bytes) return bytes.error();
-    auto img = codec::decode_jpeg(*bytes, o);
-    if (!img) {
-        Error e = img.error();
-        e.path = path == "-" ? "<stdin>" : path;
-        return e;
-    }
-    return img;
-}
 
 }  // namespace imgtool::cli

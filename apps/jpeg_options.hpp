@@ -34,16 +34,11 @@ bool jpeg_encode_options_given(const CLI::App& sub);
 // --upsampling fancy|box.
 void add_jpeg_decode_options(CLI::App& sub, JpegCliOptions& opts);
 
-// True for a path ending in .jpg / .jpeg (any case).
-bool has_jpeg_extension(const std::string& path);
-
 // The image as the encoder takes it: 8-bit (16-bit and float are converted with the rounding of
 // color/core/sample_type.hpp) grey or RGB; images with alpha are refused (JPEG has none).
 Result<Image> jpeg_input(ConstImageView image, const std::string& path);
 
 // Encodes with the project's encoder and writes the file atomically.
 Status write_jpeg(const std::string& path, ConstImageView image, const codec::JpegEncodeOptions& o);
-// Reads and decodes a file with the project's decoder ('-' = stdin); errors carry the path.
-Result<Image> read_jpeg(const std::string& path, const codec::JpegDecodeOptions& o);
 
 }  // namespace imgtool::cli

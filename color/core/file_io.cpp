@@ -11,6 +11,18 @@
 
 namespace imgtool {
 
+std::string ascii_lower(std::string s) {
+    for (char& c : s) {
+        if (c >= 'A' && c <= 'Z') c = char(c - 'A' + 'a');
+    }
+    return s;
+}
+
+std::string file_extension(const std::string& path) {
+    const std::string ext = std::filesystem::path(path).extension().string();
+    return ext.empty() ? std::string() : ascii_lower(ext.substr(1));
+}
+
 Error open_error(const std::string& path, int err, const char* action) {
     ErrorKind kind = err == ENOENT || err == ENOTDIR ? ErrorKind::file_not_found
                                                      : ErrorKind::unreadable;

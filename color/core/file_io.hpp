@@ -52,6 +52,11 @@ private:
     bool committed_ = false;
 };
 
+// ASCII lower case (format names and extensions).
+std::string ascii_lower(std::string s);
+// The extension of a path in lower case without the dot ("x.PNG" -> "png"; "" when none).
+std::string file_extension(const std::string& path);
+
 // The error for a failed open of `path` with errno `err` (file-not-found, unreadable, ...).
 Error open_error(const std::string& path, int err, const char* action);
 

@@ -3,10 +3,6 @@
 // module (oiio_backend.cpp, loaded by oiio_loader.cpp on first use).
 #include "color/core/image_io.hpp"
 
-#include <algorithm>
-#include <cctype>
-#include <filesystem>
-
 #include "color/core/detail/oiio_backend.hpp"
 #include "color/core/detail/png_io.hpp"
 #include "color/core/detail/pnm_io.hpp"
@@ -17,16 +13,11 @@ namespace imgtool {
 
 namespace {
 
-std::string lower(std::string s) {
-    std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
-    return s;
-}
-
 std::string display_name(const std::string& path) { return path == "-" ? "<stdin>" : path; }
 
 // "png" or "pnm" when the token (an extension or format name) names a format coded here.
 std::string native_format(const std::string& token) {
-    const std::string t = lower(token);
+    const std::string t = ascii_lower(token);
     if (t == "png") return "png";
     if (t == "pnm" || t == "ppm" || t == "pgm" || t == "pbm") return "pnm";
     return {};
@@ -34,9 +25,8 @@ std::string native_format(const std::string& token) {
 
 // The extension of a path or a bare format word, lower case, without the dot.
 std::string token_of(const std::string& path_or_format) {
-    if (path_or_format.find_first_of("./") == std::string::npos) return lower(path_or_format);
-    const std::string ext = std::filesystem::path(path_or_format).extension().string();
-    return ext.empty() ? std::string() : lower(ext.substr(1));
+    if (path_or_format.find_first_of("./") == std::string::npos) return ascii_lower(path_or_format);
+    return file_extension(path_or_format);
 }
 
 // The native format the content starts with, or "".

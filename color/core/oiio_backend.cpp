@@ -12,16 +12,12 @@
 #include <filesystem>
 
 #include "color/core/detail/exr_header_guard.hpp"
+#include "color/core/file_io.hpp"
 #include "color/core/image_convert.hpp"
 
 namespace imgtool {
 
 namespace {
-
-std::string lower(std::string s) {
-    std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
-    return s;
-}
 
 std::string display_name(const std::string& path) { return path == "-" ? "<stdin>" : path; }
 
@@ -30,10 +26,9 @@ std::string display_name(const std::string& path) { return path == "-" ? "<stdin
 // signature are then tried on the content.
 // (OIIO 2.4's ImageInput::create("x.png") looks for a file of that name, so bare names are used.)
 std::string oiio_name_for(const std::string& path, const std::string& format) {
-    if (!format.empty()) return lower(format);
+    if (!format.empty()) return ascii_lower(format);
     if (path == "-") return {};
-    std::string ext = lower(std::filesystem::path(path).extension().string());
-    return ext.empty() ? std::string() : ext.substr(1);
+    return file_extension(path);
 }
 
 // Readers tried, in this order, on a file whose extension names no reader: those whose files
@@ -175,7 +170,7 @@ ImageInfo info_from_spec(const OIIO::ImageInput& in, const OIIO::ImageSpec& spec
 Result<FormatCapabilities> capabilities(const std::string& path_or_format) {
     // A bare word is an extension or a format name ("jpg", "openexr"); otherwise a path.
     const bool bare = path_or_format.find_first_of("./") == std::string::npos;
-    std::string token = bare ? lower(path_or_format) : oiio_name_for(path_or_format, "");
+    std::string token = bare ? ascii_lower(path_or_format) : oiio_name_for(path_or_format, "");
     auto out = token.empty() ? nullptr : OIIO::ImageOutput::create("x." + token);
     OIIO::geterror();
     if (!out) {
@@ -218,7 +213,7 @@ Result<FormatCapabilities> capabilities(const std::string& path_or_format) {
 // in the file, which is checked before allocating (a hostile header cannot make imgtool
 // allocate for pixels that are not there).
 bool raster_must_fit(const OIIO::ImageSpec& spec, const std::string& format) {
-    const std::string c = lower(spec.get_string_attribute("compression"));
+    const std::string c = ascii_lower(spec.get_string_attribute("compression"));
     const bool uncompressed = c.empty() || c == "none";
     return uncompressed && (format == "bmp" || format == "targa" || format == "tiff" ||
                             format == "sgi" || format == "dpx" || format == "fits");
