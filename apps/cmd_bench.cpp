@@ -61,7 +61,8 @@ Subcommand bench_command() {
             [](CLI::App& sub) -> std::function<int()> {
                 sub.require_subcommand(1);
                 CLI::App* io = sub.add_subcommand(
-                    "io", "Read/write megapixels per second per file format (OpenImageIO), "
+                    "io", "Read/write megapixels per second per file format (PNG by libpng, PNM by "
+                          "imgtool, the rest through the OpenImageIO module), "
                           "libpng as reference for PNG");
                 auto io_args = std::make_shared<bench::IoBenchOptions>();
                 auto io_out = std::make_shared<OutputArgs>();
