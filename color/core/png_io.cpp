@@ -5,6 +5,7 @@
 
 #include <png.h>
 
+#include <algorithm>
 #include <cmath>
 #include <csetjmp>
 #include <cstdio>
@@ -108,11 +109,41 @@ Error png_error_of(const IoState& s, const std::string& name, const char* stage)
     return e;
 }
 
+// Every chunk's declared length (PNG §5.3: 4-byte length, 4-byte type, data, 4-byte CRC) must fit
+// in the file: libpng allocates a text chunk's buffer from its length before reading it (found by
+// fuzz_pnm_png: 1.9 GB for a 300-byte file, tests/fuzz/regressions/pnm_png/). Walks to IEND.
+Status check_chunk_lengths(std::span<const std::uint8_t> b, const std::string& name) {
+    std::size_t pos = 8;
+    while (pos + 8 <= b.size()) {
+        const std::uint64_t len = std::uint64_t(b[pos]) << 24 | std::uint64_t(b[pos + 1]) << 16 |
+                                  std::uint64_t(b[pos + 2]) << 8 | b[pos + 3];
+        const bool iend = std::memcmp(&b[pos + 4], "IEND", 4) == 0;
+        if (len > b.size() - pos - 8 || b.size() - pos - 8 - len < 4) {
+            std::string type(reinterpret_cast<const char*>(&b[pos + 4]), 4);
+            for (char c : type) {
+                if (!((c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z'))) type = "?";
+            }
+            Error e = make_error(ErrorKind::corrupt_data,
+                                 "PNG: chunk " + type + " at byte " + std::to_string(pos) + " declares " +
+                                     std::to_string(len) + " bytes of data, the file holds " +
+                                     std::to_string(b.size() - pos - 8) +
+                                     " after its header (truncated or corrupt)",
+                                 name);
+            e.offset = pos;
+            return e;
+        }
+        pos += 12 + std::size_t(len);
+        if (iend) return {};
+    }
+    return {};  // no IEND: libpng reports the truncation where it finds it
+}
+
 Result<PngHeader> open(std::span<const std::uint8_t> bytes, const std::string& name,
                        const ImageLimits& limits, ReadHandles& hs, IoState& state) {
     if (!looks_like_png(bytes)) {
         return make_error(ErrorKind::corrupt_data, "PNG: no PNG signature", name);
     }
+    if (Status st = check_chunk_lengths(bytes, name); !st) return st.error();
     state.data = bytes.data();
     state.size = bytes.size();
     hs.png = png_create_read_struct(PNG_LIBPNG_VER_STRING, &state, on_error, on_warning);
@@ -121,6 +152,10 @@ Result<PngHeader> open(std::span<const std::uint8_t> bytes, const std::string& n
     if (!hs.info) return make_error(ErrorKind::limit_exceeded, "PNG: out of memory", name);
     png_set_read_fn(hs.png, &state, on_read);
     png_set_user_limits(hs.png, 0x7fffffff, 0x7fffffff);
+    // Decompressed text (zTXt, iTXt) gets at most 1 MB more than the file; at most 1000
+    // ancillary chunks.
+    png_set_chunk_malloc_max(hs.png, std::min<std::size_t>(bytes.size() + (1u << 20), 64u << 20));
+    png_set_chunk_cache_max(hs.png, 1000);
     PngHeader h;
     if (!read_header(hs.png, hs.info, &h)) return png_error_of(state, name, "bad header");
     if ((h.channels < 1 || h.channels > 4) || (h.bit_depth != 8 && h.bit_depth != 16)) {

@@ -1,7 +1,8 @@
 // Fuzz target: imgtool's own PNM reader (color/core/pnm_io.cpp) and its libpng reader
 // (color/core/png_io.cpp), which read PNG and PNM without OpenImageIO.
 //
-// Input: byte 0 even → the rest is read as PNM, odd → as PNG. Limits: max_pixels = 1 << 22.
+// Input: byte 0 even → the rest is read as PNM, odd → as PNG. Limits: max_pixels = 1 << 18
+// (the round trip re-encodes every decoded image, at zlib level 1 for PNG, to keep the rate up).
 // Invariants of a successful decode: 1..4 channels, a size within the limit, packed bytes;
 // and the image survives its own writer: encode (PNM for grey/RGB, PNG for any) then decode
 // gives the same samples and layout.
@@ -14,7 +15,7 @@
 #include "fuzz_check.hpp"
 
 namespace {
-constexpr std::uint64_t kMaxPixels = std::uint64_t{1} << 22;
+constexpr std::uint64_t kMaxPixels = std::uint64_t{1} << 18;
 }
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -32,7 +33,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     FUZZ_CHECK(std::uint64_t(img->width()) * std::uint64_t(img->height()) <= kMaxPixels);
     FUZZ_CHECK(img->size_bytes() == std::size_t(img->width()) * std::size_t(img->height()) *
                                         std::size_t(img->channels()) * sample_bytes(img->type()));
-    auto encoded = as_png ? detail::png_encode(img->view(), "re.png", WriteOptions{})
+    WriteOptions fast;
+    fast.compression = "1";
+    auto encoded = as_png ? detail::png_encode(img->view(), "re.png", fast)
                           : detail::pnm_encode(img->view(), "re.ppm");
     FUZZ_CHECK(encoded.ok());
     auto back = as_png ? detail::png_decode(*encoded, "re.png", limits)

@@ -7,7 +7,8 @@
 // else sRGB for an sRGB chunk or for a file without colour chunks (what OpenImageIO assumes too),
 // linear-srgb for gAMA 1.0, unknown for any other gAMA. libpng refuses CRC errors in critical
 // chunks, truncation and oversized rows; width and height are checked against ImageLimits
-// before a buffer is allocated.
+// before a buffer is allocated, and no chunk may ask for more memory than the file's size plus
+// 1 MB (at most 64 MB), nor may a file hold more than 1000 ancillary chunks.
 // Writing: 1–4 channels of uint8 or uint16, zlib level 6 (or "zip:N"/"N" in
 // WriteOptions::compression), libpng's adaptive filters; the tag goes into a tEXt chunk, plus
 // sRGB/gAMA/cHRM for srgb and gAMA 1.0 for linear-srgb.
