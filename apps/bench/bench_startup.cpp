@@ -2,9 +2,11 @@
 #include "apps/bench/bench_startup.hpp"
 
 #include <fcntl.h>
+#include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <chrono>
 #include <cstdlib>
 #include <filesystem>
@@ -13,6 +15,8 @@
 #include "color/core/file_io.hpp"
 #include "color/core/image_io.hpp"
 
+extern char** environ;
+
 namespace imgtool::bench {
 
 namespace {
@@ -20,22 +24,23 @@ namespace {
 namespace fs = std::filesystem;
 
 // Runs argv with stdin, stdout and stderr on /dev/null; returns the wall time in seconds, or
-// a negative value when the program could not be started or failed.
+// a negative value when the program could not be started or failed. posix_spawn (vfork
+// semantics in glibc), not fork: this process has OpenImageIO and the reference libraries
+// mapped, and copying its page tables would be timed as the child's start-up.
 double run_once(const std::vector<std::string>& argv) {
     std::vector<char*> args;
     for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
     args.push_back(nullptr);
+    posix_spawn_file_actions_t actions;
+    posix_spawn_file_actions_init(&actions);
+    posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
+    posix_spawn_file_actions_addopen(&actions, 1, "/dev/null", O_WRONLY, 0);
+    posix_spawn_file_actions_addopen(&actions, 2, "/dev/null", O_WRONLY, 0);
     const auto t0 = std::chrono::steady_clock::now();
-    const pid_t pid = ::fork();
-    if (pid < 0) return -1;
-    if (pid == 0) {
-        const int null = ::open("/dev/null", O_RDWR);
-        ::dup2(null, 0);
-        ::dup2(null, 1);
-        ::dup2(null, 2);
-        ::execvp(args[0], args.data());
-        ::_exit(127);
-    }
+    pid_t pid = -1;
+    const int rc = ::posix_spawnp(&pid, args[0], &actions, nullptr, args.data(), environ);
+    posix_spawn_file_actions_destroy(&actions);
+    if (rc != 0) return -1;
     int status = 0;
     while (::waitpid(pid, &status, 0) < 0) {
         if (errno != EINTR) return -1;

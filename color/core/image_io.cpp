@@ -216,6 +216,20 @@ Status write_image(const std::string& path, ConstImageView image, const WriteOpt
     auto caps = format_capabilities(options.format.empty() ? path : options.format);
     if (!caps) return Error{caps.error().kind, caps.error().message, path, std::nullopt};
     const bool native = is_native_format(caps->name);
+    if (native && caps->name == "pnm" && path != "-") {
+        // PNM goes from the image's rows to the file, without a second raster in memory.
+        Image converted;
+        auto src = prepare(image, *caps, path, converted);
+        if (!src) return src.error();
+        auto temp = TempFile::create_beside(path, "");
+        if (!temp) return temp.error();
+        if (auto st = detail::pnm_write(*src, path, *temp); !st) {
+            Error e = st.error();
+            e.path = path;
+            return e;
+        }
+        return temp->commit(path, AtomicWriteOptions{options.fsync});
+    }
     if (path == "-" || native) {
         auto bytes = encode_image(image, path, options);
         if (!bytes) return bytes.error();

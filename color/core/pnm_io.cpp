@@ -1,6 +1,7 @@
 // Netpbm P1–P6 reader and P5/P6 writer (format and rules: detail/pnm_io.hpp).
 #include "color/core/detail/pnm_io.hpp"
 
+#include <algorithm>
 #include <cstring>
 
 namespace imgtool::detail {
@@ -211,7 +212,9 @@ Result<Image> pnm_decode(std::span<const std::uint8_t> bytes, const std::string&
     return img;
 }
 
-Result<std::vector<std::uint8_t>> pnm_encode(ConstImageView image, const std::string& name) {
+namespace {
+
+Status check_writable(ConstImageView image, const std::string& name) {
     const int ch = image.channels();
     if ((ch != 1 && ch != 3) || image.type() == SampleType::float32 || image.empty()) {
         return make_error(ErrorKind::invalid_argument,
@@ -220,27 +223,64 @@ Result<std::vector<std::uint8_t>> pnm_encode(ConstImageView image, const std::st
                               std::string(to_string(image.type())),
                           name);
     }
+    return {};
+}
+
+std::string header_of(ConstImageView image) {
     const bool wide = image.type() == SampleType::uint16;
-    const std::string header = std::string(ch == 1 ? "P5\n" : "P6\n") +
-                               std::to_string(image.width()) + " " +
-                               std::to_string(image.height()) + "\n" + (wide ? "65535" : "255") +
-                               "\n";
+    return std::string(image.channels() == 1 ? "P5\n" : "P6\n") + std::to_string(image.width()) +
+           " " + std::to_string(image.height()) + "\n" + (wide ? "65535" : "255") + "\n";
+}
+
+// Row y as big-endian 16-bit samples.
+void swap_row(ConstImageView image, int y, std::uint8_t* dst) {
+    const std::uint16_t* s = image.row_as<std::uint16_t>(y);
+    const std::size_t n = image.row_bytes() / 2;
+    for (std::size_t i = 0; i < n; ++i) {
+        dst[2 * i] = std::uint8_t(s[i] >> 8);
+        dst[2 * i + 1] = std::uint8_t(s[i]);
+    }
+}
+
+}  // namespace
+
+Result<std::vector<std::uint8_t>> pnm_encode(ConstImageView image, const std::string& name) {
+    if (Status st = check_writable(image, name); !st) return st.error();
+    const std::string header = header_of(image);
     const std::size_t row = image.row_bytes();
     std::vector<std::uint8_t> out(header.size() + row * image.height());
     std::memcpy(out.data(), header.data(), header.size());
     std::uint8_t* dst = out.data() + header.size();
     for (int y = 0; y < image.height(); ++y, dst += row) {
-        if (!wide) {
-            std::memcpy(dst, image.row(y), row);
-            continue;
-        }
-        const std::uint16_t* s = image.row_as<std::uint16_t>(y);
-        for (std::size_t i = 0; i < row / 2; ++i) {
-            dst[2 * i] = std::uint8_t(s[i] >> 8);
-            dst[2 * i + 1] = std::uint8_t(s[i]);
-        }
+        if (image.type() == SampleType::uint8) std::memcpy(dst, image.row(y), row);
+        else swap_row(image, y, dst);
     }
     return out;
+}
+
+Status pnm_write(ConstImageView image, const std::string& name, TempFile& out) {
+    if (Status st = check_writable(image, name); !st) return st;
+    const std::string header = header_of(image);
+    if (Status st = out.write({reinterpret_cast<const std::uint8_t*>(header.data()), header.size()}); !st) {
+        return st;
+    }
+    const std::size_t row = image.row_bytes();
+    if (image.type() == SampleType::uint8 && std::size_t(image.stride_bytes()) == row) {
+        return out.write({reinterpret_cast<const std::uint8_t*>(image.row(0)), row * image.height()});
+    }
+    std::vector<std::uint8_t> buf;
+    const int rows_per_write = int(std::max<std::size_t>(1, (256u << 10) / row));
+    buf.resize(row * std::size_t(rows_per_write));
+    for (int y0 = 0; y0 < image.height(); y0 += rows_per_write) {
+        const int n = std::min(rows_per_write, image.height() - y0);
+        for (int y = 0; y < n; ++y) {
+            std::uint8_t* dst = buf.data() + std::size_t(y) * row;
+            if (image.type() == SampleType::uint8) std::memcpy(dst, image.row(y0 + y), row);
+            else swap_row(image, y0 + y, dst);
+        }
+        if (Status st = out.write({buf.data(), row * std::size_t(n)}); !st) return st;
+    }
+    return {};
 }
 
 }  // namespace imgtool::detail

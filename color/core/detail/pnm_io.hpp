@@ -20,6 +20,7 @@
 #include <string>
 #include <vector>
 
+#include "color/core/file_io.hpp"
 #include "color/core/image.hpp"
 #include "color/core/image_io.hpp"
 
@@ -34,5 +35,8 @@ Result<Image> pnm_decode(std::span<const std::uint8_t> bytes, const std::string&
                          const ImageLimits& limits);
 // uint8 / uint16 grey or RGB; any other layout is an invalid_argument error.
 Result<std::vector<std::uint8_t>> pnm_encode(ConstImageView image, const std::string& name);
+// The same written straight to `out` from the image's rows (8-bit rows unchanged, 16-bit
+// through a small reused byte-swap buffer): no second copy of the raster in memory.
+Status pnm_write(ConstImageView image, const std::string& name, TempFile& out);
 
 }  // namespace imgtool::detail
