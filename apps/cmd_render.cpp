@@ -1,5 +1,5 @@
 // imgtool render SCENE.json -o OUT.{png,exr} ...: the Whitted ray tracer of render/ on a JSON
-// scene (render/SCENE.md). PNG output is 8-bit sRGB; EXR output is linear, with optional AOV
+// scene (render/scene/SCENE.md). PNG output is 8-bit sRGB; EXR output is linear, with optional AOV
 // channels (depth, normal, albedo). --stats prints counters and timings as JSON (stdout or a
 // file); --json prints a one-object summary.
 #include <chrono>
@@ -14,8 +14,8 @@
 #include "apps/render_output.hpp"
 #include "color/core/file_io.hpp"
 #include "color/core/image_io.hpp"
-#include "render/scene_json.hpp"
-#include "render/tracer.hpp"
+#include "render/scene/scene_json.hpp"
+#include "render/ray/tracer.hpp"
 
 namespace imgtool::cli {
 
@@ -158,7 +158,7 @@ Subcommand render_command() {
     return {"render", "Render a JSON scene with the Whitted ray tracer (PNG sRGB or EXR + AOVs)",
             [](CLI::App& sub) -> std::function<int()> {
                 auto args = std::make_shared<RenderArgs>();
-                sub.add_option("SCENE", args->scene, "Scene file (JSON, see render/SCENE.md)")->required();
+                sub.add_option("SCENE", args->scene, "Scene file (JSON, see render/scene/SCENE.md)")->required();
                 sub.add_option("--format", args->format,
                                "Output format instead of the extension (needed for '-' unless PNM)");
                 sub.add_option("-o,--output", args->output,

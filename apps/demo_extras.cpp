@@ -18,8 +18,8 @@
 #include "color/core/metrics.hpp"
 #include "quantize/paletted_png.hpp"
 #include "quantize/quantizer.hpp"
-#include "render/scene_json.hpp"
-#include "render/tracer.hpp"
+#include "render/scene/scene_json.hpp"
+#include "render/ray/tracer.hpp"
 
 namespace imgtool::cli {
 namespace {

@@ -7,7 +7,7 @@
 #include <string>
 
 #include "color/core/error.hpp"
-#include "render/tracer.hpp"
+#include "render/ray/tracer.hpp"
 
 namespace imgtool::cli {
 

@@ -8,12 +8,12 @@
 
 #include "apps/bench/embree_reference.hpp"
 #include "apps/cli.hpp"
-#include "render/camera.hpp"
-#include "render/intersect.hpp"
-#include "render/mesh.hpp"
-#include "render/packet.hpp"
-#include "render/scene_json.hpp"
-#include "render/tracer.hpp"
+#include "render/scene/camera.hpp"
+#include "render/ray/intersect.hpp"
+#include "render/scene/mesh.hpp"
+#include "render/ray/packet.hpp"
+#include "render/scene/scene_json.hpp"
+#include "render/ray/tracer.hpp"
 
 namespace imgtool::bench {
 
@@ -126,7 +126,7 @@ Status primary_ray_bench(const std::string& name, Scene scene, const RenderBench
         if (!(binary[i] == ours[i])) ++binary_mismatch;
     r.extra["rays_differing_from_bvh2"] = binary_mismatch;
     r.extra["speedup_over_bvh2"] = t_binary.median_s / t_ours.median_s;
-    // The same rays in 8×8 packets (render/packet.hpp): block b holds the rays of pixels
+    // The same rays in 8×8 packets (render/ray/packet.hpp): block b holds the rays of pixels
     // (8·bx .. 8·bx+7, 8·by .. 8·by+7).
     std::vector<float> packed(rays.size());
     const int bx_count = (cam.width + 7) / 8, by_count = (cam.height + 7) / 8;

@@ -6,8 +6,8 @@
 #include <memory>
 #include <vector>
 
-#include "render/ray.hpp"
-#include "render/scene.hpp"
+#include "render/scene/ray.hpp"
+#include "render/scene/scene.hpp"
 
 namespace imgtool::bench {
 

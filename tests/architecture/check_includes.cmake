@@ -4,6 +4,8 @@
 #   codec, quantize, render include color/ only (never each other, never apps/);
 #   codec/jpeg and codec/lossless never include each other (both may use codec/entropy);
 #   codec/entropy includes neither of them;
+#   render/ray (the ray tracer) and render/raster (the rasterizer) never include each other;
+#   render/scene (what both share) includes neither;
 #   a header in some folder's detail/ is private to that folder: only files under that folder
 #   (and tests/) include it.
 # Include paths are matched as written ("folder/.../name.hpp" from the repository root).
@@ -20,7 +22,10 @@ set(rules
   "codec/lossless:codec/jpeg/"
   "codec/entropy:codec/(jpeg|lossless)/"
   "quantize:(codec|render|apps)/"
-  "render:(codec|quantize|apps)/")
+  "render:(codec|quantize|apps)/"
+  "render/ray:render/raster/"
+  "render/raster:render/ray/"
+  "render/scene:render/(ray|raster)/")
 
 set(violations "")
 set(offenders "")

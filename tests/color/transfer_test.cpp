@@ -60,7 +60,7 @@ TEST(Transfer, OutOfRangeNanAndInfinity) {
 }
 
 // The renderer's curve (film output, texture decoding): the same values inside (0, 1), exactly 0
-// and 1 outside, NaN → 0. It replaced render/texture.cpp's private copy, whose formula it equals.
+// and 1 outside, NaN → 0. It replaced render/scene/texture.cpp's private copy, whose formula it equals.
 TEST(Transfer, SrgbClampedIsTheCurveLimitedToZeroOne) {
     for (int i = 1; i < 4096; ++i) {
         const double x = i / 4096.0;

@@ -1,5 +1,5 @@
 // Fuzz target: the JSON scene parser, the hierarchy flattening and a tiny render
-// (render/scene_json.hpp, render/tracer.hpp).
+// (render/scene/scene_json.hpp, render/ray/tracer.hpp).
 //
 // Input: scene text. Files are resolved against a folder that does not exist, so meshes and
 // image textures fail cleanly. Invariants: parsing either succeeds or returns an error whose
@@ -12,8 +12,8 @@
 #include <string>
 
 #include "fuzz_check.hpp"
-#include "render/scene_json.hpp"
-#include "render/tracer.hpp"
+#include "render/scene/scene_json.hpp"
+#include "render/ray/tracer.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     using namespace imgtool::render;

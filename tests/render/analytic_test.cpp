@@ -8,9 +8,9 @@
 
 #include <cmath>
 
-#include "render/camera.hpp"
-#include "render/scene_json.hpp"
-#include "render/tracer.hpp"
+#include "render/scene/camera.hpp"
+#include "render/scene/scene_json.hpp"
+#include "render/ray/tracer.hpp"
 
 namespace imgtool::render {
 namespace {

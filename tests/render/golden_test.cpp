@@ -8,8 +8,8 @@
 
 #include "color/core/image_io.hpp"
 #include "color/core/metrics.hpp"
-#include "render/scene_json.hpp"
-#include "render/tracer.hpp"
+#include "render/scene/scene_json.hpp"
+#include "render/ray/tracer.hpp"
 #include "test_util.hpp"
 
 namespace imgtool::render {

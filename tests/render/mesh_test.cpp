@@ -5,9 +5,9 @@
 #include <cmath>
 #include <random>
 
-#include "render/intersect.hpp"
-#include "render/mesh.hpp"
-#include "render/shapes.hpp"
+#include "render/ray/intersect.hpp"
+#include "render/scene/mesh.hpp"
+#include "render/ray/shapes.hpp"
 #include "test_util.hpp"
 
 namespace imgtool::render {

@@ -6,12 +6,12 @@
 #include <random>
 #include <set>
 
-#include "render/camera.hpp"
-#include "render/intersect.hpp"
-#include "render/mesh.hpp"
-#include "render/packet.hpp"
-#include "render/scene_json.hpp"
-#include "render/tracer.hpp"
+#include "render/scene/camera.hpp"
+#include "render/ray/intersect.hpp"
+#include "render/scene/mesh.hpp"
+#include "render/ray/packet.hpp"
+#include "render/scene/scene_json.hpp"
+#include "render/ray/tracer.hpp"
 #include "test_util.hpp"
 
 namespace imgtool::render {

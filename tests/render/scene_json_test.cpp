@@ -8,8 +8,8 @@
 #include <cmath>
 
 #include "color/core/file_io.hpp"
-#include "render/scene_json.hpp"
-#include "render/tracer.hpp"
+#include "render/scene/scene_json.hpp"
+#include "render/ray/tracer.hpp"
 #include "test_util.hpp"
 
 namespace imgtool::render {

@@ -5,9 +5,9 @@
 
 #include <cmath>
 
-#include "render/camera.hpp"
-#include "render/shade.hpp"
-#include "render/tracer.hpp"
+#include "render/scene/camera.hpp"
+#include "render/ray/shade.hpp"
+#include "render/ray/tracer.hpp"
 
 namespace imgtool::render {
 namespace {

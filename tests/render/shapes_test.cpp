@@ -5,7 +5,7 @@
 #include <cmath>
 #include <vector>
 
-#include "render/shapes.hpp"
+#include "render/ray/shapes.hpp"
 
 namespace imgtool::render {
 namespace {

@@ -9,10 +9,10 @@
 #include <cmath>
 #include <functional>
 
-#include "render/camera.hpp"
-#include "render/plan.hpp"
-#include "render/shade.hpp"
-#include "render/tracer.hpp"
+#include "render/scene/camera.hpp"
+#include "render/ray/plan.hpp"
+#include "render/ray/shade.hpp"
+#include "render/ray/tracer.hpp"
 
 namespace imgtool::render {
 namespace {

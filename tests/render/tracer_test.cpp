@@ -5,8 +5,8 @@
 
 #include <cmath>
 
-#include "render/scene_json.hpp"
-#include "render/tracer.hpp"
+#include "render/scene/scene_json.hpp"
+#include "render/ray/tracer.hpp"
 #include "test_util.hpp"
 
 namespace imgtool::render {

@@ -1,2 +1,2 @@
 // Fixture (never compiled): quantize must not include render/
-#include "render/scene.hpp"
+#include "render/scene/scene.hpp"

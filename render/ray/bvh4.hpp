@@ -1,0 +1,145 @@
+// A 4-wide BVH for single rays, collapsed from the binary SAH BVH (render/ray/bvh.hpp): every
+// node holds up to four child boxes in structure-of-arrays form, so one ray is tested against
+// all four with SSE (part of the x86-64 baseline, so no CPU detection is needed) — half the
+// tree depth and a quarter of the box tests' instructions of the binary traversal.
+// Collapse (as in Wald, Benthin, Boulos 2008, "Getting rid of packets"): starting from a
+// binary node's two children, repeatedly open the inner child of largest surface area until
+// the node has four children or only leaves. Leaves are the binary tree's leaves, so the
+// primitive order (Bvh::prims()) is shared. Traversal visits the entered children nearest
+// first and skips stacked entries whose entry distance is beyond the current nearest hit.
+// Portable path: the binary BVH's scalar traversal; tests require both to find the same hits.
+#pragma once
+
+#include <emmintrin.h>
+
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include "render/ray/bvh.hpp"
+
+namespace imgtool::render {
+
+struct alignas(64) Bvh4Node {
+    float lo[3][4], hi[3][4];  // [axis][child]; unused slots are masked out by `valid`
+    std::uint32_t child[4];    // inner: node index; leaf: first primitive (Bvh::prims())
+    std::uint16_t count[4];    // leaf: primitive count; 0: inner node
+    std::uint32_t valid = 0;   // bit i: slot i holds a child
+};
+
+class Bvh4 {
+public:
+    void build(const Bvh& binary);
+    bool empty() const { return nodes_.empty(); }
+    std::size_t size() const { return nodes_.size(); }
+
+    // Calls test(leaf_position) for the primitives of every leaf the ray enters before `best`
+    // (test lowers best); `any` stops at the first true.
+    // `start` begins at a subtree (its children are tested, not its own box).
+    template <class Test>
+    bool traverse(const RayPre& pre, double& best, bool any, Stats& stats, Test&& test,
+                  std::uint32_t start = 0) const;
+
+    // The 4-wide node made from binary node `binary_node`, or kNone when the collapse opened
+    // that node (it has no 4-wide counterpart).
+    static constexpr std::uint32_t kNone = 0xffffffffu;
+    std::uint32_t from_binary(std::uint32_t binary_node) const { return from_binary_[binary_node]; }
+
+private:
+    std::uint32_t collapse(const Bvh& b, std::uint32_t node);
+    std::vector<Bvh4Node, AlignedAllocator<Bvh4Node, 64>> nodes_;
+    std::vector<std::uint32_t> from_binary_;
+};
+
+template <class Test>
+bool Bvh4::traverse(const RayPre& pre, double& best, bool any, Stats& stats, Test&& test,
+                    std::uint32_t start) const {
+    if (nodes_.empty()) return false;
+    struct Entry {
+        float t;
+        std::uint32_t child;
+        std::uint32_t count;
+    };
+    Entry stack[512];
+    int sp = 0;
+    bool found = false;
+    const __m128 ox = _mm_set1_ps(pre.of[0]), oy = _mm_set1_ps(pre.of[1]), oz = _mm_set1_ps(pre.of[2]);
+    const __m128 ix = _mm_set1_ps(pre.idf[0]), iy = _mm_set1_ps(pre.idf[1]), iz = _mm_set1_ps(pre.idf[2]);
+    const __m128 tmin = _mm_set1_ps(pre.tminf);
+    const __m128 widen = _mm_set1_ps(1 + 0x1p-20f);
+    auto bound = [&] { return best > 3e38 ? INFINITY : float(best) * (1 + 0x1p-20f); };
+    // Tests the primitives of a leaf; true when the query is answered (any-hit found).
+    auto leaf = [&](std::uint32_t first, std::uint32_t count) {
+        for (std::uint32_t i = 0; i < count; ++i) {
+            if (test(first + i)) {
+                found = true;
+                if (any) return true;
+            }
+        }
+        return false;
+    };
+    std::uint32_t cur = start;  // its own box is the union of its children's
+    for (;;) {
+        const Bvh4Node& n = nodes_[cur];
+        // 4-bit population count of the valid mask (no POPCNT in the x86-64 baseline).
+        stats.node_visits += (0x4332322132212110ull >> (4 * n.valid)) & 0xf;
+        // Slab test of the four boxes (the same operations, in the same order, as Bvh::slab).
+        const __m128 t0x = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(n.lo[0]), ox), ix);
+        const __m128 t1x = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(n.hi[0]), ox), ix);
+        const __m128 t0y = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(n.lo[1]), oy), iy);
+        const __m128 t1y = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(n.hi[1]), oy), iy);
+        const __m128 t0z = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(n.lo[2]), oz), iz);
+        const __m128 t1z = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(n.hi[2]), oz), iz);
+        // std::min(a, b) is _mm_min_ps(b, a) and std::max(a, b) is _mm_max_ps(b, a), also for NaN.
+        const __m128 bx = _mm_set1_ps(bound());
+        const __m128 near_xy = _mm_max_ps(_mm_min_ps(t1y, t0y), _mm_min_ps(t1x, t0x));
+        const __m128 near_zt = _mm_max_ps(tmin, _mm_min_ps(t1z, t0z));
+        const __m128 lo = _mm_max_ps(near_zt, near_xy);
+        const __m128 far_xy = _mm_min_ps(_mm_max_ps(t1y, t0y), _mm_max_ps(t1x, t0x));
+        const __m128 far_zb = _mm_min_ps(bx, _mm_max_ps(t1z, t0z));
+        const __m128 hi = _mm_min_ps(far_zb, far_xy);
+        unsigned mask = unsigned(_mm_movemask_ps(_mm_cmple_ps(lo, _mm_mul_ps(hi, widen)))) & n.valid;
+        Entry next{0, 0, 0};
+        bool have_next = false;
+        if (mask) {
+            alignas(16) float tn[4];
+            _mm_store_ps(tn, lo);
+            int i = __builtin_ctz(mask);
+            mask &= mask - 1;
+            next = {tn[i], n.child[i], n.count[i]};
+            // Further children: keep the nearest as `next` and push the others above the
+            // entries of earlier nodes, sorted so that the nearer ones are popped first.
+            const int base = sp;
+            while (mask) {
+                i = __builtin_ctz(mask);
+                mask &= mask - 1;
+                Entry e{tn[i], n.child[i], n.count[i]};
+                if (e.t < next.t) std::swap(e, next);
+                int j = sp++;
+                while (j > base && stack[j - 1].t < e.t) {
+                    stack[j] = stack[j - 1];
+                    --j;
+                }
+                stack[j] = e;
+            }
+            have_next = true;
+        }
+        // Leaves are tested at once; inner nodes become the next node to test.
+        for (;;) {
+            if (have_next) {
+                have_next = false;
+                if (next.count == 0) {
+                    cur = next.child;
+                    break;
+                }
+                if (leaf(next.child, next.count)) return true;
+            }
+            if (sp == 0) return found;
+            next = stack[--sp];
+            if (next.t > bound()) continue;  // the ray has since hit something nearer
+            have_next = true;
+        }
+    }
+}
+
+}  // namespace imgtool::render

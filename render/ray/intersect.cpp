@@ -1,0 +1,234 @@
+// Scene queries: dispatch per primitive kind, acceleration structure, and completion of the
+// nearest hit (point, normals turned towards the ray, texture coordinates).
+#include "render/ray/intersect.hpp"
+
+#include <cmath>
+#include <numbers>
+
+#include "render/ray/octree.hpp"
+#include "render/ray/shapes.hpp"
+
+namespace imgtool::render {
+
+const char* to_string(AccelKind k) {
+    switch (k) {
+        case AccelKind::none: return "none";
+        case AccelKind::bvh: return "bvh";
+        case AccelKind::octree: return "octree";
+    }
+    return "?";
+}
+
+Aabb bounds_of(const Scene& s, PrimRef p) {
+    Aabb b;
+    switch (p.kind) {
+        case PrimKind::sphere: {
+            const Sphere& sp = s.spheres[p.index];
+            b.extend(sp.center - Vec3(sp.radius));
+            b.extend(sp.center + Vec3(sp.radius));
+            return b;
+        }
+        case PrimKind::box: return s.boxes[p.index].box;
+        case PrimKind::quadric: return s.quadrics[p.index].clip;
+        case PrimKind::polygon: return s.polygons[p.index].bounds;
+        case PrimKind::triangle:
+            for (const Vec3& v : s.triangles[p.index].p) b.extend(v);
+            return b;
+        case PrimKind::plane: return Aabb{Vec3(-INFINITY), Vec3(INFINITY)};
+    }
+    return b;
+}
+
+SceneIntersector::SceneIntersector(const Scene& scene, AccelKind accel)
+    : scene_(scene), accel_(accel) {
+    std::vector<Aabb> boxes;
+    auto add = [&](PrimKind k, std::size_t n) {
+        for (std::size_t i = 0; i < n; ++i) {
+            PrimRef r{k, std::uint32_t(i)};
+            Aabb b = bounds_of(scene, r);
+            if (b.finite()) {
+                bounded_.push_back(r);
+                boxes.push_back(b);
+            } else {
+                unbounded_.push_back(r);
+            }
+        }
+    };
+    add(PrimKind::sphere, scene.spheres.size());
+    add(PrimKind::box, scene.boxes.size());
+    add(PrimKind::quadric, scene.quadrics.size());
+    add(PrimKind::polygon, scene.polygons.size());
+    add(PrimKind::triangle, scene.triangles.size());
+    add(PrimKind::plane, scene.planes.size());
+    if (accel_ == AccelKind::bvh) {
+        bvh_.build(bounded_, boxes);
+        bvh4_.build(bvh_);
+        slots_.resize(bvh_.prims().size());
+        for (std::size_t i = 0; i < bvh_.prims().size(); ++i) {
+            const PrimRef r = bvh_.prims()[i];
+            if (r.kind == PrimKind::triangle) {
+                const Triangle& t = scene.triangles[r.index];
+                slots_[i] = {{t.p[0], t.p[1], t.p[2]}, r.index | (t.has_normals ? kSmooth : 0u), t.material};
+            }
+        }
+    }
+    if (accel_ == AccelKind::octree) octree_ = std::make_unique<Octree>(bounded_, boxes);
+}
+
+SceneIntersector::~SceneIntersector() = default;
+
+bool SceneIntersector::test(PrimRef p, const Ray& ray, const RayPre& pre, double& best,
+                            Hit& hit) const {
+    bool h = false;
+    switch (p.kind) {
+        case PrimKind::sphere: h = intersect(scene_.spheres[p.index], ray, best, hit); break;
+        case PrimKind::box: h = intersect(scene_.boxes[p.index], ray, pre, best, hit); break;
+        case PrimKind::quadric: h = intersect(scene_.quadrics[p.index], ray, best, hit); break;
+        case PrimKind::polygon: h = intersect(scene_.polygons[p.index], ray, best, hit); break;
+        case PrimKind::triangle: h = intersect(scene_.triangles[p.index], ray, pre, best, hit); break;
+        case PrimKind::plane: h = intersect(scene_.planes[p.index], ray, best, hit); break;
+    }
+    if (h) hit.prim = (std::uint32_t(p.kind) << 28) | p.index;
+    return h;
+}
+
+bool SceneIntersector::test_slot(std::uint32_t slot, const Ray& ray, const RayPre& pre, double& best,
+                                 Hit& hit) const {
+    const SlotTriangle& s = slots_[slot];
+    if (s.index & kNotTriangle) return test(bvh_.prims()[slot], ray, pre, best, hit);
+    if (!intersect_triangle(s.p, ray, pre, best, hit)) return false;
+    hit.prim = (std::uint32_t(PrimKind::triangle) << 28) | (s.index & kIndexMask);
+    hit.material = s.material;
+    hit.slot = slot;
+    if (s.index & kSmooth) {
+        // finish() will read the vertex normals: start loading them while traversal goes on.
+        const char* n = reinterpret_cast<const char*>(scene_.triangles[s.index & kIndexMask].n);
+        __builtin_prefetch(n);
+        __builtin_prefetch(n + sizeof(Vec3) * 3 - 1);
+    }
+    return true;
+}
+
+bool SceneIntersector::nearest(const Ray& ray, Hit& hit, Stats& stats) const {
+    RayPre pre(ray);
+    double best = ray.tmax;
+    bool found = false;
+    auto one = [&](PrimRef p) {
+        ++stats.intersection_tests;
+        return test(p, ray, pre, best, hit);
+    };
+    auto slot = [&](std::uint32_t s) {
+        ++stats.intersection_tests;
+        return test_slot(s, ray, pre, best, hit);
+    };
+    for (PrimRef p : unbounded_) found |= one(p);
+    switch (accel_) {
+        case AccelKind::none:
+            for (PrimRef p : bounded_) found |= one(p);
+            break;
+        case AccelKind::bvh:
+            found |= wide_ ? bvh4_.traverse(pre, best, false, stats, slot)
+                           : bvh_.traverse(ray, pre, best, false, stats, slot);
+            break;
+        case AccelKind::octree: found |= octree_->traverse(ray, pre, best, false, stats, one); break;
+    }
+    if (found) finish(ray, hit);
+    return found;
+}
+
+bool SceneIntersector::occluded(const Ray& ray, Stats& stats) const {
+    RayPre pre(ray);
+    double best = ray.tmax;
+    Hit scratch;
+    auto one = [&](PrimRef p) {
+        ++stats.intersection_tests;
+        return test(p, ray, pre, best, scratch);
+    };
+    auto slot = [&](std::uint32_t s) {
+        ++stats.intersection_tests;
+        return test_slot(s, ray, pre, best, scratch);
+    };
+    for (PrimRef p : unbounded_)
+        if (one(p)) return true;
+    switch (accel_) {
+        case AccelKind::none:
+            for (PrimRef p : bounded_)
+                if (one(p)) return true;
+            return false;
+        case AccelKind::bvh:
+            return wide_ ? bvh4_.traverse(pre, best, true, stats, slot)
+                         : bvh_.traverse(ray, pre, best, true, stats, slot);
+        case AccelKind::octree: return octree_->traverse(ray, pre, best, true, stats, one);
+    }
+    return false;
+}
+
+void SceneIntersector::finish(const Ray& ray, Hit& hit) const {
+    const PrimKind kind = PrimKind(hit.prim >> 28);
+    const std::uint32_t index = hit.prim & 0x0fffffffu;
+    hit.point = ray.at(hit.t);
+    Vec3 shading;
+    switch (kind) {
+        case PrimKind::triangle: {
+            const Triangle& t = scene_.triangles[index];
+            // The slot (in cache from the test) has the vertices, the material and the
+            // smooth flag; the Triangle record is read only for what is needed.
+            const SlotTriangle* s = hit.slot < slots_.size() && (slots_[hit.slot].index & kIndexMask) == index &&
+                                            !(slots_[hit.slot].index & kNotTriangle)
+                                        ? &slots_[hit.slot]
+                                        : nullptr;
+            const Vec3* p = s ? s->p : t.p;
+            hit.material = s ? s->material : t.material;
+            const bool smooth = s ? (s->index & kSmooth) != 0 : t.has_normals;
+            const double w0 = 1 - hit.u - hit.v;
+            hit.geometric_normal = normalize(cross(p[1] - p[0], p[2] - p[0]));
+            shading = smooth ? normalize(w0 * t.n[0] + hit.u * t.n[1] + hit.v * t.n[2]) : hit.geometric_normal;
+            if (scene_.materials[hit.material].texture >= 0) {
+                const double u = w0 * t.uv[0][0] + hit.u * t.uv[1][0] + hit.v * t.uv[2][0];
+                const double v = w0 * t.uv[0][1] + hit.u * t.uv[1][1] + hit.v * t.uv[2][1];
+                hit.u = u;
+                hit.v = v;
+            } else {
+                hit.u = hit.v = 0;  // untextured: the texture coordinates are not needed
+            }
+            break;
+        }
+        case PrimKind::sphere: {
+            // Longitude/latitude parameters.
+            const Sphere& s = scene_.spheres[index];
+            Vec3 d = (hit.point - s.center) / s.radius;
+            hit.u = 0.5 + std::atan2(d.z, d.x) / (2 * std::numbers::pi);
+            hit.v = 0.5 + std::asin(std::clamp(d.y, -1.0, 1.0)) / std::numbers::pi;
+            shading = hit.geometric_normal;
+            break;
+        }
+        case PrimKind::plane: {
+            // Coordinates along two axes spanning the plane.
+            const Plane& p = scene_.planes[index];
+            Vec3 a = std::abs(p.normal.x) < 0.9 ? Vec3{1, 0, 0} : Vec3{0, 1, 0};
+            Vec3 e1 = normalize(cross(p.normal, a)), e2 = cross(p.normal, e1);
+            Vec3 d = hit.point - p.point;
+            hit.u = dot(d, e1);
+            hit.v = dot(d, e2);
+            shading = hit.geometric_normal;
+            break;
+        }
+        default:
+            hit.u = hit.point.x;
+            hit.v = hit.point.z;
+            shading = hit.geometric_normal;
+            break;
+    }
+    // Turn the normals towards the incoming ray; remember which side was hit (for refraction).
+    hit.front_face = dot(hit.geometric_normal, ray.dir) < 0;
+    if (!hit.front_face) {
+        hit.geometric_normal = -hit.geometric_normal;
+        shading = -shading;
+    }
+    // A shading normal pointing away from the viewer (interpolated normals on silhouettes)
+    // is bent back to the geometric one.
+    if (dot(shading, ray.dir) > 0) shading = hit.geometric_normal;
+    hit.normal = shading;
+}
+
+}  // namespace imgtool::render

@@ -1,0 +1,73 @@
+// Nearest-hit and occlusion queries over a whole scene: unbounded primitives (planes,
+// unclipped quadrics) are tested directly, bounded ones through the acceleration structure
+// (a BVH, an octree, or a plain list when the scene has only a handful of objects).
+#pragma once
+
+#include <array>
+#include <memory>
+
+#include "render/ray/bvh.hpp"
+#include "render/ray/bvh4.hpp"
+#include "render/scene/ray.hpp"
+#include "render/scene/scene.hpp"
+#include "render/ray/stats.hpp"
+
+namespace imgtool::render {
+
+class Octree;
+
+enum class AccelKind { none, bvh, octree };
+const char* to_string(AccelKind k);
+
+class SceneIntersector {
+public:
+    SceneIntersector(const Scene& scene, AccelKind accel);
+    ~SceneIntersector();
+    AccelKind accel() const { return accel_; }
+    std::size_t bounded_count() const { return bounded_.size(); }
+    std::size_t unbounded_count() const { return unbounded_.size(); }
+    const Bvh& bvh() const { return bvh_; }
+    const Bvh4& bvh4() const { return bvh4_; }
+    // Single rays traverse the 4-wide SSE BVH (default) or the binary one with the scalar
+    // slab test (the portable reference path, kept for tests and the bench).
+    void use_wide_bvh(bool on) { wide_ = on; }
+
+    // Nearest hit in (ray.tmin, ray.tmax); fills point, normals (facing the ray), uv.
+    bool nearest(const Ray& ray, Hit& hit, Stats& stats) const;
+    // True when anything lies in (ray.tmin, ray.tmax) — shadow rays.
+    bool occluded(const Ray& ray, Stats& stats) const;
+    // Nearest hits of n ≤ kPacketMax rays at once (render/ray/intersect_packet.cpp): traced as one
+    // packet through the BVH when they are coherent (render/ray/packet.hpp), else one by one.
+    // Bit i of the result is set when rays[i] hit; hits[i] is then filled as by nearest().
+    std::uint64_t nearest_packet(const Ray* rays, int n, Hit* hits, Stats& stats) const;
+
+private:
+    bool test(PrimRef p, const Ray& ray, const RayPre& pre, double& best, Hit& hit) const;
+    void finish(const Ray& ray, Hit& hit) const;
+    const Scene& scene_;
+    AccelKind accel_;
+    // Tests the primitive at BVH leaf position `slot`.
+    bool test_slot(std::uint32_t slot, const Ray& ray, const RayPre& pre, double& best, Hit& hit) const;
+    std::vector<PrimRef> bounded_, unbounded_;
+    Bvh bvh_;
+    Bvh4 bvh4_;
+    bool wide_ = true;
+    // Triangle vertices in BVH leaf order (80 bytes per triangle, contiguous per leaf), so
+    // traversal touches only what the test needs: neither the PrimRef nor the (200-byte)
+    // Triangle record. finish() takes the geometric normal and material from here too and
+    // reads the Triangle only for vertex normals (smooth meshes) and texture coordinates
+    // (textured materials).
+    static constexpr std::uint32_t kNotTriangle = 1u << 31, kSmooth = 1u << 30, kIndexMask = kSmooth - 1;
+    struct SlotTriangle {
+        Vec3 p[3];
+        std::uint32_t index = kNotTriangle;  // triangle index | kSmooth, or kNotTriangle
+        std::int32_t material = 0;
+    };
+    std::vector<SlotTriangle, AlignedAllocator<SlotTriangle, 64>> slots_;
+    std::unique_ptr<Octree> octree_;
+};
+
+// World-space bounds of a primitive (infinite for unbounded ones).
+Aabb bounds_of(const Scene& scene, PrimRef p);
+
+}  // namespace imgtool::render

@@ -1,0 +1,137 @@
+// Whitted shading (see shade.hpp).
+#include "render/ray/shade.hpp"
+
+#include <cmath>
+
+#include "render/scene/texture.hpp"
+
+namespace imgtool::render {
+
+double ray_offset(const Vec3& p, const Vec3& origin) {
+    // Relative rounding error of double arithmetic on these magnitudes is ~1e-16; 1e-9 leaves
+    // a wide margin while staying far below any feature size that matters.
+    return 1e-9 * (max_component(vabs(p)) + max_component(vabs(origin)));
+}
+
+bool refract(const Vec3& d, const Vec3& n, double eta, Vec3& out) {
+    const double cos_i = -dot(d, n);
+    const double sin2_t = eta * eta * (1 - cos_i * cos_i);
+    if (sin2_t > 1) return false;  // total internal reflection
+    const double cos_t = std::sqrt(1 - sin2_t);
+    out = normalize(eta * d + (eta * cos_i - cos_t) * n);
+    return true;
+}
+
+Vec3 light_incidence(const Light& light, const Vec3& p, Vec3& l, double& distance) {
+    if (light.kind == LightKind::directional) {
+        l = -light.direction;
+        distance = INFINITY;
+        return light.color;
+    }
+    Vec3 to = light.position - p;
+    distance = length(to);
+    l = to / distance;
+    const double att = 1.0 / (light.att_c + light.att_l * distance + light.att_q * distance * distance);
+    Vec3 L = light.color * att;
+    if (light.kind == LightKind::spot) {
+        const double c = dot(light.direction, -l);  // <d0, d>, d from the light to p
+        if (c < light.cutoff_cos) return Vec3{0};
+        L = L * std::pow(std::max(c, 0.0), light.exponent);
+    }
+    return L;
+}
+
+Vec3 trace(const ShadeContext& ctx, const Ray& ray, int depth, double weight, RayKind kind,
+           Stats& stats, SurfaceInfo* info) {
+    switch (kind) {
+        case RayKind::primary: ++stats.primary_rays; break;
+        case RayKind::reflection: ++stats.reflection_rays; break;
+        case RayKind::refraction: ++stats.refraction_rays; break;
+    }
+    Hit hit;
+    if (!ctx.world.nearest(ray, hit, stats)) return ctx.scene.background;
+    return shade(ctx, ray, hit, depth, weight, stats, info);
+}
+
+Vec3 shade(const ShadeContext& ctx, const Ray& ray, const Hit& hit, int depth, double weight,
+           Stats& stats, SurfaceInfo* info) {
+    const Material& m = ctx.scene.materials[hit.material];
+    Vec3 kd = m.kd, ka = m.ka;
+    if (m.texture >= 0) {
+        Vec3 tex = sample_texture(ctx.scene.textures[m.texture], hit.point, hit.u, hit.v);
+        kd = kd * tex;
+        ka = ka * tex;
+    }
+    if (info) {
+        info->hit = true;
+        info->depth = hit.t * length(ray.dir);
+        info->normal = hit.normal;
+        info->albedo = kd;
+    }
+    const Vec3& n = hit.normal;
+    const Vec3 d = normalize(ray.dir);
+    const Vec3 rv = reflect(d, n);  // mirror direction of the viewing ray
+    const double eps = ray_offset(hit.point, ray.origin);
+    // Shadow and reflection rays leave on the side the ray came from.
+    const Vec3 above = hit.point + hit.geometric_normal * eps;
+
+    Vec3 color = ka * ctx.scene.ambient;
+    for (const Light& light : ctx.scene.lights) {
+        Vec3 l;
+        double dist;
+        Vec3 L = light_incidence(light, hit.point, l, dist);
+        if (L == Vec3{0}) continue;
+        const double ndotl = dot(n, l);
+        if (ndotl <= 0 || dot(hit.geometric_normal, l) <= 0) continue;  // light behind the surface
+        if (ctx.plan.shadows) {
+            ++stats.shadow_rays;
+            Ray sr;
+            sr.origin = above;
+            sr.dir = l;
+            sr.tmin = 0;
+            sr.tmax = std::isinf(dist) ? INFINITY : dist - 2 * eps;
+            if (ctx.world.occluded(sr, stats)) continue;
+        }
+        color += ndotl * kd * L;
+        if (max_component(m.ks) > 0) {
+            const double s = dot(l, rv);
+            if (s > 0) color += std::pow(s, m.shininess) * m.ks * L;
+        }
+    }
+
+    const bool can_recurse = depth < ctx.max_depth;
+    if (m.kr > 0 && ctx.plan.reflection) {
+        const double w = weight * m.kr;
+        if (!can_recurse) {
+            ++stats.depth_cutoffs;
+        } else if (w < ctx.min_weight) {
+            ++stats.weight_cutoffs;
+        } else {
+            Ray r{above, rv, 0, INFINITY};
+            color += m.kr * trace(ctx, r, depth + 1, w, RayKind::reflection, stats);
+        }
+    }
+    if (m.kt > 0 && ctx.plan.refraction) {
+        const double w = weight * m.kt;
+        if (!can_recurse) {
+            ++stats.depth_cutoffs;
+        } else if (w < ctx.min_weight) {
+            ++stats.weight_cutoffs;
+        } else {
+            // Entering (front face): n1 = 1, n2 = ior; leaving: n1 = ior, n2 = 1.
+            const double eta = hit.front_face ? 1.0 / m.ior : m.ior;
+            Vec3 t;
+            Ray r;
+            if (refract(d, hit.geometric_normal, eta, t)) {
+                r = {hit.point - hit.geometric_normal * eps, t, 0, INFINITY};
+            } else {
+                ++stats.total_internal_reflections;
+                r = {above, reflect(d, hit.geometric_normal), 0, INFINITY};
+            }
+            color += m.kt * trace(ctx, r, depth + 1, w, RayKind::refraction, stats);
+        }
+    }
+    return color;
+}
+
+}  // namespace imgtool::render

@@ -1,0 +1,57 @@
+// Whitted shading: Phong local illumination per light with shadow rays, plus recursive mirror
+// reflection and refraction, each branch cut off at the maximum depth or when its accumulated
+// weight drops below a threshold.
+//
+//   I = ka·La + Σ_lights ρ·att·[ max(<n,l>,0)·kd·Ld + max(<l,r_v>,0)^s·ks·Ls ]
+//       + kr·I(reflected ray) + kt·I(refracted ray)
+// with ρ ∈ {0,1} the light's visibility from a shadow ray, att = 1/(c + l·d + q·d²) for point
+// and spot lights, and for spot lights L = <d0,d>^n·L0 inside the cutoff cone, 0 outside.
+#pragma once
+
+#include "render/ray/intersect.hpp"
+#include "render/ray/plan.hpp"
+#include "render/scene/scene.hpp"
+#include "render/ray/stats.hpp"
+
+namespace imgtool::render {
+
+enum class RayKind { primary, reflection, refraction };
+
+struct ShadeContext {
+    const Scene& scene;
+    const SceneIntersector& world;
+    const RenderPlan& plan;
+    int max_depth = 5;
+    double min_weight = 0.01;
+};
+
+// Extra outputs of a primary hit (AOVs).
+struct SurfaceInfo {
+    bool hit = false;
+    double depth = INFINITY;  // distance from the ray origin
+    Vec3 normal{0}, albedo{0};
+};
+
+// Radiance along `ray` (counted as `kind`), recursion level `depth` (0 = primary), with the
+// branch weight `weight` (product of kr / kt factors so far).
+Vec3 trace(const ShadeContext& ctx, const Ray& ray, int depth, double weight, RayKind kind,
+           Stats& stats, SurfaceInfo* info = nullptr);
+// Radiance leaving the surface `hit` (the nearest hit of `ray`) towards the ray's origin:
+// the part of trace() after the intersection, for hits found by a ray packet.
+Vec3 shade(const ShadeContext& ctx, const Ray& ray, const Hit& hit, int depth, double weight,
+           Stats& stats, SurfaceInfo* info = nullptr);
+
+// Light arriving at `p` from light `light` before visibility: colour and the unit direction l
+// towards the light, and the distance to it (infinite for directional lights).
+Vec3 light_incidence(const Light& light, const Vec3& p, Vec3& l, double& distance);
+
+// Refraction direction by Snell's law n1·sin θ1 = n2·sin θ2 for the unit direction d hitting
+// a surface with unit normal n (facing against d), eta = n1/n2; false on total internal
+// reflection (sin θ2 > 1).
+bool refract(const Vec3& d, const Vec3& n, double eta, Vec3& out);
+
+// An offset for a new ray starting at p, scaled to the magnitudes that produced p, so that
+// it escapes the surface's rounding error at any scene scale.
+double ray_offset(const Vec3& p, const Vec3& origin);
+
+}  // namespace imgtool::render

@@ -1,0 +1,289 @@
+// Tiled, multi-threaded rendering with the anti-aliasing modes of sampling.hpp.
+#include "render/ray/tracer.hpp"
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <thread>
+
+#include "color/transfer.hpp"
+#include "render/scene/camera.hpp"
+#include "render/ray/packet.hpp"
+#include "render/ray/shade.hpp"
+#include "render/scene/texture.hpp"
+
+namespace imgtool::render {
+
+namespace {
+
+constexpr int kTile = 16;
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+    return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+struct Renderer {
+    const Scene& scene;
+    const RenderOptions& opt;
+    const CameraModel& cam;
+    const ShadeContext& ctx;
+    int width, height;
+    RenderResult& out;
+
+    // One camera sample through image point (px, py) with its own generator (lens point).
+    Vec3 sample(double px, double py, Pcg32& rng, Stats& st) const {
+        ++st.samples;
+        double lu = 0.5, lv = 0.5;
+        if (cam.thin_lens()) {
+            lu = rng.uniform();
+            lv = rng.uniform();
+        }
+        return trace(ctx, cam.ray(px, py, lu, lv), 0, 1.0, RayKind::primary, st);
+    }
+
+    // A sample at an image point shared between pixels (corner rays): its generator depends
+    // on the point only, so each pixel that shares it computes the same colour. Coordinates
+    // are in units of 1/2^levels pixel.
+    Vec3 shared_sample(long long gx, long long gy, int levels, Stats& st) const {
+        const double s = 1.0 / double(1 << levels);
+        Pcg32 rng(pixel_seed(opt.seed, int(gx), int(gy), opt.frame ^ (levels << 24)), 7);
+        Vec3 c{0};
+        const int lens = cam.thin_lens() ? std::max(1, opt.spp) : 1;
+        for (int i = 0; i < lens; ++i) c += sample(gx * s, gy * s, rng, st);
+        return c / double(lens);
+    }
+
+    static double difference(const Vec3& a, const Vec3& b) { return max_component(vabs(a - b)); }
+
+    // Adaptive supersampling of the square with corner grid coordinates (x0, y0) and side
+    // `size` (in fine units, 2^levels per pixel): if the corners differ by more than the
+    // threshold and the square can still be split, split it into four.
+    Vec3 adaptive(long long x0, long long y0, long long size, const Vec3 c[4], int level,
+                  Stats& st) const {
+        const Vec3 mean = (c[0] + c[1] + c[2] + c[3]) * 0.25;
+        double diff = 0;
+        for (int i = 0; i < 4; ++i) diff = std::max(diff, difference(c[i], mean));
+        if (diff <= opt.adaptive_threshold || level >= opt.adaptive_levels || size < 2) return mean;
+        ++st.adaptive_subdivisions;
+        const int L = opt.adaptive_levels;
+        const long long h = size / 2;
+        const Vec3 top = shared_sample(x0 + h, y0, L, st);
+        const Vec3 left = shared_sample(x0, y0 + h, L, st);
+        const Vec3 mid = shared_sample(x0 + h, y0 + h, L, st);
+        const Vec3 right = shared_sample(x0 + size, y0 + h, L, st);
+        const Vec3 bottom = shared_sample(x0 + h, y0 + size, L, st);
+        // Corner order: top-left, top-right, bottom-left, bottom-right.
+        const Vec3 q0[4] = {c[0], top, left, mid}, q1[4] = {top, c[1], mid, right};
+        const Vec3 q2[4] = {left, mid, c[2], bottom}, q3[4] = {mid, right, bottom, c[3]};
+        return (adaptive(x0, y0, h, q0, level + 1, st) + adaptive(x0 + h, y0, h, q1, level + 1, st) +
+                adaptive(x0, y0 + h, h, q2, level + 1, st) +
+                adaptive(x0 + h, y0 + h, h, q3, level + 1, st)) * 0.25;
+    }
+
+    // Packets apply to pinhole cameras: a thin lens gives every ray its own origin.
+    bool use_packets() const { return opt.packets && !cam.thin_lens(); }
+
+    // Colours of a gw×gh grid of primary rays (ray_at(x, y) gives each), traced in 8×8
+    // packets; out[y·gw + x].
+    template <class RayAt>
+    void trace_grid(int gw, int gh, RayAt&& ray_at, Vec3* out, Stats& st) const {
+        constexpr int kBlock = 8;
+        Ray rays[kBlock * kBlock];
+        Hit hits[kBlock * kBlock];
+        for (int by = 0; by < gh; by += kBlock) {
+            for (int bx = 0; bx < gw; bx += kBlock) {
+                std::size_t index[kBlock * kBlock];
+                const int n = for_each_in_block(bx, by, gw, gh, [&](int i, int x, int y) {
+                    index[i] = std::size_t(y) * gw + x;
+                    rays[i] = ray_at(x, y);
+                });
+                st.samples += std::uint64_t(n);
+                st.primary_rays += std::uint64_t(n);
+                const std::uint64_t found = ctx.world.nearest_packet(rays, n, hits, st);
+                for (int i = 0; i < n; ++i)
+                    out[index[i]] = (found >> i & 1) ? shade(ctx, rays[i], hits[i], 0, 1.0, st) : scene.background;
+            }
+        }
+    }
+
+    void aov_pixel(int x, int y, Stats& st) const {
+        Ray r = cam.ray(x + 0.5, y + 0.5);
+        Hit hit;
+        const std::size_t i = std::size_t(y) * width + x;
+        if (!ctx.world.nearest(r, hit, st)) {
+            out.depth[i] = INFINITY;
+            return;
+        }
+        const Material& m = scene.materials[hit.material];
+        Vec3 kd = m.kd;
+        if (m.texture >= 0) kd = kd * sample_texture(scene.textures[m.texture], hit.point, hit.u, hit.v);
+        out.depth[i] = float(hit.t * length(r.dir));
+        for (int k = 0; k < 3; ++k) {
+            out.normal[3 * i + k] = float(hit.normal[k]);
+            out.albedo[3 * i + k] = float(kd[k]);
+        }
+    }
+
+    void tile(int tx, int ty, Stats& st) const {
+        const int x0 = tx * kTile, y0 = ty * kTile;
+        const int x1 = std::min(width, x0 + kTile), y1 = std::min(height, y0 + kTile);
+        const int tw = x1 - x0, th = y1 - y0;
+        std::vector<Vec3> corners;
+        const int L = opt.aa == AaMode::adaptive ? opt.adaptive_levels : 0;
+        if (opt.aa == AaMode::corners || opt.aa == AaMode::adaptive) {
+            // The corner grid of the tile: (tw+1)·(th+1) rays for tw·th pixels.
+            corners.resize(std::size_t(tw + 1) * (th + 1));
+            if (use_packets()) {
+                // Without a lens a shared sample is the one ray through the corner point.
+                trace_grid(tw + 1, th + 1, [&](int x, int y) { return cam.ray(x0 + x, y0 + y); },
+                           corners.data(), st);
+            } else {
+                for (int y = 0; y <= th; ++y)
+                    for (int x = 0; x <= tw; ++x)
+                        corners[std::size_t(y) * (tw + 1) + x] =
+                            shared_sample((long long)(x0 + x) << L, (long long)(y0 + y) << L, L, st);
+            }
+        }
+        std::vector<Vec3> centre;
+        if (opt.aa == AaMode::center && opt.spp == 1 && use_packets()) {
+            centre.resize(std::size_t(tw) * th);
+            trace_grid(tw, th, [&](int x, int y) { return cam.ray(x0 + x + 0.5, y0 + y + 0.5); },
+                       centre.data(), st);
+        }
+        for (int y = y0; y < y1; ++y) {
+            for (int x = x0; x < x1; ++x) {
+                ++st.pixels;
+                Vec3 c{0};
+                switch (opt.aa) {
+                    case AaMode::center: {
+                        if (!centre.empty()) {
+                            c = centre[std::size_t(y - y0) * tw + (x - x0)];
+                            break;
+                        }
+                        Pcg32 rng(pixel_seed(opt.seed, x, y, opt.frame), 1);
+                        const int n = std::max(1, opt.spp);
+                        for (int i = 0; i < n; ++i) c += sample(x + 0.5, y + 0.5, rng, st);
+                        c = c / double(n);
+                        break;
+                    }
+                    case AaMode::jitter: {
+                        Pcg32 rng(pixel_seed(opt.seed, x, y, opt.frame), 2);
+                        const int n = std::max(1, int(std::ceil(std::sqrt(double(opt.spp)) - 1e-9)));
+                        for (int j = 0; j < n; ++j)
+                            for (int i = 0; i < n; ++i)
+                                c += sample(x + (i + rng.uniform()) / n, y + (j + rng.uniform()) / n, rng, st);
+                        c = c / double(n * n);
+                        break;
+                    }
+                    case AaMode::corners:
+                    case AaMode::adaptive: {
+                        const int lx = x - x0, ly = y - y0;
+                        auto at = [&](int cx, int cy) { return corners[std::size_t(cy) * (tw + 1) + cx]; };
+                        const Vec3 q[4] = {at(lx, ly), at(lx + 1, ly), at(lx, ly + 1), at(lx + 1, ly + 1)};
+                        if (opt.aa == AaMode::corners) {
+                            c = (q[0] + q[1] + q[2] + q[3]) * 0.25;
+                        } else {
+                            c = adaptive((long long)x << L, (long long)y << L, 1LL << L, q, 0, st);
+                        }
+                        break;
+                    }
+                }
+                float* px = &out.rgb[3 * (std::size_t(y) * width + x)];
+                px[0] = float(c.x);
+                px[1] = float(c.y);
+                px[2] = float(c.z);
+                if (opt.aov) aov_pixel(x, y, st);
+            }
+        }
+    }
+};
+
+}  // namespace
+
+Result<RenderResult> render(const Scene& scene, const RenderOptions& options) {
+    RenderResult out;
+    Camera cam = scene.camera;
+    if (options.width > 0) cam.width = options.width;
+    if (options.height > 0) cam.height = options.height;
+    if (cam.width <= 0 || cam.height <= 0 || std::uint64_t(cam.width) * cam.height > (1ull << 28)) {
+        return make_error(ErrorKind::invalid_argument,
+                          "image size " + std::to_string(cam.width) + "x" + std::to_string(cam.height) +
+                              " is out of range");
+    }
+    if (options.spp < 1 || options.spp > 65536)
+        return make_error(ErrorKind::invalid_argument, "spp must be in 1..65536");
+    if (options.adaptive_levels < 0 || options.adaptive_levels > 6)
+        return make_error(ErrorKind::invalid_argument, "adaptive levels must be in 0..6");
+    out.width = cam.width;
+    out.height = cam.height;
+    const auto t_build = Clock::now();
+    out.plan = make_plan(scene, options.accel);
+    SceneIntersector world(scene, out.plan.accel);
+    out.accel_nodes = world.bvh().nodes().size();
+    out.times.build_s = seconds_since(t_build);
+
+    ShadeContext ctx{scene, world, out.plan,
+                     options.max_depth >= 0 ? options.max_depth : scene.max_depth,
+                     options.min_weight >= 0 ? options.min_weight : scene.min_weight};
+    CameraModel camera(cam);
+    out.rgb.assign(std::size_t(out.width) * out.height * 3, 0.0f);
+    if (options.aov) {
+        out.depth.assign(std::size_t(out.width) * out.height, 0.0f);
+        out.normal.assign(std::size_t(out.width) * out.height * 3, 0.0f);
+        out.albedo.assign(std::size_t(out.width) * out.height * 3, 0.0f);
+    }
+    Renderer r{scene, options, camera, ctx, out.width, out.height, out};
+    const int tiles_x = (out.width + kTile - 1) / kTile, tiles_y = (out.height + kTile - 1) / kTile;
+    const int tiles = tiles_x * tiles_y;
+    int threads = options.threads > 0 ? options.threads : int(std::thread::hardware_concurrency());
+    threads = std::clamp(threads, 1, std::max(1, tiles));
+    out.threads = threads;
+    std::vector<Stats> per_thread(threads);
+    std::atomic<int> next{0}, done{0};
+    auto worker = [&](int id) {
+        for (;;) {
+            const int t = next.fetch_add(1);
+            if (t >= tiles) return;
+            r.tile(t % tiles_x, t / tiles_x, per_thread[id]);
+            const int d = done.fetch_add(1) + 1;
+            if (options.progress) options.progress(d, tiles);
+        }
+    };
+    const auto t_trace = Clock::now();
+    if (threads == 1) {
+        worker(0);
+    } else {
+        std::vector<std::thread> pool;
+        for (int i = 0; i < threads; ++i) pool.emplace_back(worker, i);
+        for (auto& th : pool) th.join();
+    }
+    out.times.trace_s = seconds_since(t_trace);
+    for (const Stats& s : per_thread) out.stats += s;
+    return out;
+}
+
+Result<Image> to_srgb8(const RenderResult& r) {
+    auto img = Image::create(r.width, r.height, 3, SampleType::uint8, ColorSpace::srgb);
+    if (!img) return img.error();
+    for (int y = 0; y < r.height; ++y) {
+        std::uint8_t* row = img->row_as<std::uint8_t>(y);
+        const float* src = &r.rgb[std::size_t(y) * r.width * 3];
+        for (int i = 0; i < r.width * 3; ++i)
+            row[i] = std::uint8_t(std::lround(color::srgb_encode_clamped(src[i]) * 255.0));
+    }
+    return img;
+}
+
+Result<Image> to_linear_float(const RenderResult& r) {
+    auto img = Image::create(r.width, r.height, 3, SampleType::float32, ColorSpace::linear_srgb);
+    if (!img) return img.error();
+    for (int y = 0; y < r.height; ++y) {
+        float* row = img->row_as<float>(y);
+        const float* src = &r.rgb[std::size_t(y) * r.width * 3];
+        std::copy(src, src + std::size_t(r.width) * 3, row);
+    }
+    return img;
+}
+
+}  // namespace imgtool::render

@@ -1,0 +1,59 @@
+// The ray tracer's entry point: plans the frame (render/ray/plan.hpp), builds the acceleration
+// structure, and renders the image in 16×16 tiles on all cores. Output is identical for any
+// thread count: tiles are fixed, every pixel's random numbers come from a generator seeded by
+// the pixel's coordinates and the frame, and the per-thread statistics are summed at the end.
+#pragma once
+
+#include <functional>
+#include <vector>
+
+#include "color/core/error.hpp"
+#include "color/core/image.hpp"
+#include "render/ray/plan.hpp"
+#include "render/ray/sampling.hpp"
+#include "render/scene/scene.hpp"
+#include "render/ray/stats.hpp"
+
+namespace imgtool::render {
+
+struct RenderOptions {
+    int width = 0, height = 0;  // 0: the scene camera's
+    int spp = 1;                // samples per pixel (jitter: rounded to n×n; DOF lens samples)
+    AaMode aa = AaMode::center;
+    int max_depth = -1;         // -1: the scene's
+    double min_weight = -1;     // -1: the scene's
+    double adaptive_threshold = 0.05;  // max channel difference of corner samples
+    int adaptive_levels = 3;           // subdivisions per pixel at most (4^levels sub-squares)
+    int threads = 0;            // 0: all hardware threads
+    AccelChoice accel = AccelChoice::automatic;
+    bool aov = false;           // also fill depth, normal, albedo
+    // Pinhole primary rays of the centre and corner grids are traced in 8×8 packets
+    // (render/ray/packet.hpp); false traces every ray alone (same image up to hit ties).
+    bool packets = true;
+    std::uint64_t seed = 0;
+    int frame = 0;
+    // Called from worker threads with (tiles done, tiles total); must be thread-safe.
+    std::function<void(int, int)> progress;
+};
+
+struct RenderResult {
+    int width = 0, height = 0;
+    std::vector<float> rgb;     // linear, width·height·3
+    std::vector<float> depth;   // width·height (inf: background), when aov
+    std::vector<float> normal;  // width·height·3, when aov
+    std::vector<float> albedo;  // width·height·3, when aov
+    Stats stats;
+    RenderPlan plan;
+    StageTimes times;
+    int threads = 1;
+    std::size_t accel_nodes = 0;
+};
+
+Result<RenderResult> render(const Scene& scene, const RenderOptions& options);
+
+// The linear RGB result as an 8-bit sRGB image (IEC 61966-2-1 encoding, clamped).
+Result<Image> to_srgb8(const RenderResult& r);
+// The linear RGB result as a float image tagged linear sRGB.
+Result<Image> to_linear_float(const RenderResult& r);
+
+}  // namespace imgtool::render

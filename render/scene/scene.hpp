@@ -1,0 +1,158 @@
+// The scene: camera, lights, materials, textures and geometry, as the JSON format of
+// render/scene/SCENE.md describes it. A SceneDesc is what the file says (a hierarchy of nodes with
+// transforms and keyframes, models instanced by name); a Scene is one frame of it flattened to
+// world space, which the tracer and (later) the rasterizer consume.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "color/core/image.hpp"
+#include "render/scene/vec.hpp"
+
+namespace imgtool::render {
+
+// ---- textures (render/scene/texture.hpp looks them up) ----
+enum class TextureKind { checker, image };
+enum class TextureFilter { nearest, bilinear };
+enum class TextureWrap { repeat, clamp };
+
+struct Texture {
+    TextureKind kind = TextureKind::checker;
+    // checker: a 3-D solid checkerboard of cell size `scale` in object space (or uv cells)
+    Vec3 color_a{1}, color_b{0};
+    double scale = 1;
+    bool use_uv = false;
+    // image: linear RGB floats, width × height, row 0 at v = 1 (top)
+    std::shared_ptr<const std::vector<float>> pixels;
+    int width = 0, height = 0;
+    TextureFilter filter = TextureFilter::bilinear;
+    TextureWrap wrap = TextureWrap::repeat;
+    double uv_scale = 1;
+};
+
+// ---- materials: the Phong coefficients and the Whitted branches ----
+struct Material {
+    std::string name;
+    Vec3 ka{0.1}, kd{0.7}, ks{0.0};
+    double shininess = 32;
+    double kr = 0;    // mirror reflection weight
+    double kt = 0;    // transmission weight
+    double ior = 1.0; // index of refraction inside the surface
+    int texture = -1; // replaces kd (and ka's colour) when >= 0
+};
+
+// ---- lights ----
+enum class LightKind { point, directional, spot };
+struct Light {
+    LightKind kind = LightKind::point;
+    Vec3 color{1};           // L0 (colour × intensity)
+    Vec3 position;           // point, spot
+    Vec3 direction{0, -1, 0};  // directional: direction the light travels; spot: d0 (unit)
+    double cutoff_cos = -1;  // spot: cos of the cutoff angle
+    double exponent = 1;     // spot: n in <d0,d>^n
+    double att_c = 1, att_l = 0, att_q = 0;  // 1/(c + l·d + q·d²)
+};
+
+// ---- camera: pinhole, or thin lens when aperture > 0 ----
+struct Camera {
+    Vec3 eye{0, 0, 5}, look_at{0}, up{0, 1, 0};
+    double fov_deg = 45;  // vertical field of view
+    int width = 320, height = 240;
+    double aperture = 0;        // lens diameter (0: pinhole)
+    double focal_distance = 0;  // distance of the plane in focus (0: |look_at − eye|)
+};
+
+// ---- geometry in world space ----
+struct Sphere { Vec3 center; double radius; int material; };
+struct Plane { Vec3 point, normal; int material; };       // unbounded
+struct Box { Aabb box; int material; };                    // axis-aligned
+// General quadric F(P) = A x² + B y² + C z² + D xy + E yz + F xz + G x + H y + I z + J = 0,
+// clipped to `clip` (infinite bounds: unbounded).
+struct Quadric { double q[10]; Aabb clip; int material; };
+// Planar polygon (convex or concave, simple), n >= 3 vertices.
+struct Polygon {
+    std::vector<Vec3> vertices;
+    Vec3 normal;     // unit, by Newell's method
+    double d = 0;    // plane <normal, P> = d
+    int drop = 2;    // axis dropped for the 2-D crossing test (largest |normal| component)
+    Aabb bounds;
+    int material;
+};
+struct Triangle {
+    Vec3 p[3];
+    Vec3 n[3];          // vertex normals (smooth shading) when has_normals
+    double uv[3][2]{};  // texture coordinates
+    bool has_normals = false;
+    int material;
+};
+
+enum class PrimKind : std::uint8_t { sphere, box, quadric, polygon, triangle, plane };
+
+// One bounded or unbounded primitive: kind + index into its array.
+struct PrimRef { PrimKind kind; std::uint32_t index; };
+
+struct Scene {
+    Camera camera;
+    Vec3 background{0};
+    Vec3 ambient{0.2};  // La
+    std::vector<Texture> textures;
+    std::vector<Material> materials;
+    std::vector<Light> lights;
+    std::vector<Sphere> spheres;
+    std::vector<Plane> planes;
+    std::vector<Box> boxes;
+    std::vector<Quadric> quadrics;
+    std::vector<Polygon> polygons;
+    std::vector<Triangle> triangles;
+    // Render settings the file may give (the CLI overrides them).
+    int max_depth = 5;
+    double min_weight = 0.01;
+
+    std::size_t primitive_count() const {
+        return spheres.size() + planes.size() + boxes.size() + quadrics.size() + polygons.size() +
+               triangles.size();
+    }
+};
+
+// ---- the hierarchy as written (SceneDesc), flattened per frame ----
+struct TransformKey {  // one keyframe: T · R · S
+    double frame = 0;
+    Vec3 translate{0}, rotate_axis{0, 1, 0}, scale{1};
+    double rotate_deg = 0;
+};
+struct CameraKey {
+    double frame = 0;
+    Vec3 eye, look_at;
+};
+
+// A local shape before transformation; meshes share their triangles between instances.
+struct LocalShape {
+    PrimKind kind;
+    Sphere sphere{};
+    Plane plane{};
+    Box box{};
+    Quadric quadric{};
+    Polygon polygon{};
+    std::shared_ptr<const std::vector<Triangle>> mesh;
+    int material_override = -1;  // material for meshes (applied to every triangle)
+    std::string path;            // JSON path, for errors found while flattening
+};
+
+struct Node {
+    Mat4 transform;                  // static part, applied before the keyframes' part
+    std::vector<TransformKey> keys;  // animation (empty: static)
+    std::vector<LocalShape> shapes;
+    std::vector<int> children;       // node indices (a DAG: models are shared)
+};
+
+struct SceneDesc {
+    Scene base;  // camera, lights, materials, settings (geometry arrays stay empty)
+    std::vector<CameraKey> camera_keys;
+    std::vector<Node> nodes;  // nodes[0] is the root
+    int frames = 1;
+};
+
+}  // namespace imgtool::render

@@ -1,0 +1,2 @@
+// Fixture (never compiled): the ray tracer must not include the rasterizer
+#include "render/raster/context.hpp"

@@ -1,0 +1,2 @@
+// Fixture (never compiled): the shared scene must not include a renderer
+#include "render/ray/tracer.hpp"
