@@ -4,6 +4,7 @@ add_library(imgtool_color STATIC
   core/sample_type.cpp
   core/color_space.cpp
   core/image.cpp
+  core/large_buffer.cpp
   core/image_convert.cpp
   core/file_io.cpp
   core/image_io.cpp

@@ -71,7 +71,7 @@ struct Parser {
                 if (o.id == c.id) return corrupt("duplicate component id", at);
             }
             if (nf == 1) c.h = c.v = 1;  // a single component is never interleaved (A.2.2)
-            frame.comps.push_back(c);
+            frame.comps.push_back(std::move(c));
         }
         for (const FrameComponent& c : frame.comps) {
             frame.hmax = std::max(frame.hmax, c.h);
@@ -97,7 +97,12 @@ struct Parser {
         if (blocks > 8 * std::uint64_t(file_size)) {
             return corrupt("file too small for the frame size it declares", at);
         }
-        for (FrameComponent& c : frame.comps) c.coef.assign(std::size_t(c.bw) * c.bh * 64, 0);
+        for (FrameComponent& c : frame.comps) {
+            if (!c.coef.assign_zero(std::size_t(c.bw) * c.bh * 64)) {
+                return Status(make_error(ErrorKind::limit_exceeded,
+                                         "out of memory for the coefficients of the frame"));
+            }
+        }
         have_frame = true;
         return Status::success();
     }

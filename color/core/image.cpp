@@ -6,12 +6,9 @@
 #include <string>
 
 #include "color/core/checked_math.hpp"
+#include "color/core/large_buffer.hpp"
 
 namespace imgtool {
-
-namespace {
-constexpr std::align_val_t kAlign{64};
-}
 
 std::string_view channel_name(int channels, int c) {
     static constexpr std::string_view gray[] = {"Y", "A"};
@@ -56,7 +53,7 @@ Result<std::size_t> checked_image_bytes(std::uint64_t width, std::uint64_t heigh
     return *bytes;
 }
 
-void Image::AlignedDelete::operator()(std::byte* p) const { ::operator delete[](p, kAlign); }
+void Image::AlignedDelete::operator()(std::byte* p) const { large_free(p, bytes); }
 
 Result<Image> Image::create(int width, int height, int channels, SampleType type,
                             ColorSpace color_space, const ImageLimits& limits) {
@@ -70,13 +67,12 @@ Result<Image> Image::create(int width, int height, int channels, SampleType type
     if (!bytes) return bytes.error();
     Image img;
     std::size_t n = *bytes == 0 ? 1 : *bytes;
-    auto* p = static_cast<std::byte*>(::operator new[](n, kAlign, std::nothrow));
+    std::byte* p = large_alloc_zeroed(n);
     if (!p) {
         return make_error(ErrorKind::limit_exceeded,
                           "out of memory allocating " + std::to_string(n) + " bytes");
     }
-    std::memset(p, 0, n);
-    img.data_.reset(p);
+    img.data_ = std::unique_ptr<std::byte[], AlignedDelete>(p, AlignedDelete{n});
     img.width_ = width;
     img.height_ = height;
     img.channels_ = channels;

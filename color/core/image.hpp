@@ -4,7 +4,8 @@
 // Channel convention: 1 = Y (grey), 2 = Y,A, 3 = R,G,B, 4 = R,G,B,A. Alpha, when present, is the
 // last channel and is straight (not premultiplied) unless a function says otherwise.
 // Rows of an Image are packed (stride = width·channels·bytes); a view of a region keeps its
-// parent's stride. Storage is 64-byte aligned for SIMD kernels.
+// parent's stride. Storage is 64-byte aligned for SIMD kernels; large images get huge-page
+// backed memory (color/core/large_buffer.hpp).
 #pragma once
 
 #include <cstddef>
@@ -140,7 +141,9 @@ public:
     }
 
 private:
+    // Frees storage of large_alloc_zeroed (color/core/large_buffer.hpp) of `bytes` bytes.
     struct AlignedDelete {
+        std::size_t bytes;  // value-initialised (0) in an empty Image
         void operator()(std::byte* p) const;
     };
     std::unique_ptr<std::byte[], AlignedDelete> data_;

@@ -11,6 +11,7 @@
 
 #include "codec/jpeg/detail/jpeg_huffman.hpp"
 #include "color/core/error.hpp"
+#include "color/core/large_buffer.hpp"
 
 namespace imgtool::codec::jpeg {
 
@@ -19,7 +20,7 @@ struct FrameComponent {
     int bw = 0, bh = 0;                // stored blocks (whole MCUs)
     int scan_bw = 0, scan_bh = 0;      // blocks of a non-interleaved scan: ceil(size / 8)
     int width = 0, height = 0;         // downsampled size: ceil(W · h / hmax), ceil(H · v / vmax)
-    std::vector<std::int16_t> coef;    // 64 per block, natural order
+    LargeBuffer<std::int16_t> coef;    // 64 per block, natural order (huge-page backed)
 };
 
 struct Frame {
