@@ -13,3 +13,17 @@
             std::abort();                                                                     \
         }                                                                                     \
     } while (0)
+
+#include <cstdint>
+
+#include "color/core/image.hpp"
+
+// The invariants of every successfully decoded image: a non-empty size within the harness's
+// pixel limit, 1..4 channels, and packed storage of exactly width·height·channels samples.
+inline void fuzz_check_decoded_image(const imgtool::Image& img, std::uint64_t max_pixels) {
+    FUZZ_CHECK(img.width() > 0 && img.height() > 0);
+    FUZZ_CHECK(img.channels() >= 1 && img.channels() <= 4);
+    FUZZ_CHECK(std::uint64_t(img.width()) * std::uint64_t(img.height()) <= max_pixels);
+    FUZZ_CHECK(img.size_bytes() == std::size_t(img.width()) * std::size_t(img.height()) *
+                                       std::size_t(img.channels()) * imgtool::sample_bytes(img.type()));
+}

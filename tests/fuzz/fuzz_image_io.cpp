@@ -34,10 +34,6 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     auto img = decode_image(std::span<const std::uint8_t>(data + 1, size - 1),
                             "fuzz-input." + options.format, options);
     if (!img) return 0;
-    FUZZ_CHECK(img->width() > 0 && img->height() > 0);
-    FUZZ_CHECK(img->channels() >= 1 && img->channels() <= 4);
-    FUZZ_CHECK(std::uint64_t(img->width()) * std::uint64_t(img->height()) <= kMaxPixels);
-    FUZZ_CHECK(img->size_bytes() == std::size_t(img->width()) * std::size_t(img->height()) *
-                                        std::size_t(img->channels()) * sample_bytes(img->type()));
+    fuzz_check_decoded_image(*img, kMaxPixels);
     return 0;
 }

@@ -28,11 +28,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     auto img = as_png ? detail::png_decode(bytes, "fuzz-input.png", limits)
                       : detail::pnm_decode(bytes, "fuzz-input.ppm", limits);
     if (!img) return 0;
-    FUZZ_CHECK(img->width() > 0 && img->height() > 0);
-    FUZZ_CHECK(img->channels() >= 1 && img->channels() <= 4);
-    FUZZ_CHECK(std::uint64_t(img->width()) * std::uint64_t(img->height()) <= kMaxPixels);
-    FUZZ_CHECK(img->size_bytes() == std::size_t(img->width()) * std::size_t(img->height()) *
-                                        std::size_t(img->channels()) * sample_bytes(img->type()));
+    fuzz_check_decoded_image(*img, kMaxPixels);
     WriteOptions fast;
     fast.compression = "1";
     auto encoded = as_png ? detail::png_encode(img->view(), "re.png", fast)
