@@ -15,6 +15,8 @@
 #include "color/core/file_io.hpp"
 #include "color/core/image_io.hpp"
 #include "render/scene/scene_json.hpp"
+#include "render/raster/scene_renderer.hpp"
+#include "render/raster/simd.hpp"
 #include "render/ray/tracer.hpp"
 
 namespace imgtool::cli {
@@ -36,16 +38,62 @@ struct RenderArgs {
     int adaptive_levels = 3;
     std::uint64_t seed = 0;
     bool no_packets = false;
+    // --renderer raster
+    std::string shading = "gouraud";
+    std::string lighting = "course";
+    int msaa = 1;
 };
+
+// The rasterizer's statistics as JSON (what it did and what it skipped).
+nlohmann::json raster_stats_json(const render::raster::SceneRasterResult& r) {
+    const render::raster::RasterStats& s = r.stats;
+    nlohmann::json objects = nlohmann::json::array();
+    for (const auto& o : r.objects)
+        objects.push_back({{"kind", o.kind}, {"index", o.index}, {"triangles", o.triangles},
+                           {"max_error", o.max_error}});
+    return {{"renderer", "raster"},
+            {"width", r.width},
+            {"height", r.height},
+            {"threads", r.threads},
+            {"simd", render::raster::simd_name(render::raster::detected_simd())},
+            {"near", r.near_plane},
+            {"far", r.far_plane},
+            {"vertices_in", s.vertices_in},
+            {"vertices_lit", s.vertices_lit},
+            {"triangles_in", s.triangles_in},
+            {"triangles_trivially_rejected", s.triangles_trivially_rejected},
+            {"triangles_culled", s.triangles_culled},
+            {"triangles_clipped", s.triangles_clipped},
+            {"triangles_rasterized", s.triangles_rasterized},
+            {"fragments_shaded", s.fragments_shaded},
+            {"fragments_depth_rejected", s.fragments_depth_rejected},
+            {"samples_covered", s.samples_covered},
+            {"tessellated", objects},
+            {"notes", r.notes},
+            {"times_s",
+             {{"tessellate", r.tessellate_s},
+              {"transform", s.transform_s},
+              {"lighting", s.lighting_s},
+              {"setup_and_clip", s.setup_s},
+              {"raster", s.raster_s},
+              {"draw_total", r.draw_s}}}};
+}
+
+// Writes the linear RGB render to `output` (EXR/HDR linear float, other formats 8-bit sRGB).
+Status write_render(const std::string& output, const WriteRequest& out, bool linear, int width,
+                    int height, std::vector<float> rgb) {
+    render::RenderResult film;
+    film.width = width;
+    film.height = height;
+    film.rgb = std::move(rgb);
+    auto img = linear ? render::to_linear_float(film) : render::to_srgb8(film);
+    if (!img) return img.error();
+    return save_image(output, img->view(), out);
+}
 
 
 int run_render(const RenderArgs& args, bool stats_given) {
     using Clock = std::chrono::steady_clock;
-    if (args.renderer == "raster") {
-        std::cerr << "imgtool: render: --renderer raster is not implemented yet (the rasterizer "
-                     "is a later issue); use --renderer ray\n";
-        return kExitUsage;
-    }
     WriteRequest out;
     out.format = args.format;
     auto format = output_format(args.output, out);
@@ -83,6 +131,50 @@ int run_render(const RenderArgs& args, bool stats_given) {
         return report(e);
     }
     const double load_s = std::chrono::duration<double>(Clock::now() - t0).count();
+    if (args.renderer == "raster") {
+        if (aovs.any()) {
+            std::cerr << "imgtool: render: --aov is a ray-tracer output (use --renderer ray)\n";
+            return kExitUsage;
+        }
+        render::raster::SceneRasterOptions ro;
+        ro.width = args.width;
+        ro.height = args.height;
+        ro.threads = args.threads;
+        ro.msaa = args.msaa;
+        ro.shading = args.shading == "flat"    ? render::raster::Shading::flat
+                     : args.shading == "phong" ? render::raster::Shading::phong
+                                               : render::raster::Shading::gouraud;
+        ro.lighting = args.lighting == "gl" ? render::raster::SpecularModel::gl
+                                            : render::raster::SpecularModel::course;
+        auto rr = render::raster::render_scene_raster(*scene, ro);
+        if (!rr) {
+            Error e = rr.error();
+            e.path = args.scene;
+            return report(e);
+        }
+        for (const std::string& n : rr->notes) std::cerr << "imgtool: render: note: " << n << "\n";
+        nlohmann::json stats = raster_stats_json(*rr);
+        stats["times_s"]["load"] = load_s;
+        const auto tw = Clock::now();
+        if (Status st = write_render(args.output, out, linear, rr->width, rr->height, std::move(rr->rgb)); !st)
+            return report(st.error());
+        stats["times_s"]["write"] = std::chrono::duration<double>(Clock::now() - tw).count();
+        stats["scene"] = args.scene;
+        stats["output"] = args.output;
+        stats["shading"] = args.shading;
+        stats["lighting"] = args.lighting;
+        stats["msaa"] = args.msaa;
+        stats["frame"] = args.frame;
+        if (stats_given && !args.stats_file.empty()) {
+            std::string text = stats.dump(2) + "\n";
+            if (auto s = write_file_atomic(args.stats_file,
+                                           {reinterpret_cast<const std::uint8_t*>(text.data()), text.size()});
+                !s)
+                return report(s.error());
+        }
+        if (args.json || (stats_given && args.stats_file.empty())) print_json(stats);
+        return kExitOk;
+    }
 
     render::RenderOptions o;
     o.width = args.width;
@@ -155,7 +247,7 @@ int run_render(const RenderArgs& args, bool stats_given) {
 }  // namespace
 
 Subcommand render_command() {
-    return {"render", "Render a JSON scene with the Whitted ray tracer (PNG sRGB or EXR + AOVs)",
+    return {"render", "Render a JSON scene with the Whitted ray tracer or the rasterizer (PNG sRGB or EXR)",
             [](CLI::App& sub) -> std::function<int()> {
                 auto args = std::make_shared<RenderArgs>();
                 sub.add_option("SCENE", args->scene, "Scene file (JSON, see render/scene/SCENE.md)")->required();
@@ -165,8 +257,19 @@ Subcommand render_command() {
                                "Output image: .exr/.hdr (linear float, .exr with --aov), any other "
                                "format 8-bit sRGB (.png, .jpg, .ppm, .tif, ...); '-' = stdout")
                     ->required();
-                sub.add_option("--renderer", args->renderer, "ray (the default) or raster")
+                sub.add_option("--renderer", args->renderer,
+                               "ray (the Whitted ray tracer, default) or raster (the OpenGL-1.x-style rasterizer)")
                     ->check(CLI::IsMember({"ray", "raster"}))
+                    ->capture_default_str();
+                sub.add_option("--shading", args->shading, "Raster: flat, gouraud or phong (per pixel)")
+                    ->check(CLI::IsMember({"flat", "gouraud", "phong"}))
+                    ->capture_default_str();
+                sub.add_option("--lighting", args->lighting,
+                               "Raster: course (the Phong model of the ray tracer) or gl (OpenGL's equation)")
+                    ->check(CLI::IsMember({"course", "gl"}))
+                    ->capture_default_str();
+                sub.add_option("--msaa", args->msaa, "Raster: sub-samples per pixel (1, 2, 4, 8, 16; rotated grid)")
+                    ->check(CLI::IsMember({1, 2, 4, 8, 16}))
                     ->capture_default_str();
                 sub.add_option("--width", args->width, "Image width (default: the scene camera's)")
                     ->check(CLI::Range(1, 16384));
@@ -207,7 +310,8 @@ Subcommand render_command() {
                                    "imgtool render data/scenes/bunny.json -o bunny.exr --aov depth,normal,albedo",
                                    "imgtool render data/scenes/whitted.json -o w.png --aa adaptive --stats",
                                    "imgtool render data/scenes/dof.json -o dof.png --spp 64",
-                                   "imgtool render data/scenes/animation.json -o f10.png --frame 10"});
+                                   "imgtool render data/scenes/animation.json -o f10.png --frame 10",
+                                   "imgtool render data/scenes/whitted.json --renderer raster --shading phong --msaa 4 -o w.png"});
                 return [args, stats] { return run_render(*args, stats->count() > 0); };
             }};
 }

@@ -1,5 +1,5 @@
 # render: the scene description (scene/) and the renderers of it (ray/: the ray tracer;
-# raster/: the rasterizer, a later issue); depends on color only.
+# raster/: the rasterizer); depends on color only.
 find_package(tinyobjloader CONFIG REQUIRED)
 add_library(imgtool_render STATIC
   # scene/: the format and what both renderers share
@@ -10,6 +10,9 @@ add_library(imgtool_render STATIC
   scene/scene_json.cpp
   scene/scene_fields.cpp
   scene/hierarchy.cpp
+  scene/tessellate.cpp
+  scene/tessellate_plane.cpp
+  scene/tessellate_quadric.cpp
   # ray/: the Whitted ray tracer
   ray/shapes/sphere.cpp
   ray/shapes/plane_box.cpp
@@ -26,6 +29,22 @@ add_library(imgtool_render STATIC
   ray/shade.cpp
   ray/sampling.cpp
   ray/tracer.cpp
+  # raster/: the OpenGL-1.x-style rasterizer
+  raster/gl_types.cpp
+  raster/transform.cpp
+  raster/clip.cpp
+  raster/clip2d.cpp
+  raster/lighting.cpp
+  raster/context.cpp
+  raster/framebuffer.cpp
+  raster/assembly.cpp
+  raster/geometry.cpp
+  raster/vertex_kernels.cpp
+  raster/raster_kernels.cpp
+  raster/rasterizer.cpp
+  raster/fragment.cpp
+  raster/simd.cpp
+  raster/scene_renderer.cpp
 )
 target_include_directories(imgtool_render PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(imgtool_render

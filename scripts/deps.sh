@@ -17,6 +17,7 @@ PACKAGES=(
   liblcms2-dev libimagequant-dev
   libturbojpeg0-dev libjpeg-turbo-progs
   libtinyobjloader-dev libembree-dev libtbb-dev povray
+  libosmesa6-dev libgl-dev
   clang libclang-rt-14-dev
 )
 

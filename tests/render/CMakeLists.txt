@@ -13,3 +13,8 @@ imgtool_add_test(render_test
   ../color/test_util.cpp
   LIBS imgtool_render imgtool_color)
 target_include_directories(render_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/color)
+
+add_subdirectory(raster)
+
+# Tessellation of the scene's curved and unbounded shapes (render/scene/tessellate).
+imgtool_add_test(tessellate_test tessellate_test.cpp LIBS imgtool_render imgtool_color)

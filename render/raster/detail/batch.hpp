@@ -1,0 +1,95 @@
+// The rasterizer's deferred work (private to render/raster): a draw call becomes a Batch — a
+// snapshot of the state that fragments need, the window-space vertices, and the primitives
+// binned into screen tiles — and the tile pass (rasterizer.cpp) walks the batches in order.
+//
+// Determinism: a batch is processed in fixed-size chunks of primitives (kChunkPrimitives, not
+// a per-thread split), every chunk has its own primitive list and per-tile bins, and a tile
+// visits batch by batch, chunk by chunk, primitive by primitive: the submission order of
+// OpenGL, whatever the number of threads.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "render/raster/clip.hpp"
+#include "render/raster/context.hpp"
+#include "render/raster/gl_types.hpp"
+#include "render/raster/lighting.hpp"
+
+namespace imgtool::render::raster::detail {
+
+inline constexpr int kSubpixelBits = 8;  // window x, y on a 1/256-pixel grid
+inline constexpr int kSubpixel = 1 << kSubpixelBits;
+inline constexpr int kChunkPrimitives = 16384;
+
+// Layout of the varyings of one batch (offsets into a vertex's floats; −1: absent).
+struct VaryingLayout {
+    int count = 0;
+    int primary = -1;    // rgba: lit (or current) colour
+    int secondary = -1;  // rgb: separate specular (lit Gouraud/flat only)
+    int eye_pos = -1;    // xyz: eye-space position (per-pixel Phong)
+    int eye_normal = -1; // xyz (per-pixel Phong)
+    int world_pos = -1;  // xyz (procedural / fragment textures)
+    int texcoord = -1;   // st
+};
+
+// A window-space vertex: x, y in 1/256 pixels, z in [0, 1] (after the depth range), 1/w, and the
+// varyings divided by w (so that the rasterizer interpolates them linearly in screen space and
+// multiplies back by the interpolated w: perspective correction, the course's α(β)).
+struct WindowVertices {
+    int stride = 0;                  // floats per vertex: 4 + varyings
+    std::vector<std::int32_t> xy;    // 2 per vertex
+    std::vector<float> data;         // stride per vertex: z, 1/w, pad, pad, varyings/w
+    std::uint32_t size() const { return stride ? std::uint32_t(data.size() / stride) : 0; }
+    std::uint32_t add(std::int32_t x, std::int32_t y) {
+        xy.push_back(x);
+        xy.push_back(y);
+        data.resize(data.size() + stride);
+        return size() - 1;
+    }
+    float* at(std::uint32_t i) { return &data[std::size_t(i) * stride]; }
+    const float* at(std::uint32_t i) const { return &data[std::size_t(i) * stride]; }
+};
+
+enum class PrimKind : std::uint8_t { triangle, line, point };
+
+struct Prim {
+    std::uint32_t v[3];         // window vertices (of the batch, or of the chunk when bit 31 set)
+    std::uint32_t provoking;    // vertex whose colour flat shading uses
+    PrimKind kind;
+    std::uint8_t back;          // 1: back-facing (two-sided lighting, per-pixel Phong)
+};
+inline constexpr std::uint32_t kChunkVertexBit = 0x80000000u;
+
+struct Chunk {
+    std::vector<Prim> prims;
+    WindowVertices vertices;                  // vertices made by clipping
+    std::vector<std::vector<std::uint32_t>> bins;  // per tile: indices into prims
+};
+
+// What fragments need, frozen at draw time.
+struct FragmentState {
+    bool depth_test = false;
+    CompareFunc depth_func = CompareFunc::less;
+    bool depth_write = true;
+    bool color_write[4] = {true, true, true, true};
+    bool clamp = true;             // clamp fragment colours to [0, 1] (GL fixed-point buffers)
+    Shading shading = Shading::gouraud;
+    bool lighting = false;
+    VaryingLayout layout;
+    // per-pixel Phong: the lighting state (materials with colour material applied per
+    // fragment from the interpolated colour)
+    std::shared_ptr<const LightingState> light_state;
+    FragmentTexture texture;
+    float point_size = 1;
+    float line_width = 1;
+};
+
+struct Batch {
+    FragmentState fs;
+    WindowVertices vertices;       // one per transformed vertex (front side), then back-lit copies
+    std::vector<Chunk> chunks;
+};
+
+}  // namespace imgtool::render::raster::detail

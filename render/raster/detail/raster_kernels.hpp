@@ -1,0 +1,46 @@
+// The span kernel of triangle rasterization (private to render/raster): for one row of pixel
+// centres, the coverage by the three edge functions with the top-left rule, the window depth
+// interpolated from the barycentrics, and the early depth test against the depth buffer —
+// scalar, and AVX2 (4 pixels per step in 64-bit lanes) picked at run time. Both produce the
+// same hits, depths and barycentrics bit for bit (the same integer edge values and the same
+// float operations in the same order), which the tests check.
+#pragma once
+
+#include <cstdint>
+
+#include "render/raster/gl_types.hpp"
+#include "render/raster/stats.hpp"
+
+namespace imgtool::render::raster::detail {
+
+struct EdgeSetup {
+    // E_i(p) = a_i·p_x + b_i·p_y + c_i on the fixed-point grid; inside when E_i + bias_i ≥ 0.
+    std::int64_t a[3], b[3], c[3], bias[3];
+};
+
+struct TriangleSpan {
+    EdgeSetup e;
+    int px0, px1;  // pixel columns to test (inclusive)
+    double inv_area;
+    float z0, dz1, dz2;  // z = z0 + λ1·dz1 + λ2·dz2
+    bool depth_test;
+    CompareFunc depth_func;
+    bool depth_write;
+};
+
+// Row with pixel-centre y `sy` (fixed point): writes the columns of the fragments that are
+// covered and pass the depth test to hits, their depths to z and (λ1, λ2) pairs to lambda;
+// returns how many. Counts covered samples and depth-rejected fragments in st.
+int rasterize_span(const TriangleSpan& s, std::int64_t sy, const float* zrow, std::uint32_t* hits,
+                   float* z, float* lambda, RasterStats& st, bool simd);
+int rasterize_span_scalar(const TriangleSpan& s, std::int64_t sy, const float* zrow,
+                          std::uint32_t* hits, float* z, float* lambda, RasterStats& st);
+int rasterize_span_avx2(const TriangleSpan& s, std::int64_t sy, const float* zrow,
+                        std::uint32_t* hits, float* z, float* lambda, RasterStats& st);
+
+// Per-thread scratch rows for the span outputs (16384 entries: any framebuffer width).
+std::uint32_t* span_hits_buffer();
+float* span_depth_buffer();
+float* span_lambda_buffer();
+
+}  // namespace imgtool::render::raster::detail

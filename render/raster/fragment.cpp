@@ -1,0 +1,40 @@
+// Fragment colour (see detail/fragment.hpp).
+#include "render/raster/detail/fragment.hpp"
+
+namespace imgtool::render::raster::detail {
+
+void shade_fragment(const FragmentState& fs, const float* v, bool back, float out[4]) {
+    const VaryingLayout& L = fs.layout;
+    Vec4f primary{v[L.primary], v[L.primary + 1], v[L.primary + 2], v[L.primary + 3]};
+    Vec3f secondary{0, 0, 0};
+    if (L.eye_normal >= 0) {
+        // Per-pixel Phong: the lighting equation of §2.14.1 at the fragment, with the
+        // interpolated normal renormalised; back faces of two-sided lighting use the back
+        // material and the reversed normal, as per-vertex lighting does.
+        const LightingState& ls = *fs.light_state;
+        const bool use_back = back && ls.two_side;
+        Vec3f n = normalize(Vec3f{v[L.eye_normal], v[L.eye_normal + 1], v[L.eye_normal + 2]});
+        if (use_back) n = -n;
+        const MaterialParams m = effective_material(ls, use_back, primary);
+        const LitColor lc = light_point(ls, m, {v[L.eye_pos], v[L.eye_pos + 1], v[L.eye_pos + 2]}, n);
+        primary = lc.primary;
+        secondary = lc.secondary;
+    } else if (L.secondary >= 0) {
+        secondary = {v[L.secondary], v[L.secondary + 1], v[L.secondary + 2]};
+    }
+    if (fs.texture) {
+        const Vec3f f = fs.texture({v[L.world_pos], v[L.world_pos + 1], v[L.world_pos + 2]},
+                                   v[L.texcoord], v[L.texcoord + 1]);
+        primary.x *= f.x;
+        primary.y *= f.y;
+        primary.z *= f.z;
+    }
+    out[0] = primary.x + secondary.x;
+    out[1] = primary.y + secondary.y;
+    out[2] = primary.z + secondary.z;
+    out[3] = primary.w;
+    if (fs.clamp)
+        for (int k = 0; k < 4; ++k) out[k] = std::clamp(out[k], 0.0f, 1.0f);
+}
+
+}  // namespace imgtool::render::raster::detail

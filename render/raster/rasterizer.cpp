@@ -1,0 +1,326 @@
+// The tile pass (detail/pipeline.hpp): every screen tile walks the batches, chunks and binned
+// primitives in submission order and rasterizes them into its own pixels, so tiles run in
+// parallel without locks and the image does not depend on the thread count.
+//
+// Triangles: edge functions E_ab(p) = (b_x − a_x)(p_y − a_y) − (b_y − a_y)(p_x − a_x) on the
+// 1/256-pixel fixed-point grid (exact 64-bit integers), evaluated at pixel centres (x + ½,
+// y + ½) or at the sub-sample positions; E > 0 inside a counter-clockwise triangle, and E = 0
+// counts only on a top or left edge (the top-left fill rule), so two triangles sharing an edge
+// cover every pixel centre on it exactly once. Depth is interpolated linearly in window space
+// (§3.5.1); colours and the other varyings perspective-correctly: with barycentrics λ_i and
+// q_i = λ_i / w_i, a = Σ q_i a_i / Σ q_i — on an edge this is the course's
+// α(β) = β·z1 / ((1 − β)·z2 + β·z1).
+// Lines: Bresenham's midpoint algorithm (see draw_line). Points: GL's non-antialiased squares.
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <thread>
+
+#include "render/raster/detail/fragment.hpp"
+#include "render/raster/detail/pipeline.hpp"
+#include "render/raster/detail/raster_kernels.hpp"
+
+namespace imgtool::render::raster::detail {
+
+void parallel_for(int n, int threads, const std::function<void(int, int)>& f) {
+    if (n <= 0) return;
+    if (threads <= 1 || n == 1) {
+        for (int i = 0; i < n; ++i) f(i, 0);
+        return;
+    }
+    const int workers = std::min(threads, n);
+    std::atomic<int> next{0};
+    auto run = [&](int id) {
+        for (int i = next.fetch_add(1); i < n; i = next.fetch_add(1)) f(i, id);
+    };
+    std::vector<std::thread> pool;
+    pool.reserve(workers - 1);
+    for (int w = 1; w < workers; ++w) pool.emplace_back(run, w);
+    run(0);
+    for (auto& t : pool) t.join();
+}
+
+namespace {
+
+inline std::int64_t floor_div(std::int64_t a, std::int64_t b) {
+    std::int64_t q = a / b;
+    if ((a % b != 0) && ((a < 0) != (b < 0))) --q;
+    return q;
+}
+
+struct TileTarget {
+    Framebuffer& fb;
+    float* color;
+    float* depth;
+    int x0, y0, x1, y1;  // pixel rectangle [x0, x1) × [y0, y1), GL window rows (bottom up)
+    int samples;
+    const SamplePosition* pattern;
+    RasterStats& st;
+};
+
+struct VertexRef {
+    std::int64_t x, y;
+    const float* d;  // z, 1/w, _, _, varyings
+};
+
+inline VertexRef vertex(const Batch& b, const Chunk& c, std::uint32_t id) {
+    if (id & kChunkVertexBit) {
+        const std::uint32_t i = id & ~kChunkVertexBit;
+        return {c.vertices.xy[2 * i], c.vertices.xy[2 * i + 1], c.vertices.at(i)};
+    }
+    return {b.vertices.xy[2 * id], b.vertices.xy[2 * id + 1], b.vertices.at(id)};
+}
+
+// The colour of a fragment whose varyings are the perspective-correct blend of the vertices'
+// with weights q (unnormalised), or the provoking vertex's in flat shading.
+inline void fragment_color(const FragmentState& fs, const float* const d[3], const float q[3],
+                           const float* provoking, bool back, float out[4]) {
+    float v[kMaxVaryings];
+    const int n = fs.layout.count;
+    if (fs.shading == Shading::flat) {
+        std::copy(provoking + 4, provoking + 4 + n, v);
+        // Flat shading holds the colour only; positions/normals of per-pixel work still vary.
+        if (fs.layout.world_pos >= 0 || fs.layout.eye_pos >= 0) {
+            const float inv = 1.0f / (q[0] + q[1] + q[2]);
+            for (int k = 0; k < n; ++k) {
+                if (k >= fs.layout.primary && k < fs.layout.primary + 4) continue;
+                if (fs.layout.secondary >= 0 && k >= fs.layout.secondary && k < fs.layout.secondary + 3) continue;
+                v[k] = (q[0] * d[0][4 + k] + q[1] * d[1][4 + k] + q[2] * d[2][4 + k]) * inv;
+            }
+        }
+    } else {
+        const float inv = 1.0f / (q[0] + q[1] + q[2]);
+        const float a = q[0] * inv, b = q[1] * inv, c = q[2] * inv;
+        for (int k = 0; k < n; ++k) v[k] = a * d[0][4 + k] + b * d[1][4 + k] + c * d[2][4 + k];
+    }
+    shade_fragment(fs, v, back, out);
+}
+
+void draw_triangle(const Batch& b, const Chunk& c, const Prim& p, TileTarget& t, bool simd) {
+    VertexRef v[3] = {vertex(b, c, p.v[0]), vertex(b, c, p.v[1]), vertex(b, c, p.v[2])};
+    std::int64_t area = (v[1].x - v[0].x) * (v[2].y - v[0].y) - (v[2].x - v[0].x) * (v[1].y - v[0].y);
+    if (area == 0) return;
+    if (area < 0) {  // clockwise in window space: walk it counter-clockwise
+        std::swap(v[1], v[2]);
+        area = -area;
+    }
+    const FragmentState& fs = b.fs;
+    // Edge i is opposite vertex i: E_0 = E_{v1 v2}, E_1 = E_{v2 v0}, E_2 = E_{v0 v1}.
+    EdgeSetup e;
+    for (int i = 0; i < 3; ++i) {
+        const VertexRef& a = v[(i + 1) % 3];
+        const VertexRef& bb = v[(i + 2) % 3];
+        const std::int64_t dx = bb.x - a.x, dy = bb.y - a.y;
+        // Top-left rule (window y up, interior on the left): a left edge runs downwards, a top
+        // edge runs in −x; only those own the pixel centres exactly on them.
+        const bool top_left = dy < 0 || (dy == 0 && dx < 0);
+        e.a[i] = -dy;  // ∂E/∂x per 1/256 pixel
+        e.b[i] = dx;   // ∂E/∂y
+        e.c[i] = dy * a.x - dx * a.y;  // E(p) = a·p_x + b·p_y + c
+        e.bias[i] = top_left ? 0 : -1;
+    }
+    std::int64_t minx = std::min({v[0].x, v[1].x, v[2].x}), maxx = std::max({v[0].x, v[1].x, v[2].x});
+    std::int64_t miny = std::min({v[0].y, v[1].y, v[2].y}), maxy = std::max({v[0].y, v[1].y, v[2].y});
+    // Pixels whose sample points can be inside (centres at 128 + 256·x; samples within the pixel).
+    const int px0 = int(std::max<std::int64_t>(t.x0, floor_div(minx, kSubpixel)));
+    const int px1 = int(std::min<std::int64_t>(t.x1 - 1, floor_div(maxx, kSubpixel)));
+    const int py0 = int(std::max<std::int64_t>(t.y0, floor_div(miny, kSubpixel)));
+    const int py1 = int(std::min<std::int64_t>(t.y1 - 1, floor_div(maxy, kSubpixel)));
+    if (px0 > px1 || py0 > py1) return;
+
+    const float* d[3] = {v[0].d, v[1].d, v[2].d};
+    const VertexRef pv = vertex(b, c, p.provoking);
+    const double inv_area = 1.0 / double(area);
+    const float z0 = d[0][0], dz1 = d[1][0] - d[0][0], dz2 = d[2][0] - d[0][0];
+    const float iw[3] = {d[0][1], d[1][1], d[2][1]};
+    const bool back = p.back != 0;
+
+    if (t.samples == 1) {
+        TriangleSpan span{e, px0, px1, inv_area, z0, dz1, dz2, fs.depth_test, fs.depth_func,
+                          fs.depth_write};
+        for (int py = py0; py <= py1; ++py) {
+            const std::int64_t sy = std::int64_t(py) * kSubpixel + kSubpixel / 2;
+            float* zrow = t.depth + t.fb.index(0, py);
+            float* crow = t.color + t.fb.index(0, py) * 4;
+            std::uint32_t* hits = span_hits_buffer();
+            float* hz = span_depth_buffer();
+            float* hl = span_lambda_buffer();
+            const int count = rasterize_span(span, sy, zrow, hits, hz, hl, t.st, simd);
+            for (int k = 0; k < count; ++k) {
+                const int px = int(hits[k]);
+                const float l1 = hl[2 * k], l2 = hl[2 * k + 1];
+                const float q[3] = {(1.0f - l1 - l2) * iw[0], l1 * iw[1], l2 * iw[2]};
+                float col[4];
+                fragment_color(fs, d, q, pv.d, back, col);
+                if (fs.depth_test && fs.depth_write) zrow[px] = hz[k];
+                write_color(fs, col, crow + std::size_t(px) * 4);
+            }
+            t.st.fragments_shaded += std::uint64_t(count);
+        }
+        return;
+    }
+
+    // Multisampling: coverage and depth per sample, the colour once per pixel (at its centre).
+    const int S = t.samples;
+    std::int64_t so[16][3];
+    for (int s = 0; s < S; ++s) {
+        const std::int64_t ox = std::int64_t(std::lround(t.pattern[s].x * kSubpixel));
+        const std::int64_t oy = std::int64_t(std::lround(t.pattern[s].y * kSubpixel));
+        for (int i = 0; i < 3; ++i) so[s][i] = e.a[i] * ox + e.b[i] * oy;
+    }
+    for (int py = py0; py <= py1; ++py) {
+        for (int px = px0; px <= px1; ++px) {
+            const std::int64_t cx = std::int64_t(px) * kSubpixel, cy = std::int64_t(py) * kSubpixel;
+            std::int64_t base[3];
+            for (int i = 0; i < 3; ++i) base[i] = e.a[i] * cx + e.b[i] * cy + e.c[i];
+            unsigned pass = 0;
+            bool any = false;
+            const std::size_t idx = t.fb.index(px, py);
+            float zs[16];
+            for (int s = 0; s < S; ++s) {
+                const std::int64_t w0 = base[0] + so[s][0], w1 = base[1] + so[s][1], w2 = base[2] + so[s][2];
+                if (w0 + e.bias[0] < 0 || w1 + e.bias[1] < 0 || w2 + e.bias[2] < 0) continue;
+                any = true;
+                ++t.st.samples_covered;
+                const float l1 = float(double(w1) * inv_area), l2 = float(double(w2) * inv_area);
+                const float z = z0 + l1 * dz1 + l2 * dz2;
+                if (fs.depth_test && !depth_passes(fs.depth_func, z, t.depth[idx + s])) continue;
+                zs[s] = z;
+                pass |= 1u << s;
+            }
+            if (!any) continue;
+            if (!pass) {
+                ++t.st.fragments_depth_rejected;
+                continue;
+            }
+            // Centre barycentrics (may lie slightly outside when the centre is not covered).
+            const std::int64_t mx = cx + kSubpixel / 2, my = cy + kSubpixel / 2;
+            const double w1 = double(e.a[1] * mx + e.b[1] * my + e.c[1]) * inv_area;
+            const double w2 = double(e.a[2] * mx + e.b[2] * my + e.c[2]) * inv_area;
+            const float l1 = float(std::clamp(w1, 0.0, 1.0)), l2 = float(std::clamp(w2, 0.0, 1.0 - std::clamp(w1, 0.0, 1.0)));
+            const float q[3] = {(1.0f - l1 - l2) * iw[0], l1 * iw[1], l2 * iw[2]};
+            float col[4];
+            fragment_color(fs, d, q, pv.d, back, col);
+            ++t.st.fragments_shaded;
+            for (int s = 0; s < S; ++s) {
+                if (!(pass & (1u << s))) continue;
+                if (fs.depth_test && fs.depth_write) t.depth[idx + s] = zs[s];
+                write_color(fs, col, t.color + (idx + s) * 4);
+            }
+        }
+    }
+}
+
+// One fragment of a line or point at pixel (px, py) with weights q over two vertices.
+void plot(const Batch& b, TileTarget& t, int px, int py, float z, const float* const d[3],
+          const float q[3], const float* provoking) {
+    if (px < t.x0 || px >= t.x1 || py < t.y0 || py >= t.y1) return;
+    const FragmentState& fs = b.fs;
+    const std::size_t idx = t.fb.index(px, py);
+    if (fs.depth_test && !depth_passes(fs.depth_func, z, t.depth[idx])) {
+        ++t.st.fragments_depth_rejected;
+        return;
+    }
+    float col[4];
+    fragment_color(fs, d, q, provoking, false, col);
+    ++t.st.fragments_shaded;
+    for (int s = 0; s < t.samples; ++s) {
+        if (fs.depth_test && fs.depth_write) t.depth[idx + s] = z;
+        write_color(fs, col, t.color + (idx + s) * 4);
+    }
+}
+
+// Bresenham's line algorithm (the course's derivation): for |slope| ≤ 1 step x by one pixel and
+// keep the decision variable D = 2·Δy·(x + 1) − Δx·(2y + 1) (the sign of the line's distance
+// from the midpoint between the two candidate pixels); D < 0 keeps y, otherwise y steps and
+// D −= 2Δx; each step adds 2Δy. Steep lines swap the roles of x and y. The last pixel is not
+// drawn (half-open, so connected segments do not draw their shared vertex twice). Width w > 1
+// draws w pixels across the minor axis (§3.4.2.1).
+void draw_line(const Batch& b, const Chunk& c, const Prim& p, TileTarget& t, float width) {
+    const VertexRef a = vertex(b, c, p.v[0]), e = vertex(b, c, p.v[1]);
+    const VertexRef pv = vertex(b, c, p.provoking);
+    const int x0 = int(floor_div(a.x, kSubpixel)), y0 = int(floor_div(a.y, kSubpixel));
+    const int x1 = int(floor_div(e.x, kSubpixel)), y1 = int(floor_div(e.y, kSubpixel));
+    const int dx = std::abs(x1 - x0), dy = std::abs(y1 - y0);
+    const int sx = x1 >= x0 ? 1 : -1, sy = y1 >= y0 ? 1 : -1;
+    const bool steep = dy > dx;
+    const int steps = steep ? dy : dx;
+    if (steps == 0) return;
+    const int wpx = std::max(1, int(std::lround(width)));
+    const int off = (wpx - 1) / 2;
+    const float* d[3] = {a.d, e.d, e.d};
+    int x = x0, y = y0;
+    int D = steep ? 2 * dx - dy : 2 * dy - dx;
+    for (int i = 0; i < steps; ++i) {
+        const float tt = float(i) / float(steps);
+        const float q[3] = {(1 - tt) * a.d[1], tt * e.d[1], 0};
+        const float z = a.d[0] + tt * (e.d[0] - a.d[0]);
+        for (int k = 0; k < wpx; ++k) {
+            if (steep) plot(b, t, x - off + k, y, z, d, q, pv.d);
+            else plot(b, t, x, y - off + k, z, d, q, pv.d);
+        }
+        if (steep) {
+            y += sy;
+            if (D >= 0) { x += sx; D -= 2 * dy; }
+            D += 2 * dx;
+        } else {
+            x += sx;
+            if (D >= 0) { y += sy; D -= 2 * dx; }
+            D += 2 * dy;
+        }
+    }
+}
+
+// Non-antialiased points (§3.3): a square of size s (rounded to an integer ≥ 1) centred on the
+// pixel (odd s) or on the pixel corner (even s) nearest to the point.
+void draw_point(const Batch& b, const Chunk& c, const Prim& p, TileTarget& t) {
+    const VertexRef a = vertex(b, c, p.v[0]);
+    const int s = std::max(1, int(std::lround(b.fs.point_size)));
+    int x0, y0;
+    if (s % 2) {
+        x0 = int(floor_div(a.x, kSubpixel)) - (s - 1) / 2;
+        y0 = int(floor_div(a.y, kSubpixel)) - (s - 1) / 2;
+    } else {
+        x0 = int(floor_div(a.x + kSubpixel / 2, kSubpixel)) - s / 2;
+        y0 = int(floor_div(a.y + kSubpixel / 2, kSubpixel)) - s / 2;
+    }
+    const float* d[3] = {a.d, a.d, a.d};
+    const float q[3] = {a.d[1], 0, 0};
+    for (int yy = y0; yy < y0 + s; ++yy)
+        for (int xx = x0; xx < x0 + s; ++xx) plot(b, t, xx, yy, a.d[0], d, q, a.d);
+}
+
+}  // namespace
+
+void rasterize_batches(const std::vector<Batch>& batches, Framebuffer& fb, const TileGrid& grid,
+                       int threads, bool simd, RasterStats& stats) {
+    const int tiles = grid.tiles_x * grid.tiles_y;
+    const int workers = std::max(1, std::min(threads, tiles));
+    std::vector<RasterStats> per(workers);
+    float* color = fb.color(fb.back());
+    float* depth = fb.depth();
+    const SamplePosition* pattern = sample_pattern(fb.samples());
+    parallel_for(tiles, workers, [&](int tile, int worker) {
+        const int tx = tile % grid.tiles_x, ty = tile / grid.tiles_x;
+        TileTarget t{fb, color, depth, tx * grid.tile, ty * grid.tile,
+                     std::min(fb.width(), (tx + 1) * grid.tile), std::min(fb.height(), (ty + 1) * grid.tile),
+                     fb.samples(), pattern, per[worker]};
+        for (const Batch& b : batches) {
+            for (const Chunk& c : b.chunks) {
+                if (c.bins.empty()) continue;
+                for (std::uint32_t pi : c.bins[tile]) {
+                    const Prim& p = c.prims[pi];
+                    switch (p.kind) {
+                        case PrimKind::triangle: draw_triangle(b, c, p, t, simd); break;
+                        case PrimKind::line: draw_line(b, c, p, t, b.fs.line_width); break;
+                        case PrimKind::point: draw_point(b, c, p, t); break;
+                    }
+                }
+            }
+        }
+    });
+    for (const RasterStats& s : per) stats += s;
+}
+
+}  // namespace imgtool::render::raster::detail

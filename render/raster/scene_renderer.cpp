@@ -1,0 +1,257 @@
+// The raster renderer of the shared scenes (see scene_renderer.hpp).
+#include "render/raster/scene_renderer.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+#include <thread>
+
+#include "render/raster/framebuffer.hpp"
+#include "render/raster/transform.hpp"
+#include "render/scene/tessellate.hpp"
+#include "render/scene/texture.hpp"
+
+namespace imgtool::render::raster {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+// Float vertex arrays of one mesh, as draw_elements takes them.
+struct DrawMesh {
+    std::vector<float> pos, nrm, tex;
+    std::vector<std::uint32_t> idx;
+    int material = 0;
+    bool closed = false;  // back faces can be culled
+};
+
+DrawMesh to_draw(const TriangleMesh& m, bool closed) {
+    DrawMesh d;
+    d.material = m.material;
+    d.closed = closed;
+    d.pos.reserve(m.positions.size() * 3);
+    for (const Vec3& p : m.positions) d.pos.insert(d.pos.end(), {float(p.x), float(p.y), float(p.z)});
+    for (const Vec3& n : m.normals) d.nrm.insert(d.nrm.end(), {float(n.x), float(n.y), float(n.z)});
+    for (const auto& t : m.uv) d.tex.insert(d.tex.end(), {float(t[0]), float(t[1])});
+    d.idx = m.indices;
+    return d;
+}
+
+// Distance from the eye to the nearest point of a box (0 inside).
+double box_distance(const Vec3& eye, const Aabb& b) {
+    const Vec3 q = vmax(vmax(b.lo - eye, eye - b.hi), Vec3{0});
+    return length(q);
+}
+
+Vec4f rgb1(const Vec3& c) { return {float(c.x), float(c.y), float(c.z), 1}; }
+
+}  // namespace
+
+Result<SceneRasterResult> render_scene_raster(const Scene& scene, const SceneRasterOptions& o) {
+    SceneRasterResult out;
+    const Camera& cam = scene.camera;
+    out.width = o.width > 0 ? o.width : cam.width;
+    out.height = o.height > 0 ? o.height : cam.height;
+    if (scene.lights.size() > std::size_t(kMaxLights))
+        return make_error(ErrorKind::invalid_argument,
+                          "the scene has " + std::to_string(scene.lights.size()) +
+                              " lights; the rasterizer has OpenGL's " + std::to_string(kMaxLights) +
+                              " (lights[8] and later cannot be drawn)");
+    for (std::size_t i = 0; i < scene.lights.size(); ++i) {
+        const Light& l = scene.lights[i];
+        if (l.kind != LightKind::spot) continue;
+        const double cutoff = std::acos(std::clamp(l.cutoff_cos, -1.0, 1.0)) * 180 / std::numbers::pi;
+        if (cutoff > 90 + 1e-9 && cutoff < 180 - 1e-9)
+            return make_error(ErrorKind::invalid_argument,
+                              "lights[" + std::to_string(i) + "]: spot cutoff " + std::to_string(cutoff) +
+                                  "° cannot be drawn by the rasterizer (OpenGL spot cutoffs are 0..90° or 180°)");
+        if (l.exponent > 128)
+            return make_error(ErrorKind::invalid_argument,
+                              "lights[" + std::to_string(i) + "]: spot exponent " + std::to_string(l.exponent) +
+                                  " cannot be drawn by the rasterizer (OpenGL allows 0..128)");
+    }
+    if (!valid_sample_count(o.msaa))
+        return make_error(ErrorKind::invalid_argument, "--msaa must be 1, 2, 4, 8 or 16");
+
+    // ---- view: gluPerspective + gluLookAt of the tracer's pinhole camera ----
+    Mat4 view, proj;
+    if (!look_at_matrix(cam.eye, cam.look_at, cam.up, view))
+        return make_error(ErrorKind::invalid_argument, "camera: eye, look_at and up do not define a view");
+    // Near and far planes from the bounded geometry: far reaches 50× beyond the farthest bounded
+    // object (planes are cut there), near is half the distance to the nearest one, at least
+    // far · 1e-5 (float depth keeps ≥ 1e-3 relative precision at that ratio).
+    double dmin = INFINITY, dmax = 0;
+    auto extend = [&](const Aabb& b) {
+        dmin = std::min(dmin, box_distance(cam.eye, b));
+        const Vec3 far_corner = vmax(vabs(b.lo - cam.eye), vabs(b.hi - cam.eye));
+        dmax = std::max(dmax, length(far_corner));
+    };
+    for (const Sphere& s : scene.spheres) extend({s.center - Vec3{s.radius}, s.center + Vec3{s.radius}});
+    for (const Box& b : scene.boxes) extend(b.box);
+    for (const Polygon& p : scene.polygons) extend(p.bounds);
+    for (const Triangle& t : scene.triangles)
+        extend({vmin(vmin(t.p[0], t.p[1]), t.p[2]), vmax(vmax(t.p[0], t.p[1]), t.p[2])});
+    for (const Quadric& q : scene.quadrics)
+        if (q.clip.finite()) extend(q.clip);
+    if (!(dmax > 0)) dmax = 10 * std::max(1.0, length(cam.look_at - cam.eye));
+    const double far_plane = 50 * dmax;
+    const double near_plane = std::max(far_plane * 1e-5, std::isfinite(dmin) && dmin > 0 ? 0.5 * dmin : far_plane * 1e-5);
+    out.near_plane = near_plane;
+    out.far_plane = far_plane;
+    const double aspect = double(out.width) / double(out.height);
+    if (!perspective_matrix(cam.fov_deg, aspect, near_plane, far_plane, proj))
+        return make_error(ErrorKind::invalid_argument, "camera: field of view out of range");
+
+    // ---- linearise ----
+    const auto t_tess = Clock::now();
+    TessellationView tv;
+    tv.eye = cam.eye;
+    tv.world_to_clip = proj * view;
+    tv.far_distance = far_plane;
+    for (const Light& l : scene.lights)
+        if (l.kind != LightKind::directional) tv.light_positions.push_back(l.position);
+    // World size of one pixel at distance d: d · 2·tan(fov/2) / height.
+    const double pixel_at_1 = 2 * std::tan(cam.fov_deg * std::numbers::pi / 360) / out.height;
+    auto error_at = [&](double d) { return std::max(1e-9, o.pixel_error * pixel_at_1 * std::max(d, near_plane)); };
+    std::vector<DrawMesh> meshes;
+    auto add = [&](const char* kind, int index, const TriangleMesh& m, bool closed, double err) {
+        out.objects.push_back({kind, index, m.triangle_count(), err});
+        if (m.triangle_count()) meshes.push_back(to_draw(m, closed));
+    };
+    for (std::size_t i = 0; i < scene.spheres.size(); ++i) {
+        const Sphere& s = scene.spheres[i];
+        const double err = error_at(length(s.center - cam.eye) - s.radius);
+        add("sphere", int(i), tessellate_sphere(s, err), true, err);
+    }
+    for (std::size_t i = 0; i < scene.quadrics.size(); ++i) {
+        const Quadric& q = scene.quadrics[i];
+        const double err = error_at(q.clip.finite() ? box_distance(cam.eye, q.clip) : near_plane);
+        add("quadric", int(i), tessellate_quadric(q, err, tv), false, err);
+    }
+    for (std::size_t i = 0; i < scene.planes.size(); ++i) {
+        const double err = error_at(near_plane);
+        add("plane", int(i), tessellate_plane(scene.planes[i], err, tv), false, err);
+    }
+    for (std::size_t i = 0; i < scene.boxes.size(); ++i) add("box", int(i), tessellate_box(scene.boxes[i]), true, 0);
+    for (std::size_t i = 0; i < scene.polygons.size(); ++i)
+        add("polygon", int(i), triangulate_polygon(scene.polygons[i]), false, 0);
+    // Triangles (meshes, parametric surfaces): runs of one material become one draw.
+    for (std::size_t i = 0; i < scene.triangles.size();) {
+        const int material = scene.triangles[i].material;
+        std::size_t j = i;
+        TriangleMesh m;
+        m.material = material;
+        for (; j < scene.triangles.size() && scene.triangles[j].material == material; ++j) {
+            const Triangle& t = scene.triangles[j];
+            const Vec3 fn = normalize(cross(t.p[1] - t.p[0], t.p[2] - t.p[0]));
+            for (int k = 0; k < 3; ++k) {
+                m.indices.push_back(std::uint32_t(m.positions.size()));
+                m.positions.push_back(t.p[k]);
+                m.normals.push_back(t.has_normals ? t.n[k] : fn);
+                m.uv.push_back({t.uv[k][0], t.uv[k][1]});
+            }
+        }
+        add("triangles", int(i), m, false, 0);
+        i = j;
+    }
+    out.tessellate_s = since(t_tess);
+
+    for (const Material& m : scene.materials) {
+        if ((m.kr > 0 || m.kt > 0) &&
+            std::none_of(out.notes.begin(), out.notes.end(), [](const std::string& s) { return s.rfind("kr", 0) == 0; }))
+            out.notes.push_back("kr/kt (mirror and glass) surfaces are drawn with their local shading only: "
+                                "a rasterizer has no reflected or refracted rays");
+    }
+    if (!scene.lights.empty() && (scene.spheres.size() + scene.boxes.size() + scene.quadrics.size() +
+                                  scene.polygons.size() + scene.triangles.size()) > 0)
+        out.notes.push_back("no shadows: a rasterizer has no shadow rays");
+
+    // ---- draw ----
+    const auto t_draw = Clock::now();
+    ContextOptions co;
+    co.samples = o.msaa;
+    co.threads = o.threads;
+    co.simd = o.simd;
+    Context gl(out.width, out.height, co);
+    out.threads = o.threads > 0 ? o.threads : int(std::max(1u, std::thread::hardware_concurrency()));
+    gl.viewport(0, 0, out.width, out.height);
+    gl.clear_color(float(scene.background.x), float(scene.background.y), float(scene.background.z), 1);
+    gl.clear(color_buffer_bit | depth_buffer_bit);
+    gl.enable(Capability::depth_test);
+    gl.matrix_mode(MatrixMode::projection);
+    gl.load_matrix(proj);
+    gl.matrix_mode(MatrixMode::modelview);
+    gl.load_matrix(view);
+    gl.enable(Capability::lighting);
+    gl.enable(Capability::normalize);
+    gl.specular_model(o.lighting);
+    gl.light_model_ambient(rgb1(scene.ambient));
+    gl.light_model_local_viewer(true);
+    gl.light_model_two_side(true);
+    gl.shading(o.shading);
+    for (std::size_t i = 0; i < scene.lights.size(); ++i) {
+        const Light& l = scene.lights[i];
+        const int n = int(i);
+        gl.light_ambient(n, {0, 0, 0, 1});
+        gl.light_diffuse(n, rgb1(l.color));
+        gl.light_specular(n, rgb1(l.color));
+        if (l.kind == LightKind::directional) {
+            // GL's directional position points towards the light.
+            gl.light_position(n, {float(-l.direction.x), float(-l.direction.y), float(-l.direction.z), 0});
+            gl.light_attenuation(n, 1, 0, 0);
+            gl.light_spot(n, {0, 0, -1}, 0, 180);
+        } else {
+            gl.light_position(n, {float(l.position.x), float(l.position.y), float(l.position.z), 1});
+            gl.light_attenuation(n, float(l.att_c), float(l.att_l), float(l.att_q));
+            if (l.kind == LightKind::spot) {
+                const double cutoff = std::acos(std::clamp(l.cutoff_cos, -1.0, 1.0)) * 180 / std::numbers::pi;
+                gl.light_spot(n, {float(l.direction.x), float(l.direction.y), float(l.direction.z)},
+                              float(l.exponent), cutoff >= 180 - 1e-9 ? 180.0f : float(cutoff));
+            } else {
+                gl.light_spot(n, {0, 0, -1}, 0, 180);
+            }
+        }
+        gl.enable_light(n);
+    }
+    for (const DrawMesh& m : meshes) {
+        const Material& mat = scene.materials[std::size_t(m.material)];
+        gl.material_ambient(Face::front_and_back, rgb1(mat.ka));
+        gl.material_diffuse(Face::front_and_back, rgb1(mat.kd));
+        gl.material_specular(Face::front_and_back, rgb1(mat.ks));
+        gl.material_emission(Face::front_and_back, {0, 0, 0, 1});
+        gl.material_shininess(Face::front_and_back, float(mat.shininess));
+        if (m.closed) gl.enable(Capability::cull_face);
+        else gl.disable(Capability::cull_face);
+        if (mat.texture >= 0) {
+            const Texture* tex = &scene.textures[std::size_t(mat.texture)];
+            gl.fragment_texture([tex](const Vec3f& p, float s, float t) {
+                const Vec3 c = sample_texture(*tex, {p.x, p.y, p.z}, s, t);
+                return Vec3f{float(c.x), float(c.y), float(c.z)};
+            });
+        } else {
+            gl.fragment_texture({});
+        }
+        gl.vertex_pointer(3, m.pos.data());
+        gl.normal_pointer(m.nrm.data());
+        if (!m.tex.empty()) gl.texcoord_pointer(2, m.tex.data());
+        else gl.texcoord_pointer(2, nullptr);
+        gl.draw_elements(Primitive::triangles, int(m.idx.size()), m.idx.data());
+    }
+    gl.finish();
+    if (const GlError e = gl.get_error(); e != GlError::no_error)
+        return make_error(ErrorKind::invalid_argument, std::string("rasterizer state error ") + gl_error_name(e));
+    out.draw_s = since(t_draw);
+    out.stats = gl.stats();
+    const Image img = gl.read_back_rgba();
+    out.rgb.resize(std::size_t(out.width) * out.height * 3);
+    for (int y = 0; y < out.height; ++y) {
+        const float* row = img.row_as<float>(y);
+        for (int x = 0; x < out.width; ++x)
+            for (int c = 0; c < 3; ++c) out.rgb[(std::size_t(y) * out.width + x) * 3 + c] = row[x * 4 + c];
+    }
+    return out;
+}
+
+}  // namespace imgtool::render::raster
