@@ -57,10 +57,11 @@ int rasterize_span_scalar(const TriangleSpan& s, std::int64_t sy, const float* z
     return n;
 }
 
-// AVX2: four pixels per step. The edge values are exact 64-bit integers (the same as the
+// AVX2 (no FMA target, so the compiler cannot fuse the float expressions and results stay
+// identical to the scalar loop): four pixels per step. The edge values are exact 64-bit integers (the same as the
 // scalar path); the inside test is a signed 64-bit compare; λ and z are computed per covered
 // pixel with the same double/float operations as the scalar loop, so results are identical.
-__attribute__((target("avx2,fma"))) int rasterize_span_avx2(const TriangleSpan& s, std::int64_t sy,
+__attribute__((target("avx2"))) int rasterize_span_avx2(const TriangleSpan& s, std::int64_t sy,
                                                             const float* zrow, std::uint32_t* hits,
                                                             float* z, float* lambda, RasterStats& st) {
     const EdgeSetup& e = s.e;

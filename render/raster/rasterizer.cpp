@@ -90,9 +90,14 @@ inline void fragment_color(const FragmentState& fs, const float* const d[3], con
             }
         }
     } else {
+        // a = a0 + λ'1·(a1 − a0) + λ'2·(a2 − a0) with λ'_i = q_i / Σq: exact for constant
+        // attributes (a flat-coloured triangle keeps its colour bit for bit).
         const float inv = 1.0f / (q[0] + q[1] + q[2]);
-        const float a = q[0] * inv, b = q[1] * inv, c = q[2] * inv;
-        for (int k = 0; k < n; ++k) v[k] = a * d[0][4 + k] + b * d[1][4 + k] + c * d[2][4 + k];
+        const float b = q[1] * inv, c = q[2] * inv;
+        for (int k = 0; k < n; ++k) {
+            const float a0 = d[0][4 + k];
+            v[k] = a0 + b * (d[1][4 + k] - a0) + c * (d[2][4 + k] - a0);
+        }
     }
     shade_fragment(fs, v, back, out);
 }

@@ -79,9 +79,10 @@ Result<SceneRasterResult> render_scene_raster(const Scene& scene, const SceneRas
     Mat4 view, proj;
     if (!look_at_matrix(cam.eye, cam.look_at, cam.up, view))
         return make_error(ErrorKind::invalid_argument, "camera: eye, look_at and up do not define a view");
-    // Near and far planes from the bounded geometry: far reaches 50× beyond the farthest bounded
-    // object (planes are cut there), near is half the distance to the nearest one, at least
-    // far · 1e-5 (float depth keeps ≥ 1e-3 relative precision at that ratio).
+    // Near and far planes from the geometry: far reaches 50× beyond the farthest bounded object
+    // (planes are cut there), near is half the distance to the nearest object (a quarter of a
+    // plane's height above it), at least far · 1e-5 (float depth keeps ≥ 1e-3 relative
+    // precision at that ratio).
     double dmin = INFINITY, dmax = 0;
     auto extend = [&](const Aabb& b) {
         dmin = std::min(dmin, box_distance(cam.eye, b));
@@ -96,6 +97,12 @@ Result<SceneRasterResult> render_scene_raster(const Scene& scene, const SceneRas
     for (const Quadric& q : scene.quadrics)
         if (q.clip.finite()) extend(q.clip);
     if (!(dmax > 0)) dmax = 10 * std::max(1.0, length(cam.look_at - cam.eye));
+    // A plane's visible points lie at least its distance h from the eye, and within the view
+    // frustum their depth along the view axis is rarely below h/4 (a floor seen from above).
+    for (const Plane& p : scene.planes) {
+        const double h = std::abs(dot(cam.eye - p.point, p.normal));
+        if (h > 0) dmin = std::min(dmin, 0.5 * h);
+    }
     const double far_plane = 50 * dmax;
     const double near_plane = std::max(far_plane * 1e-5, std::isfinite(dmin) && dmin > 0 ? 0.5 * dmin : far_plane * 1e-5);
     out.near_plane = near_plane;

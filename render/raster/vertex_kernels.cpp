@@ -20,8 +20,9 @@ void transform_positions_scalar(const Mat4f& m, const float* positions, int size
 }
 
 // Two vertices per 256-bit register: the matrix columns broadcast into both halves, each
-// vertex's x, y, z, w broadcast into its half, three FMAs. Same sum order as the scalar path.
-__attribute__((target("avx2,fma"))) void transform_positions_avx2(
+// vertex's x, y, z, w broadcast into its half; multiplies and adds in the scalar path's order
+// (no fused multiply-add), so both paths give bit-identical clip coordinates.
+__attribute__((target("avx2"))) void transform_positions_avx2(
     const Mat4f& m, const float* positions, int size, int stride, std::uint32_t first,
     std::uint32_t count, float* out) {
     if (size != 3 && size != 4) {
@@ -41,16 +42,15 @@ __attribute__((target("avx2,fma"))) void transform_positions_avx2(
         const __m256 x = _mm256_set_m128(_mm_set1_ps(b[0]), _mm_set1_ps(a[0]));
         const __m256 y = _mm256_set_m128(_mm_set1_ps(b[1]), _mm_set1_ps(a[1]));
         const __m256 z = _mm256_set_m128(_mm_set1_ps(b[2]), _mm_set1_ps(a[2]));
-        __m256 r;
+        // ((x·m0 + y·m1) + z·m2) + w·m3 with separate roundings, as the scalar expression.
+        __m256 r = _mm256_add_ps(_mm256_mul_ps(x, c0), _mm256_mul_ps(y, c1));
+        r = _mm256_add_ps(r, _mm256_mul_ps(z, c2));
         if (size == 4) {
             const __m256 w = _mm256_set_m128(_mm_set1_ps(b[3]), _mm_set1_ps(a[3]));
-            r = _mm256_mul_ps(w, c3);
+            r = _mm256_add_ps(r, _mm256_mul_ps(w, c3));
         } else {
-            r = c3;
+            r = _mm256_add_ps(r, c3);
         }
-        r = _mm256_fmadd_ps(z, c2, r);
-        r = _mm256_fmadd_ps(y, c1, r);
-        r = _mm256_fmadd_ps(x, c0, r);
         _mm256_storeu_ps(out + 4 * i, r);
     }
     if (i < count) transform_positions_scalar(m, positions, size, stride, first + i, count - i, out + 4 * i);

@@ -1,8 +1,7 @@
 // The vertex-transform kernel: object positions (2, 3 or 4 floats, missing z = 0 and w = 1,
 // §2.7) times a 4×4 float matrix, to clip coordinates — scalar, and AVX2+FMA picked at run time
-// (simd.hpp). The AVX2 path sums w·m3 + z·m2 + y·m1 + x·m0 with fused multiply-adds, the scalar
-// one x·m0 + y·m1 + z·m2 + w·m3 with separate roundings, so results may differ in the last
-// bits (the tests bound the difference); either path gives the same output on every run.
+// (simd.hpp). Both evaluate ((x·m0 + y·m1) + z·m2) + w·m3 with separate roundings, so their
+// results are bit-identical (the tests compare whole pictures).
 #pragma once
 
 #include <cstdint>

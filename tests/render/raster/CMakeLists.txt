@@ -1,0 +1,20 @@
+# Tests of the rasterizer (render/raster): transforms and clipping, the GL lighting equation, the
+# context and pipeline (fill rule, primitives, interpolation, determinism), and comparisons with
+# Mesa's OpenGL (OSMesa) on the same geometry.
+imgtool_add_test(raster_math_test transform_test.cpp clip_test.cpp clip2d_test.cpp
+  LIBS imgtool_render imgtool_color)
+imgtool_add_test(raster_lighting_test lighting_test.cpp LIBS imgtool_render imgtool_color)
+
+# The rasterizer against Mesa's OpenGL (OSMesa, llvmpipe) through the reference of the bench,
+# apps/bench/osmesa_reference (PkgConfig::OSMESA comes from apps/CMakeLists.txt); without OSMesa
+# its stand-in is compiled and every comparison skips with "OSMesa not installed".
+if(OSMESA_FOUND AND TARGET PkgConfig::OSMESA)
+  imgtool_add_test(raster_gl_test gl_compare_test.cpp ${PROJECT_SOURCE_DIR}/apps/bench/osmesa_reference.cpp
+    LIBS imgtool_render imgtool_color PkgConfig::OSMESA)
+else()
+  imgtool_add_test(raster_gl_test gl_compare_test.cpp ${PROJECT_SOURCE_DIR}/apps/bench/osmesa_reference_none.cpp
+    LIBS imgtool_render imgtool_color)
+endif()
+
+# The context and pipeline: fill rule, primitives, state, lists, depth, interpolation, threads.
+imgtool_add_test(raster_test context_test.cpp LIBS imgtool_render imgtool_color)
