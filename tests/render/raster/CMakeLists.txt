@@ -18,3 +18,7 @@ endif()
 
 # The context and pipeline: fill rule, primitives, state, lists, depth, interpolation, threads.
 imgtool_add_test(raster_test context_test.cpp LIBS imgtool_render imgtool_color)
+
+# The renderer of the shared scenes: agreement with the ray tracer, every shipped scene,
+# adaptive tessellation, statistics, errors.
+imgtool_add_test(raster_scene_test scene_renderer_test.cpp LIBS imgtool_render imgtool_color)

@@ -1,0 +1,184 @@
+// The rasterizer's renderer of the shared scenes: agreement with the ray tracer on a scene
+// without shadows or reflections (per-pixel Phong, course lighting, PSNR ≥ 35 dB on the 8-bit
+// sRGB pictures), every shipped scene renders, the statistics show the skipped work and the
+// adaptive tessellation, and scenes it cannot draw get clear errors.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "color/core/metrics.hpp"
+#include "render/raster/scene_renderer.hpp"
+#include "render/ray/tracer.hpp"
+#include "render/scene/scene_json.hpp"
+
+namespace imgtool::render::raster {
+namespace {
+
+Scene parse(const std::string& json) {
+    auto d = parse_scene(json, "test.json", IMGTOOL_SOURCE_DIR);
+    EXPECT_TRUE(d.ok()) << d.error().describe();
+    auto s = scene_at_frame(*d, 0);
+    EXPECT_TRUE(s.ok());
+    return std::move(*s);
+}
+
+Scene load(const std::string& name) {
+    auto d = load_scene(std::string(IMGTOOL_SOURCE_DIR) + "/data/scenes/" + name + ".json");
+    EXPECT_TRUE(d.ok()) << d.error().describe();
+    auto s = scene_at_frame(*d, 0);
+    EXPECT_TRUE(s.ok());
+    return std::move(*s);
+}
+
+Image srgb8(int w, int h, std::vector<float> rgb) {
+    RenderResult film;
+    film.width = w;
+    film.height = h;
+    film.rgb = std::move(rgb);
+    auto img = to_srgb8(film);
+    EXPECT_TRUE(img.ok());
+    return std::move(*img);
+}
+
+// Two spheres side by side and a polygon above them, under a point light above and a
+// directional light from the front: nothing casts a shadow on anything visible (the shadows
+// fall down and back), no mirrors: the two renderers must agree.
+const char* kNoShadowScene = R"({
+  "camera": {"eye": [0, 0.4, 6], "look_at": [0, 0, 0], "fov": 40, "width": 160, "height": 120},
+  "background": [0.2, 0.25, 0.3],
+  "ambient": 0.15,
+  "materials": {
+    "red": {"ka": [0.6, 0.1, 0.1], "kd": [0.8, 0.15, 0.1], "ks": 0.4, "shininess": 30},
+    "blue": {"ka": [0.1, 0.1, 0.5], "kd": [0.1, 0.2, 0.8], "ks": 0.6, "shininess": 80},
+    "wall": {"ka": 0.5, "kd": 0.6, "ks": 0.1, "shininess": 10}
+  },
+  "lights": [
+    {"type": "point", "position": [3, 4, 6], "intensity": 0.8},
+    {"type": "directional", "direction": [0.3, -0.2, -1], "intensity": 0.4}
+  ],
+  "objects": [
+    {"type": "sphere", "center": [-1.2, 0, 0], "radius": 0.9, "material": "red"},
+    {"type": "sphere", "center": [1.2, 0.1, 0.3], "radius": 0.8, "material": "blue"},
+    {"type": "polygon", "vertices": [[-2.5, 1.1, -1], [2.5, 1.1, -1], [2.0, 1.9, -1.5], [-2.0, 1.9, -1.5]],
+     "material": "wall"}
+  ]
+})";
+
+TEST(RasterScene, AgreesWithTheRayTracerWithoutShadowsOrReflections) {
+    const Scene scene = parse(kNoShadowScene);
+    RenderOptions ro;
+    ro.aa = AaMode::jitter;
+    ro.spp = 16;
+    auto ray = render(scene, ro);
+    ASSERT_TRUE(ray.ok());
+    SceneRasterOptions o;
+    o.shading = Shading::phong;
+    o.lighting = SpecularModel::course;
+    o.msaa = 16;
+    auto ras = render_scene_raster(scene, o);
+    ASSERT_TRUE(ras.ok()) << ras.error().describe();
+    const Image a = srgb8(ray->width, ray->height, ray->rgb);
+    const Image b = srgb8(ras->width, ras->height, ras->rgb);
+    auto e = error_stats(a.view(), b.view());
+    ASSERT_TRUE(e.ok());
+    EXPECT_GE(e->psnr_db, 35.0);
+    // Gouraud shading of the same scene is visibly different in the highlights but still close.
+    o.shading = Shading::gouraud;
+    auto gouraud = render_scene_raster(scene, o);
+    ASSERT_TRUE(gouraud.ok());
+    auto eg = error_stats(a.view(), srgb8(gouraud->width, gouraud->height, gouraud->rgb).view());
+    ASSERT_TRUE(eg.ok());
+    EXPECT_LT(eg->psnr_db, e->psnr_db);
+    EXPECT_GE(eg->psnr_db, 25.0);
+}
+
+TEST(RasterScene, EveryShippedSceneRendersWithFinitePixels) {
+    for (const char* name : {"whitted", "bunny", "polygons", "dof", "animation"}) {
+        const Scene scene = load(name);
+        SceneRasterOptions o;
+        o.width = 96;
+        o.height = 64;
+        auto r = render_scene_raster(scene, o);
+        ASSERT_TRUE(r.ok()) << name << ": " << r.error().describe();
+        double sum = 0;
+        for (float v : r->rgb) {
+            ASSERT_TRUE(std::isfinite(v)) << name;
+            sum += v;
+        }
+        EXPECT_GT(sum, 0) << name;
+        EXPECT_GT(r->stats.triangles_rasterized, 0u) << name;
+        EXPECT_GT(r->stats.fragments_shaded, 0u) << name;
+    }
+}
+
+TEST(RasterScene, TessellationAdaptsToProjectedSize) {
+    // The same sphere near and far: the near one gets many more triangles.
+    auto sphere_at = [](double z) {
+        std::ostringstream s;
+        s << R"({"camera": {"eye": [0, 0, 10], "look_at": [0, 0, 0], "width": 200, "height": 150},
+                 "lights": [{"type": "point", "position": [5, 5, 10]}],
+                 "objects": [{"type": "sphere", "center": [0, 0, )" << z << R"(], "radius": 1}]})";
+        return s.str();
+    };
+    auto near = render_scene_raster(parse(sphere_at(7)), {});
+    auto far = render_scene_raster(parse(sphere_at(-60)), {});
+    ASSERT_TRUE(near.ok());
+    ASSERT_TRUE(far.ok());
+    ASSERT_EQ(near->objects.size(), 1u);
+    EXPECT_GT(near->objects[0].triangles, 8 * far->objects[0].triangles);
+    EXPECT_GT(far->objects[0].triangles, 0u);
+}
+
+TEST(RasterScene, StatisticsShowTheSkippedWork) {
+    const Scene scene = load("whitted");
+    SceneRasterOptions o;
+    o.width = 128;
+    o.height = 96;
+    o.shading = Shading::phong;
+    auto r = render_scene_raster(scene, o);
+    ASSERT_TRUE(r.ok());
+    const RasterStats& s = r->stats;
+    EXPECT_GT(s.triangles_culled, 0u);              // back halves of the spheres
+    EXPECT_GT(s.fragments_depth_rejected, 0u);      // early depth test before Phong shading
+    EXPECT_EQ(s.vertices_lit, 0u);                  // per-pixel lighting: no vertex lighting
+    // Every triangle that survives reject and cull is rasterized (clipping may split one).
+    EXPECT_LE(s.triangles_in - s.triangles_trivially_rejected - s.triangles_culled, s.triangles_rasterized);
+    // notes say once what a rasterizer leaves out
+    int kr = 0;
+    for (const std::string& n : r->notes) kr += n.find("kr/kt") != std::string::npos;
+    EXPECT_EQ(kr, 1);
+}
+
+TEST(RasterScene, ThreadCountDoesNotChangeThePicture) {
+    const Scene scene = load("polygons");
+    SceneRasterOptions o;
+    o.width = 120;
+    o.height = 80;
+    o.msaa = 4;
+    o.threads = 1;
+    auto one = render_scene_raster(scene, o);
+    o.threads = 2;
+    auto two = render_scene_raster(scene, o);
+    ASSERT_TRUE(one.ok());
+    ASSERT_TRUE(two.ok());
+    EXPECT_EQ(one->rgb, two->rgb);
+}
+
+TEST(RasterScene, WhatTheRasterizerCannotDrawIsAClearError) {
+    std::ostringstream nine;
+    nine << R"({"camera": {"eye": [0, 0, 5], "look_at": [0, 0, 0]}, "lights": [)";
+    for (int i = 0; i < 9; ++i) nine << (i ? "," : "") << R"({"type": "point", "position": [0, 5, 0]})";
+    nine << R"(], "objects": [{"type": "sphere", "center": [0, 0, 0], "radius": 1}]})";
+    auto r = render_scene_raster(parse(nine.str()), {});
+    ASSERT_FALSE(r.ok());
+    EXPECT_NE(r.error().message.find("8"), std::string::npos) << r.error().message;
+    auto wide = render_scene_raster(parse(R"({"camera": {"eye": [0, 0, 5], "look_at": [0, 0, 0]}, "lights": [{"type": "spot", "position": [0, 5, 0],
+        "direction": [0, -1, 0], "cutoff_deg": 120}], "objects": [{"type": "sphere", "center": [0, 0, 0], "radius": 1}]})"), {});
+    ASSERT_FALSE(wide.ok());
+    EXPECT_NE(wide.error().message.find("lights[0]"), std::string::npos) << wide.error().message;
+}
+
+}  // namespace
+}  // namespace imgtool::render::raster
