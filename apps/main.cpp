@@ -6,6 +6,7 @@
 
 #include "apps/cli.hpp"
 #include "color/core/module_loader.hpp"
+#include "render/raster/simd.hpp"
 
 #ifndef IMGTOOL_VERSION
 #define IMGTOOL_VERSION "unknown"
@@ -42,7 +43,12 @@ int main(int argc, char** argv) {
     CLI::App app{"imgtool — image work from a first computer-graphics course: colour, coding, "
                  "quantization, rendering.",
                  "imgtool"};
-    app.set_version_flag("--version", "imgtool " IMGTOOL_VERSION);
+    app.set_version_flag("--version", [] {
+        namespace raster = imgtool::render::raster;
+        return std::string("imgtool " IMGTOOL_VERSION "\nrasterizer kernels: detected ") +
+               raster::simd_name(raster::detected_simd()) + ", using " +
+               raster::simd_name(raster::chosen_simd(true)) + " (IMGTOOL_RASTER_SIMD=scalar forces the scalar kernels)";
+    });
     app.require_subcommand(1);
     app.set_help_all_flag("--help-all", "Print help for every subcommand");
     set_examples(app, {"imgtool info data/images/kodim01.png",

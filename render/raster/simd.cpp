@@ -1,6 +1,10 @@
 // CPU detection (see simd.hpp).
 #include "render/raster/simd.hpp"
 
+#include <algorithm>
+#include <cstdlib>
+#include <cstring>
+
 namespace imgtool::render::raster {
 
 SimdLevel detected_simd() {
@@ -17,7 +21,17 @@ SimdLevel detected_simd() {
 #endif
 }
 
-SimdLevel chosen_simd(bool allow_simd) { return allow_simd ? detected_simd() : SimdLevel::scalar; }
+SimdLevel chosen_simd(bool allow_simd) {
+    // Read once at start-up: IMGTOOL_RASTER_SIMD=scalar (or sse2) caps the level for the process.
+    static const SimdLevel cap = [] {
+        const char* e = std::getenv("IMGTOOL_RASTER_SIMD");
+        if (e && std::strcmp(e, "scalar") == 0) return SimdLevel::scalar;
+        if (e && std::strcmp(e, "sse2") == 0) return SimdLevel::sse2;
+        return SimdLevel::avx2;
+    }();
+    if (!allow_simd) return SimdLevel::scalar;
+    return std::min(detected_simd(), cap);
+}
 
 const char* simd_name(SimdLevel l) {
     switch (l) {

@@ -8,7 +8,9 @@ namespace imgtool::render::raster {
 enum class SimdLevel : unsigned char { scalar, sse2, avx2 };
 
 SimdLevel detected_simd();              // what this CPU supports
-SimdLevel chosen_simd(bool allow_simd);  // what the kernels use (scalar when !allow_simd)
+// What the kernels use: the detected level, capped by the environment variable
+// IMGTOOL_RASTER_SIMD=scalar|sse2 (read once), scalar when !allow_simd.
+SimdLevel chosen_simd(bool allow_simd);
 const char* simd_name(SimdLevel l);
 
 }  // namespace imgtool::render::raster

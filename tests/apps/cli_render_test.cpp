@@ -66,9 +66,12 @@ TEST_F(Render, BadSceneNamesTheJsonPathAndWritesNothing) {
 }
 
 TEST_F(Render, UsageErrors) {
-    auto raster = imgtool({"render", scene("whitted"), "-o", path("o.png"), "--renderer", "raster"});
+    auto raster = imgtool({"render", scene("whitted"), "-o", path("o.png"), "--renderer", "raster",
+                           "--shading", "toon"});
     EXPECT_EQ(raster.exit_code, 2) << raster;
-    EXPECT_THAT(raster.err, HasSubstr("not implemented yet"));
+    EXPECT_FALSE(fs::exists(path("o.png")));
+    auto msaa = imgtool({"render", scene("whitted"), "-o", path("o.png"), "--renderer", "raster", "--msaa", "3"});
+    EXPECT_EQ(msaa.exit_code, 2) << msaa;
     // The output goes through the format registry: an unknown extension is an error naming it.
     auto ext = imgtool({"render", scene("whitted"), "-o", path("o.xyz123")});
     EXPECT_EQ(ext.exit_code, 1) << ext;
@@ -84,6 +87,49 @@ TEST_F(Render, UsageErrors) {
     auto help = imgtool({"render", "--help"});
     EXPECT_EQ(help.exit_code, 0);
     EXPECT_THAT(help.out, HasSubstr("Examples:"));
+}
+
+TEST_F(Render, RasterizerWritesPngAndExrAndReportsWhatItSkipped) {
+    auto r = imgtool({"render", scene("whitted"), "--renderer", "raster", "-o", path("r.png"), "--width", "80",
+                      "--height", "60", "--shading", "phong", "--msaa", "4", "--stats"});
+    ASSERT_EQ(r.exit_code, 0) << r;
+    auto j = parse_json(r);
+    EXPECT_EQ(j["renderer"], "raster");
+    EXPECT_GT(j["triangles_in"].get<long>(), 0);
+    EXPECT_GT(j["triangles_culled"].get<long>(), 0);
+    EXPECT_GT(j["triangles_rasterized"].get<long>(), 0);
+    EXPECT_GT(j["fragments_shaded"].get<long>(), 0);
+    EXPECT_GT(j["fragments_depth_rejected"].get<long>(), 0);
+    ASSERT_TRUE(j["tessellated"].is_array());
+    EXPECT_EQ(j["tessellated"].size(), 4u);  // three spheres and the floor
+    EXPECT_TRUE(j["times_s"].contains("raster"));
+    // The mirror and glass spheres: said once on stderr.
+    EXPECT_THAT(r.err, HasSubstr("local shading only"));
+    ImageInfo info = probe(path("r.png"));
+    EXPECT_EQ(info.width, 80);
+    EXPECT_EQ(info.channels, 3);
+    auto exr = imgtool({"render", scene("polygons"), "--renderer", "raster", "-o", path("p.exr"), "--width", "40",
+                        "--height", "30", "--lighting", "gl", "--shading", "flat"});
+    ASSERT_EQ(exr.exit_code, 0) << exr;
+    EXPECT_EQ(probe(path("p.exr")).channels, 3);
+    // Same bytes for any thread count.
+    auto t1 = imgtool({"render", scene("bunny"), "--renderer", "raster", "-o", path("t1.png"), "--width", "64",
+                       "--height", "48", "--threads", "1"});
+    auto t2 = imgtool({"render", scene("bunny"), "--renderer", "raster", "-o", path("t2.png"), "--width", "64",
+                       "--height", "48", "--threads", "2"});
+    ASSERT_EQ(t1.exit_code, 0) << t1;
+    ASSERT_EQ(t2.exit_code, 0) << t2;
+    EXPECT_EQ(read_bytes(path("t1.png")), read_bytes(path("t2.png")));
+}
+
+TEST_F(Render, RasterizerRejectsWhatItCannotDrawAndWritesNothing) {
+    write_bytes(path("spot.json"),
+                R"({"camera": {"eye": [0,0,5], "look_at": [0,0,0]}, "lights": [{"type": "spot", "position": [0,4,0],
+                    "direction": [0,-1,0], "cutoff_deg": 100}], "objects": [{"type":"sphere","center":[0,0,0],"radius":1}]})");
+    auto r = imgtool({"render", path("spot.json"), "--renderer", "raster", "-o", path("out.png")});
+    EXPECT_EQ(r.exit_code, 1) << r;
+    EXPECT_THAT(r.err, HasSubstr("lights[0]: spot cutoff"));
+    EXPECT_FALSE(fs::exists(path("out.png")));
 }
 
 }  // namespace
