@@ -7,7 +7,9 @@ void shade_fragment(const FragmentState& fs, const float* v, bool back, float ou
     const VaryingLayout& L = fs.layout;
     Vec4f primary{v[L.primary], v[L.primary + 1], v[L.primary + 2], v[L.primary + 3]};
     Vec3f secondary{0, 0, 0};
-    if (L.eye_normal >= 0) {
+    if (fs.constant_light) {
+        primary = fs.constant_color.primary;  // no light reaches the material: no lighting math
+    } else if (L.eye_normal >= 0) {
         // Per-pixel Phong: the lighting equation of §2.14.1 at the fragment, with the
         // interpolated normal renormalised; back faces of two-sided lighting use the back
         // material and the reversed normal, as per-vertex lighting does.

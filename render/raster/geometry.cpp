@@ -231,6 +231,29 @@ void build_batch(const DrawInput& in, const GeometryState& gs, Batch& out, Raste
                 texf = to_float(gs.texture);
     const bool phong = out.fs.lighting && out.fs.shading == Shading::phong;
     const bool need_eye = out.fs.lighting;
+    // Skip the lighting math where no light can reach a material: the colour is then the
+    // constant emission + ambient term, computed once (with every light off) for the draw.
+    // Colour material makes the material per vertex, so it is never skipped then.
+    bool constant_side[2] = {false, false};
+    LitColor constant_lit[2];
+    if (out.fs.lighting && !gs.lighting.color_material) {
+        LightingState dark = gs.lighting;
+        dark.enabled.fill(false);
+        for (int side = 0; side < 2; ++side) {
+            const MaterialParams mat = effective_material(gs.lighting, side == 1, in.current_color);
+            constant_side[side] = lights_reach_nothing(gs.lighting, mat);
+            if (constant_side[side]) constant_lit[side] = light_point(dark, mat, {0, 0, 0}, {0, 0, 1});
+        }
+        if (phong && constant_side[0] && (constant_side[1] || !gs.lighting.two_side)) {
+            out.fs.constant_light = true;
+            out.fs.constant_color = constant_lit[0];
+            if (gs.lighting.two_side && !(constant_lit[0].primary.x == constant_lit[1].primary.x &&
+                                          constant_lit[0].primary.y == constant_lit[1].primary.y &&
+                                          constant_lit[0].primary.z == constant_lit[1].primary.z &&
+                                          constant_lit[0].primary.w == constant_lit[1].primary.w))
+                out.fs.constant_light = false;  // two different constants: light per fragment
+        }
+    }
     std::vector<std::uint64_t> lit_counts(vchunks, 0);
     parallel_for(vchunks, threads, [&](int c, int) {
         const std::uint32_t a = std::uint32_t(c) * kVertexChunk, b = std::min(N, a + kVertexChunk);
@@ -275,6 +298,18 @@ void build_batch(const DrawInput& in, const GeometryState& gs, Batch& out, Raste
             }
             const std::uint8_t m = marks[v];
             if (!phong && m == 0) continue;
+            if (!phong && (constant_side[0] || !(m & 1)) && (constant_side[1] || !(m & 2))) {
+                for (int side = 0; side < 2; ++side) {
+                    if (!(m & (1 << side))) continue;
+                    float* t = side ? wv.at(N + v) + 4 : vy;
+                    const LitColor& lc = constant_lit[side];
+                    t[L.primary] = lc.primary.x; t[L.primary + 1] = lc.primary.y;
+                    t[L.primary + 2] = lc.primary.z; t[L.primary + 3] = lc.primary.w;
+                    t[L.secondary] = lc.secondary.x; t[L.secondary + 1] = lc.secondary.y;
+                    t[L.secondary + 2] = lc.secondary.z;
+                }
+                continue;
+            }
             // Eye coordinates (the lighting equation uses the eye-space point, divided by w).
             const Vec4f e4 = mul(mvf, pos);
             const float iw = e4.w != 0 ? 1.0f / e4.w : 1.0f;
@@ -297,8 +332,9 @@ void build_batch(const DrawInput& in, const GeometryState& gs, Batch& out, Raste
                 if (!(m & (1 << side))) continue;
                 const bool back = side == 1;
                 const MaterialParams mat = effective_material(gs.lighting, back, col);
-                const LitColor lc = light_point(gs.lighting, mat, e, back ? -en : en);
-                ++lit;
+                const LitColor lc = constant_side[side] ? constant_lit[side]
+                                                        : light_point(gs.lighting, mat, e, back ? -en : en);
+                lit += constant_side[side] ? 0 : 1;
                 float* t = back ? wv.at(N + v) + 4 : vy;
                 t[L.primary] = lc.primary.x; t[L.primary + 1] = lc.primary.y;
                 t[L.primary + 2] = lc.primary.z; t[L.primary + 3] = lc.primary.w;

@@ -81,6 +81,10 @@ struct FragmentState {
     // per-pixel Phong: the lighting state (materials with colour material applied per
     // fragment from the interpolated colour)
     std::shared_ptr<const LightingState> light_state;
+    // No enabled light reaches the material (lights_reach_nothing): per-pixel lighting reduces to
+    // this constant (emission + ambient · light-model ambient), computed once per draw.
+    bool constant_light = false;
+    LitColor constant_color{};
     FragmentTexture texture;
     float point_size = 1;
     float line_width = 1;

@@ -555,6 +555,34 @@ TEST(RasterSkips, CullingBeforeLightingAndFlatLightsOnlyProvokingVertices) {
     EXPECT_GT(g.fragments_shaded, 1000u);
 }
 
+TEST(RasterSkips, NoLightingMathWhenNoLightReachesTheMaterial) {
+    // Light 0 is on but black: the colour is emission + ambient · light-model ambient =
+    // 0.2 · 0.2 (GL's defaults), and no vertex is lit.
+    for (Shading s : {Shading::gouraud, Shading::phong}) {
+        Context gl(8, 8);
+        pixel_space(gl);
+        gl.enable(Capability::lighting);
+        gl.enable_light(0);
+        gl.light_diffuse(0, {0, 0, 0, 1});
+        gl.light_specular(0, {0, 0, 0, 1});
+        gl.shading(s);
+        gl.begin(Primitive::triangles);
+        gl.normal(0, 0, 1);
+        gl.vertex(0, 0, 0); gl.vertex(8, 0, 0); gl.vertex(0, 8, 0);
+        gl.end();
+        Image img = gl.read_back_rgba();
+        EXPECT_FLOAT_EQ(px(img, 1, 1)[0], 0.2f * 0.2f);
+        EXPECT_EQ(gl.stats().vertices_lit, 0u);
+        // A light that does reach it is evaluated.
+        gl.light_diffuse(0, {1, 1, 1, 1});
+        gl.begin(Primitive::triangles);
+        gl.vertex(0, 0, 0); gl.vertex(8, 0, 0); gl.vertex(0, 8, 0);
+        gl.end();
+        gl.finish();
+        EXPECT_EQ(gl.stats().vertices_lit, s == Shading::phong ? 0u : 3u);
+    }
+}
+
 TEST(RasterRobustness, RandomTrianglesNeverWriteOutsideTheViewport) {
     // Random triangles in clip space, many crossing the near plane, behind the eye or far
     // outside, drawn into a viewport inside a larger framebuffer: pixels outside stay clear,
