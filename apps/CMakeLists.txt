@@ -1,7 +1,7 @@
 # apps: the imgtool executable, the only place that joins color, codec, quantize and render.
 #
-# The benchmarks and their reference libraries (Embree, TurboJPEG/libjpeg, lcms2, libimagequant)
-# are the module imgtool_bench.so, which main.cpp dlopen()s only for `imgtool bench` (and
+# The benchmarks and their reference libraries (Embree, TurboJPEG/libjpeg, lcms2, libimagequant,
+# OSMesa) are the module imgtool_bench.so, which main.cpp dlopen()s only for `imgtool bench` (and
 # --help-all), so every other subcommand starts without loading them; OpenImageIO is
 # color/'s module imgtool_oiio.so. Both modules are built beside the executable.
 
@@ -55,6 +55,7 @@ add_library(imgtool_bench MODULE
   bench/bench_quantize.cpp
   bench/libimagequant_ref.cpp
   bench/bench_startup.cpp
+  bench/bench_raster.cpp
 )
 set_target_properties(imgtool_bench PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${IMGTOOL_MODULE_DIR})
 target_link_libraries(imgtool_bench PRIVATE imgtool_cli_common
@@ -67,6 +68,18 @@ find_package(embree 3 CONFIG QUIET)
 if(embree_FOUND)
   target_link_libraries(imgtool_bench PRIVATE embree)
   target_compile_definitions(imgtool_bench PRIVATE IMGTOOL_HAVE_EMBREE=1)
+endif()
+
+# OSMesa (Mesa's off-screen OpenGL, gallium llvmpipe) is the reference of `imgtool bench raster`
+# and of tests/render/raster/gl_compare_test.cpp (GLOBAL: the test target links it too); optional:
+# without it osmesa_reference_none.cpp stands in and the bench says "OSMesa not installed".
+pkg_check_modules(OSMESA IMPORTED_TARGET GLOBAL osmesa)
+if(OSMESA_FOUND)
+  target_sources(imgtool_bench PRIVATE bench/osmesa_reference.cpp)
+  target_link_libraries(imgtool_bench PRIVATE PkgConfig::OSMESA)
+  target_compile_definitions(imgtool_bench PRIVATE IMGTOOL_HAVE_OSMESA=1)
+else()
+  target_sources(imgtool_bench PRIVATE bench/osmesa_reference_none.cpp)
 endif()
 
 # libjpeg-turbo (TurboJPEG and libjpeg APIs) as the reference of `bench codec --lossy`.

@@ -1,6 +1,6 @@
 // imgtool bench AREA ...: run-time benchmarks, one sub-subcommand per area, all printing through
 // the shared harness (table, --json lines, --csv file). Areas: io, codec, seq, color, quantize,
-// render.
+// render, raster.
 #include <malloc.h>
 
 #include <memory>
@@ -11,6 +11,7 @@
 #include "apps/bench/bench_render.hpp"
 #include "apps/bench/bench_jpeg.hpp"
 #include "apps/bench/bench_quantize.hpp"
+#include "apps/bench/bench_raster.hpp"
 #include "apps/bench/bench_seq.hpp"
 #include "apps/bench/bench_startup.hpp"
 #include "apps/cli.hpp"
@@ -165,6 +166,35 @@ Subcommand bench_command() {
                 set_examples(*rnd, {"imgtool bench render",
                                     "imgtool bench render --scenes whitted --width 320 --height 240",
                                     "imgtool bench render --skip-aa --mesh-triangles 500000 --json"});
+                CLI::App* ras = sub.add_subcommand(
+                    "raster", "Rasterizer: frame time, triangles/s and fragments/s on the bunny "
+                              "and a 2M-triangle mesh (Gouraud, one light, depth test, culling), "
+                              "with Mesa's llvmpipe (OSMesa) on the same frames and threads");
+                auto ras_args = std::make_shared<bench::RasterBenchOptions>();
+                auto ras_out = std::make_shared<OutputArgs>();
+                ras->add_option("--bunny", ras_args->bunny, "OBJ mesh of the first measurement")
+                    ->capture_default_str();
+                ras->add_option("--width", ras_args->width, "Frame width")
+                    ->check(CLI::Range(8, 8192))
+                    ->capture_default_str();
+                ras->add_option("--height", ras_args->height, "Frame height")
+                    ->check(CLI::Range(8, 8192))
+                    ->capture_default_str();
+                ras->add_option("--threads", ras_args->threads,
+                                "Threads of imgtool and llvmpipe alike (0 = all cores)")
+                    ->check(CLI::Range(0, 256))
+                    ->capture_default_str();
+                ras->add_option("--mesh-triangles", ras_args->mesh_triangles,
+                                "Triangles of the generated mesh")
+                    ->check(CLI::Range(100, 20000000))
+                    ->capture_default_str();
+                ras->add_flag("--skip-bunny", ras_args->skip_bunny, "Only the generated mesh");
+                ras->add_flag("--skip-mesh", ras_args->skip_mesh, "Only the bunny");
+                ras->add_option("--save", ras_args->save_dir,
+                                "Folder to write both renders of each mesh to (PNG)");
+                add_output_options(*ras, *ras_out);
+                set_examples(*ras, {"imgtool bench raster", "imgtool bench raster --threads 1 --json",
+                                    "imgtool bench raster --skip-mesh --save out"});
                 CLI::App* color = sub.add_subcommand(
                     "color", "Colour conversions of 8-bit sRGB images (linear, XYZ, Lab): MP/s "
                              "and max error, with OpenColorIO and lcms2 in the same run");
@@ -231,10 +261,12 @@ Subcommand bench_command() {
                                    "imgtool bench seq data/sequence",
                                    "imgtool bench color data/images",
                                    "imgtool bench quantize data/images",
-                                   "imgtool bench render", "imgtool bench startup"});
+                                   "imgtool bench render", "imgtool bench raster",
+                                   "imgtool bench startup"});
                 return [io, io_args, io_out, codec, codec_args, codec_out, lossy, lossy_args, seq,
-                        seq_args, seq_out, rnd, rnd_args, rnd_out, color, color_args, color_out,
-                        quant, quant_args, quant_out, startup, startup_args, startup_out] {
+                        seq_args, seq_out, rnd, rnd_args, rnd_out, ras, ras_args, ras_out, color,
+                        color_args, color_out, quant, quant_args, quant_out, startup, startup_args,
+                        startup_out] {
                     steady_malloc();
                     if (startup->parsed()) {
                         startup_args->runs = startup_out->runs;
@@ -247,6 +279,12 @@ Subcommand bench_command() {
                         auto report = bench::run_render_bench(*rnd_args);
                         if (!report) return cli::report(report.error());
                         return emit(*report, *rnd_out);
+                    }
+                    if (ras->parsed()) {
+                        ras_args->timing.runs = ras_out->runs;
+                        auto report = bench::run_raster_bench(*ras_args);
+                        if (!report) return cli::report(report.error());
+                        return emit(*report, *ras_out);
                     }
                     if (color->parsed()) {
                         color_args->timing.runs = color_out->runs;

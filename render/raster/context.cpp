@@ -142,6 +142,7 @@ void Context::Impl::submit(const DrawInput& in) {
     std::copy(color_write, color_write + 4, fs.color_write);
     fs.lighting = caps[int(Capability::lighting)];
     fs.shading = shading;
+    fs.separate_specular = ls.separate_specular;
     fs.clamp = !(fs.lighting && ls.specular_model == SpecularModel::course);
     fs.texture = fragment_texture;
     fs.point_size = point_size;
@@ -466,6 +467,11 @@ void Context::light_model_two_side(bool on) {
     if (impl_->record([=](Context& g) { g.light_model_two_side(on); })) return;
     if (!impl_->outside_begin()) return;
     impl_->ls.two_side = on;
+}
+void Context::light_model_separate_specular(bool on) {
+    if (impl_->record([=](Context& g) { g.light_model_separate_specular(on); })) return;
+    if (!impl_->outside_begin()) return;
+    impl_->ls.separate_specular = on;
 }
 void Context::color_material(Face f, ColorMaterialMode m) {
     if (impl_->record([=](Context& g) { g.color_material(f, m); })) return;

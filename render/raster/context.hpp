@@ -126,6 +126,7 @@ public:
     void light_model_ambient(Vec4f c);
     void light_model_local_viewer(bool on);
     void light_model_two_side(bool on);
+    void light_model_separate_specular(bool on);  // LIGHT_MODEL_COLOR_CONTROL (default: single)
     void color_material(Face f, ColorMaterialMode m);
     void specular_model(SpecularModel m);  // gl (Blinn half vector) or course (Phong mirror)
     const LightingState& lighting() const;

@@ -21,6 +21,12 @@ void shade_fragment(const FragmentState& fs, const float* v, bool back, float ou
         const LitColor lc = light_point(ls, m, {v[L.eye_pos], v[L.eye_pos + 1], v[L.eye_pos + 2]}, n);
         primary = lc.primary;
         secondary = lc.secondary;
+        if (!fs.separate_specular) {  // SINGLE_COLOR: one colour before texturing
+            primary.x += secondary.x;
+            primary.y += secondary.y;
+            primary.z += secondary.z;
+            secondary = {0, 0, 0};
+        }
     } else if (L.secondary >= 0) {
         secondary = {v[L.secondary], v[L.secondary + 1], v[L.secondary + 2]};
     }

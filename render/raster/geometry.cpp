@@ -81,7 +81,7 @@ VaryingLayout make_layout(const FragmentState& fs, bool textured) {
         l.primary = n; n += 4;  // current colour, for colour material per fragment
     } else {
         l.primary = n; n += 4;
-        if (fs.lighting) { l.secondary = n; n += 3; }
+        if (fs.lighting && fs.separate_specular) { l.secondary = n; n += 3; }
     }
     if (textured) {
         l.world_pos = n; n += 3;
@@ -254,6 +254,23 @@ void build_batch(const DrawInput& in, const GeometryState& gs, Batch& out, Raste
                 out.fs.constant_light = false;  // two different constants: light per fragment
         }
     }
+    // SINGLE_COLOR: primary + secondary per vertex (clamped again in gl mode, §2.14.6);
+    // SEPARATE_SPECULAR_COLOR: both kept for the fragment stage.
+    const bool separate = out.fs.separate_specular;
+    const bool clamp_sum = gs.lighting.specular_model == SpecularModel::gl;
+    auto store_lit = [&](float* t, const LitColor& lc) {
+        if (separate) {
+            t[L.primary] = lc.primary.x; t[L.primary + 1] = lc.primary.y;
+            t[L.primary + 2] = lc.primary.z; t[L.primary + 3] = lc.primary.w;
+            t[L.secondary] = lc.secondary.x; t[L.secondary + 1] = lc.secondary.y;
+            t[L.secondary + 2] = lc.secondary.z;
+            return;
+        }
+        const float c[3] = {lc.primary.x + lc.secondary.x, lc.primary.y + lc.secondary.y,
+                            lc.primary.z + lc.secondary.z};
+        for (int k = 0; k < 3; ++k) t[L.primary + k] = clamp_sum ? std::min(c[k], 1.0f) : c[k];
+        t[L.primary + 3] = lc.primary.w;
+    };
     std::vector<std::uint64_t> lit_counts(vchunks, 0);
     parallel_for(vchunks, threads, [&](int c, int) {
         const std::uint32_t a = std::uint32_t(c) * kVertexChunk, b = std::min(N, a + kVertexChunk);
@@ -299,15 +316,8 @@ void build_batch(const DrawInput& in, const GeometryState& gs, Batch& out, Raste
             const std::uint8_t m = marks[v];
             if (!phong && m == 0) continue;
             if (!phong && (constant_side[0] || !(m & 1)) && (constant_side[1] || !(m & 2))) {
-                for (int side = 0; side < 2; ++side) {
-                    if (!(m & (1 << side))) continue;
-                    float* t = side ? wv.at(N + v) + 4 : vy;
-                    const LitColor& lc = constant_lit[side];
-                    t[L.primary] = lc.primary.x; t[L.primary + 1] = lc.primary.y;
-                    t[L.primary + 2] = lc.primary.z; t[L.primary + 3] = lc.primary.w;
-                    t[L.secondary] = lc.secondary.x; t[L.secondary + 1] = lc.secondary.y;
-                    t[L.secondary + 2] = lc.secondary.z;
-                }
+                for (int side = 0; side < 2; ++side)
+                    if (m & (1 << side)) store_lit(side ? wv.at(N + v) + 4 : vy, constant_lit[side]);
                 continue;
             }
             // Eye coordinates (the lighting equation uses the eye-space point, divided by w).
@@ -335,11 +345,7 @@ void build_batch(const DrawInput& in, const GeometryState& gs, Batch& out, Raste
                 const LitColor lc = constant_side[side] ? constant_lit[side]
                                                         : light_point(gs.lighting, mat, e, back ? -en : en);
                 lit += constant_side[side] ? 0 : 1;
-                float* t = back ? wv.at(N + v) + 4 : vy;
-                t[L.primary] = lc.primary.x; t[L.primary + 1] = lc.primary.y;
-                t[L.primary + 2] = lc.primary.z; t[L.primary + 3] = lc.primary.w;
-                t[L.secondary] = lc.secondary.x; t[L.secondary + 1] = lc.secondary.y;
-                t[L.secondary + 2] = lc.secondary.z;
+                store_lit(back ? wv.at(N + v) + 4 : vy, lc);
             }
         }
         lit_counts[c] = lit;

@@ -60,12 +60,17 @@ struct LightingState {
     ColorMaterialMode color_material_mode = ColorMaterialMode::ambient_and_diffuse;
     unsigned char color_material_faces = 3;  // bit 1 front, bit 2 back
     SpecularModel specular_model = SpecularModel::gl;
+    // LIGHT_MODEL_COLOR_CONTROL (GL 1.2): false = SINGLE_COLOR (the default: primary +
+    // secondary summed and clamped per vertex, then interpolated and textured as one colour),
+    // true = SEPARATE_SPECULAR_COLOR (textures modulate the primary only, the secondary is added
+    // after texturing — the ray tracer's "a texture multiplies kd and ka").
+    bool separate_specular = false;
 };
 
-// The two colours of GL's separate specular colour (GL 1.2, §2.14.1 with SEPARATE_SPECULAR_COLOR):
-// primary = emission + ambient + diffuse terms (alpha = d_cm.a), secondary = the specular sum.
-// Texturing modulates the primary only, then the secondary is added (§3.9); without textures
-// the fragment colour is primary + secondary, which is the single-colour equation.
+// The two colours of GL's lighting (§2.14.1): primary = emission + ambient + diffuse terms
+// (alpha = d_cm.a), secondary = the specular sum. With SINGLE_COLOR (LightingState::
+// separate_specular false) the caller sums them per vertex, clamped to [0, 1] in gl mode; with
+// SEPARATE_SPECULAR_COLOR texturing modulates the primary only, then the secondary is added.
 struct LitColor {
     Vec4f primary;
     Vec3f secondary;

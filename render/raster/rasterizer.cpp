@@ -5,8 +5,9 @@
 // Triangles: edge functions E_ab(p) = (b_x − a_x)(p_y − a_y) − (b_y − a_y)(p_x − a_x) on the
 // 1/256-pixel fixed-point grid (exact 64-bit integers), evaluated at pixel centres (x + ½,
 // y + ½) or at the sub-sample positions; E > 0 inside a counter-clockwise triangle, and E = 0
-// counts only on a top or left edge (the top-left fill rule), so two triangles sharing an edge
-// cover every pixel centre on it exactly once. Depth is interpolated linearly in window space
+// counts only on a left edge or on the edge that is the top one in memory order (the top-left
+// fill rule of D3D and Mesa), so two triangles sharing an edge cover every pixel centre on it
+// exactly once. Depth is interpolated linearly in window space
 // (§3.5.1); colours and the other varyings perspective-correctly: with barycentrics λ_i and
 // q_i = λ_i / w_i, a = Σ q_i a_i / Σ q_i — on an edge this is the course's
 // α(β) = β·z1 / ((1 − β)·z2 + β·z1).
@@ -117,9 +118,11 @@ void draw_triangle(const Batch& b, const Chunk& c, const Prim& p, TileTarget& t,
         const VertexRef& a = v[(i + 1) % 3];
         const VertexRef& bb = v[(i + 2) % 3];
         const std::int64_t dx = bb.x - a.x, dy = bb.y - a.y;
-        // Top-left rule (window y up, interior on the left): a left edge runs downwards, a top
-        // edge runs in −x; only those own the pixel centres exactly on them.
-        const bool top_left = dy < 0 || (dy == 0 && dx < 0);
+        // Top-left rule, counted as D3D and Mesa count it, with rows going down in memory: in
+        // GL's y-up window coordinates (interior on the left of a counter-clockwise edge) the
+        // owners of the pixel centres exactly on an edge are the left edges (running down,
+        // dy < 0) and the bottom edges (running in +x).
+        const bool top_left = dy < 0 || (dy == 0 && dx > 0);
         e.a[i] = -dy;  // ∂E/∂x per 1/256 pixel
         e.b[i] = dx;   // ∂E/∂y
         e.c[i] = dy * a.x - dx * a.y;  // E(p) = a·p_x + b·p_y + c

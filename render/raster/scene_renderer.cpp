@@ -197,6 +197,8 @@ Result<SceneRasterResult> render_scene_raster(const Scene& scene, const SceneRas
     gl.light_model_ambient(rgb1(scene.ambient));
     gl.light_model_local_viewer(true);
     gl.light_model_two_side(true);
+    // The ray tracer's textures multiply kd and ka, not ks: GL's separate specular colour.
+    gl.light_model_separate_specular(true);
     gl.shading(o.shading);
     for (std::size_t i = 0; i < scene.lights.size(); ++i) {
         const Light& l = scene.lights[i];

@@ -10,7 +10,8 @@
 // ambient → light-model ambient, ka/kd/ks/shininess → material, a light's colour × intensity →
 // its diffuse and specular (ambient 0), point/directional/spot/attenuation → the GL light
 // parameters, local viewer and two-sided lighting on (the ray tracer's viewer is a point and it
-// lights both sides of a surface) — so that a frame can be checked against Mesa's OpenGL.
+// lights both sides of a surface), separate specular colour (its textures multiply kd and ka,
+// not ks) — so that a frame can be checked against Mesa's OpenGL with the same state.
 #pragma once
 
 #include <string>

@@ -4,13 +4,9 @@
 // compiler, not a change of the picture). IMGTOOL_UPDATE_GOLDEN=1 rewrites the files.
 #include <gtest/gtest.h>
 
-#include <cstdlib>
-
-#include "color/core/image_io.hpp"
-#include "color/core/metrics.hpp"
-#include "render/scene/scene_json.hpp"
+#include "golden_compare.hpp"
 #include "render/ray/tracer.hpp"
-#include "test_util.hpp"
+#include "render/scene/scene_json.hpp"
 
 namespace imgtool::render {
 namespace {
@@ -30,17 +26,7 @@ void check_golden(const char* scene, AaMode aa, int spp, int frame = 0) {
     ASSERT_TRUE(r.ok());
     auto img = to_srgb8(*r);
     ASSERT_TRUE(img.ok());
-    const std::string golden =
-        test::repo_path(std::string("tests/render/golden/") + scene + ".png").string();
-    if (std::getenv("IMGTOOL_UPDATE_GOLDEN")) {
-        ASSERT_TRUE(write_image(golden, img->view()).ok());
-        GTEST_SKIP() << "rewrote " << golden;
-    }
-    auto ref = read_image(golden);
-    ASSERT_TRUE(ref.ok()) << ref.error().describe();
-    auto st = error_stats(ref->view(), img->view());
-    ASSERT_TRUE(st.ok()) << st.error().describe();
-    EXPECT_GE(st->psnr_db, 40.0) << scene;
+    test::compare_with_golden(*img, std::string("tests/render/golden/") + scene + ".png", 40.0);
 }
 
 TEST(Golden, Whitted) { check_golden("whitted", AaMode::adaptive, 1); }

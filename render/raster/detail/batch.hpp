@@ -77,6 +77,7 @@ struct FragmentState {
     bool clamp = true;             // clamp fragment colours to [0, 1] (GL fixed-point buffers)
     Shading shading = Shading::gouraud;
     bool lighting = false;
+    bool separate_specular = false;  // LIGHT_MODEL_COLOR_CONTROL = SEPARATE_SPECULAR_COLOR
     VaryingLayout layout;
     // per-pixel Phong: the lighting state (materials with colour material applied per
     // fragment from the interpolated colour)

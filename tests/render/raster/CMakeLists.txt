@@ -20,5 +20,8 @@ endif()
 imgtool_add_test(raster_test context_test.cpp LIBS imgtool_render imgtool_color)
 
 # The renderer of the shared scenes: agreement with the ray tracer, every shipped scene,
-# adaptive tessellation, statistics, errors.
-imgtool_add_test(raster_scene_test scene_renderer_test.cpp LIBS imgtool_render imgtool_color)
+# adaptive tessellation, statistics, errors, golden images (tolerance PSNR ≥ 40 dB).
+imgtool_add_test(raster_scene_test scene_renderer_test.cpp golden_test.cpp ../../color/test_util.cpp
+  LIBS imgtool_render imgtool_color)
+target_include_directories(raster_scene_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/color
+  ${PROJECT_SOURCE_DIR}/tests/render)

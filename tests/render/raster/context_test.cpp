@@ -82,9 +82,10 @@ TEST(RasterFillRule, JitteredMeshCoversEveryPixelExactlyOnce) {
 }
 
 TEST(RasterFillRule, TopLeftRuleOnPixelCentres) {
-    // A pixel-aligned square split into two triangles: [2, 6) × [3, 7) in pixel centres, edges
-    // passing exactly through centres at x = 2.5 and x = 6.5: the left edge owns them, the right
-    // does not; bottom edge y = 3.5 (GL window y up: the bottom edge is not a top edge).
+    // A square split into two triangles with edges exactly through pixel centres, x = 2.5 and
+    // 6.5, y = 3.5 and 7.5: the left edge owns its centres, the right one does not; of the
+    // horizontal ones the bottom edge in GL's y-up window coordinates (the top one in memory
+    // order, as Mesa counts it) owns them.
     Context gl(10, 10);
     pixel_space(gl);
     gl.begin(Primitive::quads);
@@ -97,7 +98,7 @@ TEST(RasterFillRule, TopLeftRuleOnPixelCentres) {
     EXPECT_EQ(count_lit(img), 16);
     for (int y = 0; y < 10; ++y)
         for (int x = 0; x < 10; ++x) {
-            const bool inside = x >= 2 && x < 6 && y >= 4 && y < 8;
+            const bool inside = x >= 2 && x < 6 && y >= 3 && y < 7;
             EXPECT_EQ(px(img, x, y)[0] > 0, inside) << x << "," << y;
         }
 }
