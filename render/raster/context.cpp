@@ -78,7 +78,9 @@ struct Context::Impl {
     Mat4 object_to_world;
     FragmentTexture fragment_texture;
     // deferred work
-    std::vector<detail::Batch> batches;
+    std::vector<detail::Batch> batches;  // batches[0, used) are pending; the rest keep memory
+    std::size_t used = 0;
+    detail::GeometryScratch scratch;
     RasterStats stats;
 
     Impl(int w, int h, const ContextOptions& o) : fb(w, h, o.samples), opt(o) {
@@ -154,9 +156,12 @@ void Context::Impl::submit(const DrawInput& in) {
     gs.tiles_y = grid.tiles_y;
     gs.threads = threads;
     gs.simd = opt.simd;
-    batches.emplace_back();
-    detail::build_batch(in, gs, batches.back(), stats);
-    if (batches.back().chunks.empty()) batches.pop_back();
+    if (used == batches.size()) batches.emplace_back();
+    detail::Batch& b = batches[used];
+    detail::build_batch(in, gs, b, scratch, stats);
+    bool any = false;
+    for (const detail::Chunk& c : b.chunks) any = any || !c.prims.empty();
+    if (any) ++used;
 }
 
 void Context::Impl::draw_owned(const OwnedDraw& d) {
@@ -693,11 +698,13 @@ void Context::fragment_texture(FragmentTexture f) {
 // ---------------------------------------------------------------- frame
 void Context::finish() {
     Impl& s = *impl_;
-    if (s.batches.empty()) return;
+    if (s.used == 0) return;
     const auto t0 = std::chrono::steady_clock::now();
-    detail::rasterize_batches(s.batches, s.fb, s.grid, s.threads, s.opt.simd, s.stats);
+    detail::rasterize_batches(s.batches.data(), s.used, s.fb, s.grid, s.threads, s.opt.simd, s.stats);
     s.stats.raster_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    s.batches.clear();
+    // Immediate-mode scenes make thousands of small batches: keep a bounded number for reuse.
+    if (s.batches.size() > 64) s.batches.resize(64);
+    s.used = 0;
 }
 void Context::swap() {
     finish();

@@ -26,14 +26,9 @@ double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::
 
 constexpr int kVertexChunk = 32768;
 
-struct Survivor {
-    std::uint32_t v[3];
-    std::uint32_t provoking;
-    std::uint8_t back;
-    std::uint8_t clip;   // union of the vertices' outcodes (0: no clipping)
-    std::uint8_t edges;
-    AssembledKind kind;
-};
+// Round half away from zero, inline (std::lround is a library call). Inside the view volume
+// |x_w| ≤ 2^15 + 2^14 pixels, so the fixed-point value fits an int32.
+inline std::int32_t round_fixed(double v) { return std::int32_t(v >= 0 ? v + 0.5 : v - 0.5); }
 
 // Window mapping of §2.11.1: x_w = (p_x/2)·x_d + o_x, z_w = ((f − n)/2)·z_d + (n + f)/2.
 struct Viewport {
@@ -51,8 +46,8 @@ struct Viewport {
              float& inv_w) const {
         const double iw = 1.0 / double(w);
         const double xw = px / 2 * (x * iw) + ox, yw = py / 2 * (y * iw) + oy;
-        fx = std::int32_t(std::lround(xw * kSubpixel));
-        fy = std::int32_t(std::lround(yw * kSubpixel));
+        fx = round_fixed(xw * kSubpixel);
+        fy = round_fixed(yw * kSubpixel);
         zw = float(zs * (z * iw) + zo);
         inv_w = float(iw);
     }
@@ -91,7 +86,8 @@ VaryingLayout make_layout(const FragmentState& fs, bool textured) {
     return l;
 }
 
-void build_batch(const DrawInput& in, const GeometryState& gs, Batch& out, RasterStats& stats) {
+void build_batch(const DrawInput& in, const GeometryState& gs, Batch& out, GeometryScratch& scratch,
+                 RasterStats& stats) {
     const auto t_begin = Clock::now();
     out.fs = gs.fragment;
     const bool textured = bool(gs.fragment.texture);
@@ -103,7 +99,10 @@ void build_batch(const DrawInput& in, const GeometryState& gs, Batch& out, Raste
     const std::uint32_t n_seq = std::uint32_t(std::max(in.count, 0));
     const std::uint32_t n_prims = assembled_count(in.mode, n_seq);
     stats.vertices_in += n_seq;
-    if (n_prims == 0) return;
+    if (n_prims == 0) {
+        for (Chunk& c : out.chunks) c.prims.clear();  // a reused batch must not keep old work
+        return;
+    }
 
     // The vertex range the draw touches.
     std::uint32_t base = std::uint32_t(in.first), last = base + n_seq - 1;
@@ -118,10 +117,15 @@ void build_batch(const DrawInput& in, const GeometryState& gs, Batch& out, Raste
     WindowVertices& wv = out.vertices;
     wv.stride = 4 + L.count;
     const std::uint32_t total = two_side ? 2 * N : N;
-    wv.xy.assign(std::size_t(total) * 2, 0);
-    wv.data.assign(std::size_t(total) * wv.stride, 0.0f);
-    std::vector<float> clip(std::size_t(N) * 4);
-    std::vector<std::uint8_t> codes(N);
+    // Buffers keep their capacity from frame to frame (no page faults on reuse); every value
+    // read later is written first, except unmarked vertices' varyings, which only feed
+    // interpolations whose result is unused (flat shading) and are finite either way.
+    wv.xy.resize(std::size_t(total) * 2);
+    wv.data.resize(std::size_t(total) * wv.stride);
+    std::vector<float>& clip = scratch.clip;
+    std::vector<std::uint8_t>& codes = scratch.codes;
+    clip.resize(std::size_t(N) * 4);
+    codes.resize(N);
     const Viewport vp(gs);
     const int threads = gs.threads;
 
@@ -147,8 +151,12 @@ void build_batch(const DrawInput& in, const GeometryState& gs, Batch& out, Raste
     // ---- (2) assemble, reject, cull, mark ----
     const auto t_setup = Clock::now();
     const int pchunks = int((n_prims + kChunkPrimitives - 1) / kChunkPrimitives);
-    std::vector<std::vector<Survivor>> survivors(pchunks);
-    std::vector<std::uint8_t> marks(N, 0);
+    std::vector<std::vector<Survivor>>& survivors = scratch.survivors;
+    if (survivors.size() < std::size_t(pchunks)) survivors.resize(pchunks);
+    std::vector<std::uint8_t>& marks = scratch.marks;
+    // Front marks at [v], back marks at [N + v]: every write stores 1, so concurrent chunks
+    // need only relaxed atomic stores (plain moves), no read-modify-write.
+    marks.assign(std::size_t(two_side ? 2 : 1) * N, 0);
     std::vector<RasterStats> chunk_stats(pchunks);
     const bool flat = out.fs.shading == Shading::flat;
     const bool needs_lighting = out.fs.lighting;
@@ -157,9 +165,13 @@ void build_batch(const DrawInput& in, const GeometryState& gs, Batch& out, Raste
         std::vector<Survivor>& sv = survivors[c];
         const std::uint32_t a = std::uint32_t(c) * kChunkPrimitives,
                             b = std::min(n_prims, a + kChunkPrimitives);
+        sv.clear();
         sv.reserve(b - a);
         for (std::uint32_t i = a; i < b; ++i) {
-            const AssembledPrim ap = assemble(in.mode, n_seq, i);
+            // Independent triangles (vertex-array meshes) inline; every other mode by table 2.8.
+            const AssembledPrim ap = in.mode == Primitive::triangles
+                                         ? AssembledPrim{{3 * i, 3 * i + 1, 3 * i + 2}, 3 * i + 2, 7}
+                                         : assemble(in.mode, n_seq, i);
             Survivor s;
             for (int k = 0; k < 3; ++k) s.v[k] = vid(ap.v[k]);
             s.provoking = vid(ap.provoking);
@@ -203,12 +215,12 @@ void build_batch(const DrawInput& in, const GeometryState& gs, Batch& out, Raste
                 if (c0) continue;
             }
             if (needs_lighting && out.fs.shading != Shading::phong) {
-                const std::uint8_t bit = (two_side && s.back) ? 2 : 1;
+                std::uint8_t* side_marks = marks.data() + ((two_side && s.back) ? N : 0);
                 if (flat) {
-                    std::atomic_ref<std::uint8_t>(marks[s.provoking]).fetch_or(bit, std::memory_order_relaxed);
+                    std::atomic_ref<std::uint8_t>(side_marks[s.provoking]).store(1, std::memory_order_relaxed);
                 } else {
                     for (int k = 0; k < 3; ++k)
-                        std::atomic_ref<std::uint8_t>(marks[s.v[k]]).fetch_or(bit, std::memory_order_relaxed);
+                        std::atomic_ref<std::uint8_t>(side_marks[s.v[k]]).store(1, std::memory_order_relaxed);
                 }
             }
             sv.push_back(s);
@@ -271,11 +283,16 @@ void build_batch(const DrawInput& in, const GeometryState& gs, Batch& out, Raste
         for (int k = 0; k < 3; ++k) t[L.primary + k] = clamp_sum ? std::min(c[k], 1.0f) : c[k];
         t[L.primary + 3] = lc.primary.w;
     };
+    // Without colour material the material is the same for every vertex of the draw.
+    const MaterialParams fixed_material[2] = {effective_material(gs.lighting, false, in.current_color),
+                                              effective_material(gs.lighting, true, in.current_color)};
     std::vector<std::uint64_t> lit_counts(vchunks, 0);
     parallel_for(vchunks, threads, [&](int c, int) {
         const std::uint32_t a = std::uint32_t(c) * kVertexChunk, b = std::min(N, a + kVertexChunk);
         std::uint64_t lit = 0;
         for (std::uint32_t v = a; v < b; ++v) {
+            // Vertices no surviving triangle uses (culled, rejected) cost nothing more.
+            if (need_eye && !phong && !two_side && !textured && marks[v] == 0) continue;
             const std::uint32_t src = base + v;
             const float pos[4] = {fetch(in.position, src, 0, 0), fetch(in.position, src, 1, 0),
                                   fetch(in.position, src, 2, 0), fetch(in.position, src, 3, 1)};
@@ -313,7 +330,7 @@ void build_batch(const DrawInput& in, const GeometryState& gs, Batch& out, Raste
                 wv.xy[2 * (N + v) + 1] = wv.xy[2 * v + 1];
                 std::copy(d, d + wv.stride, wv.at(N + v));
             }
-            const std::uint8_t m = marks[v];
+            const std::uint8_t m = std::uint8_t(marks[v] | (two_side ? marks[N + v] << 1 : 0));
             if (!phong && m == 0) continue;
             if (!phong && (constant_side[0] || !(m & 1)) && (constant_side[1] || !(m & 2))) {
                 for (int side = 0; side < 2; ++side)
@@ -341,9 +358,11 @@ void build_batch(const DrawInput& in, const GeometryState& gs, Batch& out, Raste
             for (int side = 0; side < 2; ++side) {
                 if (!(m & (1 << side))) continue;
                 const bool back = side == 1;
-                const MaterialParams mat = effective_material(gs.lighting, back, col);
-                const LitColor lc = constant_side[side] ? constant_lit[side]
-                                                        : light_point(gs.lighting, mat, e, back ? -en : en);
+                const LitColor lc =
+                    constant_side[side] ? constant_lit[side]
+                    : gs.lighting.color_material
+                        ? light_point(gs.lighting, effective_material(gs.lighting, back, col), e, back ? -en : en)
+                        : light_point(gs.lighting, fixed_material[side], e, back ? -en : en);
                 lit += constant_side[side] ? 0 : 1;
                 store_lit(back ? wv.at(N + v) + 4 : vy, lc);
             }
@@ -355,14 +374,18 @@ void build_batch(const DrawInput& in, const GeometryState& gs, Batch& out, Raste
 
     // ---- (4) clip, project, bin ----
     const auto t_bin = Clock::now();
-    out.chunks.resize(pchunks);
+    if (out.chunks.size() != std::size_t(pchunks)) out.chunks.resize(pchunks);
     const int tiles = gs.tiles_x * gs.tiles_y;
     const std::int64_t tile_fixed = std::int64_t(gs.tile) * kSubpixel;
     parallel_for(pchunks, threads, [&](int c, int) {
         Chunk& ch = out.chunks[c];
         RasterStats& st = chunk_stats[c];
         ch.vertices.stride = wv.stride;
-        ch.bins.assign(tiles, {});
+        ch.vertices.xy.clear();
+        ch.vertices.data.clear();
+        ch.prims.clear();
+        if (ch.bins.size() != std::size_t(tiles)) ch.bins.assign(tiles, {});
+        for (auto& b : ch.bins) b.clear();
         auto vertex_xy = [&](std::uint32_t id, std::int32_t& x, std::int32_t& y) {
             if (id & kChunkVertexBit) {
                 x = ch.vertices.xy[2 * (id & ~kChunkVertexBit)];
@@ -479,7 +502,6 @@ void build_batch(const DrawInput& in, const GeometryState& gs, Batch& out, Raste
                 bin(p, 3);
             }
         }
-        std::vector<Survivor>().swap(survivors[c]);
     });
     for (const RasterStats& s : chunk_stats) stats += s;
     stats.setup_s += since(t_bin);

@@ -58,6 +58,9 @@ struct TileTarget {
     int samples;
     const SamplePosition* pattern;
     RasterStats& st;
+    std::uint32_t* hits;  // the span kernel's per-thread output rows
+    float* hz;
+    float* hl;
 };
 
 struct VertexRef {
@@ -111,6 +114,19 @@ void draw_triangle(const Batch& b, const Chunk& c, const Prim& p, TileTarget& t,
         std::swap(v[1], v[2]);
         area = -area;
     }
+    // The pixels whose sample points the bounding box can contain — with one sample, the
+    // pixel centres (at 128 + 256·x) inside it: sub-pixel triangles between centres stop here.
+    const std::int64_t minx = std::min({v[0].x, v[1].x, v[2].x}), maxx = std::max({v[0].x, v[1].x, v[2].x});
+    const std::int64_t miny = std::min({v[0].y, v[1].y, v[2].y}), maxy = std::max({v[0].y, v[1].y, v[2].y});
+    // Sample offsets inside a pixel lie in [omin, omax] (one sample: the centre, 128).
+    const std::int64_t omin = t.samples == 1 ? kSubpixel / 2 : 0;
+    const std::int64_t omax = t.samples == 1 ? kSubpixel / 2 : kSubpixel - 1;
+    const int px0 = int(std::max<std::int64_t>(t.x0, floor_div(minx - omax + kSubpixel - 1, kSubpixel)));
+    const int px1 = int(std::min<std::int64_t>(t.x1 - 1, floor_div(maxx - omin, kSubpixel)));
+    const int py0 = int(std::max<std::int64_t>(t.y0, floor_div(miny - omax + kSubpixel - 1, kSubpixel)));
+    const int py1 = int(std::min<std::int64_t>(t.y1 - 1, floor_div(maxy - omin, kSubpixel)));
+    if (px0 > px1 || py0 > py1) return;
+
     const FragmentState& fs = b.fs;
     // Edge i is opposite vertex i: E_0 = E_{v1 v2}, E_1 = E_{v2 v0}, E_2 = E_{v0 v1}.
     EdgeSetup e;
@@ -128,15 +144,6 @@ void draw_triangle(const Batch& b, const Chunk& c, const Prim& p, TileTarget& t,
         e.c[i] = dy * a.x - dx * a.y;  // E(p) = a·p_x + b·p_y + c
         e.bias[i] = top_left ? 0 : -1;
     }
-    std::int64_t minx = std::min({v[0].x, v[1].x, v[2].x}), maxx = std::max({v[0].x, v[1].x, v[2].x});
-    std::int64_t miny = std::min({v[0].y, v[1].y, v[2].y}), maxy = std::max({v[0].y, v[1].y, v[2].y});
-    // Pixels whose sample points can be inside (centres at 128 + 256·x; samples within the pixel).
-    const int px0 = int(std::max<std::int64_t>(t.x0, floor_div(minx, kSubpixel)));
-    const int px1 = int(std::min<std::int64_t>(t.x1 - 1, floor_div(maxx, kSubpixel)));
-    const int py0 = int(std::max<std::int64_t>(t.y0, floor_div(miny, kSubpixel)));
-    const int py1 = int(std::min<std::int64_t>(t.y1 - 1, floor_div(maxy, kSubpixel)));
-    if (px0 > px1 || py0 > py1) return;
-
     const float* d[3] = {v[0].d, v[1].d, v[2].d};
     const VertexRef pv = vertex(b, c, p.provoking);
     const double inv_area = 1.0 / double(area);
@@ -151,9 +158,9 @@ void draw_triangle(const Batch& b, const Chunk& c, const Prim& p, TileTarget& t,
             const std::int64_t sy = std::int64_t(py) * kSubpixel + kSubpixel / 2;
             float* zrow = t.depth + t.fb.index(0, py);
             float* crow = t.color + t.fb.index(0, py) * 4;
-            std::uint32_t* hits = span_hits_buffer();
-            float* hz = span_depth_buffer();
-            float* hl = span_lambda_buffer();
+            std::uint32_t* hits = t.hits;
+            float* hz = t.hz;
+            float* hl = t.hl;
             const int count = rasterize_span(span, sy, zrow, hits, hz, hl, t.st, simd);
             for (int k = 0; k < count; ++k) {
                 const int px = int(hits[k]);
@@ -301,7 +308,7 @@ void draw_point(const Batch& b, const Chunk& c, const Prim& p, TileTarget& t) {
 
 }  // namespace
 
-void rasterize_batches(const std::vector<Batch>& batches, Framebuffer& fb, const TileGrid& grid,
+void rasterize_batches(const Batch* batches, std::size_t count, Framebuffer& fb, const TileGrid& grid,
                        int threads, bool simd, RasterStats& stats) {
     const int tiles = grid.tiles_x * grid.tiles_y;
     const int workers = std::max(1, std::min(threads, tiles));
@@ -313,8 +320,10 @@ void rasterize_batches(const std::vector<Batch>& batches, Framebuffer& fb, const
         const int tx = tile % grid.tiles_x, ty = tile / grid.tiles_x;
         TileTarget t{fb, color, depth, tx * grid.tile, ty * grid.tile,
                      std::min(fb.width(), (tx + 1) * grid.tile), std::min(fb.height(), (ty + 1) * grid.tile),
-                     fb.samples(), pattern, per[worker]};
-        for (const Batch& b : batches) {
+                     fb.samples(), pattern, per[worker], span_hits_buffer(), span_depth_buffer(),
+                     span_lambda_buffer()};
+        for (std::size_t bi = 0; bi < count; ++bi) {
+            const Batch& b = batches[bi];
             for (const Chunk& c : b.chunks) {
                 if (c.bins.empty()) continue;
                 for (std::uint32_t pi : c.bins[tile]) {

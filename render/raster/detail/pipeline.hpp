@@ -8,6 +8,7 @@
 #include <memory>
 #include <vector>
 
+#include "render/raster/detail/assembly.hpp"
 #include "render/raster/detail/batch.hpp"
 #include "render/raster/framebuffer.hpp"
 #include "render/raster/stats.hpp"
@@ -49,12 +50,31 @@ struct GeometryState {
     bool simd = true;
 };
 
-void build_batch(const DrawInput& in, const GeometryState& gs, Batch& out, RasterStats& stats);
+// A triangle (or line, point) that survived reject and cull, between the passes.
+struct Survivor {
+    std::uint32_t v[3];
+    std::uint32_t provoking;
+    std::uint8_t back;
+    std::uint8_t clip;   // union of the vertices' outcodes (0: no clipping)
+    std::uint8_t edges;
+    AssembledKind kind;
+};
+
+// Per-draw temporaries of build_batch, kept by the Context so that their memory is reused.
+struct GeometryScratch {
+    std::vector<float> clip;
+    std::vector<std::uint8_t> codes, marks;
+    std::vector<std::vector<Survivor>> survivors;
+};
+
+// Fills `out` (whose buffers are reused: it may hold an earlier batch).
+void build_batch(const DrawInput& in, const GeometryState& gs, Batch& out, GeometryScratch& scratch,
+                 RasterStats& stats);
 
 struct TileGrid {
     int tile = 64, tiles_x = 1, tiles_y = 1;
 };
-void rasterize_batches(const std::vector<Batch>& batches, Framebuffer& fb, const TileGrid& grid,
+void rasterize_batches(const Batch* batches, std::size_t count, Framebuffer& fb, const TileGrid& grid,
                        int threads, bool simd, RasterStats& stats);
 
 // Runs f(item, worker) for item = 0..n−1 on up to `threads` threads (inline when 1 or n ≤ 1).
