@@ -13,6 +13,7 @@ add_library(imgtool_render STATIC
   scene/tessellate.cpp
   scene/tessellate_plane.cpp
   scene/tessellate_quadric.cpp
+  scene/tessellate_march.cpp
   # ray/: the Whitted ray tracer
   ray/shapes/sphere.cpp
   ray/shapes/plane_box.cpp

@@ -116,6 +116,37 @@ __attribute__((target("avx2"))) int rasterize_span_avx2(const TriangleSpan& s, s
     return n;
 }
 
+void setup_varyings(const float* v0, const float* v1, const float* v2, int n, VaryingSetup& s) {
+    s.blocks = (n + 7) / 8;
+    const int padded = s.blocks * 8;
+    for (int k = 0; k < n; ++k) {
+        s.a0[k] = v0[k];
+        s.d1[k] = v1[k] - v0[k];
+        s.d2[k] = v2[k] - v0[k];
+    }
+    for (int k = n; k < padded; ++k) s.a0[k] = s.d1[k] = s.d2[k] = 0;
+}
+
+namespace {
+void interpolate_scalar(const VaryingSetup& s, float b, float c, float* out) {
+    for (int k = 0; k < s.blocks * 8; ++k) out[k] = (s.a0[k] + b * s.d1[k]) + c * s.d2[k];
+}
+
+__attribute__((target("avx2"))) void interpolate_avx2(const VaryingSetup& s, float b, float c, float* out) {
+    const __m256 vb = _mm256_set1_ps(b), vc = _mm256_set1_ps(c);
+    for (int k = 0; k < s.blocks * 8; k += 8) {
+        const __m256 r = _mm256_add_ps(_mm256_add_ps(_mm256_load_ps(s.a0 + k), _mm256_mul_ps(vb, _mm256_load_ps(s.d1 + k))),
+                                       _mm256_mul_ps(vc, _mm256_load_ps(s.d2 + k)));
+        _mm256_storeu_ps(out + k, r);
+    }
+}
+}  // namespace
+
+void interpolate_varyings(const VaryingSetup& s, float b, float c, float* out, bool avx2) {
+    if (avx2) interpolate_avx2(s, b, c, out);
+    else interpolate_scalar(s, b, c, out);
+}
+
 int rasterize_span(const TriangleSpan& s, std::int64_t sy, const float* zrow, std::uint32_t* hits,
                    float* z, float* lambda, RasterStats& st, bool simd) {
     // Short spans (most triangles of a dense mesh) are not worth the vector setup.

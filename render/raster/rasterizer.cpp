@@ -21,6 +21,7 @@
 #include "render/raster/detail/fragment.hpp"
 #include "render/raster/detail/pipeline.hpp"
 #include "render/raster/detail/raster_kernels.hpp"
+#include "render/raster/simd.hpp"
 
 namespace imgtool::render::raster::detail {
 
@@ -61,6 +62,7 @@ struct TileTarget {
     std::uint32_t* hits;  // the span kernel's per-thread output rows
     float* hz;
     float* hl;
+    bool avx2;  // the varying kernel to use
 };
 
 struct VertexRef {
@@ -76,34 +78,29 @@ inline VertexRef vertex(const Batch& b, const Chunk& c, std::uint32_t id) {
     return {b.vertices.xy[2 * id], b.vertices.xy[2 * id + 1], b.vertices.at(id)};
 }
 
-// The colour of a fragment whose varyings are the perspective-correct blend of the vertices'
-// with weights q (unnormalised), or the provoking vertex's in flat shading.
-inline void fragment_color(const FragmentState& fs, const float* const d[3], const float q[3],
-                           const float* provoking, bool back, float out[4]) {
-    float v[kMaxVaryings];
-    const int n = fs.layout.count;
+// The colour of a fragment: its varyings a = a0 + b·(a1 − a0) + c·(a2 − a0) (b, c the
+// perspective-correct weights, exact for constant attributes: a flat-coloured triangle keeps its
+// colour bit for bit), with flat shading's colour from the provoking vertex, then shaded.
+inline void fragment_color(const FragmentState& fs, const VaryingSetup& vs, float b, float c,
+                           const float* provoking, bool back, bool avx2, float out[4]) {
+    alignas(32) float v[kMaxVaryingsPadded];
+    interpolate_varyings(vs, b, c, v, avx2);
     if (fs.shading == Shading::flat) {
-        std::copy(provoking + 4, provoking + 4 + n, v);
-        // Flat shading holds the colour only; positions/normals of per-pixel work still vary.
-        if (fs.layout.world_pos >= 0 || fs.layout.eye_pos >= 0) {
-            const float inv = 1.0f / (q[0] + q[1] + q[2]);
-            for (int k = 0; k < n; ++k) {
-                if (k >= fs.layout.primary && k < fs.layout.primary + 4) continue;
-                if (fs.layout.secondary >= 0 && k >= fs.layout.secondary && k < fs.layout.secondary + 3) continue;
-                v[k] = (q[0] * d[0][4 + k] + q[1] * d[1][4 + k] + q[2] * d[2][4 + k]) * inv;
-            }
-        }
-    } else {
-        // a = a0 + λ'1·(a1 − a0) + λ'2·(a2 − a0) with λ'_i = q_i / Σq: exact for constant
-        // attributes (a flat-coloured triangle keeps its colour bit for bit).
-        const float inv = 1.0f / (q[0] + q[1] + q[2]);
-        const float b = q[1] * inv, c = q[2] * inv;
-        for (int k = 0; k < n; ++k) {
-            const float a0 = d[0][4 + k];
-            v[k] = a0 + b * (d[1][4 + k] - a0) + c * (d[2][4 + k] - a0);
-        }
+        // Flat shading holds the colours; positions and normals of per-pixel work still vary.
+        const VaryingLayout& L = fs.layout;
+        std::copy(provoking + 4 + L.primary, provoking + 4 + L.primary + 4, v + L.primary);
+        if (L.secondary >= 0) std::copy(provoking + 4 + L.secondary, provoking + 4 + L.secondary + 3, v + L.secondary);
     }
     shade_fragment(fs, v, back, out);
+}
+
+// Perspective-correct weights (b, c) of vertices 1 and 2 from screen-space barycentrics λ1, λ2:
+// q_i = λ_i / w_i normalised (the course's α(β) on every edge).
+inline void perspective_weights(float l1, float l2, const float iw[3], float& b, float& c) {
+    const float q0 = (1.0f - l1 - l2) * iw[0], q1 = l1 * iw[1], q2 = l2 * iw[2];
+    const float inv = 1.0f / (q0 + q1 + q2);
+    b = q1 * inv;
+    c = q2 * inv;
 }
 
 void draw_triangle(const Batch& b, const Chunk& c, const Prim& p, TileTarget& t, bool simd) {
@@ -150,6 +147,8 @@ void draw_triangle(const Batch& b, const Chunk& c, const Prim& p, TileTarget& t,
     const float z0 = d[0][0], dz1 = d[1][0] - d[0][0], dz2 = d[2][0] - d[0][0];
     const float iw[3] = {d[0][1], d[1][1], d[2][1]};
     const bool back = p.back != 0;
+    VaryingSetup vs;
+    setup_varyings(d[0] + 4, d[1] + 4, d[2] + 4, fs.layout.count, vs);
 
     if (t.samples == 1) {
         TriangleSpan span{e, px0, px1, inv_area, z0, dz1, dz2, fs.depth_test, fs.depth_func,
@@ -164,10 +163,10 @@ void draw_triangle(const Batch& b, const Chunk& c, const Prim& p, TileTarget& t,
             const int count = rasterize_span(span, sy, zrow, hits, hz, hl, t.st, simd);
             for (int k = 0; k < count; ++k) {
                 const int px = int(hits[k]);
-                const float l1 = hl[2 * k], l2 = hl[2 * k + 1];
-                const float q[3] = {(1.0f - l1 - l2) * iw[0], l1 * iw[1], l2 * iw[2]};
+                float wb, wc;
+                perspective_weights(hl[2 * k], hl[2 * k + 1], iw, wb, wc);
                 float col[4];
-                fragment_color(fs, d, q, pv.d, back, col);
+                fragment_color(fs, vs, wb, wc, pv.d, back, t.avx2, col);
                 if (fs.depth_test && fs.depth_write) zrow[px] = hz[k];
                 write_color(fs, col, crow + std::size_t(px) * 4);
             }
@@ -214,9 +213,10 @@ void draw_triangle(const Batch& b, const Chunk& c, const Prim& p, TileTarget& t,
             const double w1 = double(e.a[1] * mx + e.b[1] * my + e.c[1]) * inv_area;
             const double w2 = double(e.a[2] * mx + e.b[2] * my + e.c[2]) * inv_area;
             const float l1 = float(std::clamp(w1, 0.0, 1.0)), l2 = float(std::clamp(w2, 0.0, 1.0 - std::clamp(w1, 0.0, 1.0)));
-            const float q[3] = {(1.0f - l1 - l2) * iw[0], l1 * iw[1], l2 * iw[2]};
+            float wb, wc;
+            perspective_weights(l1, l2, iw, wb, wc);
             float col[4];
-            fragment_color(fs, d, q, pv.d, back, col);
+            fragment_color(fs, vs, wb, wc, pv.d, back, t.avx2, col);
             ++t.st.fragments_shaded;
             for (int s = 0; s < S; ++s) {
                 if (!(pass & (1u << s))) continue;
@@ -227,9 +227,9 @@ void draw_triangle(const Batch& b, const Chunk& c, const Prim& p, TileTarget& t,
     }
 }
 
-// One fragment of a line or point at pixel (px, py) with weights q over two vertices.
-void plot(const Batch& b, TileTarget& t, int px, int py, float z, const float* const d[3],
-          const float q[3], const float* provoking) {
+// One fragment of a line or point at pixel (px, py) with weight wb of the second vertex.
+void plot(const Batch& b, TileTarget& t, int px, int py, float z, const VaryingSetup& vs, float wb,
+          const float* provoking) {
     if (px < t.x0 || px >= t.x1 || py < t.y0 || py >= t.y1) return;
     const FragmentState& fs = b.fs;
     const std::size_t idx = t.fb.index(px, py);
@@ -238,7 +238,7 @@ void plot(const Batch& b, TileTarget& t, int px, int py, float z, const float* c
         return;
     }
     float col[4];
-    fragment_color(fs, d, q, provoking, false, col);
+    fragment_color(fs, vs, wb, 0, provoking, false, t.avx2, col);
     ++t.st.fragments_shaded;
     for (int s = 0; s < t.samples; ++s) {
         if (fs.depth_test && fs.depth_write) t.depth[idx + s] = z;
@@ -264,16 +264,19 @@ void draw_line(const Batch& b, const Chunk& c, const Prim& p, TileTarget& t, flo
     if (steps == 0) return;
     const int wpx = std::max(1, int(std::lround(width)));
     const int off = (wpx - 1) / 2;
-    const float* d[3] = {a.d, e.d, e.d};
+    VaryingSetup vs;
+    setup_varyings(a.d + 4, e.d + 4, e.d + 4, b.fs.layout.count, vs);
     int x = x0, y = y0;
     int D = steep ? 2 * dx - dy : 2 * dy - dx;
     for (int i = 0; i < steps; ++i) {
         const float tt = float(i) / float(steps);
-        const float q[3] = {(1 - tt) * a.d[1], tt * e.d[1], 0};
+        // Perspective-correct along the line: weight of the end ∝ t/w1 (the course's α(β)).
+        const float q0 = (1 - tt) * a.d[1], q1 = tt * e.d[1];
+        const float wb = q1 / (q0 + q1);
         const float z = a.d[0] + tt * (e.d[0] - a.d[0]);
         for (int k = 0; k < wpx; ++k) {
-            if (steep) plot(b, t, x - off + k, y, z, d, q, pv.d);
-            else plot(b, t, x, y - off + k, z, d, q, pv.d);
+            if (steep) plot(b, t, x - off + k, y, z, vs, wb, pv.d);
+            else plot(b, t, x, y - off + k, z, vs, wb, pv.d);
         }
         if (steep) {
             y += sy;
@@ -300,10 +303,10 @@ void draw_point(const Batch& b, const Chunk& c, const Prim& p, TileTarget& t) {
         x0 = int(floor_div(a.x + kSubpixel / 2, kSubpixel)) - s / 2;
         y0 = int(floor_div(a.y + kSubpixel / 2, kSubpixel)) - s / 2;
     }
-    const float* d[3] = {a.d, a.d, a.d};
-    const float q[3] = {a.d[1], 0, 0};
+    VaryingSetup vs;
+    setup_varyings(a.d + 4, a.d + 4, a.d + 4, b.fs.layout.count, vs);
     for (int yy = y0; yy < y0 + s; ++yy)
-        for (int xx = x0; xx < x0 + s; ++xx) plot(b, t, xx, yy, a.d[0], d, q, a.d);
+        for (int xx = x0; xx < x0 + s; ++xx) plot(b, t, xx, yy, a.d[0], vs, 0, a.d);
 }
 
 }  // namespace
@@ -321,7 +324,7 @@ void rasterize_batches(const Batch* batches, std::size_t count, Framebuffer& fb,
         TileTarget t{fb, color, depth, tx * grid.tile, ty * grid.tile,
                      std::min(fb.width(), (tx + 1) * grid.tile), std::min(fb.height(), (ty + 1) * grid.tile),
                      fb.samples(), pattern, per[worker], span_hits_buffer(), span_depth_buffer(),
-                     span_lambda_buffer()};
+                     span_lambda_buffer(), chosen_simd(simd) == SimdLevel::avx2};
         for (std::size_t bi = 0; bi < count; ++bi) {
             const Batch& b = batches[bi];
             for (const Chunk& c : b.chunks) {

@@ -137,9 +137,11 @@ Result<SceneRasterResult> render_scene_raster(const Scene& scene, const SceneRas
         const double err = error_at(q.clip.finite() ? box_distance(cam.eye, q.clip) : near_plane);
         add("quadric", int(i), tessellate_quadric(q, err, tv), false, err);
     }
+    // A plane is flat (no geometric error): its cells are sized by angle instead, at most 16
+    // pixels seen from the eye, and finer under the lights (render/scene/tessellate.hpp).
     for (std::size_t i = 0; i < scene.planes.size(); ++i) {
-        const double err = error_at(near_plane);
-        add("plane", int(i), tessellate_plane(scene.planes[i], err, tv), false, err);
+        const double cell_angle = 16 * pixel_at_1;
+        add("plane", int(i), tessellate_plane(scene.planes[i], cell_angle, tv), false, 0);
     }
     for (std::size_t i = 0; i < scene.boxes.size(); ++i) add("box", int(i), tessellate_box(scene.boxes[i]), true, 0);
     for (std::size_t i = 0; i < scene.polygons.size(); ++i)
@@ -171,6 +173,9 @@ Result<SceneRasterResult> render_scene_raster(const Scene& scene, const SceneRas
             out.notes.push_back("kr/kt (mirror and glass) surfaces are drawn with their local shading only: "
                                 "a rasterizer has no reflected or refracted rays");
     }
+    if (cam.aperture > 0)
+        out.notes.push_back("the camera's thin lens (aperture > 0) is drawn as a pinhole: depth of field needs "
+                            "the accumulation buffer (rasterizer part 2)");
     if (!scene.lights.empty() && (scene.spheres.size() + scene.boxes.size() + scene.quadrics.size() +
                                   scene.polygons.size() + scene.triangles.size()) > 0)
         out.notes.push_back("no shadows: a rasterizer has no shadow rays");

@@ -45,11 +45,15 @@ struct TessellationView {
 // texture seam and the poles repeat positions bit for bit under distinct indices.
 TriangleMesh tessellate_sphere(const Sphere& s, double max_error);
 
-// General quadric F(P) = 0 inside its clip box (unbounded boxes: cut to the view as for
-// planes), by marching tetrahedra with exact on-surface vertices, welded (closed surfaces are
-// watertight by index). Normals are ∇F / |∇F| at the vertices, oriented like the ray tracer's
-// normal. The grid is refined until a certified per-triangle bound is ≤ max_error or the mesh
-// reaches 200 000 triangles (render/scene/tessellate_quadric.cpp states the bound).
+// General quadric F(P) = 0 inside its clip box, by marching tetrahedra with exact on-surface
+// vertices, welded (closed surfaces are watertight by index). Normals are ∇F / |∇F| at the
+// vertices, oriented like the ray tracer's normal. The grid is refined until a certified
+// per-triangle bound is ≤ max_error or the mesh reaches 200 000 triangles
+// (render/scene/tessellate_quadric.cpp states the bound). A clip box unbounded after cutting it
+// to the quadric's own extent (ellipsoids) is cut to the view frustum's box at far_distance;
+// there max_error holds at the distance d0 of the surface's point nearest the eye and grows as
+// max_error·d/d0 beyond (the same projected size), and when the budget is short the far part
+// (beyond 32·d0) is dropped before the near part coarsens.
 TriangleMesh tessellate_quadric(const Quadric& q, double max_error, const TessellationView& view);
 
 // Unbounded plane: a grid of quads over its visible part (the plane clipped to the view

@@ -8,10 +8,13 @@
 
 #include <cstdint>
 
+#include "render/raster/clip.hpp"
 #include "render/raster/gl_types.hpp"
 #include "render/raster/stats.hpp"
 
 namespace imgtool::render::raster::detail {
+
+inline constexpr int kMaxVaryingsPadded = (kMaxVaryings + 7) / 8 * 8;
 
 struct EdgeSetup {
     // E_i(p) = a_i·p_x + b_i·p_y + c_i on the fixed-point grid; inside when E_i + bias_i ≥ 0.
@@ -37,6 +40,19 @@ int rasterize_span_scalar(const TriangleSpan& s, std::int64_t sy, const float* z
                           std::uint32_t* hits, float* z, float* lambda, RasterStats& st);
 int rasterize_span_avx2(const TriangleSpan& s, std::int64_t sy, const float* zrow,
                         std::uint32_t* hits, float* z, float* lambda, RasterStats& st);
+
+// A triangle's varyings as a0 and the differences d1 = a1 − a0, d2 = a2 − a0, padded with zeros
+// to a multiple of 8 floats (the AVX2 width).
+struct VaryingSetup {
+    alignas(32) float a0[kMaxVaryingsPadded];
+    alignas(32) float d1[kMaxVaryingsPadded];
+    alignas(32) float d2[kMaxVaryingsPadded];
+    int blocks = 0;  // 8-float blocks in use
+};
+void setup_varyings(const float* v0, const float* v1, const float* v2, int n, VaryingSetup& s);
+// out[k] = (a0[k] + b·d1[k]) + c·d2[k] for the used blocks — scalar, or AVX2 with the same
+// separate multiplies and adds in the same order (bit-identical results).
+void interpolate_varyings(const VaryingSetup& s, float b, float c, float* out, bool avx2);
 
 // Per-thread scratch rows for the span outputs (16384 entries: any framebuffer width).
 std::uint32_t* span_hits_buffer();
