@@ -2,6 +2,8 @@
 // `imgtool info`. convert, compare, bench and demo are in cli_*_test.cpp.
 #include <random>
 
+#include <cstdlib>
+
 #include "cli_run.hpp"
 
 namespace imgtool::clitest {
@@ -30,8 +32,15 @@ TEST_F(Usage, HelpPrintsUsageSubcommandsAndExamples) {
 TEST_F(Usage, VersionPrintsTheProjectVersion) {
     auto r = imgtool({"--version"});
     ASSERT_EQ(r.exit_code, 0) << r;
-    EXPECT_EQ(r.out, "imgtool " IMGTOOL_EXPECTED_VERSION "\n") << r;
+    EXPECT_EQ(r.out_lines().at(0), "imgtool " IMGTOOL_EXPECTED_VERSION) << r;
+    // The second line names the rasterizer's kernel level, detected and chosen.
+    ASSERT_EQ(r.out_lines().size(), 2u) << r;
+    EXPECT_THAT(r.out_lines()[1], ::testing::MatchesRegex("rasterizer kernels: detected (scalar|sse2|avx2), using (scalar|sse2|avx2) .*"));
     EXPECT_EQ(r.err, "") << r;
+    ::setenv("IMGTOOL_RASTER_SIMD", "scalar", 1);  // inherited by the child process
+    auto scalar = imgtool({"--version"});
+    ::unsetenv("IMGTOOL_RASTER_SIMD");
+    EXPECT_THAT(scalar.out, ::testing::HasSubstr("using scalar")) << scalar;
 }
 
 // (CLI11 expands one level: the options of `bench io` are not listed, only the area.)
