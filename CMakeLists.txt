@@ -16,10 +16,15 @@ option(IMGTOOL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSaniti
 option(IMGTOOL_WERROR "Treat compiler warnings as errors" OFF)
 option(IMGTOOL_BUILD_TESTS "Build the GoogleTest suite" ON)
 
+# ccache with paths relative to the source tree (CCACHE_BASEDIR) and without the build folder in
+# the hash (CCACHE_NOHASHDIR, which debug builds add otherwise): two clones of the same commit in
+# different folders share their cached objects, so CI's fresh clone rebuilds only what changed.
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
-  set(CMAKE_C_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
-  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+  set(IMGTOOL_CCACHE_LAUNCHER ${CMAKE_COMMAND} -E env CCACHE_BASEDIR=${PROJECT_SOURCE_DIR}
+      CCACHE_NOHASHDIR=1 ${CCACHE_PROGRAM})
+  set(CMAKE_C_COMPILER_LAUNCHER ${IMGTOOL_CCACHE_LAUNCHER})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${IMGTOOL_CCACHE_LAUNCHER})
 endif()
 
 # Warnings and sanitizers apply to every target of the project (not to imported ones).

@@ -1,11 +1,13 @@
-// Fuzz target: the JSON scene parser, the hierarchy flattening and a tiny render
-// (render/scene/scene_json.hpp, render/ray/tracer.hpp).
+// Fuzz target: the JSON scene parser, the hierarchy flattening and a tiny render by both
+// renderers (render/scene/scene_json.hpp, render/ray/tracer.hpp, render/raster/scene_renderer.hpp:
+// tessellation, clipping and rasterization of whatever geometry the scene holds).
 //
 // Input: scene text. Files are resolved against a folder that does not exist, so meshes and
 // image textures fail cleanly. Invariants: parsing either succeeds or returns an error whose
 // message starts with the JSON path root "scene" (or reports invalid JSON); a parsed scene
 // flattens or returns an error; a flattened scene of moderate size renders 8×6 pixels with
-// finite, non-negative colours, and rendering it twice gives the same pixels.
+// finite, non-negative colours, and rendering it twice gives the same pixels; the rasterizer
+// either renders (same invariants) or returns an error for what it cannot draw.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -13,6 +15,7 @@
 
 #include "fuzz_check.hpp"
 #include "render/scene/scene_json.hpp"
+#include "render/raster/scene_renderer.hpp"
 #include "render/ray/tracer.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
@@ -41,5 +44,24 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     FUZZ_CHECK(a->rgb.size() == b->rgb.size());
     for (std::size_t i = 0; i < a->rgb.size(); ++i)
         FUZZ_CHECK(a->rgb[i] == b->rgb[i] || (std::isnan(a->rgb[i]) && std::isnan(b->rgb[i])));
+
+    raster::SceneRasterOptions ro;
+    ro.width = 8;
+    ro.height = 6;
+    ro.threads = 1;
+    ro.shading = data[0] % 3 == 0 ? raster::Shading::flat : data[0] % 3 == 1 ? raster::Shading::gouraud
+                                                                           : raster::Shading::phong;
+    ro.lighting = data[size - 1] % 2 ? raster::SpecularModel::gl : raster::SpecularModel::course;
+    auto ra = raster::render_scene_raster(*scene, ro);
+    if (!ra) {
+        FUZZ_CHECK(!ra.error().message.empty());
+        return 0;
+    }
+    FUZZ_CHECK(ra->rgb.size() == 8u * 6u * 3u);
+    for (float v : ra->rgb) FUZZ_CHECK(!(v < 0) && !std::isinf(v));
+    auto rb = raster::render_scene_raster(*scene, ro);
+    FUZZ_CHECK(rb.ok());
+    for (std::size_t i = 0; i < ra->rgb.size(); ++i)
+        FUZZ_CHECK(ra->rgb[i] == rb->rgb[i] || (std::isnan(ra->rgb[i]) && std::isnan(rb->rgb[i])));
     return 0;
 }
