@@ -19,6 +19,7 @@
 #include "quantize/paletted_png.hpp"
 #include "quantize/quantizer.hpp"
 #include "render/scene/scene_json.hpp"
+#include "render/raster/scene_renderer.hpp"
 #include "render/ray/tracer.hpp"
 
 namespace imgtool::cli {
@@ -161,6 +162,35 @@ Result<nlohmann::json> run_demo_extras(const std::vector<std::string>& images,
         if (print_table)
             std::cout << "ray traced " << scene.string() << " at 320x240 -> " << png << " ("
                       << fixed(ms, 1) << " ms)\n";
+
+        // The same frame through the rasterizer (per-pixel Phong, 4x MSAA), compared with the
+        // ray-traced one: they differ where the ray tracer has shadows and mirrors.
+        t0 = Clock::now();
+        render::raster::SceneRasterOptions rso;
+        rso.width = 320;
+        rso.height = 240;
+        rso.shading = render::raster::Shading::phong;
+        rso.msaa = 4;
+        auto rr = render::raster::render_scene_raster(*sc, rso);
+        if (!rr) return rr.error();
+        render::RenderResult film;
+        film.width = rr->width;
+        film.height = rr->height;
+        film.rgb = rr->rgb;
+        auto rrgb = render::to_srgb8(film);
+        if (!rrgb) return rrgb.error();
+        const std::string rpng = (out / "whitted_raster.png").string();
+        if (Status s = save_image(rpng, rrgb->view(), {}); !s) return s.error();
+        const double rms = ms_since(t0);
+        auto diff = error_stats(rgb->view(), rrgb->view());
+        if (!diff) return diff.error();
+        result["raster"] = {{"scene", scene.string()}, {"output", rpng}, {"width", 320}, {"height", 240},
+                            {"milliseconds", rms}, {"triangles", rr->stats.triangles_in},
+                            {"psnr_vs_ray_db", diff->psnr_db}};
+        if (print_table)
+            std::cout << "rasterized " << scene.string() << " at 320x240 (Phong, 4x MSAA) -> " << rpng << " ("
+                      << fixed(rms, 1) << " ms, " << rr->stats.triangles_in << " triangles, "
+                      << fixed(diff->psnr_db, 1) << " dB against the ray-traced frame: no shadows or mirrors)\n";
     }
     return result;
 }
