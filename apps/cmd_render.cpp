@@ -92,6 +92,19 @@ Status write_render(const std::string& output, const WriteRequest& out, bool lin
 }
 
 
+// --stats FILE writes the statistics atomically; --stats alone or --json prints them.
+int emit_stats(const nlohmann::json& stats, const RenderArgs& args, bool stats_given) {
+    if (stats_given && !args.stats_file.empty()) {
+        std::string text = stats.dump(2) + "\n";
+        if (auto s = write_file_atomic(args.stats_file,
+                                       {reinterpret_cast<const std::uint8_t*>(text.data()), text.size()});
+            !s)
+            return report(s.error());
+    }
+    if (args.json || (stats_given && args.stats_file.empty())) print_json(stats);
+    return kExitOk;
+}
+
 int run_render(const RenderArgs& args, bool stats_given) {
     using Clock = std::chrono::steady_clock;
     WriteRequest out;
@@ -165,15 +178,7 @@ int run_render(const RenderArgs& args, bool stats_given) {
         stats["lighting"] = args.lighting;
         stats["msaa"] = args.msaa;
         stats["frame"] = args.frame;
-        if (stats_given && !args.stats_file.empty()) {
-            std::string text = stats.dump(2) + "\n";
-            if (auto s = write_file_atomic(args.stats_file,
-                                           {reinterpret_cast<const std::uint8_t*>(text.data()), text.size()});
-                !s)
-                return report(s.error());
-        }
-        if (args.json || (stats_given && args.stats_file.empty())) print_json(stats);
-        return kExitOk;
+        return emit_stats(stats, args, stats_given);
     }
 
     render::RenderOptions o;
@@ -231,17 +236,7 @@ int run_render(const RenderArgs& args, bool stats_given) {
     stats["aa"] = args.aa;
     stats["spp"] = args.spp;
     stats["frame"] = args.frame;
-    if (stats_given && !args.stats_file.empty()) {
-        std::string text = stats.dump(2) + "\n";
-        if (auto s = write_file_atomic(args.stats_file,
-                                       {reinterpret_cast<const std::uint8_t*>(text.data()), text.size()});
-            !s)
-            return report(s.error());
-    }
-    if (args.json || (stats_given && args.stats_file.empty())) {
-        print_json(stats);
-    }
-    return kExitOk;
+    return emit_stats(stats, args, stats_given);
 }
 
 }  // namespace

@@ -118,6 +118,7 @@ struct Context::Impl {
     }
     void submit(const DrawInput& in);
     void draw_owned(const OwnedDraw& d);
+    void draw_client_arrays(Primitive p, int first, int count, const std::uint32_t* indices);
 };
 
 void Context::Impl::submit(const DrawInput& in) {
@@ -568,75 +569,50 @@ void gather(const AttribSource& a, std::uint32_t v, int size, std::vector<float>
 }  // namespace
 
 void Context::draw_arrays(Primitive p, int first, int count) {
-    Impl& s = *impl_;
-    if (count < 0 || first < 0) return s.set_error(GlError::invalid_value);
-    if (p > Primitive::polygon) return s.set_error(GlError::invalid_enum);
-    if (!s.apos.data) return;  // no vertex array: nothing is drawn
-    if (s.compiling && !s.replaying) {
+    if (count < 0 || first < 0) return impl_->set_error(GlError::invalid_value);
+    impl_->draw_client_arrays(p, first, count, nullptr);
+}
+
+void Context::draw_elements(Primitive p, int count, const std::uint32_t* indices) {
+    if (count < 0) return impl_->set_error(GlError::invalid_value);
+    if (!indices) return;
+    impl_->draw_client_arrays(p, 0, count, indices);
+}
+
+// Both array draws: vertex i of the draw is first + i, or indices[i].
+void Context::Impl::draw_client_arrays(Primitive p, int first, int count, const std::uint32_t* indices) {
+    if (p > Primitive::polygon) return set_error(GlError::invalid_enum);
+    if (!apos.data || count == 0) return;  // no vertex array: nothing is drawn
+    if (compiling && !replaying) {
         auto d = std::make_shared<OwnedDraw>();
         d->mode = p;
         d->count = count;
         for (int i = 0; i < count; ++i) {
-            const std::uint32_t v = std::uint32_t(first + i);
-            gather(s.apos, v, 4, d->pos);
-            if (s.anrm.data) gather(s.anrm, v, 3, d->nrm);
-            if (s.acol.data) gather(s.acol, v, 4, d->col);
-            if (s.atex.data) gather(s.atex, v, 4, d->tex);
+            const std::uint32_t v = indices ? indices[i] : std::uint32_t(first + i);
+            gather(apos, v, 4, d->pos);
+            if (anrm.data) gather(anrm, v, 3, d->nrm);
+            if (acol.data) gather(acol, v, 4, d->col);
+            if (atex.data) gather(atex, v, 4, d->tex);
         }
-        d->cur_normal = s.cur_normal;
-        d->cur_color = s.cur_color;
-        d->cur_tex = s.cur_tex;
-        if (s.record([d](Context& g) { g.impl_->draw_owned(*d); })) return;
+        d->cur_normal = cur_normal;
+        d->cur_color = cur_color;
+        d->cur_tex = cur_tex;
+        if (record([d](Context& g) { g.impl_->draw_owned(*d); })) return;
     }
-    if (!s.outside_begin()) return;
+    if (!outside_begin()) return;
     DrawInput in;
     in.mode = p;
     in.first = first;
     in.count = count;
-    in.position = s.apos;
-    in.normal = s.anrm;
-    in.color = s.acol;
-    in.texcoord = s.atex;
-    in.current_normal = s.cur_normal;
-    in.current_color = s.cur_color;
-    in.current_texcoord = s.cur_tex;
-    s.submit(in);
-}
-
-void Context::draw_elements(Primitive p, int count, const std::uint32_t* indices) {
-    Impl& s = *impl_;
-    if (count < 0) return s.set_error(GlError::invalid_value);
-    if (p > Primitive::polygon) return s.set_error(GlError::invalid_enum);
-    if (!s.apos.data || !indices || count == 0) return;
-    if (s.compiling && !s.replaying) {
-        auto d = std::make_shared<OwnedDraw>();
-        d->mode = p;
-        d->count = count;
-        for (int i = 0; i < count; ++i) {
-            const std::uint32_t v = indices[i];
-            gather(s.apos, v, 4, d->pos);
-            if (s.anrm.data) gather(s.anrm, v, 3, d->nrm);
-            if (s.acol.data) gather(s.acol, v, 4, d->col);
-            if (s.atex.data) gather(s.atex, v, 4, d->tex);
-        }
-        d->cur_normal = s.cur_normal;
-        d->cur_color = s.cur_color;
-        d->cur_tex = s.cur_tex;
-        if (s.record([d](Context& g) { g.impl_->draw_owned(*d); })) return;
-    }
-    if (!s.outside_begin()) return;
-    DrawInput in;
-    in.mode = p;
-    in.count = count;
     in.indices = indices;
-    in.position = s.apos;
-    in.normal = s.anrm;
-    in.color = s.acol;
-    in.texcoord = s.atex;
-    in.current_normal = s.cur_normal;
-    in.current_color = s.cur_color;
-    in.current_texcoord = s.cur_tex;
-    s.submit(in);
+    in.position = apos;
+    in.normal = anrm;
+    in.color = acol;
+    in.texcoord = atex;
+    in.current_normal = cur_normal;
+    in.current_color = cur_color;
+    in.current_texcoord = cur_tex;
+    submit(in);
 }
 
 // ---------------------------------------------------------------- display lists

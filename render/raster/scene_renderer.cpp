@@ -117,8 +117,12 @@ Result<SceneRasterResult> render_scene_raster(const Scene& scene, const SceneRas
     tv.eye = cam.eye;
     tv.world_to_clip = proj * view;
     tv.far_distance = far_plane;
-    for (const Light& l : scene.lights)
-        if (l.kind != LightKind::directional) tv.light_positions.push_back(l.position);
+    for (const Light& l : scene.lights) {
+        if (l.kind == LightKind::directional) continue;
+        tv.light_positions.push_back(l.position);
+        const double c = std::clamp(l.cutoff_cos, -1.0, 1.0);
+        tv.light_spread.push_back(l.kind == LightKind::spot && c > 0 ? std::sqrt(1 - c * c) / c : 1.0);
+    }
     // World size of one pixel at distance d: d · 2·tan(fov/2) / height.
     const double pixel_at_1 = 2 * std::tan(cam.fov_deg * std::numbers::pi / 360) / out.height;
     auto error_at = [&](double d) { return std::max(1e-9, o.pixel_error * pixel_at_1 * std::max(d, near_plane)); };

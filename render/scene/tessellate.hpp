@@ -37,6 +37,10 @@ struct TessellationView {
     Mat4 world_to_clip;              // projection · view
     double far_distance = 1e4;       // unbounded shapes are cut at this distance from the eye
     std::vector<Vec3> light_positions;
+    // Per light (same order; missing: 1): the pool's radius per unit of height above the plane —
+    // tan(cutoff) for a spot light, 1 for a point light. A narrow spot's pool gets cells ≤ 1/4 of
+    // its radius h·spread instead of h/4.
+    std::vector<double> light_spread;
 };
 
 // Sphere: latitude/longitude grid of n × n/2 segments, n from the chord sagitta
@@ -58,7 +62,7 @@ TriangleMesh tessellate_quadric(const Quadric& q, double max_error, const Tessel
 
 // Unbounded plane: a grid of quads over its visible part (the plane clipped to the view
 // frustum), with cells no larger than what `max_error` allows and, under each light at height h
-// above the plane, no larger than h/4 near the light's foot point.
+// above the plane, no larger than h·min(1, spread)/4 near the light's foot point.
 // The plane is flat, so its geometric error is 0 for any grid; here `max_error` is the largest
 // cell edge per unit of distance from the eye (an angle in radians: a cell at distance d has
 // edges ≤ max_error·d, so it spans about max_error × focal length in pixels; 0.05 gives cells of

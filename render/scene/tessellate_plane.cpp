@@ -11,8 +11,9 @@
 // Cell rule: a cell of edge a is split while a > s(X) for some point X of the cell, with
 //   s(X) = min( max_error · |X − eye|,                               (a) projected size
 //               min over lights i of max(h_i, r_i(X)/2) / 4 )         (b) light pools
-// where h_i is light i's height above the plane and r_i(X) the distance from X to its foot
-// point: cells are ≤ h/4 within 2h of the foot and grow by 1/8 per unit of distance beyond.
+// where h_i is light i's height above the plane (times its spread, tan(cutoff), for a narrow spot
+// light: the radius of its pool) and r_i(X) the distance from X to its foot point: cells are
+// ≤ h/4 within 2h of the foot and grow by 1/8 per unit of distance beyond.
 // Both terms increase with the distance to a point, so their minimum over a cell is taken at the
 // cell's nearest point to the eye's and the lights' foot points. The triangle count is capped at
 // kMaxTriangles by relaxing (× √2) the view term first, then the light term.
@@ -222,8 +223,12 @@ TriangleMesh tessellate_plane(const Plane& p, double max_error, const Tessellati
     t.hx = hx;
     t.hy = hy;
     t.eye_height = eye_height;
-    for (const Vec3& l : view.light_positions) {
-        const double h = std::abs(dot(l - origin, n));
+    for (std::size_t i = 0; i < view.light_positions.size(); ++i) {
+        const Vec3& l = view.light_positions[i];
+        double h = std::abs(dot(l - origin, n));
+        // A narrow spot's pool is smaller than its height: its radius h·spread sets the cells.
+        if (i < view.light_spread.size() && view.light_spread[i] > 0 && view.light_spread[i] < 1)
+            h *= view.light_spread[i];
         if (h > 0 && std::isfinite(h)) t.pools.push_back({{dot(l - origin, e1), dot(l - origin, e2)}, h});
     }
 

@@ -9,9 +9,20 @@
 
 #include "color/core/image_io.hpp"
 #include "color/core/metrics.hpp"
+#include "render/scene/scene_json.hpp"
 #include "test_util.hpp"
 
 namespace imgtool::test {
+
+// Frame `frame` of data/scenes/NAME.json, flattened (a failed test if it does not load).
+inline render::Scene load_scene_frame(const std::string& name, double frame) {
+    auto d = render::load_scene(repo_path("data/scenes/" + name + ".json").string());
+    EXPECT_TRUE(d.ok()) << d.error().describe();
+    if (!d) return {};
+    auto s = render::scene_at_frame(*d, frame);
+    EXPECT_TRUE(s.ok());
+    return s ? std::move(*s) : render::Scene{};
+}
 
 inline void compare_with_golden(const Image& img, const std::string& relative_path, double min_psnr) {
     const std::string golden = repo_path(relative_path).string();

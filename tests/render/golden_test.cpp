@@ -11,22 +11,19 @@
 namespace imgtool::render {
 namespace {
 
-void check_golden(const char* scene, AaMode aa, int spp, int frame = 0) {
-    auto d = load_scene(test::repo_path(std::string("data/scenes/") + scene + ".json").string());
-    ASSERT_TRUE(d.ok()) << d.error().describe();
-    auto s = scene_at_frame(*d, frame);
-    ASSERT_TRUE(s.ok());
+void check_golden(const char* scene_name, AaMode aa, int spp, int frame = 0) {
+    const Scene scene = test::load_scene_frame(scene_name, frame);
     RenderOptions o;
     o.width = 96;
     o.height = 72;
     o.aa = aa;
     o.spp = spp;
     o.frame = frame;
-    auto r = render(*s, o);
+    auto r = render(scene, o);
     ASSERT_TRUE(r.ok());
     auto img = to_srgb8(*r);
     ASSERT_TRUE(img.ok());
-    test::compare_with_golden(*img, std::string("tests/render/golden/") + scene + ".png", 40.0);
+    test::compare_with_golden(*img, std::string("tests/render/golden/") + scene_name + ".png", 40.0);
 }
 
 TEST(Golden, Whitted) { check_golden("whitted", AaMode::adaptive, 1); }

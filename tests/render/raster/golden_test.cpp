@@ -14,18 +14,15 @@
 namespace imgtool::render::raster {
 namespace {
 
-void check(const char* scene, Shading shading, SpecularModel lighting, int msaa, const char* tag, int frame = 0) {
-    auto d = load_scene(test::repo_path(std::string("data/scenes/") + scene + ".json").string());
-    ASSERT_TRUE(d.ok()) << d.error().describe();
-    auto s = scene_at_frame(*d, frame);
-    ASSERT_TRUE(s.ok());
+void check(const char* scene_name, Shading shading, SpecularModel lighting, int msaa, const char* tag, int frame = 0) {
+    const Scene scene = test::load_scene_frame(scene_name, frame);
     SceneRasterOptions o;
     o.width = 96;
     o.height = 72;
     o.shading = shading;
     o.lighting = lighting;
     o.msaa = msaa;
-    auto r = render_scene_raster(*s, o);
+    auto r = render_scene_raster(scene, o);
     ASSERT_TRUE(r.ok()) << r.error().describe();
     RenderResult film;
     film.width = r->width;
@@ -33,7 +30,7 @@ void check(const char* scene, Shading shading, SpecularModel lighting, int msaa,
     film.rgb = r->rgb;
     auto img = to_srgb8(film);
     ASSERT_TRUE(img.ok());
-    test::compare_with_golden(*img, std::string("tests/render/raster/golden/") + scene + "_" + tag + ".png", 40.0);
+    test::compare_with_golden(*img, std::string("tests/render/raster/golden/") + scene_name + "_" + tag + ".png", 40.0);
 }
 
 TEST(RasterGolden, WhittedGouraud) { check("whitted", Shading::gouraud, SpecularModel::course, 1, "gouraud"); }

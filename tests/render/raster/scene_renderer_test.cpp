@@ -131,6 +131,36 @@ TEST(RasterScene, TessellationAdaptsToProjectedSize) {
     EXPECT_GT(far->objects[0].triangles, 0u);
 }
 
+TEST(RasterScene, GouraudKeepsThePoolOfASpotLightOnAPlane) {
+    // A floor under a narrow spot light and a close point light: per-vertex lighting on the
+    // plane's grid must show the same pools as per-pixel lighting (the grid is refined under
+    // the lights), so the two pictures are close; with the plane as one big quad they would not be.
+    const Scene scene = parse(R"({
+      "camera": {"eye": [0, 3, 6], "look_at": [0, 0, 0], "fov": 50, "width": 160, "height": 120},
+      "ambient": 0.05,
+      "materials": {"floor": {"ka": 0.2, "kd": 0.8, "ks": 0.3, "shininess": 20}},
+      "lights": [
+        {"type": "spot", "position": [-1, 2, 0], "direction": [0, -1, 0], "cutoff_deg": 20, "exponent": 4},
+        {"type": "point", "position": [1.5, 0.4, 1], "attenuation": [0.2, 0, 1]}
+      ],
+      "objects": [{"type": "plane", "point": [0, 0, 0], "normal": [0, 1, 0], "material": "floor"}]
+    })");
+    SceneRasterOptions o;
+    o.shading = Shading::phong;
+    auto phong = render_scene_raster(scene, o);
+    o.shading = Shading::gouraud;
+    auto gouraud = render_scene_raster(scene, o);
+    ASSERT_TRUE(phong.ok());
+    ASSERT_TRUE(gouraud.ok());
+    auto e = error_stats(srgb8(160, 120, phong->rgb).view(), srgb8(160, 120, gouraud->rgb).view());
+    ASSERT_TRUE(e.ok());
+    EXPECT_GE(e->psnr_db, 32.0);  // 34.4 dB measured
+    // the pools are there: the brightest pixel is far brighter than the ambient floor
+    float brightest = 0;
+    for (float v : gouraud->rgb) brightest = std::max(brightest, v);
+    EXPECT_GT(brightest, 0.5f);
+}
+
 TEST(RasterScene, StatisticsShowTheSkippedWork) {
     const Scene scene = load("whitted");
     SceneRasterOptions o;
