@@ -63,6 +63,8 @@ struct ContextOptions {
 
 class Context {
 public:
+    // Throws std::invalid_argument for sizes outside 1..16384 or a sample count other than
+    // 1, 2, 4, 8, 16 (and std::bad_alloc when the framebuffer does not fit in memory).
     Context(int width, int height, const ContextOptions& options = {});
     ~Context();
     Context(const Context&) = delete;

@@ -74,6 +74,14 @@ Result<SceneRasterResult> render_scene_raster(const Scene& scene, const SceneRas
     }
     if (!valid_sample_count(o.msaa))
         return make_error(ErrorKind::invalid_argument, "--msaa must be 1, 2, 4, 8 or 16");
+    // The framebuffer holds 37 bytes per sample (two RGBA float colours, depth, stencil).
+    const double samples = double(out.width) * out.height * o.msaa;
+    if (samples > double(1u << 27))
+        return make_error(ErrorKind::limit_exceeded,
+                          std::to_string(out.width) + "x" + std::to_string(out.height) + " with " +
+                              std::to_string(o.msaa) + " samples needs " +
+                              std::to_string(int(samples * 37 / 1e9 + 0.5)) +
+                              " GB of framebuffer; the limit is 2^27 samples (5 GB): lower --msaa or the size");
 
     // ---- view: gluPerspective + gluLookAt of the tracer's pinhole camera ----
     Mat4 view, proj;

@@ -130,6 +130,12 @@ TEST_F(Render, RasterizerRejectsWhatItCannotDrawAndWritesNothing) {
     EXPECT_EQ(r.exit_code, 1) << r;
     EXPECT_THAT(r.err, HasSubstr("lights[0]: spot cutoff"));
     EXPECT_FALSE(fs::exists(path("out.png")));
+    // A framebuffer beyond the memory limit is an error, not an allocation failure.
+    auto big = imgtool({"render", scene("whitted"), "--renderer", "raster", "-o", path("big.png"), "--width",
+                        "16384", "--height", "16384", "--msaa", "16"});
+    EXPECT_EQ(big.exit_code, 1) << big;
+    EXPECT_THAT(big.err, HasSubstr("2^27 samples"));
+    EXPECT_FALSE(fs::exists(path("big.png")));
 }
 
 }  // namespace
