@@ -622,6 +622,29 @@ TEST(RasterRobustness, RandomTrianglesNeverWriteOutsideTheViewport) {
     EXPECT_GT(gl.stats().triangles_clipped, 100u);
 }
 
+TEST(RasterViewport, WindowToViewportMappingAndDepthRange) {
+    // The course's p'_x = x_min^V + (x_max^V − x_min^V)/(x_max^W − x_min^W)·(p_x − x_min^W) with
+    // the window [−1, 1] (NDC) and the viewport (10, 20, 40 × 30): NDC (0.5, −0.5) lands at
+    // x = 10 + 40/2·1.5 = 40, y = 20 + 30/2·0.5 = 27.5 → pixel (40, 27).
+    Context gl(64, 64);
+    gl.clear(color_buffer_bit | depth_buffer_bit);
+    gl.viewport(10, 20, 40, 30);
+    gl.depth_range(0.25, 0.75);
+    gl.enable(Capability::depth_test);
+    gl.depth_func(CompareFunc::always);
+    gl.begin(Primitive::points);
+    gl.vertex(0.5f, -0.5f, 0.5f);   // z_ndc 0.5 → window depth 0.25·0.5 + 0.5 = 0.625
+    gl.vertex(-1.0f, -1.0f, -1.0f); // the viewport's lower-left corner, depth = near = 0.25
+    gl.end();
+    Image img = gl.read_back_rgba();
+    EXPECT_EQ(count_lit(img), 2);
+    EXPECT_GT(px(img, 40, 27)[0], 0);
+    EXPECT_GT(px(img, 10, 20)[0], 0);
+    const std::vector<float> depth = gl.read_depth();
+    EXPECT_FLOAT_EQ(depth[std::size_t(63 - 27) * 64 + 40], 0.625f);  // (f − n)/2·z + (n + f)/2
+    EXPECT_FLOAT_EQ(depth[std::size_t(63 - 20) * 64 + 10], 0.25f);
+}
+
 TEST(RasterFrame, DoubleBufferingDrawsToTheBackBuffer) {
     Context gl(4, 4);
     pixel_space(gl);
