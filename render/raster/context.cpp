@@ -77,6 +77,7 @@ struct Context::Impl {
     // extensions
     Mat4 object_to_world;
     FragmentTexture fragment_texture;
+    std::vector<FeedbackPrimitive>* feedback = nullptr;
     // deferred work
     std::vector<detail::Batch> batches;  // batches[0, used) are pending; the rest keep memory
     std::size_t used = 0;
@@ -157,9 +158,14 @@ void Context::Impl::submit(const DrawInput& in) {
     gs.tiles_y = grid.tiles_y;
     gs.threads = threads;
     gs.simd = opt.simd;
+    gs.feedback = feedback != nullptr;
     if (used == batches.size()) batches.emplace_back();
     detail::Batch& b = batches[used];
     detail::build_batch(in, gs, b, scratch, stats);
+    if (feedback) {
+        for (const detail::Chunk& c : b.chunks) feedback->insert(feedback->end(), c.feedback.begin(), c.feedback.end());
+        return;
+    }
     bool any = false;
     for (const detail::Chunk& c : b.chunks) any = any || !c.prims.empty();
     if (any) ++used;
@@ -669,6 +675,12 @@ void Context::world_position_matrix(const Mat4& m) {
 void Context::fragment_texture(FragmentTexture f) {
     if (impl_->record([=](Context& g) { g.fragment_texture(f); })) return;
     impl_->fragment_texture = std::move(f);
+}
+
+void Context::feedback(std::vector<FeedbackPrimitive>* sink) {
+    if (!impl_->outside_begin()) return;
+    finish();  // what was drawn before is rasterized
+    impl_->feedback = sink;
 }
 
 // ---------------------------------------------------------------- frame

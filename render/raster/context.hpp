@@ -37,6 +37,7 @@
 #include <vector>
 
 #include "color/core/image.hpp"
+#include "render/raster/feedback.hpp"
 #include "render/raster/gl_types.hpp"
 #include "render/raster/lighting.hpp"
 #include "render/raster/stats.hpp"
@@ -161,6 +162,11 @@ public:
     // ---- extensions of the scene renderer ----
     void world_position_matrix(const Mat4& object_to_world);  // for world_position varyings
     void fragment_texture(FragmentTexture f);                  // empty: none
+
+    // ---- feedback mode (§5.3): with a sink, draws append their clipped window-space primitives
+    // to it in submission order and rasterize nothing; nullptr returns to rendering. Not
+    // compiled into display lists (as glRenderMode). ----
+    void feedback(std::vector<FeedbackPrimitive>* sink);
 
     // ---- frame ----
     void finish();  // rasterize everything drawn so far

@@ -90,6 +90,8 @@ void build_batch(const DrawInput& in, const GeometryState& gs, Batch& out, Geome
                  RasterStats& stats) {
     const auto t_begin = Clock::now();
     out.fs = gs.fragment;
+    // Feedback returns per-vertex colours: per-pixel lighting is evaluated at the vertices.
+    if (gs.feedback && out.fs.shading == Shading::phong) out.fs.shading = Shading::gouraud;
     const bool textured = bool(gs.fragment.texture);
     out.fs.layout = make_layout(out.fs, textured);
     if (out.fs.lighting && out.fs.shading == Shading::phong)
@@ -384,6 +386,7 @@ void build_batch(const DrawInput& in, const GeometryState& gs, Batch& out, Geome
         ch.vertices.xy.clear();
         ch.vertices.data.clear();
         ch.prims.clear();
+        ch.feedback.clear();
         if (ch.bins.size() != std::size_t(tiles)) ch.bins.assign(tiles, {});
         for (auto& b : ch.bins) b.clear();
         auto vertex_xy = [&](std::uint32_t id, std::int32_t& x, std::int32_t& y) {
@@ -395,7 +398,39 @@ void build_batch(const DrawInput& in, const GeometryState& gs, Batch& out, Geome
                 y = wv.xy[2 * id + 1];
             }
         };
+        auto feedback_vertex = [&](std::uint32_t id, Vec3f& pos, Vec4f& col) {
+            const bool local = id & kChunkVertexBit;
+            const std::uint32_t i = id & ~kChunkVertexBit;
+            const std::int32_t* xy = local ? &ch.vertices.xy[2 * i] : &wv.xy[2 * id];
+            const float* d = local ? ch.vertices.at(i) : wv.at(id);
+            pos = {float(xy[0]) / kSubpixel, float(xy[1]) / kSubpixel, d[0]};
+            col = {d[4 + L.primary], d[5 + L.primary], d[6 + L.primary], d[7 + L.primary]};
+            if (L.secondary >= 0) {
+                col.x += d[4 + L.secondary];
+                col.y += d[5 + L.secondary];
+                col.z += d[6 + L.secondary];
+            }
+            if (out.fs.clamp) col = {std::clamp(col.x, 0.0f, 1.0f), std::clamp(col.y, 0.0f, 1.0f),
+                                     std::clamp(col.z, 0.0f, 1.0f), std::clamp(col.w, 0.0f, 1.0f)};
+        };
+        auto record = [&](const Prim& p, int nv, std::uint8_t edges) {
+            FeedbackPrimitive f;
+            f.kind = nv == 1 ? FeedbackPrimitive::Kind::point
+                     : nv == 2 ? FeedbackPrimitive::Kind::line : FeedbackPrimitive::Kind::triangle;
+            f.back = p.back;
+            f.edges = edges;
+            Vec4f provoking_color;
+            Vec3f unused;
+            feedback_vertex(p.provoking, unused, provoking_color);
+            for (int k = 0; k < nv; ++k) {
+                feedback_vertex(p.v[k], f.window[k], f.color[k]);
+                if (flat) f.color[k] = provoking_color;
+            }
+            ch.feedback.push_back(f);
+        };
+        std::uint8_t current_edges = 7;
         auto bin = [&](const Prim& p, int nv) {
+            if (gs.feedback) return record(p, nv, current_edges);
             std::int32_t x0, y0;
             vertex_xy(p.v[0], x0, y0);
             std::int64_t minx = x0, maxx = x0, miny = y0, maxy = y0;
@@ -476,6 +511,7 @@ void build_batch(const DrawInput& in, const GeometryState& gs, Batch& out, Geome
                     if (s.edges & (1 << k)) emit_line(s.v[k], s.v[(k + 1) % 3]);
                 continue;
             }
+            current_edges = s.edges;
             if (s.clip == 0) {
                 Prim p{{side_id(s.v[0], back), side_id(s.v[1], back), side_id(s.v[2], back)}, prov,
                        PrimKind::triangle, std::uint8_t(back)};
@@ -496,6 +532,7 @@ void build_batch(const DrawInput& in, const GeometryState& gs, Batch& out, Geome
                 ids[k] = add_clipped(poly.v[k]);
             }
             if (!ok) continue;
+            current_edges = 7;  // the fan of a clipped polygon: edges not tracked through clipping
             for (int k = 1; k + 1 < poly.size; ++k) {
                 Prim p{{ids[0], ids[k], ids[k + 1]}, prov, PrimKind::triangle, std::uint8_t(back)};
                 ++st.triangles_rasterized;

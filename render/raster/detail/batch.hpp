@@ -14,6 +14,7 @@
 
 #include "render/raster/clip.hpp"
 #include "render/raster/context.hpp"
+#include "render/raster/feedback.hpp"
 #include "render/raster/gl_types.hpp"
 #include "render/raster/lighting.hpp"
 
@@ -64,6 +65,7 @@ inline constexpr std::uint32_t kChunkVertexBit = 0x80000000u;
 
 struct Chunk {
     std::vector<Prim> prims;
+    std::vector<FeedbackPrimitive> feedback;  // feedback mode: what would have been rasterized
     WindowVertices vertices;                  // vertices made by clipping
     std::vector<std::vector<std::uint32_t>> bins;  // per tile: indices into prims
 };

@@ -48,6 +48,7 @@ struct GeometryState {
     int tile = 64, tiles_x = 1, tiles_y = 1;
     int threads = 1;
     bool simd = true;
+    bool feedback = false;  // record primitives in Chunk::feedback instead of binning them
 };
 
 // A triangle (or line, point) that survived reject and cull, between the passes.

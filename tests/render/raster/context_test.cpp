@@ -645,6 +645,50 @@ TEST(RasterViewport, WindowToViewportMappingAndDepthRange) {
     EXPECT_FLOAT_EQ(depth[std::size_t(63 - 20) * 64 + 10], 0.25f);
 }
 
+TEST(RasterFeedback, ReturnsClippedWindowSpacePrimitivesAndDrawsNothing) {
+    Context gl(20, 10);
+    pixel_space(gl);
+    std::vector<FeedbackPrimitive> prims;
+    gl.feedback(&prims);
+    gl.shade_model(ShadeModel::flat);
+    gl.begin(Primitive::quads);  // half outside on the right: clipped at x = 20
+    gl.color(0.5f, 0, 0); gl.vertex(10, 2, 0);
+    gl.vertex(30, 2, 0);
+    gl.vertex(30, 8, 0);
+    gl.color(0, 0, 1); gl.vertex(10, 8, 0);  // provoking (4th) vertex: blue
+    gl.end();
+    gl.begin(Primitive::lines);
+    gl.vertex(1, 1, 0);
+    gl.vertex(5, 1, 0);
+    gl.end();
+    gl.feedback(nullptr);
+    EXPECT_EQ(count_lit(gl.read_back_rgba()), 0);
+    // The quad's triangles (a, b, c) and (a, c, d) clipped at x = 20: a triangle and a
+    // quadrilateral (fanned into two triangles), then the line.
+    ASSERT_EQ(prims.size(), 4u);
+    double area = 0;
+    for (int i = 0; i < 3; ++i) {
+        const FeedbackPrimitive& p = prims[i];
+        EXPECT_EQ(p.kind, FeedbackPrimitive::Kind::triangle);
+        for (int k = 0; k < 3; ++k) {
+            EXPECT_LE(p.window[k].x, 20.0f);
+            EXPECT_GE(p.window[k].x, 10.0f);
+            EXPECT_EQ(p.color[k].z, 1.0f);  // flat: the provoking vertex's colour
+        }
+        area += 0.5 * ((p.window[1].x - p.window[0].x) * (p.window[2].y - p.window[0].y) -
+                       (p.window[2].x - p.window[0].x) * (p.window[1].y - p.window[0].y));
+    }
+    EXPECT_NEAR(area, 10.0 * 6.0, 1e-3);  // the visible 10 × 6 part, counter-clockwise
+    EXPECT_EQ(prims[3].kind, FeedbackPrimitive::Kind::line);
+    EXPECT_FLOAT_EQ(prims[3].window[1].x, 5.0f);
+    // Rendering again after feedback mode.
+    gl.color(1, 1, 1);
+    gl.begin(Primitive::triangles);
+    gl.vertex(1, 1, 0); gl.vertex(9, 1, 0); gl.vertex(1, 9, 0);
+    gl.end();
+    EXPECT_GT(count_lit(gl.read_back_rgba()), 0);
+}
+
 TEST(RasterFrame, DoubleBufferingDrawsToTheBackBuffer) {
     Context gl(4, 4);
     pixel_space(gl);
