@@ -75,6 +75,43 @@ GLenum gl_compare(raster::CompareFunc f) {
     return 0;
 }
 
+GLenum gl_stencil_op(raster::StencilOp o) {
+    using O = raster::StencilOp;
+    switch (o) {
+        case O::keep: return GL_KEEP;
+        case O::zero: return GL_ZERO;
+        case O::replace: return GL_REPLACE;
+        case O::incr: return GL_INCR;
+        case O::decr: return GL_DECR;
+        case O::invert: return GL_INVERT;
+        case O::incr_wrap: return GL_INCR_WRAP;
+        case O::decr_wrap: return GL_DECR_WRAP;
+    }
+    return 0;
+}
+
+GLenum gl_blend_factor(raster::BlendFactor b) {
+    using B = raster::BlendFactor;
+    switch (b) {
+        case B::zero: return GL_ZERO;
+        case B::one: return GL_ONE;
+        case B::src_color: return GL_SRC_COLOR;
+        case B::one_minus_src_color: return GL_ONE_MINUS_SRC_COLOR;
+        case B::dst_color: return GL_DST_COLOR;
+        case B::one_minus_dst_color: return GL_ONE_MINUS_DST_COLOR;
+        case B::src_alpha: return GL_SRC_ALPHA;
+        case B::one_minus_src_alpha: return GL_ONE_MINUS_SRC_ALPHA;
+        case B::dst_alpha: return GL_DST_ALPHA;
+        case B::one_minus_dst_alpha: return GL_ONE_MINUS_DST_ALPHA;
+        case B::constant_color: return GL_CONSTANT_COLOR;
+        case B::one_minus_constant_color: return GL_ONE_MINUS_CONSTANT_COLOR;
+        case B::constant_alpha: return GL_CONSTANT_ALPHA;
+        case B::one_minus_constant_alpha: return GL_ONE_MINUS_CONSTANT_ALPHA;
+        case B::src_alpha_saturate: return GL_SRC_ALPHA_SATURATE;
+    }
+    return 0;
+}
+
 GLenum gl_face(raster::Face f) {
     switch (f) {
         case raster::Face::front: return GL_FRONT;
@@ -241,6 +278,22 @@ void OsMesaGl::clear(unsigned mask) {
 void OsMesaGl::depth_func(CompareFunc f) { make_current(); glDepthFunc(gl_compare(f)); }
 void OsMesaGl::depth_mask(bool write) { make_current(); glDepthMask(write ? GL_TRUE : GL_FALSE); }
 void OsMesaGl::color_mask(bool r, bool g, bool b, bool a) { make_current(); glColorMask(r, g, b, a); }
+void OsMesaGl::scissor(int x, int y, int w, int h) { make_current(); glScissor(x, y, w, h); }
+void OsMesaGl::alpha_func(CompareFunc f, float ref) { make_current(); glAlphaFunc(gl_compare(f), ref); }
+void OsMesaGl::stencil_func(CompareFunc f, int ref, unsigned mask) {
+    make_current();
+    glStencilFunc(gl_compare(f), ref, mask);
+}
+void OsMesaGl::stencil_op(StencilOp sfail, StencilOp dpfail, StencilOp dppass) {
+    make_current();
+    glStencilOp(gl_stencil_op(sfail), gl_stencil_op(dpfail), gl_stencil_op(dppass));
+}
+void OsMesaGl::stencil_mask(unsigned mask) { make_current(); glStencilMask(mask); }
+void OsMesaGl::blend_func(BlendFactor src, BlendFactor dst) {
+    make_current();
+    glBlendFunc(gl_blend_factor(src), gl_blend_factor(dst));
+}
+void OsMesaGl::blend_color(float r, float g, float b, float a) { make_current(); glBlendColor(r, g, b, a); }
 void OsMesaGl::front_face(FrontFace f) { make_current(); glFrontFace(f == FrontFace::ccw ? GL_CCW : GL_CW); }
 void OsMesaGl::cull_face(Face f) { make_current(); glCullFace(gl_face(f)); }
 void OsMesaGl::polygon_mode(Face f, PolygonMode m) {

@@ -36,6 +36,7 @@ struct OsMesaOptions {
 
 class OsMesaGl {
 public:
+    using BlendFactor = render::raster::BlendFactor;
     using Capability = render::raster::Capability;
     using ColorMaterialMode = render::raster::ColorMaterialMode;
     using CompareFunc = render::raster::CompareFunc;
@@ -45,6 +46,7 @@ public:
     using MatrixMode = render::raster::MatrixMode;
     using PolygonMode = render::raster::PolygonMode;
     using Primitive = render::raster::Primitive;
+    using StencilOp = render::raster::StencilOp;
     using ShadeModel = render::raster::ShadeModel;
     using Vec3f = render::raster::Vec3f;
     using Vec4f = render::raster::Vec4f;
@@ -85,6 +87,13 @@ public:
     void depth_func(CompareFunc f);
     void depth_mask(bool write);
     void color_mask(bool r, bool g, bool b, bool a);
+    void scissor(int x, int y, int w, int h);
+    void alpha_func(CompareFunc f, float ref);
+    void stencil_func(CompareFunc f, int ref, unsigned mask);
+    void stencil_op(StencilOp sfail, StencilOp dpfail, StencilOp dppass);
+    void stencil_mask(unsigned mask);
+    void blend_func(BlendFactor src, BlendFactor dst);
+    void blend_color(float r, float g, float b, float a);
     void front_face(FrontFace f);
     void cull_face(Face f);
     void polygon_mode(Face f, PolygonMode m);

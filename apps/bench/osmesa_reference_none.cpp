@@ -36,6 +36,13 @@ void OsMesaGl::clear(unsigned) {}
 void OsMesaGl::depth_func(CompareFunc) {}
 void OsMesaGl::depth_mask(bool) {}
 void OsMesaGl::color_mask(bool, bool, bool, bool) {}
+void OsMesaGl::scissor(int, int, int, int) {}
+void OsMesaGl::alpha_func(CompareFunc, float) {}
+void OsMesaGl::stencil_func(CompareFunc, int, unsigned) {}
+void OsMesaGl::stencil_op(StencilOp, StencilOp, StencilOp) {}
+void OsMesaGl::stencil_mask(unsigned) {}
+void OsMesaGl::blend_func(BlendFactor, BlendFactor) {}
+void OsMesaGl::blend_color(float, float, float, float) {}
 void OsMesaGl::front_face(FrontFace) {}
 void OsMesaGl::cull_face(Face) {}
 void OsMesaGl::polygon_mode(Face, PolygonMode) {}

@@ -52,6 +52,14 @@ struct Context::Impl {
     CompareFunc depth_func = CompareFunc::less;
     bool depth_write = true;
     bool color_write[4] = {true, true, true, true};
+    int scissor_box[4] = {0, 0, 0, 0};
+    CompareFunc alpha_func = CompareFunc::always;
+    float alpha_ref = 0;
+    CompareFunc stencil_func = CompareFunc::always;
+    std::uint8_t stencil_ref = 0, stencil_value_mask = 0xff, stencil_write_mask = 0xff;
+    StencilOp stencil_ops[3] = {StencilOp::keep, StencilOp::keep, StencilOp::keep};
+    BlendFactor blend_src = BlendFactor::one, blend_dst = BlendFactor::zero;
+    float blend_rgba[4] = {0, 0, 0, 0};
     FrontFace front = FrontFace::ccw;
     Face cull = Face::back;
     PolygonMode pm_front = PolygonMode::fill, pm_back = PolygonMode::fill;
@@ -91,6 +99,8 @@ struct Context::Impl {
         grid.tiles_y = (h + grid.tile - 1) / grid.tile;
         viewport[2] = w;
         viewport[3] = h;
+        scissor_box[2] = w;
+        scissor_box[3] = h;
     }
     void set_error(GlError e) {
         if (error == GlError::no_error) error = e;
@@ -144,6 +154,23 @@ void Context::Impl::submit(const DrawInput& in) {
     fs.depth_func = depth_func;
     fs.depth_write = depth_write;
     std::copy(color_write, color_write + 4, fs.color_write);
+    fs.scissor = caps[int(Capability::scissor_test)];
+    std::copy(scissor_box, scissor_box + 4, fs.scissor_box);
+    fs.alpha_test = caps[int(Capability::alpha_test)];
+    fs.alpha_func = alpha_func;
+    fs.alpha_ref = alpha_ref;
+    fs.stencil_test = caps[int(Capability::stencil_test)];
+    fs.stencil_func = stencil_func;
+    fs.stencil_ref = stencil_ref;
+    fs.stencil_value_mask = stencil_value_mask;
+    fs.stencil_write_mask = stencil_write_mask;
+    fs.stencil_fail = stencil_ops[0];
+    fs.depth_fail = stencil_ops[1];
+    fs.depth_pass = stencil_ops[2];
+    fs.blend = caps[int(Capability::blend)];
+    fs.blend_src = blend_src;
+    fs.blend_dst = blend_dst;
+    std::copy(blend_rgba, blend_rgba + 4, fs.blend_color);
     fs.lighting = caps[int(Capability::lighting)];
     fs.shading = shading;
     fs.separate_specular = ls.separate_specular;
@@ -260,12 +287,21 @@ void Context::clear(unsigned mask) {
     if (mask & ~7u) return impl_->set_error(GlError::invalid_value);
     finish();  // earlier draws come first
     Impl& s = *impl_;
-    const int rows = s.fb.height();
+    // §4.2.3: clear honours the scissor box and the colour, depth and stencil write masks.
+    int x0 = 0, y0 = 0, x1 = s.fb.width(), y1 = s.fb.height();
+    if (s.caps[int(Capability::scissor_test)]) {
+        x0 = std::clamp(s.scissor_box[0], 0, x1);
+        y0 = std::clamp(s.scissor_box[1], 0, y1);
+        x1 = std::clamp(s.scissor_box[0] + s.scissor_box[2], x0, x1);
+        y1 = std::clamp(s.scissor_box[1] + s.scissor_box[3], y0, y1);
+    }
+    const int rows = y1 - y0;
+    if (rows <= 0 || x1 <= x0) return;
     const int bands = std::max(1, std::min(s.threads, rows / 16));
     detail::parallel_for(bands, s.threads, [&](int band, int) {
-        const int y0 = rows * band / bands, y1 = rows * (band + 1) / bands;
-        s.fb.clear_rows(y0, y1, mask, s.clear_rgba, s.color_write, s.clear_z, s.depth_write,
-                        std::uint8_t(s.clear_s), 0xff);
+        const int a = y0 + rows * band / bands, b = y0 + rows * (band + 1) / bands;
+        s.fb.clear_rect(x0, x1, a, b, mask, s.clear_rgba, s.color_write, s.clear_z, s.depth_write,
+                        std::uint8_t(s.clear_s), s.stencil_write_mask);
     });
 }
 void Context::depth_func(CompareFunc f) {
@@ -284,6 +320,56 @@ void Context::color_mask(bool r, bool g, bool b, bool a) {
     if (!impl_->outside_begin()) return;
     const bool m[4] = {r, g, b, a};
     std::copy(m, m + 4, impl_->color_write);
+}
+void Context::scissor(int x, int y, int w, int h) {
+    if (impl_->record([=](Context& c) { c.scissor(x, y, w, h); })) return;
+    if (!impl_->outside_begin()) return;
+    if (w < 0 || h < 0) return impl_->set_error(GlError::invalid_value);
+    const int b[4] = {x, y, w, h};
+    std::copy(b, b + 4, impl_->scissor_box);
+}
+void Context::alpha_func(CompareFunc f, float ref) {
+    if (impl_->record([=](Context& c) { c.alpha_func(f, ref); })) return;
+    if (!impl_->outside_begin()) return;
+    if (f > CompareFunc::always) return impl_->set_error(GlError::invalid_enum);
+    impl_->alpha_func = f;
+    impl_->alpha_ref = std::clamp(ref, 0.0f, 1.0f);
+}
+void Context::stencil_func(CompareFunc f, int ref, unsigned mask) {
+    if (impl_->record([=](Context& c) { c.stencil_func(f, ref, mask); })) return;
+    if (!impl_->outside_begin()) return;
+    if (f > CompareFunc::always) return impl_->set_error(GlError::invalid_enum);
+    impl_->stencil_func = f;
+    impl_->stencil_ref = std::uint8_t(std::clamp(ref, 0, 255));  // §4.1.5: clamped to [0, 2^s − 1]
+    impl_->stencil_value_mask = std::uint8_t(mask & 0xff);
+}
+void Context::stencil_op(StencilOp sfail, StencilOp dpfail, StencilOp dppass) {
+    if (impl_->record([=](Context& c) { c.stencil_op(sfail, dpfail, dppass); })) return;
+    if (!impl_->outside_begin()) return;
+    const StencilOp ops[3] = {sfail, dpfail, dppass};
+    for (StencilOp o : ops)
+        if (o > StencilOp::decr_wrap) return impl_->set_error(GlError::invalid_enum);
+    std::copy(ops, ops + 3, impl_->stencil_ops);
+}
+void Context::stencil_mask(unsigned mask) {
+    if (impl_->record([=](Context& c) { c.stencil_mask(mask); })) return;
+    if (!impl_->outside_begin()) return;
+    impl_->stencil_write_mask = std::uint8_t(mask & 0xff);
+}
+void Context::blend_func(BlendFactor src, BlendFactor dst) {
+    if (impl_->record([=](Context& c) { c.blend_func(src, dst); })) return;
+    if (!impl_->outside_begin()) return;
+    if (src > BlendFactor::src_alpha_saturate || dst > BlendFactor::one_minus_constant_alpha)
+        return impl_->set_error(GlError::invalid_enum);  // SRC_ALPHA_SATURATE is a source factor only
+    impl_->blend_src = src;
+    impl_->blend_dst = dst;
+}
+void Context::blend_color(float r, float g, float b, float a) {
+    if (impl_->record([=](Context& c) { c.blend_color(r, g, b, a); })) return;
+    if (!impl_->outside_begin()) return;
+    const float v[4] = {std::clamp(r, 0.0f, 1.0f), std::clamp(g, 0.0f, 1.0f), std::clamp(b, 0.0f, 1.0f),
+                        std::clamp(a, 0.0f, 1.0f)};
+    std::copy(v, v + 4, impl_->blend_rgba);
 }
 void Context::front_face(FrontFace f) {
     if (impl_->record([=](Context& c) { c.front_face(f); })) return;

@@ -90,6 +90,15 @@ public:
     void depth_func(CompareFunc f);
     void depth_mask(bool write);
     void color_mask(bool r, bool g, bool b, bool a);
+    // Fragment operations (§4.1), active when their capability is enabled: scissor_test,
+    // alpha_test, stencil_test, blend. clear() honours the scissor box and the write masks.
+    void scissor(int x, int y, int w, int h);
+    void alpha_func(CompareFunc f, float ref);                  // ref clamped to [0, 1]
+    void stencil_func(CompareFunc f, int ref, unsigned mask);   // 8-bit stencil
+    void stencil_op(StencilOp sfail, StencilOp dpfail, StencilOp dppass);
+    void stencil_mask(unsigned mask);
+    void blend_func(BlendFactor src, BlendFactor dst);
+    void blend_color(float r, float g, float b, float a);
     void front_face(FrontFace f);
     void cull_face(Face f);
     void polygon_mode(Face f, PolygonMode m);

@@ -48,21 +48,23 @@ Framebuffer::Framebuffer(int width, int height, int samples)
     stencil_.assign(n, 0);
 }
 
-void Framebuffer::clear_rows(int y0, int y1, unsigned mask, const float rgba[4],
+void Framebuffer::clear_rect(int x0, int x1, int y0, int y1, unsigned mask, const float rgba[4],
                              const bool color_mask[4], float depth, bool depth_mask,
                              std::uint8_t stencil, std::uint8_t stencil_mask) {
-    const std::size_t a = index(0, y0), b = index(0, y1);
-    if (mask & 1u) {
-        float* c = color_[back_].data();
-        const bool all = color_mask[0] && color_mask[1] && color_mask[2] && color_mask[3];
-        for (std::size_t i = a; i < b; ++i)
-            for (int k = 0; k < 4; ++k)
-                if (all || color_mask[k]) c[i * 4 + k] = rgba[k];
-    }
-    if ((mask & 2u) && depth_mask) std::fill(depth_.begin() + a, depth_.begin() + b, depth);
-    if (mask & 4u) {
-        for (std::size_t i = a; i < b; ++i)
-            stencil_[i] = std::uint8_t((stencil_[i] & ~stencil_mask) | (stencil & stencil_mask));
+    const bool all = color_mask[0] && color_mask[1] && color_mask[2] && color_mask[3];
+    for (int y = y0; y < y1; ++y) {
+        const std::size_t a = index(x0, y), b = index(x1 - 1, y, samples_ - 1) + 1;
+        if (mask & 1u) {
+            float* c = color_[back_].data();
+            for (std::size_t i = a; i < b; ++i)
+                for (int k = 0; k < 4; ++k)
+                    if (all || color_mask[k]) c[i * 4 + k] = rgba[k];
+        }
+        if ((mask & 2u) && depth_mask) std::fill(depth_.begin() + a, depth_.begin() + b, depth);
+        if (mask & 4u) {
+            for (std::size_t i = a; i < b; ++i)
+                stencil_[i] = std::uint8_t((stencil_[i] & ~stencil_mask) | (stencil & stencil_mask));
+        }
     }
 }
 

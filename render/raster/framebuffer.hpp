@@ -37,9 +37,11 @@ public:
     int back() const { return back_; }
     void swap() { back_ = 1 - back_; }
 
-    // glClear of rows [y0, y1) of the back buffer (so that tiles can clear in parallel).
-    void clear_rows(int y0, int y1, unsigned mask, const float rgba[4], const bool color_mask[4],
-                    float depth, bool depth_mask, std::uint8_t stencil, std::uint8_t stencil_mask);
+    // glClear of the rectangle [x0, x1) × [y0, y1) of the back buffer (bands of rows clear in
+    // parallel).
+    void clear_rect(int x0, int x1, int y0, int y1, unsigned mask, const float rgba[4],
+                    const bool color_mask[4], float depth, bool depth_mask, std::uint8_t stencil,
+                    std::uint8_t stencil_mask);
 
     // The buffer as float RGBA, top row first, sub-samples averaged (box filter).
     Image read_rgba(int buffer) const;

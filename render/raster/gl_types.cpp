@@ -29,6 +29,7 @@ RasterStats& RasterStats::operator+=(const RasterStats& o) {
     points_rasterized += o.points_rasterized;
     fragments_shaded += o.fragments_shaded;
     fragments_depth_rejected += o.fragments_depth_rejected;
+    fragments_discarded += o.fragments_discarded;
     samples_covered += o.samples_covered;
     transform_s += o.transform_s;
     lighting_s += o.lighting_s;

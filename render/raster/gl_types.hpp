@@ -26,6 +26,16 @@ enum class Capability : std::uint8_t {
 enum class CompareFunc : std::uint8_t { never, less, equal, lequal, greater, notequal, gequal, always };
 
 enum class Face : std::uint8_t { front, back, front_and_back };
+
+// §4.1.4: stencil operations (the wrapping pair of GL 1.4 included).
+enum class StencilOp : std::uint8_t { keep, zero, replace, incr, decr, invert, incr_wrap, decr_wrap };
+
+// §4.1.8, table 4.1/4.2: blend factors (the constant-colour ones of GL 1.4 included).
+enum class BlendFactor : std::uint8_t {
+    zero, one, src_color, one_minus_src_color, dst_color, one_minus_dst_color, src_alpha,
+    one_minus_src_alpha, dst_alpha, one_minus_dst_alpha, constant_color, one_minus_constant_color,
+    constant_alpha, one_minus_constant_alpha, src_alpha_saturate
+};
 enum class FrontFace : std::uint8_t { ccw, cw };          // §2.14.1: ccw is the default
 enum class PolygonMode : std::uint8_t { point, line, fill };  // §3.5.4
 enum class ShadeModel : std::uint8_t { flat, smooth };       // §2.14.7 (smooth = Gouraud)

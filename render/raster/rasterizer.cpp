@@ -55,6 +55,7 @@ struct TileTarget {
     Framebuffer& fb;
     float* color;
     float* depth;
+    std::uint8_t* stencil;
     int x0, y0, x1, y1;  // pixel rectangle [x0, x1) × [y0, y1), GL window rows (bottom up)
     int samples;
     const SamplePosition* pattern;
@@ -151,12 +152,16 @@ void draw_triangle(const Batch& b, const Chunk& c, const Prim& p, TileTarget& t,
     setup_varyings(d[0] + 4, d[1] + 4, d[2] + 4, fs.layout.count, vs);
 
     if (t.samples == 1) {
-        TriangleSpan span{e, px0, px1, inv_area, z0, dz1, dz2, fs.depth_test, fs.depth_func,
+        const bool late = fs.late_depth();
+        // Early depth: the span kernel tests depth before anything is shaded; late: coverage
+        // only, and the tests run after shading in GL's order.
+        TriangleSpan span{e, px0, px1, inv_area, z0, dz1, dz2, fs.depth_test && !late, fs.depth_func,
                           fs.depth_write};
         for (int py = py0; py <= py1; ++py) {
             const std::int64_t sy = std::int64_t(py) * kSubpixel + kSubpixel / 2;
             float* zrow = t.depth + t.fb.index(0, py);
             float* crow = t.color + t.fb.index(0, py) * 4;
+            std::uint8_t* srow = t.stencil + t.fb.index(0, py);
             std::uint32_t* hits = t.hits;
             float* hz = t.hz;
             float* hl = t.hl;
@@ -167,7 +172,14 @@ void draw_triangle(const Batch& b, const Chunk& c, const Prim& p, TileTarget& t,
                 perspective_weights(hl[2 * k], hl[2 * k + 1], iw, wb, wc);
                 float col[4];
                 fragment_color(fs, vs, wb, wc, pv.d, back, t.avx2, col);
-                if (fs.depth_test && fs.depth_write) zrow[px] = hz[k];
+                if (late) {
+                    if (!alpha_passes(fs, col[3]) || !stencil_and_depth(fs, hz[k], zrow[px], srow[px])) {
+                        ++t.st.fragments_discarded;
+                        continue;
+                    }
+                } else if (fs.depth_test && fs.depth_write) {
+                    zrow[px] = hz[k];
+                }
                 write_color(fs, col, crow + std::size_t(px) * 4);
             }
             t.st.fragments_shaded += std::uint64_t(count);
@@ -177,6 +189,7 @@ void draw_triangle(const Batch& b, const Chunk& c, const Prim& p, TileTarget& t,
 
     // Multisampling: coverage and depth per sample, the colour once per pixel (at its centre).
     const int S = t.samples;
+    const bool late = fs.late_depth();
     std::int64_t so[16][3];
     for (int s = 0; s < S; ++s) {
         const std::int64_t ox = std::int64_t(std::lround(t.pattern[s].x * kSubpixel));
@@ -199,7 +212,7 @@ void draw_triangle(const Batch& b, const Chunk& c, const Prim& p, TileTarget& t,
                 ++t.st.samples_covered;
                 const float l1 = float(double(w1) * inv_area), l2 = float(double(w2) * inv_area);
                 const float z = z0 + l1 * dz1 + l2 * dz2;
-                if (fs.depth_test && !depth_passes(fs.depth_func, z, t.depth[idx + s])) continue;
+                if (!late && fs.depth_test && !depth_passes(fs.depth_func, z, t.depth[idx + s])) continue;
                 zs[s] = z;
                 pass |= 1u << s;
             }
@@ -218,9 +231,17 @@ void draw_triangle(const Batch& b, const Chunk& c, const Prim& p, TileTarget& t,
             float col[4];
             fragment_color(fs, vs, wb, wc, pv.d, back, t.avx2, col);
             ++t.st.fragments_shaded;
+            if (late && !alpha_passes(fs, col[3])) {
+                ++t.st.fragments_discarded;
+                continue;
+            }
             for (int s = 0; s < S; ++s) {
                 if (!(pass & (1u << s))) continue;
-                if (fs.depth_test && fs.depth_write) t.depth[idx + s] = zs[s];
+                if (late) {
+                    if (!stencil_and_depth(fs, zs[s], t.depth[idx + s], t.stencil[idx + s])) continue;
+                } else if (fs.depth_test && fs.depth_write) {
+                    t.depth[idx + s] = zs[s];
+                }
                 write_color(fs, col, t.color + (idx + s) * 4);
             }
         }
@@ -233,15 +254,24 @@ void plot(const Batch& b, TileTarget& t, int px, int py, float z, const VaryingS
     if (px < t.x0 || px >= t.x1 || py < t.y0 || py >= t.y1) return;
     const FragmentState& fs = b.fs;
     const std::size_t idx = t.fb.index(px, py);
-    if (fs.depth_test && !depth_passes(fs.depth_func, z, t.depth[idx])) {
+    const bool late = fs.late_depth();
+    if (!late && fs.depth_test && !depth_passes(fs.depth_func, z, t.depth[idx])) {
         ++t.st.fragments_depth_rejected;
         return;
     }
     float col[4];
     fragment_color(fs, vs, wb, 0, provoking, false, t.avx2, col);
     ++t.st.fragments_shaded;
+    if (late && !alpha_passes(fs, col[3])) {
+        ++t.st.fragments_discarded;
+        return;
+    }
     for (int s = 0; s < t.samples; ++s) {
-        if (fs.depth_test && fs.depth_write) t.depth[idx + s] = z;
+        if (late) {
+            if (!stencil_and_depth(fs, z, t.depth[idx + s], t.stencil[idx + s])) continue;
+        } else if (fs.depth_test && fs.depth_write) {
+            t.depth[idx + s] = z;
+        }
         write_color(fs, col, t.color + (idx + s) * 4);
     }
 }
@@ -321,12 +351,22 @@ void rasterize_batches(const Batch* batches, std::size_t count, Framebuffer& fb,
     const SamplePosition* pattern = sample_pattern(fb.samples());
     parallel_for(tiles, workers, [&](int tile, int worker) {
         const int tx = tile % grid.tiles_x, ty = tile / grid.tiles_x;
-        TileTarget t{fb, color, depth, tx * grid.tile, ty * grid.tile,
+        TileTarget tile_rect{fb, color, depth, fb.stencil(), tx * grid.tile, ty * grid.tile,
                      std::min(fb.width(), (tx + 1) * grid.tile), std::min(fb.height(), (ty + 1) * grid.tile),
                      fb.samples(), pattern, per[worker], span_hits_buffer(), span_depth_buffer(),
                      span_lambda_buffer(), chosen_simd(simd) == SimdLevel::avx2};
         for (std::size_t bi = 0; bi < count; ++bi) {
             const Batch& b = batches[bi];
+            // §4.1.2: the scissor box narrows the tile's rectangle for this draw.
+            TileTarget t = tile_rect;
+            if (b.fs.scissor) {
+                const int* sb = b.fs.scissor_box;
+                t.x0 = std::max(t.x0, sb[0]);
+                t.y0 = std::max(t.y0, sb[1]);
+                t.x1 = std::min(t.x1, sb[0] + sb[2]);
+                t.y1 = std::min(t.y1, sb[1] + sb[3]);
+                if (t.x0 >= t.x1 || t.y0 >= t.y1) continue;
+            }
             for (const Chunk& c : b.chunks) {
                 if (c.bins.empty()) continue;
                 for (std::uint32_t pi : c.bins[tile]) {

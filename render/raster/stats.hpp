@@ -19,6 +19,7 @@ struct RasterStats {
     std::uint64_t points_rasterized = 0;
     std::uint64_t fragments_shaded = 0;       // fragments that passed the depth test and were coloured
     std::uint64_t fragments_depth_rejected = 0;  // early depth test, before shading
+    std::uint64_t fragments_discarded = 0;    // alpha or stencil test failed (after shading)
     std::uint64_t samples_covered = 0;        // covered sub-samples (= fragments without MSAA)
     // seconds, summed over draws (raster_s is the wall time of the tile pass)
     double transform_s = 0, lighting_s = 0, setup_s = 0, raster_s = 0;

@@ -72,10 +72,31 @@ struct Chunk {
 
 // What fragments need, frozen at draw time.
 struct FragmentState {
+    // §4.1.2 scissor (window rectangle x, y, w, h)
+    bool scissor = false;
+    int scissor_box[4] = {0, 0, 0, 0};
+    // §4.1.4 alpha test
+    bool alpha_test = false;
+    CompareFunc alpha_func = CompareFunc::always;
+    float alpha_ref = 0;
+    // §4.1.5 stencil test and operations
+    bool stencil_test = false;
+    CompareFunc stencil_func = CompareFunc::always;
+    std::uint8_t stencil_ref = 0, stencil_value_mask = 0xff, stencil_write_mask = 0xff;
+    StencilOp stencil_fail = StencilOp::keep, depth_fail = StencilOp::keep, depth_pass = StencilOp::keep;
+    // §4.1.6 depth test
     bool depth_test = false;
     CompareFunc depth_func = CompareFunc::less;
     bool depth_write = true;
+    // §4.1.8 blending (equation FUNC_ADD)
+    bool blend = false;
+    BlendFactor blend_src = BlendFactor::one, blend_dst = BlendFactor::zero;
+    float blend_color[4] = {0, 0, 0, 0};
+    // §4.2.2 colour write mask
     bool color_write[4] = {true, true, true, true};
+    // The depth test can run before shading unless a test that needs the colour (alpha) or
+    // stencil operations that depend on its outcome come first.
+    bool late_depth() const { return alpha_test || stencil_test; }
     bool clamp = true;             // clamp fragment colours to [0, 1] (GL fixed-point buffers)
     Shading shading = Shading::gouraud;
     bool lighting = false;
