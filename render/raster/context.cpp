@@ -47,6 +47,7 @@ struct Context::Impl {
     int viewport[4] = {0, 0, 0, 0};
     double depth_near = 0, depth_far = 1;
     float clear_rgba[4] = {0, 0, 0, 0};
+    float clear_accum_rgba[4] = {0, 0, 0, 0};
     float clear_z = 1;
     int clear_s = 0;
     CompareFunc depth_func = CompareFunc::less;
@@ -284,7 +285,7 @@ void Context::clear_stencil(int s) {
 void Context::clear(unsigned mask) {
     if (impl_->record([=](Context& c) { c.clear(mask); })) return;
     if (!impl_->outside_begin()) return;
-    if (mask & ~7u) return impl_->set_error(GlError::invalid_value);
+    if (mask & ~15u) return impl_->set_error(GlError::invalid_value);
     finish();  // earlier draws come first
     Impl& s = *impl_;
     // §4.2.3: clear honours the scissor box and the colour, depth and stencil write masks.
@@ -302,6 +303,46 @@ void Context::clear(unsigned mask) {
         const int a = y0 + rows * band / bands, b = y0 + rows * (band + 1) / bands;
         s.fb.clear_rect(x0, x1, a, b, mask, s.clear_rgba, s.color_write, s.clear_z, s.depth_write,
                         std::uint8_t(s.clear_s), s.stencil_write_mask);
+    });
+    if (mask & accum_buffer_bit) {
+        float* acc = s.fb.accum();
+        for (int y = y0; y < y1; ++y)
+            for (std::size_t i = s.fb.index(x0, y); i < s.fb.index(x1 - 1, y, s.fb.samples() - 1) + 1; ++i)
+                std::copy(s.clear_accum_rgba, s.clear_accum_rgba + 4, acc + 4 * i);
+    }
+}
+void Context::clear_accum(float r, float g, float b, float a) {
+    if (impl_->record([=](Context& c) { c.clear_accum(r, g, b, a); })) return;
+    if (!impl_->outside_begin()) return;
+    const float v[4] = {r, g, b, a};
+    std::copy(v, v + 4, impl_->clear_accum_rgba);
+}
+void Context::accum(AccumOp op, float value) {
+    if (impl_->record([=](Context& c) { c.accum(op, value); })) return;
+    if (!impl_->outside_begin()) return;
+    if (op > AccumOp::add) return impl_->set_error(GlError::invalid_enum);
+    finish();
+    Impl& s = *impl_;
+    float* acc = s.fb.accum();
+    float* col = s.fb.color(s.fb.back());
+    const std::size_t n = std::size_t(s.fb.width()) * s.fb.height() * s.fb.samples() * 4;
+    const bool clamp = !(s.caps[int(Capability::lighting)] && s.ls.specular_model == SpecularModel::course);
+    const int bands = std::max(1, s.threads);
+    detail::parallel_for(bands, s.threads, [&](int band, int) {
+        const std::size_t a = n / 4 * std::size_t(band) / bands * 4, b = n / 4 * std::size_t(band + 1) / bands * 4;
+        switch (op) {
+            case AccumOp::accum: for (std::size_t i = a; i < b; ++i) acc[i] += value * col[i]; break;
+            case AccumOp::load: for (std::size_t i = a; i < b; ++i) acc[i] = value * col[i]; break;
+            case AccumOp::mult: for (std::size_t i = a; i < b; ++i) acc[i] *= value; break;
+            case AccumOp::add: for (std::size_t i = a; i < b; ++i) acc[i] += value; break;
+            case AccumOp::ret:
+                for (std::size_t i = a; i < b; ++i) {
+                    if (!s.color_write[i % 4]) continue;
+                    const float v = value * acc[i];
+                    col[i] = clamp ? std::clamp(v, 0.0f, 1.0f) : v;
+                }
+                break;
+        }
     });
 }
 void Context::depth_func(CompareFunc f) {

@@ -87,6 +87,11 @@ public:
     void clear_depth(double d);
     void clear_stencil(int s);
     void clear(unsigned mask);  // ClearBits
+    void clear_accum(float r, float g, float b, float a);
+    // §4.2.4 glAccum on the back colour buffer: ACCUM adds value·colour, LOAD sets it, RETURN
+    // writes value·accumulation into the colour buffer (through the colour mask, clamped like
+    // fragments), MULT and ADD scale and offset the accumulation buffer. Finishes pending draws.
+    void accum(AccumOp op, float value);
     void depth_func(CompareFunc f);
     void depth_mask(bool write);
     void color_mask(bool r, bool g, bool b, bool a);

@@ -68,6 +68,11 @@ void Framebuffer::clear_rect(int x0, int x1, int y0, int y1, unsigned mask, cons
     }
 }
 
+float* Framebuffer::accum() {
+    if (accum_.empty()) accum_.assign(color_[0].size(), 0.0f);
+    return accum_.data();
+}
+
 Image Framebuffer::read_rgba(int buffer) const {
     auto img = Image::create(width_, height_, 4, SampleType::float32, ColorSpace::linear_srgb);
     if (!img) throw std::runtime_error(img.error().message);

@@ -34,6 +34,8 @@ public:
     float* color(int buffer) { return color_[buffer].data(); }  // 4 floats per sample
     float* depth() { return depth_.data(); }
     std::uint8_t* stencil() { return stencil_.data(); }
+    // The accumulation buffer (§4.2.4): float RGBA per sample, allocated on first use.
+    float* accum();
     int back() const { return back_; }
     void swap() { back_ = 1 - back_; }
 
@@ -52,6 +54,7 @@ private:
     int width_, height_, samples_;
     int back_ = 0;
     std::vector<float> color_[2];
+    std::vector<float> accum_;
     std::vector<float> depth_;
     std::vector<std::uint8_t> stencil_;
 };

@@ -49,6 +49,11 @@ enum class GlError : std::uint8_t {
 const char* gl_error_name(GlError e);
 
 // glClear mask bits.
-enum ClearBits : unsigned { color_buffer_bit = 1, depth_buffer_bit = 2, stencil_buffer_bit = 4 };
+enum ClearBits : unsigned {
+    color_buffer_bit = 1, depth_buffer_bit = 2, stencil_buffer_bit = 4, accum_buffer_bit = 8
+};
+
+// §4.2.4: glAccum operations.
+enum class AccumOp : std::uint8_t { accum, load, ret, mult, add };
 
 }  // namespace imgtool::render::raster

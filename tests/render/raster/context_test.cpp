@@ -689,6 +689,44 @@ TEST(RasterFeedback, ReturnsClippedWindowSpacePrimitivesAndDrawsNothing) {
     EXPECT_GT(count_lit(gl.read_back_rgba()), 0);
 }
 
+TEST(RasterAccum, EveryOperationAndJitteredAntiAliasing) {
+    Context gl(4, 4);
+    pixel_space(gl);
+    gl.clear_color(0.5f, 0.25f, 1, 1);
+    gl.clear(color_buffer_bit);
+    gl.clear_accum(0.1f, 0.1f, 0.1f, 0.1f);
+    gl.clear(accum_buffer_bit);
+    gl.accum(AccumOp::accum, 0.5f);  // 0.1 + 0.5·c
+    gl.accum(AccumOp::mult, 2.0f);   // ·2
+    gl.accum(AccumOp::add, -0.1f);   // −0.1
+    gl.accum(AccumOp::ret, 0.5f);    // colour = 0.5·acc = 0.5·(2·(0.1 + 0.5c) − 0.1) = 0.05 + 0.5c
+    const float* p = px(gl.read_back_rgba(), 1, 1);
+    EXPECT_NEAR(p[0], 0.05f + 0.25f, 1e-6);
+    EXPECT_NEAR(p[1], 0.05f + 0.125f, 1e-6);
+    EXPECT_NEAR(p[2], 0.05f + 0.5f, 1e-6);
+    gl.accum(AccumOp::load, 1.0f);
+    gl.accum(AccumOp::ret, 4.0f);  // clamped to 1
+    EXPECT_FLOAT_EQ(px(gl.read_back_rgba(), 1, 1)[2], 1.0f);
+    // Anti-aliasing: 4 passes with the half-covered edge pixel jittered average to ~0.5.
+    Context aa(8, 8);
+    aa.clear_accum(0, 0, 0, 0);
+    aa.clear(accum_buffer_bit);
+    const float jitter[4][2] = {{0.125f, 0.375f}, {0.375f, -0.125f}, {-0.125f, -0.375f}, {-0.375f, 0.125f}};
+    for (const auto& j : jitter) {
+        pixel_space(aa);
+        aa.translate(j[0], j[1], 0);
+        aa.begin(Primitive::triangles);
+        aa.vertex(0, 0, 0); aa.vertex(4.5f, 0, 0); aa.vertex(4.5f, 8, 0);  // right edge x = 4.5: through pixel 4's centre
+        aa.end();
+        aa.accum(AccumOp::accum, 0.25f);
+    }
+    aa.accum(AccumOp::ret, 1.0f);
+    const Image img = aa.read_back_rgba();
+    EXPECT_FLOAT_EQ(px(img, 4, 0)[0], 0.5f);  // two of the four jittered centres are inside
+    EXPECT_FLOAT_EQ(px(img, 2, 0)[0], 1.0f);
+    EXPECT_FLOAT_EQ(px(img, 6, 0)[0], 0.0f);
+}
+
 TEST(RasterFrame, DoubleBufferingDrawsToTheBackBuffer) {
     Context gl(4, 4);
     pixel_space(gl);
