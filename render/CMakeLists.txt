@@ -5,6 +5,7 @@ add_library(imgtool_render STATIC
   # scene/: the format and what both renderers share
   scene/camera.cpp
   scene/texture.cpp
+  scene/mipmap.cpp
   scene/mesh.cpp
   scene/polygon.cpp
   scene/scene_json.cpp
@@ -46,6 +47,7 @@ add_library(imgtool_render STATIC
   raster/fragment.cpp
   raster/simd.cpp
   raster/scene_renderer.cpp
+  raster/texture_unit.cpp
 )
 target_include_directories(imgtool_render PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(imgtool_render

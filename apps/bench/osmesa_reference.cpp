@@ -38,6 +38,8 @@ GLenum gl_capability(raster::Capability c) {
         case C::stencil_test: return GL_STENCIL_TEST;
         case C::blend: return GL_BLEND;
         case C::texture_2d: return GL_TEXTURE_2D;
+        case C::texture_gen_s: return GL_TEXTURE_GEN_S;
+        case C::texture_gen_t: return GL_TEXTURE_GEN_T;
         case C::count: break;
     }
     return 0;  // not an enum: GL records INVALID_ENUM, as raster::Context does

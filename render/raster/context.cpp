@@ -86,6 +86,11 @@ struct Context::Impl {
     // extensions
     Mat4 object_to_world;
     FragmentTexture fragment_texture;
+    std::map<unsigned, TextureObject> textures{{0u, TextureObject{}}};
+    unsigned bound_texture = 0, next_texture = 1;
+    TexEnvMode tex_env = TexEnvMode::modulate;
+    Vec4f tex_env_color{0, 0, 0, 0};
+    TexGen texgen[2];
     std::vector<FeedbackPrimitive>* feedback = nullptr;
     // deferred work
     std::vector<detail::Batch> batches;  // batches[0, used) are pending; the rest keep memory
@@ -177,6 +182,19 @@ void Context::Impl::submit(const DrawInput& in) {
     fs.separate_specular = ls.separate_specular;
     fs.clamp = !(fs.lighting && ls.specular_model == SpecularModel::course);
     fs.texture = fragment_texture;
+    {
+        const TextureObject& to = textures[bound_texture];
+        if (caps[int(Capability::texture_2d)] && to.texture && to.texture->levels) {
+            fs.tex.texture = to.texture;
+            fs.tex.sampler = to.sampler;
+            fs.tex.env = tex_env;
+            fs.tex.env_color = tex_env_color;
+        }
+    }
+    for (int k = 0; k < 2; ++k) {
+        gs.texgen[k] = texgen[k];
+        gs.texgen[k].enabled = caps[int(k == 0 ? Capability::texture_gen_s : Capability::texture_gen_t)];
+    }
     fs.point_size = point_size;
     fs.line_width = line_width;
     gs.lighting = ls;
@@ -793,6 +811,75 @@ void Context::delete_lists(unsigned list, int n) {
     for (int i = 0; i < n; ++i) impl_->lists.erase(list + unsigned(i));
 }
 bool Context::is_list(unsigned list) const { return impl_->lists.count(list) > 0; }
+
+// ---------------------------------------------------------------- textures
+unsigned Context::gen_texture() {
+    const unsigned id = impl_->next_texture++;
+    impl_->textures[id];
+    return id;
+}
+void Context::bind_texture(unsigned texture) {
+    if (impl_->record([=](Context& g) { g.bind_texture(texture); })) return;
+    if (!impl_->outside_begin()) return;
+    impl_->textures[texture];  // binding an unused name creates the object (§3.8.12)
+    impl_->next_texture = std::max(impl_->next_texture, texture + 1);
+    impl_->bound_texture = texture;
+}
+void Context::tex_image_2d(int width, int height, const float* rgba) {
+    if (!impl_->outside_begin()) return;
+    if (width < 1 || height < 1 || width > 16384 || height > 16384 || !rgba)
+        return impl_->set_error(GlError::invalid_value);
+    auto t = texture_from_texels(width, height, std::vector<float>(rgba, rgba + std::size_t(width) * height * 4));
+    if (!t) return impl_->set_error(GlError::invalid_value);
+    tex_image(std::make_shared<const Texture>(std::move(*t)));
+}
+void Context::tex_image(std::shared_ptr<const Texture> image) {
+    if (impl_->record([=](Context& g) { g.tex_image(image); })) return;
+    if (!impl_->outside_begin()) return;
+    if (!image || image->kind != TextureKind::image || !image->levels) return impl_->set_error(GlError::invalid_value);
+    impl_->textures[impl_->bound_texture].texture = std::move(image);
+}
+void Context::tex_filter(MinFilter min, MagFilter mag) {
+    if (impl_->record([=](Context& g) { g.tex_filter(min, mag); })) return;
+    if (!impl_->outside_begin()) return;
+    SamplerState& s = impl_->textures[impl_->bound_texture].sampler;
+    s.min_filter = min;
+    s.mag_filter = mag;
+}
+void Context::tex_wrap(TextureWrap ws, TextureWrap wt) {
+    if (impl_->record([=](Context& g) { g.tex_wrap(ws, wt); })) return;
+    if (!impl_->outside_begin()) return;
+    SamplerState& s = impl_->textures[impl_->bound_texture].sampler;
+    s.wrap_s = ws;
+    s.wrap_t = wt;
+}
+void Context::tex_env(TexEnvMode mode) {
+    if (impl_->record([=](Context& g) { g.tex_env(mode); })) return;
+    if (!impl_->outside_begin()) return;
+    impl_->tex_env = mode;
+}
+void Context::tex_env_color(Vec4f c) {
+    if (impl_->record([=](Context& g) { g.tex_env_color(c); })) return;
+    if (!impl_->outside_begin()) return;
+    impl_->tex_env_color = c;
+}
+void Context::tex_gen(int coord, TexGenMode mode, Vec4f plane) {
+    if (impl_->record([=](Context& g) { g.tex_gen(coord, mode, plane); })) return;
+    if (!impl_->outside_begin()) return;
+    if (coord < 0 || coord > 1) return impl_->set_error(GlError::invalid_enum);
+    TexGen& g = impl_->texgen[coord];
+    g.mode = mode;
+    if (mode == TexGenMode::object_linear) g.object_plane = plane;
+    if (mode == TexGenMode::eye_linear) {
+        // §2.11.4: (p1' p2' p3' p4') = (p1 p2 p3 p4)·M⁻¹, M the modelview at this call.
+        Mat4 inv;
+        if (!invert(impl_->modelview.top(), inv)) return impl_->set_error(GlError::invalid_operation);
+        const double p[4] = {plane.x, plane.y, plane.z, plane.w};
+        double r[4];
+        for (int c = 0; c < 4; ++c) r[c] = p[0] * inv(0, c) + p[1] * inv(1, c) + p[2] * inv(2, c) + p[3] * inv(3, c);
+        g.eye_plane = {float(r[0]), float(r[1]), float(r[2]), float(r[3])};
+    }
+}
 
 // ---------------------------------------------------------------- extensions
 void Context::world_position_matrix(const Mat4& m) {

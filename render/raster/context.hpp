@@ -41,6 +41,7 @@
 #include "render/raster/gl_types.hpp"
 #include "render/raster/lighting.hpp"
 #include "render/raster/stats.hpp"
+#include "render/raster/texture_unit.hpp"
 #include "render/raster/vecf.hpp"
 #include "render/scene/vec.hpp"
 
@@ -172,6 +173,22 @@ public:
     void call_list(unsigned list);
     void delete_lists(unsigned list, int n);
     bool is_list(unsigned list) const;
+
+    // ---- textures (§3.8): texture objects with their image, mip-map pyramid and sampler;
+    // one texture unit, on with enable(texture_2d); texgen with enable(texture_gen_s/t) ----
+    unsigned gen_texture();
+    void bind_texture(unsigned texture);  // 0: the default object
+    // RGBA floats (linear), row 0 at t = 0 (the bottom); the pyramid is built at once
+    // (render/scene/mipmap.hpp: what glTexImage2D + glGenerateMipmap give).
+    void tex_image_2d(int width, int height, const float* rgba);
+    void tex_image(std::shared_ptr<const Texture> image);  // an image texture loaded by render/scene
+    void tex_filter(MinFilter min, MagFilter mag);
+    void tex_wrap(TextureWrap s, TextureWrap t);
+    void tex_env(TexEnvMode mode);
+    void tex_env_color(Vec4f c);
+    // coord 0 = s, 1 = t; the plane of OBJECT_LINEAR as given, of EYE_LINEAR transformed by the
+    // inverse of the current modelview (§2.11.4); SPHERE_MAP ignores it.
+    void tex_gen(int coord, TexGenMode mode, Vec4f plane = {0, 0, 0, 0});
 
     // ---- extensions of the scene renderer ----
     void world_position_matrix(const Mat4& object_to_world);  // for world_position varyings

@@ -3,7 +3,7 @@
 
 namespace imgtool::render::raster::detail {
 
-void shade_fragment(const FragmentState& fs, const float* v, bool back, float out[4]) {
+void shade_fragment(const FragmentState& fs, const float* v, bool back, const float deriv[4], float out[4]) {
     const VaryingLayout& L = fs.layout;
     Vec4f primary{v[L.primary], v[L.primary + 1], v[L.primary + 2], v[L.primary + 3]};
     Vec3f secondary{0, 0, 0};
@@ -29,6 +29,16 @@ void shade_fragment(const FragmentState& fs, const float* v, bool back, float ou
         }
     } else if (L.secondary >= 0) {
         secondary = {v[L.secondary], v[L.secondary + 1], v[L.secondary + 2]};
+    }
+    if (fs.tex.texture) {
+        // The texture unit: λ from the derivatives (§3.8.8), the filtered texel, the texture
+        // function of table 3.22 on the primary colour (the secondary is added after, §3.10).
+        const Texture& tex = *fs.tex.texture;
+        const float s = v[L.texcoord], t = v[L.texcoord + 1];
+        const double lambda = texture_lod(deriv[0], deriv[1], deriv[2], deriv[3], tex.width, tex.height);
+        const Vec4 texel = sample_rgba(tex, s, t, lambda, fs.tex.sampler);
+        primary = apply_tex_env(fs.tex.env, primary,
+                                {float(texel.x), float(texel.y), float(texel.z), float(texel.w)}, fs.tex.env_color);
     }
     if (fs.texture) {
         const Vec3f f = fs.texture({v[L.world_pos], v[L.world_pos + 1], v[L.world_pos + 2]},

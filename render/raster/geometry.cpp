@@ -67,7 +67,7 @@ float fetch(const AttribSource& s, std::uint32_t v, int k, float fallback) {
 
 }  // namespace
 
-VaryingLayout make_layout(const FragmentState& fs, bool textured) {
+VaryingLayout make_layout(const FragmentState& fs, bool hook, bool unit) {
     VaryingLayout l;
     int n = 0;
     if (fs.lighting && fs.shading == Shading::phong) {
@@ -78,10 +78,8 @@ VaryingLayout make_layout(const FragmentState& fs, bool textured) {
         l.primary = n; n += 4;
         if (fs.lighting && fs.separate_specular) { l.secondary = n; n += 3; }
     }
-    if (textured) {
-        l.world_pos = n; n += 3;
-        l.texcoord = n; n += 2;
-    }
+    if (hook) { l.world_pos = n; n += 3; }
+    if (hook || unit) { l.texcoord = n; n += 2; }
     l.count = n;
     return l;
 }
@@ -92,8 +90,10 @@ void build_batch(const DrawInput& in, const GeometryState& gs, Batch& out, Geome
     out.fs = gs.fragment;
     // Feedback returns per-vertex colours: per-pixel lighting is evaluated at the vertices.
     if (gs.feedback && out.fs.shading == Shading::phong) out.fs.shading = Shading::gouraud;
-    const bool textured = bool(gs.fragment.texture);
-    out.fs.layout = make_layout(out.fs, textured);
+    const bool hook = bool(gs.fragment.texture);
+    const bool unit = bool(gs.fragment.tex.texture);
+    const bool textured = hook || unit;
+    out.fs.layout = make_layout(out.fs, hook, unit);
     if (out.fs.lighting && out.fs.shading == Shading::phong)
         out.fs.light_state = std::make_shared<LightingState>(gs.lighting);
     const VaryingLayout& L = out.fs.layout;
@@ -304,16 +304,41 @@ void build_batch(const DrawInput& in, const GeometryState& gs, Batch& out, Geome
                        fetch(in.color, src, 3, 1)};
             float* d = wv.at(v);
             float* vy = d + 4;
-            if (textured) {
+            if (hook) {
                 const Vec4f w = mul(owf, pos);
                 const float iw = w.w != 0 ? 1.0f / w.w : 1.0f;
                 vy[L.world_pos] = w.x * iw;
                 vy[L.world_pos + 1] = w.y * iw;
                 vy[L.world_pos + 2] = w.z * iw;
+            }
+            if (textured) {
                 Vec4f tc = in.current_texcoord;
                 if (in.texcoord.data)
                     tc = {fetch(in.texcoord, src, 0, 0), fetch(in.texcoord, src, 1, 0),
                           fetch(in.texcoord, src, 2, 0), fetch(in.texcoord, src, 3, 1)};
+                if (gs.texgen[0].enabled || gs.texgen[1].enabled) {
+                    // §2.11.4: generated coordinates replace s and/or t.
+                    const Vec4f e4 = mul(mvf, pos);
+                    Vec3f nrm = in.current_normal;
+                    if (in.normal.data)
+                        nrm = {fetch(in.normal, src, 0, 0), fetch(in.normal, src, 1, 0), fetch(in.normal, src, 2, 0)};
+                    const float n4[4] = {nrm.x, nrm.y, nrm.z, 0};
+                    const Vec3f en = normalize(xyz(mul(nmf, n4)));
+                    float sm_s = 0.5f, sm_t = 0.5f;
+                    if (gs.texgen[0].mode == TexGenMode::sphere_map || gs.texgen[1].mode == TexGenMode::sphere_map)
+                        sphere_map(normalize(Vec3f{e4.x, e4.y, e4.z}), en, sm_s, sm_t);
+                    float* coord[2] = {&tc.x, &tc.y};
+                    for (int k = 0; k < 2; ++k) {
+                        const TexGen& g = gs.texgen[k];
+                        if (!g.enabled) continue;
+                        const Vec4f& pl = g.mode == TexGenMode::object_linear ? g.object_plane : g.eye_plane;
+                        const float ep[4] = {e4.x, e4.y, e4.z, e4.w};
+                        const float* pp = g.mode == TexGenMode::object_linear ? pos : ep;
+                        *coord[k] = g.mode == TexGenMode::sphere_map
+                                        ? (k == 0 ? sm_s : sm_t)
+                                        : pl.x * pp[0] + pl.y * pp[1] + pl.z * pp[2] + pl.w * pp[3];
+                    }
+                }
                 const float tcv[4] = {tc.x, tc.y, tc.z, tc.w};
                 const Vec4f t = mul(texf, tcv);
                 const float iq = t.w != 0 ? 1.0f / t.w : 1.0f;

@@ -18,7 +18,7 @@ enum class Primitive : std::uint8_t {
 enum class Capability : std::uint8_t {
     depth_test, cull_face, lighting, color_material, normalize, rescale_normal,
     // fragment operations of part 2 (state exists so that they plug in)
-    scissor_test, alpha_test, stencil_test, blend, texture_2d,
+    scissor_test, alpha_test, stencil_test, blend, texture_2d, texture_gen_s, texture_gen_t,
     count
 };
 

@@ -82,26 +82,47 @@ inline VertexRef vertex(const Batch& b, const Chunk& c, std::uint32_t id) {
 // The colour of a fragment: its varyings a = a0 + b·(a1 − a0) + c·(a2 − a0) (b, c the
 // perspective-correct weights, exact for constant attributes: a flat-coloured triangle keeps its
 // colour bit for bit), with flat shading's colour from the provoking vertex, then shaded.
-inline void fragment_color(const FragmentState& fs, const VaryingSetup& vs, float b, float c,
-                           const float* provoking, bool back, bool avx2, float out[4]) {
+// Screen-space gradients of s/w, t/w and 1/w over a triangle (all linear in window x, y), from
+// which a fragment's ∂s/∂x = w·(∂(s/w)/∂x − s·∂(1/w)/∂x) follows (the quotient rule).
+struct TexGradients {
+    bool on = false;
+    float sw[2] = {0, 0}, tw[2] = {0, 0}, iw[2] = {0, 0};  // ∂/∂x, ∂/∂y
+};
+
+inline void fragment_derivatives(const TexGradients& g, float s, float t, float w, float d[4]) {
+    if (!g.on) {
+        d[0] = d[1] = d[2] = d[3] = 0;
+        return;
+    }
+    d[0] = w * (g.sw[0] - s * g.iw[0]);  // ∂s/∂x
+    d[1] = w * (g.tw[0] - t * g.iw[0]);  // ∂t/∂x
+    d[2] = w * (g.sw[1] - s * g.iw[1]);  // ∂s/∂y
+    d[3] = w * (g.tw[1] - t * g.iw[1]);  // ∂t/∂y
+}
+
+inline void fragment_color(const FragmentState& fs, const VaryingSetup& vs, float b, float c, float w,
+                           const TexGradients& tg, const float* provoking, bool back, bool avx2,
+                           float out[4]) {
     alignas(32) float v[kMaxVaryingsPadded];
     interpolate_varyings(vs, b, c, v, avx2);
+    float deriv[4] = {0, 0, 0, 0};
+    if (fs.tex.texture) fragment_derivatives(tg, v[fs.layout.texcoord], v[fs.layout.texcoord + 1], w, deriv);
     if (fs.shading == Shading::flat) {
         // Flat shading holds the colours; positions and normals of per-pixel work still vary.
         const VaryingLayout& L = fs.layout;
         std::copy(provoking + 4 + L.primary, provoking + 4 + L.primary + 4, v + L.primary);
         if (L.secondary >= 0) std::copy(provoking + 4 + L.secondary, provoking + 4 + L.secondary + 3, v + L.secondary);
     }
-    shade_fragment(fs, v, back, out);
+    shade_fragment(fs, v, back, deriv, out);
 }
 
 // Perspective-correct weights (b, c) of vertices 1 and 2 from screen-space barycentrics λ1, λ2:
 // q_i = λ_i / w_i normalised (the course's α(β) on every edge).
-inline void perspective_weights(float l1, float l2, const float iw[3], float& b, float& c) {
+inline void perspective_weights(float l1, float l2, const float iw[3], float& b, float& c, float& w) {
     const float q0 = (1.0f - l1 - l2) * iw[0], q1 = l1 * iw[1], q2 = l2 * iw[2];
-    const float inv = 1.0f / (q0 + q1 + q2);
-    b = q1 * inv;
-    c = q2 * inv;
+    w = 1.0f / (q0 + q1 + q2);  // the fragment's w: 1 / interpolated 1/w
+    b = q1 * w;
+    c = q2 * w;
 }
 
 void draw_triangle(const Batch& b, const Chunk& c, const Prim& p, TileTarget& t, bool simd) {
@@ -150,6 +171,23 @@ void draw_triangle(const Batch& b, const Chunk& c, const Prim& p, TileTarget& t,
     const bool back = p.back != 0;
     VaryingSetup vs;
     setup_varyings(d[0] + 4, d[1] + 4, d[2] + 4, fs.layout.count, vs);
+    TexGradients tg;
+    if (fs.tex.texture) {
+        // Gradients of a screen-linear A with values A_i at the window vertices (pixels):
+        // ∂A/∂x = ((A1 − A0)(y2 − y0) − (A2 − A0)(y1 − y0)) / 2·area, ∂A/∂y likewise.
+        const double x1 = double(v[1].x - v[0].x) / kSubpixel, y1 = double(v[1].y - v[0].y) / kSubpixel;
+        const double x2 = double(v[2].x - v[0].x) / kSubpixel, y2 = double(v[2].y - v[0].y) / kSubpixel;
+        const double inv2a = 1.0 / (x1 * y2 - x2 * y1);
+        auto grad = [&](float a0, float a1, float a2, float g[2]) {
+            g[0] = float(((a1 - a0) * y2 - (a2 - a0) * y1) * inv2a);
+            g[1] = float(((a2 - a0) * x1 - (a1 - a0) * x2) * inv2a);
+        };
+        const int tc = 4 + fs.layout.texcoord;
+        grad(d[0][tc] * iw[0], d[1][tc] * iw[1], d[2][tc] * iw[2], tg.sw);
+        grad(d[0][tc + 1] * iw[0], d[1][tc + 1] * iw[1], d[2][tc + 1] * iw[2], tg.tw);
+        grad(iw[0], iw[1], iw[2], tg.iw);
+        tg.on = true;
+    }
 
     if (t.samples == 1) {
         const bool late = fs.late_depth();
@@ -168,10 +206,10 @@ void draw_triangle(const Batch& b, const Chunk& c, const Prim& p, TileTarget& t,
             const int count = rasterize_span(span, sy, zrow, hits, hz, hl, t.st, simd);
             for (int k = 0; k < count; ++k) {
                 const int px = int(hits[k]);
-                float wb, wc;
-                perspective_weights(hl[2 * k], hl[2 * k + 1], iw, wb, wc);
+                float wb, wc, ww;
+                perspective_weights(hl[2 * k], hl[2 * k + 1], iw, wb, wc, ww);
                 float col[4];
-                fragment_color(fs, vs, wb, wc, pv.d, back, t.avx2, col);
+                fragment_color(fs, vs, wb, wc, ww, tg, pv.d, back, t.avx2, col);
                 if (late) {
                     if (!alpha_passes(fs, col[3]) || !stencil_and_depth(fs, hz[k], zrow[px], srow[px])) {
                         ++t.st.fragments_discarded;
@@ -226,10 +264,10 @@ void draw_triangle(const Batch& b, const Chunk& c, const Prim& p, TileTarget& t,
             const double w1 = double(e.a[1] * mx + e.b[1] * my + e.c[1]) * inv_area;
             const double w2 = double(e.a[2] * mx + e.b[2] * my + e.c[2]) * inv_area;
             const float l1 = float(std::clamp(w1, 0.0, 1.0)), l2 = float(std::clamp(w2, 0.0, 1.0 - std::clamp(w1, 0.0, 1.0)));
-            float wb, wc;
-            perspective_weights(l1, l2, iw, wb, wc);
+            float wb, wc, ww;
+            perspective_weights(l1, l2, iw, wb, wc, ww);
             float col[4];
-            fragment_color(fs, vs, wb, wc, pv.d, back, t.avx2, col);
+            fragment_color(fs, vs, wb, wc, ww, tg, pv.d, back, t.avx2, col);
             ++t.st.fragments_shaded;
             if (late && !alpha_passes(fs, col[3])) {
                 ++t.st.fragments_discarded;
@@ -260,7 +298,7 @@ void plot(const Batch& b, TileTarget& t, int px, int py, float z, const VaryingS
         return;
     }
     float col[4];
-    fragment_color(fs, vs, wb, 0, provoking, false, t.avx2, col);
+    fragment_color(fs, vs, wb, 0, 1, TexGradients{}, provoking, false, t.avx2, col);
     ++t.st.fragments_shaded;
     if (late && !alpha_passes(fs, col[3])) {
         ++t.st.fragments_discarded;

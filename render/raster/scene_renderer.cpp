@@ -5,10 +5,12 @@
 #include <chrono>
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <thread>
 
 #include "render/raster/framebuffer.hpp"
 #include "render/raster/transform.hpp"
+#include "render/scene/scene_json.hpp"
 #include "render/scene/tessellate.hpp"
 #include "render/scene/texture.hpp"
 
@@ -25,6 +27,13 @@ struct DrawMesh {
     std::vector<std::uint32_t> idx;
     int material = 0;
     bool closed = false;  // back faces can be culled
+};
+
+// A scene linearised for one camera: its view and projection and the meshes to draw.
+struct Prepared {
+    Mat4 view, proj;
+    double near_plane = 0, far_plane = 0, aspect = 1, focus = 1;
+    std::vector<DrawMesh> meshes;
 };
 
 DrawMesh to_draw(const TriangleMesh& m, bool closed) {
@@ -47,10 +56,7 @@ double box_distance(const Vec3& eye, const Aabb& b) {
 
 Vec4f rgb1(const Vec3& c) { return {float(c.x), float(c.y), float(c.z), 1}; }
 
-}  // namespace
-
-Result<SceneRasterResult> render_scene_raster(const Scene& scene, const SceneRasterOptions& o) {
-    SceneRasterResult out;
+Status prepare_scene(const Scene& scene, const SceneRasterOptions& o, Prepared& prep, SceneRasterResult& out) {
     const Camera& cam = scene.camera;
     out.width = o.width > 0 ? o.width : cam.width;
     out.height = o.height > 0 ? o.height : cam.height;
@@ -84,7 +90,8 @@ Result<SceneRasterResult> render_scene_raster(const Scene& scene, const SceneRas
                               " GB of framebuffer; the limit is 2^27 samples (5 GB): lower --msaa or the size");
 
     // ---- view: gluPerspective + gluLookAt of the tracer's pinhole camera ----
-    Mat4 view, proj;
+    Mat4& view = prep.view;
+    Mat4& proj = prep.proj;
     if (!look_at_matrix(cam.eye, cam.look_at, cam.up, view))
         return make_error(ErrorKind::invalid_argument, "camera: eye, look_at and up do not define a view");
     // Near and far planes from the geometry: far reaches 50× beyond the farthest bounded object
@@ -134,7 +141,14 @@ Result<SceneRasterResult> render_scene_raster(const Scene& scene, const SceneRas
     // World size of one pixel at distance d: d · 2·tan(fov/2) / height.
     const double pixel_at_1 = 2 * std::tan(cam.fov_deg * std::numbers::pi / 360) / out.height;
     auto error_at = [&](double d) { return std::max(1e-9, o.pixel_error * pixel_at_1 * std::max(d, near_plane)); };
-    std::vector<DrawMesh> meshes;
+    std::vector<DrawMesh>& meshes = prep.meshes;
+    meshes.clear();
+    out.objects.clear();
+    out.notes.clear();
+    prep.near_plane = near_plane;
+    prep.far_plane = far_plane;
+    prep.aspect = aspect;
+    prep.focus = cam.focal_distance > 0 ? cam.focal_distance : length(cam.look_at - cam.eye);
     auto add = [&](const char* kind, int index, const TriangleMesh& m, bool closed, double err) {
         out.objects.push_back({kind, index, m.triangle_count(), err});
         if (m.triangle_count()) meshes.push_back(to_draw(m, closed));
@@ -192,22 +206,56 @@ Result<SceneRasterResult> render_scene_raster(const Scene& scene, const SceneRas
                                   scene.polygons.size() + scene.triangles.size()) > 0)
         out.notes.push_back("no shadows: a rasterizer has no shadow rays");
 
-    // ---- draw ----
-    const auto t_draw = Clock::now();
-    ContextOptions co;
-    co.samples = o.msaa;
-    co.threads = o.threads;
-    co.simd = o.simd;
-    Context gl(out.width, out.height, co);
-    out.threads = o.threads > 0 ? o.threads : int(std::max(1u, std::thread::hardware_concurrency()));
-    gl.viewport(0, 0, out.width, out.height);
+    return {};
+}
+
+// One texture object per image texture of the scene (shared, not copied).
+std::vector<unsigned> setup_textures(Context& gl, const Scene& scene) {
+    std::vector<unsigned> ids(scene.textures.size(), 0);
+    for (std::size_t i = 0; i < scene.textures.size(); ++i) {
+        const Texture& t = scene.textures[i];
+        if (t.kind != TextureKind::image || !t.levels) continue;
+        ids[i] = gl.gen_texture();
+        gl.bind_texture(ids[i]);
+        gl.tex_image(std::make_shared<const Texture>(t));
+        gl.tex_filter(t.sampler.min_filter, t.sampler.mag_filter);
+        gl.tex_wrap(t.sampler.wrap_s, t.sampler.wrap_t);
+    }
+    return ids;
+}
+
+// A pass's camera offsets: sub-pixel jitter of the projection (pixels) and the eye moved on the
+// lens (eye units, along the camera's right and up axes).
+struct PassOffsets {
+    double pixel_dx = 0, pixel_dy = 0, eye_dx = 0, eye_dy = 0;
+};
+
+// Clears and draws one pass of the prepared scene into gl.
+void draw_scene(Context& gl, const Scene& scene, const Prepared& prep, const SceneRasterOptions& o,
+                const std::vector<unsigned>& texture_ids, const PassOffsets& pass) {
+    const int width = gl.width(), height = gl.height();
+    gl.viewport(0, 0, width, height);
     gl.clear_color(float(scene.background.x), float(scene.background.y), float(scene.background.z), 1);
     gl.clear(color_buffer_bit | depth_buffer_bit);
     gl.enable(Capability::depth_test);
     gl.matrix_mode(MatrixMode::projection);
-    gl.load_matrix(proj);
+    gl.load_identity();
+    if (pass.pixel_dx == 0 && pass.pixel_dy == 0 && pass.eye_dx == 0 && pass.eye_dy == 0) {
+        gl.load_matrix(prep.proj);
+    } else {
+        // The accumulation buffer's jittered frustum (Haeberli & Akeley 1990): the window moves
+        // by the sub-pixel offset and, for a lens sample, against the eye's offset scaled to the
+        // near plane, so that the focal plane at distance `focus` stays where it was.
+        const double n = prep.near_plane, t = n * std::tan(scene.camera.fov_deg * std::numbers::pi / 360);
+        const double r = t * prep.aspect;
+        const double dx = -(pass.pixel_dx * 2 * r / width + pass.eye_dx * n / prep.focus);
+        const double dy = -(pass.pixel_dy * 2 * t / height + pass.eye_dy * n / prep.focus);
+        gl.frustum(-r + dx, r + dx, -t + dy, t + dy, n, prep.far_plane);
+    }
     gl.matrix_mode(MatrixMode::modelview);
-    gl.load_matrix(view);
+    gl.load_identity();
+    gl.translate(-pass.eye_dx, -pass.eye_dy, 0);  // the eye on the lens, in eye coordinates
+    gl.mult_matrix(prep.view);
     gl.enable(Capability::lighting);
     gl.enable(Capability::normalize);
     gl.specular_model(o.lighting);
@@ -217,6 +265,7 @@ Result<SceneRasterResult> render_scene_raster(const Scene& scene, const SceneRas
     // The ray tracer's textures multiply kd and ka, not ks: GL's separate specular colour.
     gl.light_model_separate_specular(true);
     gl.shading(o.shading);
+    if (o.feedback) gl.feedback(o.feedback);
     for (std::size_t i = 0; i < scene.lights.size(); ++i) {
         const Light& l = scene.lights[i];
         const int n = int(i);
@@ -241,7 +290,7 @@ Result<SceneRasterResult> render_scene_raster(const Scene& scene, const SceneRas
         }
         gl.enable_light(n);
     }
-    for (const DrawMesh& m : meshes) {
+    for (const DrawMesh& m : prep.meshes) {
         const Material& mat = scene.materials[std::size_t(m.material)];
         gl.material_ambient(Face::front_and_back, rgb1(mat.ka));
         gl.material_diffuse(Face::front_and_back, rgb1(mat.kd));
@@ -250,14 +299,30 @@ Result<SceneRasterResult> render_scene_raster(const Scene& scene, const SceneRas
         gl.material_shininess(Face::front_and_back, float(mat.shininess));
         if (m.closed) gl.enable(Capability::cull_face);
         else gl.disable(Capability::cull_face);
+        gl.fragment_texture({});
+        gl.disable(Capability::texture_2d);
         if (mat.texture >= 0) {
-            const Texture* tex = &scene.textures[std::size_t(mat.texture)];
-            gl.fragment_texture([tex](const Vec3f& p, float s, float t) {
-                const Vec3 c = sample_texture(*tex, {p.x, p.y, p.z}, s, t);
-                return Vec3f{float(c.x), float(c.y), float(c.z)};
-            });
-        } else {
-            gl.fragment_texture({});
+            const Texture& tex = scene.textures[std::size_t(mat.texture)];
+            if (tex.kind == TextureKind::image && tex.levels) {
+                // Image textures through the texture unit: the scene's sampler (mip-maps and
+                // trilinear filtering by the level of detail), MODULATE on the primary colour
+                // (kd and ka; the separate specular colour is added after), `scale` as the
+                // texture matrix.
+                gl.bind_texture(texture_ids[std::size_t(mat.texture)]);
+                gl.tex_env(TexEnvMode::modulate);
+                gl.enable(Capability::texture_2d);
+                gl.matrix_mode(MatrixMode::texture);
+                gl.load_identity();
+                gl.scale(tex.uv_scale, tex.uv_scale, 1);
+                gl.matrix_mode(MatrixMode::modelview);
+            } else {
+                // Procedural (solid) checkers are evaluated per fragment at the world position.
+                const Texture* t = &tex;
+                gl.fragment_texture([t](const Vec3f& p, float s, float tt) {
+                    const Vec3 c = sample_texture(*t, {p.x, p.y, p.z}, s, tt);
+                    return Vec3f{float(c.x), float(c.y), float(c.z)};
+                });
+            }
         }
         gl.vertex_pointer(3, m.pos.data());
         gl.normal_pointer(m.nrm.data());
@@ -266,10 +331,9 @@ Result<SceneRasterResult> render_scene_raster(const Scene& scene, const SceneRas
         gl.draw_elements(Primitive::triangles, int(m.idx.size()), m.idx.data());
     }
     gl.finish();
-    if (const GlError e = gl.get_error(); e != GlError::no_error)
-        return make_error(ErrorKind::invalid_argument, std::string("rasterizer state error ") + gl_error_name(e));
-    out.draw_s = since(t_draw);
-    out.stats = gl.stats();
+}
+
+void read_rgb(Context& gl, SceneRasterResult& out) {
     const Image img = gl.read_back_rgba();
     out.rgb.resize(std::size_t(out.width) * out.height * 3);
     for (int y = 0; y < out.height; ++y) {
@@ -277,6 +341,108 @@ Result<SceneRasterResult> render_scene_raster(const Scene& scene, const SceneRas
         for (int x = 0; x < out.width; ++x)
             for (int c = 0; c < 3; ++c) out.rgb[(std::size_t(y) * out.width + x) * 3 + c] = row[x * 4 + c];
     }
+}
+
+ContextOptions context_options(const SceneRasterOptions& o) {
+    ContextOptions co;
+    co.samples = o.msaa;
+    co.threads = o.threads;
+    co.simd = o.simd;
+    return co;
+}
+
+Status state_error(Context& gl) {
+    if (const GlError e = gl.get_error(); e != GlError::no_error)
+        return make_error(ErrorKind::invalid_argument, std::string("rasterizer state error ") + gl_error_name(e));
+    return {};
+}
+
+// The radical inverse of i in `base` (the Halton sequence), in [0, 1).
+double halton(std::uint32_t i, std::uint32_t base) {
+    double f = 1, r = 0;
+    for (; i > 0; i /= base) {
+        f /= base;
+        r += f * double(i % base);
+    }
+    return r;
+}
+
+}  // namespace
+
+Result<SceneRasterResult> render_scene_raster(const Scene& scene, const SceneRasterOptions& o) {
+    SceneRasterResult out;
+    Prepared prep;
+    if (Status st = prepare_scene(scene, o, prep, out); !st) return st.error();
+    const auto t_draw = Clock::now();
+    Context gl(out.width, out.height, context_options(o));
+    out.threads = o.threads > 0 ? o.threads : int(std::max(1u, std::thread::hardware_concurrency()));
+    if (o.feedback) gl.feedback(o.feedback);
+    draw_scene(gl, scene, prep, o, setup_textures(gl, scene), {});
+    if (Status st = state_error(gl); !st) return st.error();
+    out.draw_s = since(t_draw);
+    out.stats = gl.stats();
+    if (o.feedback) {
+        gl.feedback(nullptr);
+        return out;
+    }
+    read_rgb(gl, out);
+    return out;
+}
+
+Result<SceneRasterResult> render_scene_raster_accum(const SceneDesc& desc, double frame,
+                                                    const SceneRasterOptions& o, const AccumOptions& a) {
+    if (a.passes < 1 || a.passes > 4096)
+        return make_error(ErrorKind::invalid_argument, "--accum must be 1..4096 passes");
+    const bool motion = a.shutter_close > a.shutter_open;
+    auto first = scene_at_frame(desc, motion ? a.shutter_open : frame);
+    if (!first) return first.error();
+    SceneRasterResult out;
+    Prepared prep;
+    if (Status st = prepare_scene(*first, o, prep, out); !st) return st.error();
+    const auto t_draw = Clock::now();
+    Context gl(out.width, out.height, context_options(o));
+    out.threads = o.threads > 0 ? o.threads : int(std::max(1u, std::thread::hardware_concurrency()));
+    const std::vector<unsigned> textures = setup_textures(gl, *first);
+    gl.clear_accum(0, 0, 0, 0);
+    gl.clear(accum_buffer_bit);
+    const double aperture = first->camera.aperture;
+    // The notes of a single frame say a thin lens is drawn as a pinhole: here it is not.
+    std::erase_if(out.notes, [](const std::string& n) { return n.find("thin lens") != std::string::npos; });
+    double tessellate_s = out.tessellate_s;
+    for (int i = 0; i < a.passes; ++i) {
+        // Pass i: sub-pixel jitter from the Halton sequence in bases 2 and 3, a lens point
+        // (uniform on the disc of diameter `aperture`) from bases 5 and 7, a shutter time from
+        // base 11 — deterministic, and well spread for any number of passes.
+        const std::uint32_t k = std::uint32_t(i) + 1;
+        PassOffsets pass;
+        if (a.passes > 1) {
+            pass.pixel_dx = halton(k, 2) - 0.5;
+            pass.pixel_dy = halton(k, 3) - 0.5;
+        }
+        if (aperture > 0 && a.passes > 1) {
+            const double r = 0.5 * aperture * std::sqrt(halton(k, 5)), phi = 2 * std::numbers::pi * halton(k, 7);
+            pass.eye_dx = r * std::cos(phi);
+            pass.eye_dy = r * std::sin(phi);
+        }
+        std::optional<Scene> moved;
+        if (motion && i > 0) {
+            auto at = scene_at_frame(desc, a.shutter_open + (a.shutter_close - a.shutter_open) * halton(k, 11));
+            if (!at) return at.error();
+            moved = std::move(*at);
+            SceneRasterResult pass_out = out;
+            if (Status st = prepare_scene(*moved, o, prep, pass_out); !st) return st.error();
+            tessellate_s += pass_out.tessellate_s;
+        }
+        draw_scene(gl, moved ? *moved : *first, prep, o, textures, pass);
+        gl.accum(AccumOp::accum, 1.0f / float(a.passes));
+    }
+    gl.accum(AccumOp::ret, 1.0f);
+    if (Status st = state_error(gl); !st) return st.error();
+    out.tessellate_s = tessellate_s;
+    out.draw_s = since(t_draw);
+    out.stats = gl.stats();
+    out.passes = a.passes;
+    read_rgb(gl, out);
     return out;
 }
 

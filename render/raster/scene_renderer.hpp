@@ -32,6 +32,10 @@ struct SceneRasterOptions {
     int threads = 0;            // 0: all cores
     bool simd = true;
     double pixel_error = 0.5;   // tessellation tolerance in pixels at the object's distance
+    // Feedback mode (render/raster/feedback.hpp): when set, the draws append their clipped
+    // window-space primitives here and nothing is rasterized; the result has no pixels (rgb
+    // empty) and its stats count the geometry stages only.
+    std::vector<FeedbackPrimitive>* feedback = nullptr;
 };
 
 struct TessellatedObject {
@@ -50,8 +54,22 @@ struct SceneRasterResult {
     double tessellate_s = 0, draw_s = 0;
     int threads = 1;
     double near_plane = 0, far_plane = 0;
+    int passes = 1;  // accumulation passes
 };
 
 Result<SceneRasterResult> render_scene_raster(const Scene& scene, const SceneRasterOptions& options);
+
+// The accumulation buffer (§4.2.4) over `passes` renders of the frame, averaged with ACCUM 1/N
+// and RETURN: every pass jitters the projection by a sub-pixel offset (anti-aliasing), moves the
+// eye on the camera's lens disc with the focal plane kept fixed (depth of field, when the
+// camera has an aperture), and, when the shutter interval is not empty, renders the scene at a
+// time in [shutter_open, shutter_close] (motion blur of keyframed scenes); otherwise at `frame`.
+struct AccumOptions {
+    int passes = 1;
+    double shutter_open = 0, shutter_close = 0;  // frames; empty interval: no motion blur
+};
+Result<SceneRasterResult> render_scene_raster_accum(const SceneDesc& desc, double frame,
+                                                    const SceneRasterOptions& options,
+                                                    const AccumOptions& accum);
 
 }  // namespace imgtool::render::raster

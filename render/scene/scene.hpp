@@ -14,10 +14,37 @@
 
 namespace imgtool::render {
 
-// ---- textures (render/scene/texture.hpp looks them up) ----
+// ---- textures (render/scene/texture.hpp samples them, render/scene/mipmap.hpp builds the
+// pyramid); the sampler state is OpenGL's (2.1 §3.8.4 TEXTURE_MIN_FILTER, TEXTURE_MAG_FILTER,
+// TEXTURE_WRAP_S/T) ----
 enum class TextureKind { checker, image };
-enum class TextureFilter { nearest, bilinear };
-enum class TextureWrap { repeat, clamp };
+// TEXTURE_WRAP_S/T (§3.8.7): REPEAT, CLAMP_TO_EDGE, MIRRORED_REPEAT.
+enum class TextureWrap { repeat, clamp_to_edge, mirrored_repeat };
+// TEXTURE_MIN_FILTER (§3.8.8): NEAREST, LINEAR and the four mip-map filters
+// <filter within a level>_MIPMAP_<choice of level>.
+enum class MinFilter {
+    nearest,
+    linear,
+    nearest_mipmap_nearest,
+    linear_mipmap_nearest,
+    nearest_mipmap_linear,
+    linear_mipmap_linear,
+};
+// TEXTURE_MAG_FILTER (§3.8.9).
+enum class MagFilter { nearest, linear };
+struct SamplerState {
+    MinFilter min_filter = MinFilter::linear;
+    MagFilter mag_filter = MagFilter::linear;
+    TextureWrap wrap_s = TextureWrap::repeat, wrap_t = TextureWrap::repeat;
+};
+
+// One level of an image texture's mip-map pyramid: linear RGBA floats (straight alpha, 1 where
+// the file has none), texel (i, j) at rgba[4·(j·width + i)], row j = 0 at t = 0, i.e. the bottom
+// of the image file (glTexImage2D's order; the file's top row is j = height − 1).
+struct TextureLevel {
+    int width = 0, height = 0;
+    std::vector<float> rgba;
+};
 
 struct Texture {
     TextureKind kind = TextureKind::checker;
@@ -25,11 +52,13 @@ struct Texture {
     Vec3 color_a{1}, color_b{0};
     double scale = 1;
     bool use_uv = false;
-    // image: linear RGB floats, width × height, row 0 at v = 1 (top)
-    std::shared_ptr<const std::vector<float>> pixels;
-    int width = 0, height = 0;
-    TextureFilter filter = TextureFilter::bilinear;
-    TextureWrap wrap = TextureWrap::repeat;
+    // image: levels[0] is the image, levels[1..] its pyramid down to 1×1, built once at load
+    // (render/scene/mipmap.hpp); shared between copies and frames, never written after load, so
+    // any number of threads may read it.
+    std::shared_ptr<const std::vector<TextureLevel>> levels;
+    int width = 0, height = 0;  // of level 0
+    // What the scene's "filter", "mipmap" and "wrap" say (SCENE.md, "Textures").
+    SamplerState sampler;
     double uv_scale = 1;
 };
 

@@ -21,6 +21,37 @@ namespace {
 
 using namespace scene_fields;
 
+// "filter", "mipmap" and "wrap" of an image texture as OpenGL sampler state (SCENE.md,
+// "Textures"): nearest → NEAREST, or NEAREST_MIPMAP_NEAREST with "mipmap"; bilinear → LINEAR, or
+// LINEAR_MIPMAP_NEAREST with "mipmap"; trilinear → LINEAR_MIPMAP_LINEAR, which needs the
+// mip-maps. Magnification: NEAREST for nearest, LINEAR otherwise.
+SamplerState image_sampler(const json& j, const std::string& path) {
+    SamplerState s;
+    const std::string f = string(j, "filter", path, "bilinear");
+    const bool trilinear = f == "trilinear";
+    if (f != "nearest" && f != "bilinear" && !trilinear)
+        fail(key_path(path, "filter"), "expected \"nearest\", \"bilinear\" or \"trilinear\"");
+    const bool mipmap = boolean(j, "mipmap", path, trilinear);
+    if (trilinear && !mipmap)
+        fail(key_path(path, "mipmap"), "\"trilinear\" filters between mip-map levels (needs true)");
+    if (f == "nearest") {
+        s.mag_filter = MagFilter::nearest;
+        s.min_filter = mipmap ? MinFilter::nearest_mipmap_nearest : MinFilter::nearest;
+    } else {
+        s.mag_filter = MagFilter::linear;
+        s.min_filter = trilinear ? MinFilter::linear_mipmap_linear
+                       : mipmap  ? MinFilter::linear_mipmap_nearest
+                                 : MinFilter::linear;
+    }
+    const std::string w = string(j, "wrap", path, "repeat");
+    if (w == "repeat") s.wrap_s = TextureWrap::repeat;
+    else if (w == "clamp") s.wrap_s = TextureWrap::clamp_to_edge;
+    else if (w == "mirror") s.wrap_s = TextureWrap::mirrored_repeat;
+    else fail(key_path(path, "wrap"), "expected \"repeat\", \"clamp\" or \"mirror\"");
+    s.wrap_t = s.wrap_s;
+    return s;
+}
+
 struct Parser {
     SceneDesc desc;
     std::string base_dir;
@@ -68,23 +99,26 @@ struct Parser {
             if (space != "world" && space != "uv") fail(key_path(path, "space"), "expected \"world\" or \"uv\"");
             t.use_uv = space == "uv";
         } else if (type == "image") {
-            check_keys(j, path, {"type", "file", "filter", "wrap", "scale"});
+            check_keys(j, path, {"type", "file", "filter", "mipmap", "wrap", "scale"});
+            // The keys first: a typo should not cost decoding the image.
+            t.sampler = image_sampler(j, path);
+            t.uv_scale = opt_number(j, "scale", path, 1, range::uv_scale);
             std::string file = resolve(string(j, "file", path));
             if (auto st = load_image_texture(file, t); !st)
                 fail(key_path(path, "file"), st.error().describe(), st.error().kind);
-            // Texels multiply kd and ka like colours do (a float EXR may hold anything).
-            for (float v : *t.pixels)
-                if (!(v >= range::colour.lo && v <= range::colour.hi))
-                    fail(key_path(path, "file"), "texel values must be in " + describe(range::colour));
-            std::string f = string(j, "filter", path, "bilinear");
-            if (f == "nearest") t.filter = TextureFilter::nearest;
-            else if (f == "bilinear") t.filter = TextureFilter::bilinear;
-            else fail(key_path(path, "filter"), "expected \"nearest\" or \"bilinear\"");
-            std::string w = string(j, "wrap", path, "repeat");
-            if (w == "repeat") t.wrap = TextureWrap::repeat;
-            else if (w == "clamp") t.wrap = TextureWrap::clamp;
-            else fail(key_path(path, "wrap"), "expected \"repeat\" or \"clamp\"");
-            t.uv_scale = opt_number(j, "scale", path, 1, range::uv_scale);
+            // Texels multiply kd and ka like colours do (a float EXR may hold anything); alpha
+            // weighs blending. The pyramid's levels are averages of level 0, so within its range.
+            const std::vector<float>& texels = t.levels->front().rgba;
+            for (std::size_t i = 0; i < texels.size(); ++i) {
+                const float v = texels[i];
+                if (i % 4 == 3) {
+                    if (!(v >= 0 && v <= 1))
+                        fail(key_path(path, "file"), "alpha values must be in [0, 1]");
+                } else if (!(v >= range::colour.lo && v <= range::colour.hi)) {
+                    fail(key_path(path, "file"),
+                         "texel values must be in " + describe(range::colour));
+                }
+            }
         } else {
             fail(key_path(path, "type"), "unknown texture type \"" + type + "\" (checker, image)");
         }

@@ -18,3 +18,7 @@ add_subdirectory(raster)
 
 # Tessellation of the scene's curved and unbounded shapes (render/scene/tessellate).
 imgtool_add_test(tessellate_test tessellate_test.cpp LIBS imgtool_render imgtool_color)
+
+# Texture sampling as OpenGL 2.1 defines it, the mip-map pyramid and the texture keys of the
+# scene format (render/scene/texture, render/scene/mipmap).
+imgtool_add_test(texture_test texture_test.cpp texture_scene_test.cpp LIBS imgtool_render imgtool_color)

@@ -17,6 +17,7 @@
 #include "render/raster/feedback.hpp"
 #include "render/raster/gl_types.hpp"
 #include "render/raster/lighting.hpp"
+#include "render/raster/texture_unit.hpp"
 
 namespace imgtool::render::raster::detail {
 
@@ -109,7 +110,8 @@ struct FragmentState {
     // this constant (emission + ambient · light-model ambient), computed once per draw.
     bool constant_light = false;
     LitColor constant_color{};
-    FragmentTexture texture;
+    FragmentTexture texture;  // the scene renderer's procedural hook
+    TextureUnitState tex;     // the texture unit (texture_2d enabled and an image bound)
     float point_size = 1;
     float line_width = 1;
 };

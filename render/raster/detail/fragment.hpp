@@ -29,7 +29,9 @@ inline bool depth_passes(CompareFunc f, float z, float stored) {
 // The fragment's colour (rgba) from the perspective-corrected varyings `v`: per-pixel lighting
 // (Phong shading) or the interpolated lit colours, then texturing (the hook multiplies the
 // primary colour, §3.9 MODULATE), then the separate specular colour is added (§3.10).
-void shade_fragment(const FragmentState& fs, const float* v, bool back, float out[4]);
+// `deriv`: the screen-space derivatives ∂s/∂x, ∂t/∂x, ∂s/∂y, ∂t/∂y of the texture coordinates
+// at the fragment (for the level of detail, §3.8.8), used when the texture unit is on.
+void shade_fragment(const FragmentState& fs, const float* v, bool back, const float deriv[4], float out[4]);
 
 // §4.1.4: the alpha test.
 inline bool alpha_passes(const FragmentState& fs, float alpha) {

@@ -44,6 +44,7 @@ struct GeometryState {
     bool normalize = false, rescale_normal = false;
     float line_width = 1;
     FragmentState fragment;  // copied into the batch
+    TexGen texgen[2];        // s, t
     LightingState lighting;  // used when fragment.lighting
     int tile = 64, tiles_x = 1, tiles_y = 1;
     int threads = 1;

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "color/core/image_io.hpp"
 #include "color/core/metrics.hpp"
 #include "render/raster/scene_renderer.hpp"
 #include "render/ray/tracer.hpp"
@@ -159,6 +160,112 @@ TEST(RasterScene, GouraudKeepsThePoolOfASpotLightOnAPlane) {
     float brightest = 0;
     for (float v : gouraud->rgb) brightest = std::max(brightest, v);
     EXPECT_GT(brightest, 0.5f);
+}
+
+TEST(RasterScene, ImageTexturesGoThroughTheTextureUnitAndMatchTheRayTracer) {
+    // An 8 × 8 two-colour image on a floor seen from above (texels magnified): the ray tracer
+    // (level 0, bilinear) and the rasterizer (texture unit, trilinear, MODULATE) must agree.
+    auto img = Image::create(8, 8, 3, SampleType::uint8, ColorSpace::srgb);
+    ASSERT_TRUE(img.ok());
+    for (int y = 0; y < 8; ++y)
+        for (int x = 0; x < 8; ++x) {
+            std::uint8_t* p = img->row_as<std::uint8_t>(y) + 3 * x;
+            const bool a = ((x / 2) + (y / 2)) % 2;
+            p[0] = a ? 230 : 40;
+            p[1] = a ? 200 : 90;
+            p[2] = a ? 60 : 200;
+        }
+    const std::string png = std::string(IMGTOOL_TEST_TMP) + "/raster_floor_texture.png";
+    ASSERT_TRUE(write_image(png, img->view()).ok());
+    const Scene scene = parse(std::string(R"({
+      "camera": {"eye": [0.3, 4, 0.5], "look_at": [0, 0, 0], "fov": 40, "width": 120, "height": 90},
+      "ambient": 0.3,
+      "textures": {"t": {"type": "image", "file": ")") + png + R"(", "filter": "trilinear", "scale": 0.5}},
+      "materials": {"floor": {"ka": 1, "kd": 0.9, "texture": "t"}},
+      "lights": [{"type": "directional", "direction": [0.2, -1, 0.1], "intensity": 0.8}],
+      "objects": [{"type": "plane", "point": [0, 0, 0], "normal": [0, 1, 0], "material": "floor"}]
+    })");
+    RenderOptions ro;
+    ro.aa = AaMode::jitter;
+    ro.spp = 16;
+    auto ray = render(scene, ro);
+    ASSERT_TRUE(ray.ok());
+    SceneRasterOptions o;
+    o.msaa = 16;
+    auto ras = render_scene_raster(scene, o);
+    ASSERT_TRUE(ras.ok()) << ras.error().describe();
+    auto e = error_stats(srgb8(120, 90, ray->rgb).view(), srgb8(120, 90, ras->rgb).view());
+    ASSERT_TRUE(e.ok());
+    EXPECT_GE(e->psnr_db, 30.0);
+}
+
+SceneDesc load_desc(const std::string& name) {
+    auto d = load_scene(std::string(IMGTOOL_SOURCE_DIR) + "/data/scenes/" + name + ".json");
+    EXPECT_TRUE(d.ok());
+    return std::move(*d);
+}
+
+double psnr(int w, int h, const std::vector<float>& a, const std::vector<float>& b) {
+    auto e = error_stats(srgb8(w, h, a).view(), srgb8(w, h, b).view());
+    EXPECT_TRUE(e.ok());
+    return e->psnr_db;
+}
+
+TEST(RasterAccum, OnePassIsTheSingleFrameAndJitterAntiAliases) {
+    const SceneDesc desc = load_desc("polygons");
+    SceneRasterOptions o;
+    o.width = 96;
+    o.height = 64;
+    auto single = render_scene_raster(*scene_at_frame(desc, 0), o);
+    auto one = render_scene_raster_accum(desc, 0, o, {1, 0, 0});
+    auto sixteen = render_scene_raster_accum(desc, 0, o, {16, 0, 0});
+    o.msaa = 16;
+    auto reference = render_scene_raster(*scene_at_frame(desc, 0), o);
+    ASSERT_TRUE(single.ok() && one.ok() && sixteen.ok() && reference.ok());
+    EXPECT_EQ(single->rgb, one->rgb);
+    EXPECT_EQ(sixteen->passes, 16);
+    // 16 jittered passes approach the 16-sample MSAA picture far better than one pass does.
+    EXPECT_GT(psnr(96, 64, sixteen->rgb, reference->rgb), psnr(96, 64, one->rgb, reference->rgb) + 5);
+}
+
+TEST(RasterAccum, DepthOfFieldAgreesWithTheRayTracersThinLens) {
+    const SceneDesc desc = load_desc("dof");
+    const Scene scene = *scene_at_frame(desc, 0);
+    RenderOptions ro;
+    ro.width = 96;
+    ro.height = 64;
+    ro.spp = 64;
+    ro.aa = AaMode::jitter;
+    auto ray = render(scene, ro);
+    SceneRasterOptions o;
+    o.width = 96;
+    o.height = 64;
+    o.shading = Shading::phong;
+    auto pinhole = render_scene_raster(scene, o);
+    auto lens = render_scene_raster_accum(desc, 0, o, {64, 0, 0});
+    ASSERT_TRUE(ray.ok() && pinhole.ok() && lens.ok());
+    // The ray tracer's picture has shadows the rasterizer does not, so compare the gain: the
+    // accumulated lens is much closer to the thin-lens ray tracer than the pinhole frame.
+    const double with_lens = psnr(96, 64, lens->rgb, ray->rgb), without = psnr(96, 64, pinhole->rgb, ray->rgb);
+    EXPECT_GT(with_lens, without + 1.0) << with_lens << " vs " << without;
+}
+
+TEST(RasterAccum, MotionBlurAveragesTheShutterInterval) {
+    const SceneDesc desc = load_desc("animation");
+    SceneRasterOptions o;
+    o.width = 80;
+    o.height = 60;
+    auto blurred = render_scene_raster_accum(desc, 10, o, {8, 8, 16});
+    auto start = render_scene_raster(*scene_at_frame(desc, 8), o);
+    auto end = render_scene_raster(*scene_at_frame(desc, 16), o);
+    ASSERT_TRUE(blurred.ok() && start.ok() && end.ok());
+    ASSERT_NE(start->rgb, end->rgb);  // the scene moves in the interval
+    // The blurred frame lies between the two ends: nearer to their mean than to either end.
+    std::vector<float> mean(start->rgb.size());
+    for (std::size_t i = 0; i < mean.size(); ++i) mean[i] = 0.5f * (start->rgb[i] + end->rgb[i]);
+    const double to_mean = psnr(80, 60, blurred->rgb, mean);
+    EXPECT_GT(to_mean, psnr(80, 60, blurred->rgb, start->rgb));
+    EXPECT_GT(to_mean, psnr(80, 60, blurred->rgb, end->rgb));
 }
 
 TEST(RasterScene, StatisticsShowTheSkippedWork) {
