@@ -17,6 +17,7 @@
 #include "render/scene/scene_json.hpp"
 #include "render/raster/scene_renderer.hpp"
 #include "render/raster/simd.hpp"
+#include "render/raster/vector_output.hpp"
 #include "render/ray/tracer.hpp"
 
 namespace imgtool::cli {
@@ -42,6 +43,7 @@ struct RenderArgs {
     std::string shading = "gouraud";
     std::string lighting = "course";
     int msaa = 1;
+    std::string vector, vector_style = "fill";  // --vector OUT.svg|OUT.eps (run_render_vector)
 };
 
 // The rasterizer's statistics as JSON (what it did and what it skipped).
@@ -239,6 +241,100 @@ int run_render(const RenderArgs& args, bool stats_given) {
     return emit_stats(stats, args, stats_given);
 }
 
+// --vector OUT.svg|OUT.eps (issue 14): the rasterizer's clipped, projected primitives (feedback
+// mode) written as SVG or EPS by render/raster/vector_output.hpp — wireframe or flat polygons in
+// painter's order — then the image of -o, if given, as usual. Usage errors (no output, --vector
+// without --renderer raster, an extension other than .svg/.eps) are exit code 2 with nothing
+// written; the summary (elements written, painter's-order statistics) goes to stderr.
+int run_render_vector(const RenderArgs& args, bool stats_given) {
+    namespace rr = render::raster;
+    auto usage = [](const std::string& m) {
+        std::cerr << "imgtool: render: " << m << "\n";
+        return kExitUsage;
+    };
+    if (args.vector.empty()) return usage("an output is required: -o OUT.png|OUT.exr and/or --vector OUT.svg|OUT.eps");
+    if (args.renderer != "raster")
+        return usage("--vector needs --renderer raster (it writes the rasterizer's projected primitives)");
+    const auto format = rr::vector_format_for_path(args.vector);
+    if (!format) return usage("--vector '" + args.vector + "': the file name must end in .svg or .eps");
+    if (!args.aov.empty()) return usage("--aov is a ray-tracer output (use --renderer ray)");
+    if (!args.output.empty()) {  // -o is checked before anything is written
+        WriteRequest out;
+        out.format = args.format;
+        if (auto f = output_format(args.output, out); !f) return report(f.error());
+    }
+    auto desc = render::load_scene(args.scene);
+    if (!desc) return report(desc.error());
+    if (args.frame < 0 || args.frame > desc->frames - 1)
+        return report(make_error(ErrorKind::invalid_argument,
+                                 "--frame " + std::to_string(args.frame) + " is outside 0.." +
+                                     std::to_string(desc->frames - 1), args.scene));
+    auto scene = render::scene_at_frame(*desc, args.frame);
+    if (!scene) {
+        Error e = scene.error();
+        e.path = args.scene;
+        return report(e);
+    }
+    std::vector<rr::FeedbackPrimitive> prims;
+    rr::SceneRasterOptions ro;
+    ro.width = args.width;
+    ro.height = args.height;
+    ro.threads = args.threads;
+    ro.shading = args.shading == "flat" ? rr::Shading::flat : rr::Shading::gouraud;  // phong: per vertex here
+    ro.lighting = args.lighting == "gl" ? rr::SpecularModel::gl : rr::SpecularModel::course;
+    ro.feedback = &prims;
+    auto drawn = rr::render_scene_raster(*scene, ro);
+    if (!drawn) {
+        Error e = drawn.error();
+        e.path = args.scene;
+        return report(e);
+    }
+    if (args.output.empty())  // else run_render says them
+        for (const std::string& n : drawn->notes) std::cerr << "imgtool: render: note: " << n << "\n";
+    rr::VectorOptions vo;
+    vo.width_px = drawn->width;
+    vo.height_px = drawn->height;
+    vo.style = *rr::parse_vector_style(args.vector_style);
+    vo.background_linear = rr::Vec3f{float(scene->background.x), float(scene->background.y), float(scene->background.z)};
+    vo.title = std::filesystem::path(args.scene).filename().string();
+    auto doc = rr::write_vector(*format, prims, vo);
+    if (!doc) return report(doc.error());
+    if (Status st = write_file_atomic(args.vector, {reinterpret_cast<const std::uint8_t*>(doc->text.data()), doc->text.size()});
+        !st)
+        return report(st.error());
+    const rr::VectorStats& vs = doc->stats;
+    std::cerr << "imgtool: render: wrote " << args.vector << " (" << doc->text.size() << " bytes): " << vs.polygons
+              << " polygons, " << vs.lines << " lines, " << vs.points << " points";
+    if (vo.style == rr::VectorStyle::fill)
+        std::cerr << "; painter's order: " << vs.painter.depth_sort_wrong << " pairs misordered by the depth sort, "
+                  << vs.painter.split_intersecting << " splits of intersecting and " << vs.painter.split_cyclic
+                  << " of cyclically overlapping triangles, " << vs.painter.unresolved_pairs << " unresolved";
+    std::cerr << "\n";
+    for (const render::Material& m : scene->materials)
+        if (m.texture >= 0) {
+            std::cerr << "imgtool: render: note: textures are not in the vector file (they apply per fragment)\n";
+            break;
+        }
+    if (!args.output.empty()) {
+        RenderArgs image = args;
+        image.vector.clear();
+        return run_render(image, stats_given);
+    }
+    if (!stats_given && !args.json) return kExitOk;
+    const rr::PainterStats& ps = vs.painter;
+    nlohmann::json stats = {{"renderer", "raster"}, {"scene", args.scene}, {"vector", args.vector},
+                            {"style", args.vector_style}, {"width", drawn->width}, {"height", drawn->height},
+                            {"bytes", doc->text.size()}, {"polygons", vs.polygons}, {"lines", vs.lines},
+                            {"points", vs.points},
+                            {"painter", {{"triangles_in", ps.triangles_in}, {"degenerate", ps.degenerate},
+                                         {"overlapping_pairs", ps.overlapping_pairs},
+                                         {"depth_sort_wrong", ps.depth_sort_wrong},
+                                         {"split_intersecting", ps.split_intersecting},
+                                         {"split_cyclic", ps.split_cyclic}, {"cycles", ps.cycles},
+                                         {"unresolved_pairs", ps.unresolved_pairs}}}};
+    return emit_stats(stats, args, stats_given);
+}
+
 }  // namespace
 
 Subcommand render_command() {
@@ -250,8 +346,13 @@ Subcommand render_command() {
                                "Output format instead of the extension (needed for '-' unless PNM)");
                 sub.add_option("-o,--output", args->output,
                                "Output image: .exr/.hdr (linear float, .exr with --aov), any other "
-                               "format 8-bit sRGB (.png, .jpg, .ppm, .tif, ...); '-' = stdout")
-                    ->required();
+                               "format 8-bit sRGB (.png, .jpg, .ppm, .tif, ...); '-' = stdout (optional with --vector)");
+                sub.add_option("--vector", args->vector,
+                               "Raster: also (or only) write the projected primitives as vector graphics, OUT.svg or OUT.eps");
+                sub.add_option("--vector-style", args->vector_style,
+                               "Raster --vector: fill (flat polygons in painter's order) or wire (edges, hidden ones too)")
+                    ->check(CLI::IsMember({"wire", "fill"}))
+                    ->capture_default_str();
                 sub.add_option("--renderer", args->renderer,
                                "ray (the Whitted ray tracer, default) or raster (the OpenGL-1.x-style rasterizer)")
                     ->check(CLI::IsMember({"ray", "raster"}))
@@ -306,8 +407,13 @@ Subcommand render_command() {
                                    "imgtool render data/scenes/whitted.json -o w.png --aa adaptive --stats",
                                    "imgtool render data/scenes/dof.json -o dof.png --spp 64",
                                    "imgtool render data/scenes/animation.json -o f10.png --frame 10",
-                                   "imgtool render data/scenes/whitted.json --renderer raster --shading phong --msaa 4 -o w.png"});
-                return [args, stats] { return run_render(*args, stats->count() > 0); };
+                                   "imgtool render data/scenes/whitted.json --renderer raster --shading phong --msaa 4 -o w.png",
+                                   "imgtool render data/scenes/polygons.json --renderer raster --vector p.svg -o p.png"});
+                return [args, stats] {
+                    const bool given = stats->count() > 0;
+                    return args->vector.empty() && !args->output.empty() ? run_render(*args, given)
+                                                                          : run_render_vector(*args, given);
+                };
             }};
 }
 

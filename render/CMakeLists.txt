@@ -48,6 +48,8 @@ add_library(imgtool_render STATIC
   raster/simd.cpp
   raster/scene_renderer.cpp
   raster/texture_unit.cpp
+  raster/painter.cpp
+  raster/vector_output.cpp
 )
 target_include_directories(imgtool_render PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(imgtool_render

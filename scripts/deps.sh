@@ -12,7 +12,7 @@ PACKAGES=(
   libpng-dev zlib1g-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libcli11-dev nlohmann-json3-dev
-  imagemagick
+  imagemagick ghostscript libxml2-dev
   libqoi-dev
   liblcms2-dev libimagequant-dev
   libturbojpeg0-dev libjpeg-turbo-progs

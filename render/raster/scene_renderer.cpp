@@ -265,7 +265,6 @@ void draw_scene(Context& gl, const Scene& scene, const Prepared& prep, const Sce
     // The ray tracer's textures multiply kd and ka, not ks: GL's separate specular colour.
     gl.light_model_separate_specular(true);
     gl.shading(o.shading);
-    if (o.feedback) gl.feedback(o.feedback);
     for (std::size_t i = 0; i < scene.lights.size(); ++i) {
         const Light& l = scene.lights[i];
         const int n = int(i);

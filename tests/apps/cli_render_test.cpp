@@ -138,5 +138,36 @@ TEST_F(Render, RasterizerRejectsWhatItCannotDrawAndWritesNothing) {
     EXPECT_FALSE(fs::exists(path("big.png")));
 }
 
+TEST_F(Render, RasterVectorOutputSvgAndEpsAndUsageErrors) {
+    auto svg = imgtool({"render", scene("polygons"), "--renderer", "raster", "--vector", path("p.svg"), "--width",
+                        "96", "--height", "64", "-o", path("p.png")});
+    ASSERT_EQ(svg.exit_code, 0) << svg;
+    const std::string text = read_bytes(path("p.svg"));
+    EXPECT_TRUE(text.rfind("<svg", 0) == 0 || text.rfind("<?xml", 0) == 0) << text.substr(0, 80);
+    EXPECT_NE(text.find("<polygon"), std::string::npos);
+    EXPECT_THAT(svg.err, HasSubstr("polygons"));
+    EXPECT_EQ(probe(path("p.png")).width, 96);  // the image as usual beside it
+    auto wire = imgtool({"render", scene("polygons"), "--renderer", "raster", "--vector", path("w.eps"),
+                         "--vector-style", "wire", "--width", "96", "--height", "64", "--json"});
+    ASSERT_EQ(wire.exit_code, 0) << wire;
+    EXPECT_EQ(read_bytes(path("w.eps")).rfind("%!PS-Adobe-3.0 EPSF-3.0", 0), 0u);
+    EXPECT_GT(parse_json(wire)["lines"].get<int>(), 0);
+    // Usage errors: exit code 2, nothing written.
+    for (const std::vector<std::string>& bad :
+         {std::vector<std::string>{"--renderer", "raster", "--vector", path("o.pdf")},
+          std::vector<std::string>{"--vector", path("o.svg")},  // the ray tracer has no primitives
+          std::vector<std::string>{"--renderer", "raster", "--vector", path("o.svg"), "-o", path("o.png"),
+                                   "--vector-style", "dots"},
+          std::vector<std::string>{"--renderer", "raster"}}) {  // no output at all
+        std::vector<std::string> args = {"render", scene("polygons")};
+        args.insert(args.end(), bad.begin(), bad.end());
+        auto r = imgtool(args);
+        EXPECT_EQ(r.exit_code, 2) << r;
+    }
+    EXPECT_FALSE(fs::exists(path("o.pdf")));
+    EXPECT_FALSE(fs::exists(path("o.svg")));
+    EXPECT_FALSE(fs::exists(path("o.png")));
+}
+
 }  // namespace
 }  // namespace imgtool::clitest

@@ -25,3 +25,8 @@ imgtool_add_test(raster_scene_test scene_renderer_test.cpp golden_test.cpp ../..
   LIBS imgtool_render imgtool_color)
 target_include_directories(raster_scene_test PRIVATE ${PROJECT_SOURCE_DIR}/tests/color
   ${PROJECT_SOURCE_DIR}/tests/render)
+
+# Vector output (SVG, EPS) of feedback mode and its painter's order: the SVG read back by
+# libxml2, the order against a depth buffer, the EPS through Ghostscript where installed.
+find_package(LibXml2 REQUIRED)
+imgtool_add_test(raster_vector_test vector_output_test.cpp LIBS imgtool_render imgtool_color LibXml2::LibXml2)
