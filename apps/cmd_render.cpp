@@ -3,6 +3,8 @@
 // channels (depth, normal, albedo). --stats prints counters and timings as JSON (stdout or a
 // file); --json prints a one-object summary.
 #include <chrono>
+#include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -43,8 +45,21 @@ struct RenderArgs {
     std::string shading = "gouraud";
     std::string lighting = "course";
     int msaa = 1;
+    int accum = 1;        // accumulation passes (jittered AA, depth of field, motion blur)
+    std::string shutter;  // A:B frames of the motion-blur shutter
     std::string vector, vector_style = "fill";  // --vector OUT.svg|OUT.eps (run_render_vector)
 };
+
+// "A:B" with two finite numbers, A < B.
+bool parse_frame_range(const std::string& text, double& a, double& b) {
+    const auto colon = text.find(':');
+    if (colon == std::string::npos) return false;
+    char* end = nullptr;
+    a = std::strtod(text.c_str(), &end);
+    if (end != text.c_str() + colon) return false;
+    b = std::strtod(text.c_str() + colon + 1, &end);
+    return *end == 0 && end != text.c_str() + colon + 1 && std::isfinite(a) && std::isfinite(b) && a < b;
+}
 
 // The rasterizer's statistics as JSON (what it did and what it skipped).
 nlohmann::json raster_stats_json(const render::raster::SceneRasterResult& r) {
@@ -161,7 +176,23 @@ int run_render(const RenderArgs& args, bool stats_given) {
                                                : render::raster::Shading::gouraud;
         ro.lighting = args.lighting == "gl" ? render::raster::SpecularModel::gl
                                             : render::raster::SpecularModel::course;
-        auto rr = render::raster::render_scene_raster(*scene, ro);
+        render::raster::AccumOptions acc;
+        acc.passes = args.accum;
+        if (!args.shutter.empty()) {
+            // --shutter A:B, frames with A < B inside the scene's frame range.
+            if (!parse_frame_range(args.shutter, acc.shutter_open, acc.shutter_close) ||
+                acc.shutter_open < 0 || acc.shutter_close > desc->frames - 1) {
+                std::cerr << "imgtool: render: --shutter expects A:B with 0 <= A < B <= "
+                          << desc->frames - 1 << " (frames of the scene), got '" << args.shutter << "'\n";
+                return kExitUsage;
+            }
+            if (args.accum < 2) {
+                std::cerr << "imgtool: render: --shutter needs --accum N (N >= 2 passes over the interval)\n";
+                return kExitUsage;
+            }
+        }
+        auto rr = args.accum > 1 ? render::raster::render_scene_raster_accum(*desc, args.frame, ro, acc)
+                                 : render::raster::render_scene_raster(*scene, ro);
         if (!rr) {
             Error e = rr.error();
             e.path = args.scene;
@@ -179,6 +210,8 @@ int run_render(const RenderArgs& args, bool stats_given) {
         stats["shading"] = args.shading;
         stats["lighting"] = args.lighting;
         stats["msaa"] = args.msaa;
+        stats["accum_passes"] = rr->passes;
+        if (!args.shutter.empty()) stats["shutter"] = args.shutter;
         stats["frame"] = args.frame;
         return emit_stats(stats, args, stats_given);
     }
@@ -367,6 +400,13 @@ Subcommand render_command() {
                 sub.add_option("--msaa", args->msaa, "Raster: sub-samples per pixel (1, 2, 4, 8, 16; rotated grid)")
                     ->check(CLI::IsMember({1, 2, 4, 8, 16}))
                     ->capture_default_str();
+                sub.add_option("--accum", args->accum,
+                               "Raster: passes averaged in the accumulation buffer (jittered anti-aliasing; "
+                               "depth of field when the camera has an aperture)")
+                    ->check(CLI::Range(1, 4096))
+                    ->capture_default_str();
+                sub.add_option("--shutter", args->shutter,
+                               "Raster with --accum: motion blur over frames A:B of a keyframed scene");
                 sub.add_option("--width", args->width, "Image width (default: the scene camera's)")
                     ->check(CLI::Range(1, 16384));
                 sub.add_option("--height", args->height, "Image height (default: the scene camera's)")

@@ -169,5 +169,24 @@ TEST_F(Render, RasterVectorOutputSvgAndEpsAndUsageErrors) {
     EXPECT_FALSE(fs::exists(path("o.png")));
 }
 
+TEST_F(Render, RasterAccumulationPassesAndTheShutter) {
+    auto r = imgtool({"render", scene("animation"), "--renderer", "raster", "-o", path("blur.png"), "--width", "48",
+                      "--height", "32", "--accum", "4", "--shutter", "8:12", "--stats"});
+    ASSERT_EQ(r.exit_code, 0) << r;
+    auto j = parse_json(r);
+    EXPECT_EQ(j["accum_passes"], 4);
+    EXPECT_EQ(j["shutter"], "8:12");
+    EXPECT_EQ(probe(path("blur.png")).width, 48);
+    for (const char* bad : {"12:8", "8", "8:x", "0:9999"}) {
+        auto e = imgtool({"render", scene("animation"), "--renderer", "raster", "-o", path("bad.png"), "--accum", "4",
+                          "--shutter", bad});
+        EXPECT_EQ(e.exit_code, 2) << e;
+        EXPECT_THAT(e.err, HasSubstr("--shutter")) << e;
+    }
+    auto no_accum = imgtool({"render", scene("animation"), "--renderer", "raster", "-o", path("bad.png"), "--shutter", "8:12"});
+    EXPECT_EQ(no_accum.exit_code, 2) << no_accum;
+    EXPECT_FALSE(fs::exists(path("bad.png")));
+}
+
 }  // namespace
 }  // namespace imgtool::clitest
