@@ -8,34 +8,15 @@
 #include <cmath>
 #include <random>
 
+#include "pixel_space.hpp"
 #include "render/raster/context.hpp"
 
 namespace imgtool::render::raster {
 namespace {
 
-// Pixel (x, y) in GL window coordinates (y from the bottom) of an RGBA float image.
-const float* px(const Image& img, int x, int y) {
-    return img.row_as<float>(img.height() - 1 - y) + 4 * x;
-}
-
-// Orthographic pixel-space setup: object coordinates = window coordinates.
-void pixel_space(Context& gl) {
-    gl.viewport(0, 0, gl.width(), gl.height());
-    gl.matrix_mode(MatrixMode::projection);
-    gl.load_identity();
-    gl.ortho(0, gl.width(), 0, gl.height(), -1, 1);
-    gl.matrix_mode(MatrixMode::modelview);
-    gl.load_identity();
-    gl.clear_color(0, 0, 0, 0);
-    gl.clear(color_buffer_bit | depth_buffer_bit);
-}
-
-int count_lit(const Image& img) {
-    int n = 0;
-    for (int y = 0; y < img.height(); ++y)
-        for (int x = 0; x < img.width(); ++x) n += px(img, x, y)[0] > 0 ? 1 : 0;
-    return n;
-}
+using test::count_lit;
+using test::pixel_space;
+using test::px;
 
 TEST(RasterFillRule, JitteredMeshCoversEveryPixelExactlyOnce) {
     // A 13 × 11 grid over the whole window with interior vertices jittered to sub-pixel

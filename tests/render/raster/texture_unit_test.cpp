@@ -6,23 +6,15 @@
 
 #include <cmath>
 
+#include "pixel_space.hpp"
 #include "render/raster/context.hpp"
 #include "render/scene/texture.hpp"
 
 namespace imgtool::render::raster {
 namespace {
 
-const float* px(const Image& img, int x, int y) { return img.row_as<float>(img.height() - 1 - y) + 4 * x; }
-
-void pixel_space(Context& gl) {
-    gl.viewport(0, 0, gl.width(), gl.height());
-    gl.matrix_mode(MatrixMode::projection);
-    gl.load_identity();
-    gl.ortho(0, gl.width(), 0, gl.height(), -1, 1);
-    gl.matrix_mode(MatrixMode::modelview);
-    gl.load_identity();
-    gl.clear(color_buffer_bit | depth_buffer_bit);
-}
+using test::pixel_space;
+using test::px;
 
 // A w × h texture whose texel (i, j) = (i / w, j / h, 0.5, 1 − i / w).
 std::vector<float> ramp(int w, int h) {
