@@ -188,8 +188,9 @@ Subcommand bench_command() {
                                 "Triangles of the generated mesh")
                     ->check(CLI::Range(100, 20000000))
                     ->capture_default_str();
-                ras->add_flag("--skip-bunny", ras_args->skip_bunny, "Only the generated mesh");
-                ras->add_flag("--skip-mesh", ras_args->skip_mesh, "Only the bunny");
+                ras->add_flag("--skip-bunny", ras_args->skip_bunny, "No bunny");
+                ras->add_flag("--skip-mesh", ras_args->skip_mesh, "No generated mesh");
+                ras->add_flag("--skip-fill", ras_args->skip_fill, "No fill-rate rows (textured, blended full-screen quads)");
                 ras->add_option("--save", ras_args->save_dir,
                                 "Folder to write both renders of each mesh to (PNG)");
                 add_output_options(*ras, *ras_out);

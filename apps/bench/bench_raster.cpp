@@ -325,6 +325,113 @@ Status measure(const ArrayMesh& mesh, const RasterBenchOptions& o, int threads, 
     return {};
 }
 
+// The fill-rate rows (issue 14): `layers` full-screen quads per frame, textured with a 256×256
+// RGBA image under MODULATE — bilinear (LINEAR, magnified 4×: one level) and trilinear
+// (LINEAR_MIPMAP_LINEAR, the texture repeated 16× so that it is minified) — and the same with
+// SRC_ALPHA / ONE_MINUS_SRC_ALPHA blending; depth test off. Pixels/s = W·H·layers / frame time.
+struct FillCase {
+    const char* name;
+    render::MinFilter min;
+    float repeats;
+    bool blend;
+};
+
+template <class GL>
+void fill_frame(GL& gl, unsigned texture, const FillCase& c, int layers) {
+    gl.viewport(0, 0, gl.width(), gl.height());
+    gl.clear_color(0.1f, 0.1f, 0.12f, 1);
+    gl.clear(raster::color_buffer_bit);
+    gl.disable(raster::Capability::depth_test);
+    gl.disable(raster::Capability::lighting);
+    gl.disable(raster::Capability::cull_face);
+    gl.matrix_mode(raster::MatrixMode::projection);
+    gl.load_identity();
+    gl.matrix_mode(raster::MatrixMode::modelview);
+    gl.load_identity();
+    gl.bind_texture(texture);
+    gl.tex_filter(c.min, render::MagFilter::linear);
+    gl.tex_wrap(render::TextureWrap::repeat, render::TextureWrap::repeat);
+    gl.tex_env(raster::TexEnvMode::modulate);
+    gl.enable(raster::Capability::texture_2d);
+    if (c.blend) {
+        gl.enable(raster::Capability::blend);
+        gl.blend_func(raster::BlendFactor::src_alpha, raster::BlendFactor::one_minus_src_alpha);
+    } else {
+        gl.disable(raster::Capability::blend);
+    }
+    for (int i = 0; i < layers; ++i) {
+        gl.color(1, 1 - 0.05f * i, 0.9f, 0.6f);
+        gl.begin(raster::Primitive::quads);
+        gl.texcoord(0, 0); gl.vertex(-1, -1, 0);
+        gl.texcoord(c.repeats, 0); gl.vertex(1, -1, 0);
+        gl.texcoord(c.repeats, c.repeats); gl.vertex(1, 1, 0);
+        gl.texcoord(0, c.repeats); gl.vertex(-1, 1, 0);
+        gl.end();
+    }
+    gl.disable(raster::Capability::blend);
+    gl.disable(raster::Capability::texture_2d);
+    gl.finish();
+}
+
+Status measure_fill(const RasterBenchOptions& o, int threads, Report& report, cli::Progress& progress) {
+    constexpr int kLayers = 4, kSize = 256;
+    std::vector<float> tex;
+    tex.reserve(std::size_t(kSize) * kSize * 4);
+    for (int j = 0; j < kSize; ++j)
+        for (int i = 0; i < kSize; ++i) {
+            const bool cell = ((i / 16) + (j / 16)) % 2;
+            tex.insert(tex.end(), {cell ? 0.9f : 0.2f, float(i) / kSize, float(j) / kSize, cell ? 1.0f : 0.5f});
+        }
+    raster::ContextOptions copt;
+    copt.threads = threads;
+    raster::Context ours(o.width, o.height, copt);
+    const unsigned ours_tex = ours.gen_texture();
+    ours.bind_texture(ours_tex);
+    ours.tex_image_2d(kSize, kSize, tex.data());
+    auto reference = OsMesaGl::create(o.width, o.height);
+    unsigned mesa_tex = 0;
+    if (reference) {
+        mesa_tex = (*reference)->gen_texture();
+        (*reference)->bind_texture(mesa_tex);
+        (*reference)->tex_image_2d(kSize, kSize, tex.data());
+    }
+    const double mpix = double(o.width) * o.height * kLayers / 1e6;
+    const FillCase cases[] = {{"bilinear", render::MinFilter::linear, 0.25f, false},
+                              {"trilinear", render::MinFilter::linear_mipmap_linear, 16, false},
+                              {"bilinear+blend", render::MinFilter::linear, 0.25f, true},
+                              {"trilinear+blend", render::MinFilter::linear_mipmap_linear, 16, true}};
+    for (const FillCase& c : cases) {
+        progress.step(std::string("fill ") + c.name);
+        Timing t_ours, t_mesa;
+        if (reference) {
+            std::tie(t_ours, t_mesa) = time_alternately([&] { fill_frame(ours, ours_tex, c, kLayers); },
+                                                        [&] { fill_frame(**reference, mesa_tex, c, kLayers); }, o.timing);
+        } else {
+            t_ours = time_operation([&] { fill_frame(ours, ours_tex, c, kLayers); }, o.timing);
+        }
+        Record r;
+        r.area = "raster";
+        r.input = std::to_string(kLayers) + " full-screen quads, 256x256 texture";
+        r.operation = "fill";
+        r.variant = std::string(c.name) + " " + std::to_string(o.width) + "x" + std::to_string(o.height) + " " +
+                    std::to_string(threads) + "t";
+        r.measured = {"imgtool raster", "Mpix/s", mpix / t_ours.median_s, t_ours};
+        r.extra = {{"frame_ms_median", t_ours.median_s * 1e3}, {"frame_ms_min", t_ours.min_s * 1e3}, {"threads", threads}};
+        if (reference) {
+            r.reference = Measurement{"llvmpipe (OSMesa)", "Mpix/s", mpix / t_mesa.median_s, t_mesa};
+            r.extra["llvmpipe_frame_ms_median"] = t_mesa.median_s * 1e3;
+            const Image a = ours.read_back_rgba(), b = (*reference)->read_back_rgba();
+            const ImageDiff d = compare_images(a, b);
+            r.extra["image_psnr_db"] = d.psnr_db;
+            r.extra["image_fraction_pixels_over_2_255"] = d.fraction_over_2;
+        } else {
+            r.extra["reference"] = reference.error().message;
+        }
+        report.add(std::move(r));
+    }
+    return {};
+}
+
 }  // namespace
 
 Result<Report> run_raster_bench(const RasterBenchOptions& o) {
@@ -337,7 +444,7 @@ Result<Report> run_raster_bench(const RasterBenchOptions& o) {
                   " threads, not " + std::to_string(threads));
     }
     Report report;
-    cli::Progress progress("bench raster", (o.skip_bunny ? 0 : 1) + (o.skip_mesh ? 0 : 1));
+    cli::Progress progress("bench raster", (o.skip_bunny ? 0 : 1) + (o.skip_mesh ? 0 : 1) + (o.skip_fill ? 0 : 4));
     if (!o.skip_bunny) {
         auto bunny = load_bunny(o.bunny);
         if (!bunny) return bunny.error();
@@ -346,6 +453,9 @@ Result<Report> run_raster_bench(const RasterBenchOptions& o) {
     if (!o.skip_mesh) {
         const ArrayMesh mesh = bumpy_sphere(o.mesh_triangles);
         if (auto st = measure(mesh, o, threads, report, progress); !st) return st.error();
+    }
+    if (!o.skip_fill) {
+        if (auto st = measure_fill(o, threads, report, progress); !st) return st.error();
     }
     return report;
 }

@@ -21,7 +21,7 @@ struct RasterBenchOptions {
     int width = 1024, height = 768;
     int threads = 0;                 // ours and llvmpipe (LP_NUM_THREADS) alike; 0: all cores
     int mesh_triangles = 2000000;    // the generated mesh (a bumpy sphere), about this many
-    bool skip_bunny = false, skip_mesh = false;
+    bool skip_bunny = false, skip_mesh = false, skip_fill = false;
     std::string save_dir;            // non-empty: write both renders of each mesh as PNG there
     TimingOptions timing;
 };

@@ -296,6 +296,45 @@ void OsMesaGl::blend_func(BlendFactor src, BlendFactor dst) {
     glBlendFunc(gl_blend_factor(src), gl_blend_factor(dst));
 }
 void OsMesaGl::blend_color(float r, float g, float b, float a) { make_current(); glBlendColor(r, g, b, a); }
+unsigned OsMesaGl::gen_texture() {
+    make_current();
+    GLuint id = 0;
+    glGenTextures(1, &id);
+    return id;
+}
+void OsMesaGl::bind_texture(unsigned texture) { make_current(); glBindTexture(GL_TEXTURE_2D, texture); }
+void OsMesaGl::tex_image_2d(int width, int height, const float* rgba) {
+    make_current();
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_RGBA8, width, height, 0, GL_RGBA, GL_FLOAT, rgba);
+    glGenerateMipmap(GL_TEXTURE_2D);
+}
+void OsMesaGl::tex_filter(render::MinFilter min, render::MagFilter mag) {
+    make_current();
+    using F = render::MinFilter;
+    const GLint m = min == F::nearest                  ? GL_NEAREST
+                    : min == F::linear                 ? GL_LINEAR
+                    : min == F::nearest_mipmap_nearest ? GL_NEAREST_MIPMAP_NEAREST
+                    : min == F::linear_mipmap_nearest  ? GL_LINEAR_MIPMAP_NEAREST
+                    : min == F::nearest_mipmap_linear  ? GL_NEAREST_MIPMAP_LINEAR
+                                                       : GL_LINEAR_MIPMAP_LINEAR;
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, m);
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, mag == render::MagFilter::nearest ? GL_NEAREST : GL_LINEAR);
+}
+void OsMesaGl::tex_wrap(render::TextureWrap ws, render::TextureWrap wt) {
+    make_current();
+    auto gl_wrap = [](render::TextureWrap w) {
+        return w == render::TextureWrap::repeat ? GL_REPEAT
+               : w == render::TextureWrap::clamp_to_edge ? GL_CLAMP_TO_EDGE : GL_MIRRORED_REPEAT;
+    };
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, gl_wrap(ws));
+    glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, gl_wrap(wt));
+}
+void OsMesaGl::tex_env(render::raster::TexEnvMode mode) {
+    make_current();
+    using M = render::raster::TexEnvMode;
+    const GLint m = mode == M::replace ? GL_REPLACE : mode == M::modulate ? GL_MODULATE : mode == M::decal ? GL_DECAL : GL_BLEND;
+    glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, m);
+}
 void OsMesaGl::front_face(FrontFace f) { make_current(); glFrontFace(f == FrontFace::ccw ? GL_CCW : GL_CW); }
 void OsMesaGl::cull_face(Face f) { make_current(); glCullFace(gl_face(f)); }
 void OsMesaGl::polygon_mode(Face f, PolygonMode m) {

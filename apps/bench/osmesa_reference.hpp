@@ -25,6 +25,7 @@
 #include "color/core/image.hpp"
 #include "render/raster/gl_types.hpp"
 #include "render/raster/lighting.hpp"
+#include "render/raster/texture_unit.hpp"
 #include "render/raster/vecf.hpp"
 #include "render/scene/vec.hpp"
 
@@ -136,6 +137,14 @@ public:
     // Not in raster::Context: GL_LIGHT_MODEL_COLOR_CONTROL (GL 1.2, §2.14.1): true =
     // SEPARATE_SPECULAR_COLOR (the specular sum interpolated apart and added per fragment).
     void light_model_separate_specular(bool on);
+
+    // ---- textures (one unit): RGBA floats stored as RGBA8, mip-maps by glGenerateMipmap ----
+    unsigned gen_texture();
+    void bind_texture(unsigned texture);
+    void tex_image_2d(int width, int height, const float* rgba);
+    void tex_filter(render::MinFilter min, render::MagFilter mag);
+    void tex_wrap(render::TextureWrap s, render::TextureWrap t);
+    void tex_env(render::raster::TexEnvMode mode);
 
     // ---- immediate mode ----
     void begin(Primitive p);

@@ -36,6 +36,12 @@ void OsMesaGl::clear(unsigned) {}
 void OsMesaGl::depth_func(CompareFunc) {}
 void OsMesaGl::depth_mask(bool) {}
 void OsMesaGl::color_mask(bool, bool, bool, bool) {}
+unsigned OsMesaGl::gen_texture() { return 0; }
+void OsMesaGl::bind_texture(unsigned) {}
+void OsMesaGl::tex_image_2d(int, int, const float*) {}
+void OsMesaGl::tex_filter(render::MinFilter, render::MagFilter) {}
+void OsMesaGl::tex_wrap(render::TextureWrap, render::TextureWrap) {}
+void OsMesaGl::tex_env(render::raster::TexEnvMode) {}
 void OsMesaGl::scissor(int, int, int, int) {}
 void OsMesaGl::alpha_func(CompareFunc, float) {}
 void OsMesaGl::stencil_func(CompareFunc, int, unsigned) {}
