@@ -300,6 +300,7 @@ void draw_scene(Context& gl, const Scene& scene, const Prepared& prep, const Sce
         else gl.disable(Capability::cull_face);
         gl.fragment_texture({});
         gl.disable(Capability::texture_2d);
+        gl.disable(Capability::alpha_test);
         if (mat.texture >= 0) {
             const Texture& tex = scene.textures[std::size_t(mat.texture)];
             if (tex.kind == TextureKind::image && tex.levels) {
@@ -314,6 +315,13 @@ void draw_scene(Context& gl, const Scene& scene, const Prepared& prep, const Sce
                 gl.load_identity();
                 gl.scale(tex.uv_scale, tex.uv_scale, 1);
                 gl.matrix_mode(MatrixMode::modelview);
+                // Alpha-cut materials (billboards): MODULATE gives the fragment the texel's alpha
+                // (the lit primary alpha is 1), the alpha test GEQUAL 0.5 discards the rest — the
+                // ray tracer's cut (render/ray/intersect.cpp, alpha < 0.5 does not count).
+                if (mat.alpha_test) {
+                    gl.alpha_func(CompareFunc::gequal, 0.5f);
+                    gl.enable(Capability::alpha_test);
+                }
             } else {
                 // Procedural (solid) checkers are evaluated per fragment at the world position.
                 const Texture* t = &tex;

@@ -7,6 +7,7 @@
 
 #include "render/ray/octree.hpp"
 #include "render/ray/shapes.hpp"
+#include "render/scene/texture.hpp"
 
 namespace imgtool::render {
 
@@ -73,6 +74,51 @@ SceneIntersector::SceneIntersector(const Scene& scene, AccelKind accel)
         }
     }
     if (accel_ == AccelKind::octree) octree_ = std::make_unique<Octree>(bounded_, boxes);
+    for (const Material& m : scene.materials)
+        if (m.alpha_test && m.texture >= 0 && scene.textures[std::size_t(m.texture)].kind == TextureKind::image)
+            alpha_cut_ = true;
+}
+
+bool SceneIntersector::cut(const Hit& hit) const {
+    const Material& m = scene_.materials[std::size_t(hit.material)];
+    if (!m.alpha_test || m.texture < 0) return false;
+    const Texture& t = scene_.textures[std::size_t(m.texture)];
+    if (t.kind != TextureKind::image) return false;
+    // The alpha test of the rasterizer (GEQUAL 0.5, OpenGL 2.1 §4.1.4), on the texel the
+    // shader would read (render/ray/shade.cpp samples at the same point and uv).
+    return sample_texture_rgba(t, hit.point, hit.u, hit.v).w < 0.5;
+}
+
+// Alpha-tested scenes: the nearest hit, skipping cut hits by shooting the same ray again from
+// just beyond each one (tmin = t; every shape's test needs t > tmin and computes t the same way
+// for the same ray, so the cut surface is not found again). Each round passes at least one more
+// surface; after kMaxCuts cut surfaces along one ray the next hit counts whatever its alpha (a
+// bound on the work, far beyond any forest).
+constexpr int kMaxCuts = 1024;
+
+bool SceneIntersector::nearest(const Ray& ray, Hit& hit, Stats& stats) const {
+    if (!alpha_cut_) return nearest_first(ray, hit, stats);
+    Ray r = ray;
+    for (int i = 0;; ++i) {
+        hit = Hit{};
+        if (!nearest_first(r, hit, stats)) return false;
+        if (i == kMaxCuts || !cut(hit)) return true;
+        r.tmin = hit.t;
+    }
+}
+
+bool SceneIntersector::occluded(const Ray& ray, Stats& stats) const {
+    if (!alpha_cut_) return occluded_any(ray, stats);
+    // Any-hit traversal stops at the first (not the nearest) hit, so an opaque hit behind a cut
+    // one could be missed; walk the hits front to back instead.
+    Ray r = ray;
+    Hit h;
+    for (int i = 0;; ++i) {
+        h = Hit{};
+        if (!nearest_first(r, h, stats)) return false;
+        if (i == kMaxCuts || !cut(h)) return true;
+        r.tmin = h.t;
+    }
 }
 
 SceneIntersector::~SceneIntersector() = default;
@@ -109,7 +155,7 @@ bool SceneIntersector::test_slot(std::uint32_t slot, const Ray& ray, const RayPr
     return true;
 }
 
-bool SceneIntersector::nearest(const Ray& ray, Hit& hit, Stats& stats) const {
+bool SceneIntersector::nearest_first(const Ray& ray, Hit& hit, Stats& stats) const {
     RayPre pre(ray);
     double best = ray.tmax;
     bool found = false;
@@ -136,7 +182,7 @@ bool SceneIntersector::nearest(const Ray& ray, Hit& hit, Stats& stats) const {
     return found;
 }
 
-bool SceneIntersector::occluded(const Ray& ray, Stats& stats) const {
+bool SceneIntersector::occluded_any(const Ray& ray, Stats& stats) const {
     RayPre pre(ray);
     double best = ray.tmax;
     Hit scratch;

@@ -32,16 +32,25 @@ public:
     // slab test (the portable reference path, kept for tests and the bench).
     void use_wide_bvh(bool on) { wide_ = on; }
 
-    // Nearest hit in (ray.tmin, ray.tmax); fills point, normals (facing the ray), uv.
+    // Nearest hit in (ray.tmin, ray.tmax); fills point, normals (facing the ray), uv. A hit on
+    // an alpha-tested material (Material::alpha_test) where the texture's alpha is < 0.5 does not
+    // count: the query goes on from just beyond it (tmin = its t).
     bool nearest(const Ray& ray, Hit& hit, Stats& stats) const;
-    // True when anything lies in (ray.tmin, ray.tmax) — shadow rays.
+    // True when anything lies in (ray.tmin, ray.tmax) — shadow rays; alpha-cut hits do not
+    // occlude (so an alpha-tested billboard casts a shadow of its texture's shape).
     bool occluded(const Ray& ray, Stats& stats) const;
+    // Whether the scene has alpha-tested image-textured materials (then packets are not used).
+    bool alpha_tested() const { return alpha_cut_; }
     // Nearest hits of n ≤ kPacketMax rays at once (render/ray/intersect_packet.cpp): traced as one
     // packet through the BVH when they are coherent (render/ray/packet.hpp), else one by one.
     // Bit i of the result is set when rays[i] hit; hits[i] is then filled as by nearest().
     std::uint64_t nearest_packet(const Ray* rays, int n, Hit* hits, Stats& stats) const;
 
 private:
+    bool nearest_first(const Ray& ray, Hit& hit, Stats& stats) const;
+    bool occluded_any(const Ray& ray, Stats& stats) const;
+    bool cut(const Hit& hit) const;  // a finished hit on a transparent texel of an alpha-tested material
+    bool alpha_cut_ = false;
     bool test(PrimRef p, const Ray& ray, const RayPre& pre, double& best, Hit& hit) const;
     void finish(const Ray& ray, Hit& hit) const;
     const Scene& scene_;

@@ -9,7 +9,8 @@ std::uint64_t SceneIntersector::nearest_packet(const Ray* rays, int n, Hit* hits
     std::uint64_t found = 0;
     if (n <= 0) return 0;
     RayPacket pk;
-    if (n > kPacketMax || accel_ != AccelKind::bvh || bvh_.empty() || !pk.prepare(rays, n)) {
+    // Alpha-tested scenes trace every ray alone: nearest() skips the cut hits (intersect.cpp).
+    if (alpha_cut_ || n > kPacketMax || accel_ != AccelKind::bvh || bvh_.empty() || !pk.prepare(rays, n)) {
         for (int i = 0; i < n; ++i)
             if (nearest(rays[i], hits[i], stats)) found |= std::uint64_t(1) << i;
         return found;

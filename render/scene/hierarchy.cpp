@@ -127,7 +127,56 @@ void add_polygon(Scene& s, Polygon p, const std::string& path) {
     s.polygons.push_back(std::move(p));
 }
 
+// A billboard at this frame (SCENE.md, "Billboards"): the quad's bottom-edge centre P = M·position,
+// its width and height scaled by the lengths of M's x and y columns (the transform's scale along
+// x and y; rotations of enclosing groups do not turn it, it always faces the eye). Cylindrical:
+// up u = world y, the facing direction f = (eye − P) without its y part; spherical: f = eye − P,
+// u = the camera's up made orthogonal to f. Right r = u × f, corners P ∓ r·w/2 and those + u·h,
+// uv (0,0) bottom-left .. (1,1) top-right, normal r × u = f towards the eye.
+void add_billboard(Scene& s, const LocalShape& sh, const Mat4& m) {
+    const LocalShape::Billboard& b = sh.billboard;
+    const Vec3 p = m.point(b.position);
+    const double w = b.width * length(Vec3{m(0, 0), m(1, 0), m(2, 0)});
+    const double h = b.height * length(Vec3{m(0, 1), m(1, 1), m(2, 1)});
+    const Camera& cam = s.camera;
+    Vec3 to_eye = cam.eye - p;
+    Vec3 up{0, 1, 0}, f;
+    if (b.spherical) {
+        f = length(to_eye) > 0 ? normalize(to_eye) : normalize(cam.eye - cam.look_at);
+        Vec3 u = cam.up - f * dot(cam.up, f);
+        if (!(length(u) > 1e-9 * length(cam.up))) u = std::abs(f.y) < 0.9 ? Vec3{0, 1, 0} - f * f.y : Vec3{0, 0, 1} - f * f.z;
+        up = normalize(u);
+    } else {
+        f = Vec3{to_eye.x, 0, to_eye.z};
+        // Eye straight above or below: face against the viewing direction instead.
+        if (!(length(f) > 1e-12 * (1 + length(to_eye)))) {
+            const Vec3 back = cam.eye - cam.look_at;
+            f = Vec3{back.x, 0, back.z};
+            if (!(length(f) > 0)) f = Vec3{0, 0, 1};
+        }
+        f = normalize(f);
+    }
+    const Vec3 r = cross(up, f);
+    const Vec3 a = p - r * (w / 2), bb = p + r * (w / 2), c = bb + up * h, d = a + up * h;
+    for (const Vec3& q : {a, bb, c, d}) check_world(q, sh.path);
+    Triangle t1, t2;
+    t1.p[0] = a; t1.p[1] = bb; t1.p[2] = c;
+    t1.uv[0][0] = 0; t1.uv[0][1] = 0; t1.uv[1][0] = 1; t1.uv[1][1] = 0; t1.uv[2][0] = 1; t1.uv[2][1] = 1;
+    t2.p[0] = a; t2.p[1] = c; t2.p[2] = d;
+    t2.uv[0][0] = 0; t2.uv[0][1] = 0; t2.uv[1][0] = 1; t2.uv[1][1] = 1; t2.uv[2][0] = 0; t2.uv[2][1] = 1;
+    for (Triangle* t : {&t1, &t2}) {
+        for (Vec3& n : t->n) n = f;
+        t->has_normals = false;
+        t->material = b.material;
+        s.triangles.push_back(*t);
+    }
+}
+
 void add_shape(Scene& s, const LocalShape& sh, const Mat4& m) {
+    if (sh.is_billboard) {
+        add_billboard(s, sh, m);
+        return;
+    }
     const bool identity = m.m == Mat4{}.m;
     switch (sh.kind) {
         case PrimKind::sphere: {
@@ -215,7 +264,7 @@ void add_shape(Scene& s, const LocalShape& sh, const Mat4& m) {
 std::size_t flat_count(const SceneDesc& d, int i, std::vector<std::size_t>& memo) {
     if (memo[i] != SIZE_MAX) return memo[i];
     std::size_t n = 0;
-    for (const LocalShape& sh : d.nodes[i].shapes) n += sh.kind == PrimKind::triangle ? sh.mesh->size() : 6;
+    for (const LocalShape& sh : d.nodes[i].shapes) n += sh.is_billboard ? 2 : sh.kind == PrimKind::triangle ? sh.mesh->size() : 6;
     for (int c : d.nodes[i].children) n = std::min(n + flat_count(d, c, memo), kMaxFlatPrimitives + 1);
     return memo[i] = std::min(n, kMaxFlatPrimitives + 1);
 }

@@ -71,6 +71,10 @@ struct Material {
     double kt = 0;    // transmission weight
     double ior = 1.0; // index of refraction inside the surface
     int texture = -1; // replaces kd (and ka's colour) when >= 0
+    // Alpha test (billboards, SCENE.md "Billboards"): where the image texture's alpha is < 0.5
+    // the surface is not there. The ray tracer skips such hits (render/ray/intersect.cpp), the
+    // rasterizer draws with GL's alpha test GEQUAL 0.5 (render/raster/scene_renderer.cpp).
+    bool alpha_test = false;
 };
 
 // ---- lights ----
@@ -167,6 +171,16 @@ struct LocalShape {
     Polygon polygon{};
     std::shared_ptr<const std::vector<Triangle>> mesh;
     int material_override = -1;  // material for meshes (applied to every triangle)
+    // A billboard (kind == triangle, mesh empty): turned into a camera-facing quad of two
+    // triangles when the frame is flattened (render/scene/hierarchy.cpp), from the frame's eye.
+    struct Billboard {
+        Vec3 position;              // centre of the bottom edge, local coordinates
+        double width = 1, height = 1;
+        bool spherical = false;     // false: cylindrical, about the world's y axis
+        int material = -1;          // the billboard's alpha-tested material (texture set)
+    };
+    bool is_billboard = false;
+    Billboard billboard{};
     std::string path;            // JSON path, for errors found while flattening
 };
 

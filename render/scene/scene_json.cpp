@@ -59,6 +59,8 @@ struct Parser {
     std::map<std::string, std::shared_ptr<const std::vector<Triangle>>> mesh_cache;
     std::map<std::string, const json*> model_json;
     std::set<std::string> models_in_progress;
+    // Billboard materials by (named material or -1 for the default, texture): made once each.
+    std::map<std::pair<int, int>, int> billboard_materials;
 
     std::string resolve(const std::string& file) const {
         std::filesystem::path p(file);
@@ -274,13 +276,74 @@ struct Parser {
     }
 
     LocalShape shape(const json& j, const std::string& path, const std::string& type);
+    LocalShape billboard(const json& j, const std::string& path);
     // Adds the object to `node` (shapes directly; transforms/keyframes/groups/instances as
     // child nodes).
     void object(const json& j, const std::string& path, int node, int depth = 0);
     int model(const std::string& name, const std::string& path, int depth);
 };
 
+// A billboard (SCENE.md, "Billboards"): validated here, turned into a camera-facing quad when a
+// frame is flattened. Its material is a copy of the named one (default ka = kd = 1, ks = 0) with
+// the billboard's texture and the alpha test on.
+LocalShape Parser::billboard(const json& j, const std::string& path) {
+    check_keys(j, path, {"type", "material", "transform", "keyframes", "position", "size", "texture", "axis"});
+    LocalShape s;
+    s.path = path;
+    s.kind = PrimKind::triangle;
+    s.is_billboard = true;
+    LocalShape::Billboard& b = s.billboard;
+    b.position = req_vec3(j, "position", path);
+    if (!j.contains("size")) fail(key_path(path, "size"), "missing (a number or [width, height])");
+    const json& sz = j["size"];
+    const std::string sp = key_path(path, "size");
+    if (sz.is_array()) {
+        if (sz.size() != 2) fail(sp, "expected a number or [width, height]");
+        b.width = number(sz[0], index_path(sp, 0), range::coordinate);
+        b.height = number(sz[1], index_path(sp, 1), range::coordinate);
+        if (!(b.width > 0)) fail(index_path(sp, 0), "must be > 0");
+        if (!(b.height > 0)) fail(index_path(sp, 1), "must be > 0");
+    } else {
+        b.width = b.height = number(sz, sp, range::coordinate);
+        if (!(b.width > 0)) fail(sp, "must be > 0");
+    }
+    const std::string axis = string(j, "axis", path, "cylindrical");
+    if (axis != "cylindrical" && axis != "spherical")
+        fail(key_path(path, "axis"), "expected \"cylindrical\" or \"spherical\"");
+    b.spherical = axis == "spherical";
+    const std::string tn = string(j, "texture", path);
+    auto ti = textures.find(tn);
+    if (ti == textures.end()) fail(key_path(path, "texture"), "unknown texture \"" + tn + "\"");
+    if (desc.base.textures[std::size_t(ti->second)].kind != TextureKind::image)
+        fail(key_path(path, "texture"), "texture \"" + tn + "\" is not an image texture (billboards are cut by its alpha)");
+    int base = -1;
+    if (j.contains("material")) {
+        const std::string mn = string(j, "material", path);
+        auto mi = materials.find(mn);
+        if (mi == materials.end()) fail(key_path(path, "material"), "unknown material \"" + mn + "\"");
+        base = mi->second;
+    }
+    auto [it, fresh] = billboard_materials.try_emplace({base, ti->second}, int(desc.base.materials.size()));
+    if (fresh) {
+        Material m;
+        if (base >= 0) {
+            m = desc.base.materials[std::size_t(base)];
+        } else {
+            m.ka = Vec3(1);
+            m.kd = Vec3(1);
+            m.ks = Vec3(0);
+        }
+        m.name = "billboard:" + (base >= 0 ? m.name : std::string("default")) + ":" + tn;
+        m.texture = ti->second;
+        m.alpha_test = true;
+        desc.base.materials.push_back(m);
+    }
+    b.material = it->second;
+    return s;
+}
+
 LocalShape Parser::shape(const json& j, const std::string& path, const std::string& type) {
+    if (type == "billboard") return billboard(j, path);
     LocalShape s;
     s.path = path;
     const int mat = material_ref(j, path);
@@ -377,7 +440,7 @@ LocalShape Parser::shape(const json& j, const std::string& path, const std::stri
         }
     } else {
         fail(key_path(path, "type"), "unknown object type \"" + type +
-                                         "\" (sphere, plane, box, quadric, polygon, triangle, mesh, parametric, group, instance)");
+                                         "\" (sphere, plane, box, quadric, polygon, triangle, mesh, parametric, billboard, group, instance)");
     }
     return s;
 }

@@ -22,3 +22,7 @@ imgtool_add_test(tessellate_test tessellate_test.cpp LIBS imgtool_render imgtool
 # Texture sampling as OpenGL 2.1 defines it, the mip-map pyramid and the texture keys of the
 # scene format (render/scene/texture, render/scene/mipmap).
 imgtool_add_test(texture_test texture_test.cpp texture_scene_test.cpp LIBS imgtool_render imgtool_color)
+
+# Billboards: the scene keys, the camera-facing quads, the ray tracer's alpha cut (hits and
+# shadows) and the rasterizer's alpha test on data/scenes/billboards.json.
+imgtool_add_test(billboard_test billboard_test.cpp LIBS imgtool_render imgtool_color)
