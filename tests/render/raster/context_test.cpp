@@ -681,7 +681,8 @@ TEST(RasterAccum, EveryOperationAndJitteredAntiAliasing) {
     gl.accum(AccumOp::mult, 2.0f);   // ·2
     gl.accum(AccumOp::add, -0.1f);   // −0.1
     gl.accum(AccumOp::ret, 0.5f);    // colour = 0.5·acc = 0.5·(2·(0.1 + 0.5c) − 0.1) = 0.05 + 0.5c
-    const float* p = px(gl.read_back_rgba(), 1, 1);
+    const Image first = gl.read_back_rgba();
+    const float* p = px(first, 1, 1);
     EXPECT_NEAR(p[0], 0.05f + 0.25f, 1e-6);
     EXPECT_NEAR(p[1], 0.05f + 0.125f, 1e-6);
     EXPECT_NEAR(p[2], 0.05f + 0.5f, 1e-6);

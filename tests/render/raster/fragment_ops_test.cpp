@@ -59,7 +59,8 @@ TEST(RasterBlend, EveryFactorAgainstTheGlTable) {
             gl.blend_color(cc[0], cc[1], cc[2], cc[3]);
             quad(gl, 0, 0, 4, 4, 0, {cs[0], cs[1], cs[2], cs[3]});
             ASSERT_EQ(gl.get_error(), GlError::no_error);
-            const float* p = at(gl.read_back_rgba(), 1, 1);
+            const Image img = gl.read_back_rgba();
+            const float* p = at(img, 1, 1);
             for (int k = 0; k < 4; ++k) {
                 const float want = std::clamp(cs[k] * factor(BlendFactor(s), k) + cd[k] * factor(BlendFactor(d), k), 0.0f, 1.0f);
                 EXPECT_NEAR(p[k], want, 1e-6) << "src " << s << " dst " << d << " channel " << k;
@@ -72,7 +73,8 @@ TEST(RasterBlend, EveryFactorAgainstTheGlTable) {
     gl.enable(Capability::blend);
     gl.blend_func(BlendFactor::src_alpha, BlendFactor::one_minus_src_alpha);
     quad(gl, 0, 0, 4, 4, 0, {1, 0, 0, 0.25f});
-    const float* p = at(gl.read_back_rgba(), 2, 2);
+    const Image img = gl.read_back_rgba();
+    const float* p = at(img, 2, 2);
     EXPECT_FLOAT_EQ(p[0], 0.25f);
     EXPECT_FLOAT_EQ(p[2], 0.75f);
     // SRC_ALPHA_SATURATE is a source factor only.
