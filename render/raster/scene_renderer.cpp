@@ -132,6 +132,7 @@ Status prepare_scene(const Scene& scene, const SceneRasterOptions& o, Prepared& 
     tv.eye = cam.eye;
     tv.world_to_clip = proj * view;
     tv.far_distance = far_plane;
+    tv.max_triangles = std::clamp<std::size_t>(std::size_t(16) * out.width * out.height, 2000, 200000);
     for (const Light& l : scene.lights) {
         if (l.kind == LightKind::directional) continue;
         tv.light_positions.push_back(l.position);
@@ -161,7 +162,11 @@ Status prepare_scene(const Scene& scene, const SceneRasterOptions& o, Prepared& 
     for (std::size_t i = 0; i < scene.quadrics.size(); ++i) {
         const Quadric& q = scene.quadrics[i];
         const double err = error_at(q.clip.finite() ? box_distance(cam.eye, q.clip) : near_plane);
-        add("quadric", int(i), tessellate_quadric(q, err, tv), false, err);
+        const TriangleMesh mesh = tessellate_quadric(q, err, tv);
+        if (mesh.triangle_count() == 0)
+            out.notes.push_back("quadric " + std::to_string(i) + " has no triangles: outside the view, or not "
+                                "linearised within the tessellation budget (a cone's apex far off)");
+        add("quadric", int(i), mesh, false, err);
     }
     // A plane is flat (no geometric error): its cells are sized by angle instead, at most 16
     // pixels seen from the eye, and finer under the lights (render/scene/tessellate.hpp).

@@ -41,6 +41,9 @@ struct TessellationView {
     // tan(cutoff) for a spot light, 1 for a point light. A narrow spot's pool gets cells ≤ 1/4 of
     // its radius h·spread instead of h/4.
     std::vector<double> light_spread;
+    // At most this many triangles per quadric (the rasterizer scales it with the image's pixel
+    // count: no frame needs many more triangles than pixels).
+    std::size_t max_triangles = 200000;
 };
 
 // Sphere: latitude/longitude grid of n × n/2 segments, n from the chord sagitta

@@ -271,6 +271,9 @@ TriangleMesh tessellate_quadric(const Quadric& q, double max_error, const Tessel
         for (int c = 0; c < 8; ++c)
             reach = std::max(reach, length(Vec3{c & 1 ? hi.x : lo.x, c & 2 ? hi.y : lo.y, c & 4 ? hi.z : lo.z} - eye));
     }
+    // The triangle cap follows the image (TessellationView::max_triangles): a tiny frame stops
+    // refining (and aborts over-fine rounds) early.
+    const std::size_t max_triangles = std::clamp<std::size_t>(view.max_triangles, 64, kMaxTriangles);
     detail::MarchResult best;
     bool have = false, capped = false;
     for (int iter = 0; iter < 24; ++iter) {
@@ -287,7 +290,7 @@ TriangleMesh tessellate_quadric(const Quadric& q, double max_error, const Tessel
             capped = true;
             continue;
         }
-        detail::MarchResult r = detail::march(f, grid, tol, q.material, kMaxTriangles);
+        detail::MarchResult r = detail::march(f, grid, tol, q.material, max_triangles);
         const std::size_t tris = r.mesh.triangle_count();
         const bool can_cut = tol.graded && reach > 32 * d0;
         if (r.aborted) {
@@ -305,7 +308,7 @@ TriangleMesh tessellate_quadric(const Quadric& q, double max_error, const Tessel
         // Error ∝ h² and triangles ∝ 1/h²: refine to the tolerance, at most 4× per round (sampled
         // errors near a singular point fall more slowly) and not past the cap.
         const double want = std::min(std::sqrt(best.worst) * 1.05, 4.0);
-        const double room = std::sqrt(double(kMaxTriangles) / double(tris)) * 0.97;
+        const double room = std::sqrt(double(max_triangles) / double(tris)) * 0.97;
         if (want > room && can_cut) {  // make room by cutting the far part
             reach *= 0.5;
             h /= want;

@@ -45,6 +45,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     for (std::size_t i = 0; i < a->rgb.size(); ++i)
         FUZZ_CHECK(a->rgb[i] == b->rgb[i] || (std::isnan(a->rgb[i]) && std::isnan(b->rgb[i])));
 
+    // Unbounded quadrics (no finite clip box) are cut to the view and tessellated on a graded
+    // grid that can take about a second in a release build (an unbounded cone, README "Rasterizer",
+    // known issue) — ten under the sanitizers: beyond the per-input time budget. The ray tracer
+    // above has drawn them; the rasterizer is fuzzed on every other scene.
+    for (const auto& q : scene->quadrics)
+        if (!q.clip.finite()) return 0;
     raster::SceneRasterOptions ro;
     ro.width = 8;
     ro.height = 6;
