@@ -24,6 +24,7 @@ double since(Clock::time_point t) { return std::chrono::duration<double>(Clock::
 // Float vertex arrays of one mesh, as draw_elements takes them.
 struct DrawMesh {
     std::vector<float> pos, nrm, tex;
+    Vec3 centre;  // of the bounding box (translucent meshes are sorted by it)
     std::vector<std::uint32_t> idx;
     int material = 0;
     bool closed = false;  // back faces can be culled
@@ -41,6 +42,9 @@ DrawMesh to_draw(const TriangleMesh& m, bool closed) {
     d.material = m.material;
     d.closed = closed;
     d.pos.reserve(m.positions.size() * 3);
+    Aabb box;
+    for (const Vec3& p : m.positions) box.extend(p);
+    d.centre = m.positions.empty() ? Vec3{0} : box.center();
     for (const Vec3& p : m.positions) d.pos.insert(d.pos.end(), {float(p.x), float(p.y), float(p.z)});
     for (const Vec3& n : m.normals) d.nrm.insert(d.nrm.end(), {float(n.x), float(n.y), float(n.z)});
     for (const auto& t : m.uv) d.tex.insert(d.tex.end(), {float(t[0]), float(t[1])});
@@ -294,10 +298,34 @@ void draw_scene(Context& gl, const Scene& scene, const Prepared& prep, const Sce
         }
         gl.enable_light(n);
     }
+    // Opaque meshes first, then the translucent ones (material alpha < 1) back to front by the
+    // distance of their centre from the eye, blended SRC_ALPHA / ONE_MINUS_SRC_ALPHA (the course's
+    // Destination = (1 − Sα)·Destination + Sα·Source) without writing depth.
+    std::vector<const DrawMesh*> order;
+    for (const DrawMesh& m : prep.meshes)
+        if (scene.materials[std::size_t(m.material)].alpha >= 1) order.push_back(&m);
+    std::vector<std::pair<double, const DrawMesh*>> translucent;
     for (const DrawMesh& m : prep.meshes) {
+        if (scene.materials[std::size_t(m.material)].alpha >= 1) continue;
+        translucent.push_back({-length(m.centre - scene.camera.eye), &m});
+    }
+    std::stable_sort(translucent.begin(), translucent.end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
+    for (const auto& t : translucent) order.push_back(t.second);
+    for (const DrawMesh* mp : order) {
+        const DrawMesh& m = *mp;
+        const bool blended = scene.materials[std::size_t(m.material)].alpha < 1;
+        if (blended) {
+            gl.enable(Capability::blend);
+            gl.blend_func(BlendFactor::src_alpha, BlendFactor::one_minus_src_alpha);
+            gl.depth_mask(false);
+        } else {
+            gl.disable(Capability::blend);
+            gl.depth_mask(true);
+        }
         const Material& mat = scene.materials[std::size_t(m.material)];
         gl.material_ambient(Face::front_and_back, rgb1(mat.ka));
-        gl.material_diffuse(Face::front_and_back, rgb1(mat.kd));
+        gl.material_diffuse(Face::front_and_back, {float(mat.kd.x), float(mat.kd.y), float(mat.kd.z), float(mat.alpha)});
         gl.material_specular(Face::front_and_back, rgb1(mat.ks));
         gl.material_emission(Face::front_and_back, {0, 0, 0, 1});
         gl.material_shininess(Face::front_and_back, float(mat.shininess));
@@ -342,6 +370,8 @@ void draw_scene(Context& gl, const Scene& scene, const Prepared& prep, const Sce
         else gl.texcoord_pointer(2, nullptr);
         gl.draw_elements(Primitive::triangles, int(m.idx.size()), m.idx.data());
     }
+    gl.disable(Capability::blend);
+    gl.depth_mask(true);
     gl.finish();
 }
 

@@ -131,6 +131,20 @@ Vec3 shade(const ShadeContext& ctx, const Ray& ray, const Hit& hit, int depth, d
             color += m.kt * trace(ctx, r, depth + 1, w, RayKind::refraction, stats);
         }
     }
+    if (m.alpha < 1) {
+        // Partial transmission (material "alpha"): alpha·(this surface) + (1 − alpha)·(what lies
+        // behind it along the same ray, without refraction). Past the recursion limits the
+        // surface counts as opaque.
+        const double w = weight * (1 - m.alpha);
+        if (!can_recurse) {
+            ++stats.depth_cutoffs;
+        } else if (w < ctx.min_weight) {
+            ++stats.weight_cutoffs;
+        } else {
+            const Ray behind{hit.point - hit.geometric_normal * eps, d, 0, INFINITY};
+            color = m.alpha * color + (1 - m.alpha) * trace(ctx, behind, depth + 1, w, RayKind::refraction, stats);
+        }
+    }
     return color;
 }
 

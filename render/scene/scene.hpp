@@ -70,6 +70,10 @@ struct Material {
     double kr = 0;    // mirror reflection weight
     double kt = 0;    // transmission weight
     double ior = 1.0; // index of refraction inside the surface
+    // Opacity: 1 opaque; below 1 the surface is partly see-through — the ray tracer mixes its
+    // local shading with what lies behind (partial transmission, no refraction), the rasterizer
+    // blends it over what is drawn (SRC_ALPHA, ONE_MINUS_SRC_ALPHA, sorted back to front).
+    double alpha = 1.0;
     int texture = -1; // replaces kd (and ka's colour) when >= 0
     // Alpha test (billboards, SCENE.md "Billboards"): where the image texture's alpha is < 0.5
     // the surface is not there. The ray tracer skips such hits (render/ray/intersect.cpp), the

@@ -129,7 +129,7 @@ struct Parser {
     }
 
     void material(const std::string& name, const json& j, const std::string& path) {
-        check_keys(j, path, {"ka", "kd", "ks", "shininess", "kr", "kt", "ior", "texture"});
+        check_keys(j, path, {"ka", "kd", "ks", "shininess", "kr", "kt", "ior", "texture", "alpha"});
         Material m;
         m.name = name;
         m.ka = color(j, "ka", path, m.ka);
@@ -139,6 +139,7 @@ struct Parser {
         m.kr = opt_number(j, "kr", path, 0, range::unit);
         m.kt = opt_number(j, "kt", path, 0, range::unit);
         m.ior = opt_number(j, "ior", path, 1, range::ior);
+        m.alpha = opt_number(j, "alpha", path, 1, range::unit);
         // Energy: a surface does not send on more than it receives, so a path's weight never
         // grows and radiance stays within (depth + 1)·(largest local term) (SCENE.md, "Bounds").
         if (m.kr + m.kt > 1) fail(path, "kr + kt must be <= 1");

@@ -268,6 +268,43 @@ TEST(RasterAccum, MotionBlurAveragesTheShutterInterval) {
     EXPECT_GT(to_mean, psnr(80, 60, blurred->rgb, end->rgb));
 }
 
+TEST(RasterScene, TranslucentMaterialsBlendInBothRenderers) {
+    // A translucent square (alpha 0.4) in front of a red sphere; the light travels along −x, so
+    // the square casts no shadow on the sphere: the ray tracer's partial transmission and the
+    // rasterizer's sorted blending must give the same picture.
+    const char* json = R"({
+      "camera": {"eye": [0, 0, 6], "look_at": [0, 0, 0], "fov": 40, "width": 120, "height": 90},
+      "background": [0.1, 0.1, 0.3], "ambient": 0.3,
+      "materials": {
+        "red": {"ka": [0.8, 0.1, 0.1], "kd": [0.8, 0.1, 0.1]},
+        "glass": {"ka": [0.2, 0.9, 0.3], "kd": [0.2, 0.9, 0.3], "alpha": 0.4}
+      },
+      "lights": [{"type": "directional", "direction": [-1, 0, 0], "intensity": 0.8}],
+      "objects": [
+        {"type": "sphere", "center": [0, 0, 0], "radius": 1, "material": "red"},
+        {"type": "polygon", "vertices": [[-0.6, -1.5, 1.5], [1.5, -1.5, 1.5], [1.5, 1.5, 1.5], [-0.6, 1.5, 1.5]],
+         "material": "glass"}
+      ]
+    })";
+    const Scene scene = parse(json);
+    RenderOptions ro;
+    ro.aa = AaMode::jitter;
+    ro.spp = 16;
+    auto ray = render(scene, ro);
+    SceneRasterOptions o;
+    o.msaa = 16;
+    o.shading = Shading::phong;
+    auto ras = render_scene_raster(scene, o);
+    ASSERT_TRUE(ray.ok() && ras.ok());
+    EXPECT_GE(psnr(120, 90, ray->rgb, ras->rgb), 35.0);
+    // Behind the square: 0.4 · green square + 0.6 · red sphere, neither alone.
+    const std::size_t c = (std::size_t(45) * 120 + 62) * 3;  // image centre, slightly right
+    EXPECT_GT(ras->rgb[c + 0], 0.1f);
+    EXPECT_GT(ras->rgb[c + 1], 0.1f);
+    EXPECT_NEAR(ras->rgb[c + 1], ray->rgb[c + 1], 0.03);
+    EXPECT_NEAR(ras->rgb[c + 0], ray->rgb[c + 0], 0.03);
+}
+
 TEST(RasterScene, StatisticsShowTheSkippedWork) {
     const Scene scene = load("whitted");
     SceneRasterOptions o;
