@@ -33,6 +33,14 @@ Scene load(const std::string& name) {
     return std::move(*s);
 }
 
+// The ray tracer's picture that the rasterizer is compared with: 16 jittered samples per pixel.
+Result<RenderResult> reference_render(const Scene& scene) {
+    RenderOptions ro;
+    ro.aa = AaMode::jitter;
+    ro.spp = 16;
+    return render(scene, ro);
+}
+
 Image srgb8(int w, int h, std::vector<float> rgb) {
     RenderResult film;
     film.width = w;
@@ -69,10 +77,7 @@ const char* kNoShadowScene = R"({
 
 TEST(RasterScene, AgreesWithTheRayTracerWithoutShadowsOrReflections) {
     const Scene scene = parse(kNoShadowScene);
-    RenderOptions ro;
-    ro.aa = AaMode::jitter;
-    ro.spp = 16;
-    auto ray = render(scene, ro);
+    auto ray = reference_render(scene);
     ASSERT_TRUE(ray.ok());
     SceneRasterOptions o;
     o.shading = Shading::phong;
@@ -185,10 +190,7 @@ TEST(RasterScene, ImageTexturesGoThroughTheTextureUnitAndMatchTheRayTracer) {
       "lights": [{"type": "directional", "direction": [0.2, -1, 0.1], "intensity": 0.8}],
       "objects": [{"type": "plane", "point": [0, 0, 0], "normal": [0, 1, 0], "material": "floor"}]
     })");
-    RenderOptions ro;
-    ro.aa = AaMode::jitter;
-    ro.spp = 16;
-    auto ray = render(scene, ro);
+    auto ray = reference_render(scene);
     ASSERT_TRUE(ray.ok());
     SceneRasterOptions o;
     o.msaa = 16;
@@ -287,10 +289,7 @@ TEST(RasterScene, TranslucentMaterialsBlendInBothRenderers) {
       ]
     })";
     const Scene scene = parse(json);
-    RenderOptions ro;
-    ro.aa = AaMode::jitter;
-    ro.spp = 16;
-    auto ray = render(scene, ro);
+    auto ray = reference_render(scene);
     SceneRasterOptions o;
     o.msaa = 16;
     o.shading = Shading::phong;
