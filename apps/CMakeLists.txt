@@ -27,6 +27,13 @@ add_executable(imgtool
   cmd_quantize.cpp
   cmd_demo.cpp
   demo_extras.cpp
+  demo_panel.cpp
+  label_font.cpp
+  raster_demos/raster_demos.cpp
+  raster_demos/geometry_demos.cpp
+  raster_demos/texture_demos.cpp
+  raster_demos/fragment_demos.cpp
+  raster_demos/vector_demo.cpp
   cmd_color.cpp
   cmd_gamut.cpp
   gamut_diagram.cpp

@@ -3,17 +3,25 @@
 // compare with the original and print a table; code each image losslessly into the .itc
 // container; code DATA/sequence by temporal differences in its three modes; then the extras of
 // demo_extras.hpp (own JPEG, quantization, gamut diagram, ray-traced scene).
+//
+// `imgtool demo NAME` runs one of the rasterizer's annotated demos instead (issue 14,
+// apps/raster_demos/raster_demos.hpp), `imgtool demo all` every one, `imgtool demo --list` names
+// them. A named demo writes into OUT/NAME (OUT is --out, default out/demo, the same root as the
+// main pipeline's outputs) and prints every file it wrote.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <string_view>
 
 #include "apps/bench/inputs.hpp"
 #include "apps/cli.hpp"
 #include "apps/image_formats.hpp"
 #include "apps/demo_extras.hpp"
+#include "apps/raster_demos/raster_demos.hpp"
 #include "apps/seq_report.hpp"
 #include "codec/lossless/container.hpp"
 #include "color/core/file_io.hpp"
@@ -31,6 +39,8 @@ struct DemoArgs {
     std::string data = "data";
     std::string out = "out/demo";
     bool json = false;
+    std::string name;   // a rasterizer demo, "all", or empty: the main pipeline
+    bool list = false;  // --list
 };
 
 // One conversion of the demo: write the original as `ext` with this type/layout, read it back.
@@ -199,19 +209,102 @@ int run_demo(const DemoArgs& args) {
     return kExitOk;
 }
 
+// ---------------------------------------------------------------- the rasterizer demos
+
+std::string demo_names() {
+    std::string names;
+    for (const demos::Demo& d : demos::raster_demos()) names += (names.empty() ? "" : ", ") + std::string(d.name);
+    return names;
+}
+
+int list_demos(bool json) {
+    if (json) {
+        nlohmann::json list = nlohmann::json::array();
+        for (const demos::Demo& d : demos::raster_demos())
+            list.push_back({{"name", d.name}, {"explanation", d.explanation}});
+        print_json({{"demos", list}});
+        return kExitOk;
+    }
+    std::size_t width = 0;
+    for (const demos::Demo& d : demos::raster_demos()) width = std::max(width, std::string_view(d.name).size());
+    for (const demos::Demo& d : demos::raster_demos())
+        std::cout << std::left << std::setw(int(width) + 2) << d.name << d.explanation << "\n";
+    return kExitOk;
+}
+
+// Runs the named demos, each into OUT/NAME; prints the files written (or JSON).
+int run_raster_demos(const DemoArgs& args) {
+    std::vector<const demos::Demo*> chosen;
+    if (args.name == "all") {
+        for (const demos::Demo& d : demos::raster_demos()) chosen.push_back(&d);
+    } else if (const demos::Demo* d = demos::find_demo(args.name)) {
+        chosen.push_back(d);
+    } else {
+        std::cerr << "imgtool: demo: unknown demo '" << args.name << "'; the demos are: " << demo_names()
+                  << " (or all; no name runs the main demo pipeline). Run with --list or --help for more "
+                     "information.\n";
+        return kExitUsage;
+    }
+    demos::DemoEnv env;
+    env.data_dir = args.data;
+    nlohmann::json results = nlohmann::json::array();
+    for (const demos::Demo* d : chosen) {
+        demos::DemoOutput out((fs::path(args.out) / d->name).string());
+        const auto t0 = std::chrono::steady_clock::now();
+        Status st = d->run(env, out);
+        const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        if (!st) {
+            Error e = st.error();
+            e.message = "demo " + std::string(d->name) + ": " + e.message;
+            return report(e);
+        }
+        nlohmann::json files = nlohmann::json::array();
+        for (const demos::WrittenFile& f : out.files()) {
+            nlohmann::json j{{"path", f.path}, {"bytes", f.bytes}, {"what", f.what}};
+            if (f.width > 0) {
+                j["width"] = f.width;
+                j["height"] = f.height;
+            }
+            files.push_back(j);
+        }
+        results.push_back({{"name", d->name}, {"explanation", d->explanation}, {"seconds", s}, {"files", files}});
+        if (!args.json) {
+            std::cout << d->name << " (" << num(s, 2) << " s): " << d->explanation << "\n";
+            for (const demos::WrittenFile& f : out.files()) {
+                std::cout << "  wrote " << f.path << " (";
+                if (f.width > 0) std::cout << f.width << "x" << f.height << ", ";
+                std::cout << f.bytes << " bytes): " << f.what << "\n";
+            }
+        }
+    }
+    if (args.json) print_json({{"demos", results}});
+    return kExitOk;
+}
+
 }  // namespace
 
 Subcommand demo_command() {
-    return {"demo", "Run the demo pipeline on shipped data and print a table",
+    return {"demo", "Run the demo pipeline on shipped data, or one of the rasterizer's annotated demos",
             [](CLI::App& sub) -> std::function<int()> {
                 auto args = std::make_shared<DemoArgs>();
-                sub.add_option("--data", args->data, "Folder holding images/")
+                sub.add_option("name", args->name,
+                               "A rasterizer demo (" + demo_names() +
+                                   ") or all; without it the main demo pipeline runs");
+                sub.add_flag("--list", args->list, "List the rasterizer demos, one line each (with --json: as JSON)");
+                sub.add_option("--data", args->data, "Folder holding images/ (and scenes/ for the demos)")
                     ->capture_default_str();
-                sub.add_option("--out", args->out, "Folder for the outputs")
+                sub.add_option("--out", args->out,
+                               "Folder for the outputs; a named demo writes into OUT/NAME")
                     ->capture_default_str();
-                sub.add_flag("--json", args->json, "Print the table as JSON");
-                set_examples(sub, {"imgtool demo", "imgtool demo --data data --out /tmp/demo --json"});
-                return [args] { return run_demo(*args); };
+                sub.add_flag("--json", args->json, "Print the table (or the files written) as JSON");
+                set_examples(sub, {"imgtool demo", "imgtool demo --data data --out /tmp/demo --json",
+                                   "imgtool demo --list", "imgtool demo shading    (writes out/demo/shading/shading.png)",
+                                   "imgtool demo all --out /tmp/demos"});
+                return [args] {
+                    if (args->list) return list_demos(args->json);
+                    if (!args->name.empty()) return run_raster_demos(*args);
+                    return run_demo(*args);
+                };
             }};
 }
 

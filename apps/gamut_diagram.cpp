@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstring>
 
+#include "apps/label_font.hpp"
 #include "color/rgb_space.hpp"
 #include "color/spectral.hpp"
 
@@ -12,34 +13,6 @@ namespace imgtool::cli {
 namespace {
 
 using Rgb = std::array<float, 3>;  // linear-light sRGB in [0, 1] for blending
-
-// 5×7 bitmap glyphs (rows top to bottom, bit 4 = leftmost column) for labels.
-struct Glyph {
-    char c;
-    std::uint8_t rows[7];
-};
-constexpr Glyph kFont[] = {
-    {'0', {14, 17, 19, 21, 25, 17, 14}}, {'1', {4, 12, 4, 4, 4, 4, 14}},
-    {'2', {14, 17, 1, 2, 4, 8, 31}},     {'3', {30, 1, 1, 14, 1, 1, 30}},
-    {'4', {2, 6, 10, 18, 31, 2, 2}},     {'5', {31, 16, 30, 1, 1, 17, 14}},
-    {'6', {6, 8, 16, 30, 17, 17, 14}},   {'7', {31, 1, 2, 4, 8, 8, 8}},
-    {'8', {14, 17, 17, 14, 17, 17, 14}}, {'9', {14, 17, 17, 15, 1, 2, 12}},
-    {'.', {0, 0, 0, 0, 0, 12, 12}},      {'-', {0, 0, 0, 31, 0, 0, 0}},
-    {'A', {14, 17, 17, 31, 17, 17, 17}}, {'B', {30, 17, 17, 30, 17, 17, 30}},
-    {'C', {14, 17, 16, 16, 16, 17, 14}}, {'D', {30, 17, 17, 17, 17, 17, 30}},
-    {'E', {31, 16, 16, 30, 16, 16, 31}}, {'F', {31, 16, 16, 30, 16, 16, 16}},
-    {'G', {14, 17, 16, 23, 17, 17, 15}}, {'H', {17, 17, 17, 31, 17, 17, 17}},
-    {'I', {14, 4, 4, 4, 4, 4, 14}},      {'K', {17, 18, 20, 24, 20, 18, 17}},
-    {'L', {16, 16, 16, 16, 16, 16, 31}}, {'M', {17, 27, 21, 21, 17, 17, 17}},
-    {'N', {17, 25, 21, 19, 17, 17, 17}}, {'O', {14, 17, 17, 17, 17, 17, 14}},
-    {'P', {30, 17, 17, 30, 16, 16, 16}}, {'R', {30, 17, 17, 30, 20, 18, 17}},
-    {'S', {15, 16, 16, 14, 1, 1, 30}},   {'T', {31, 4, 4, 4, 4, 4, 4}},
-    {'U', {17, 17, 17, 17, 17, 17, 14}}, {'V', {17, 17, 17, 17, 17, 10, 4}},
-    {'W', {17, 17, 17, 21, 21, 21, 10}}, {'X', {17, 17, 10, 4, 10, 17, 17}},
-    {'Y', {17, 17, 10, 4, 4, 4, 4}},     {'Z', {31, 1, 2, 4, 8, 16, 31}},
-    {'J', {7, 2, 2, 2, 2, 18, 12}},      {'Q', {14, 17, 17, 17, 21, 18, 13}},
-    {' ', {0, 0, 0, 0, 0, 0, 0}},
-};
 
 class Canvas {
 public:
@@ -66,20 +39,10 @@ public:
             }
     }
     void dot(double x, double y, double r, Rgb c) { line(x, y, x, y, 2 * r, c); }
+    // Labels in the 5×7 font of apps/label_font.hpp, in capitals.
     void text(int x, int y, const std::string& s, Rgb c, int scale = 2) {
-        for (char ch : s) {
-            const char up = char(std::toupper(static_cast<unsigned char>(ch)));
-            for (const Glyph& g : kFont) {
-                if (g.c != up) continue;
-                for (int r = 0; r < 7; ++r)
-                    for (int col = 0; col < 5; ++col)
-                        if (g.rows[r] >> (4 - col) & 1)
-                            for (int sy = 0; sy < scale; ++sy)
-                                for (int sx = 0; sx < scale; ++sx)
-                                    blend(x + col * scale + sx, y + r * scale + sy, c, 1);
-            }
-            x += 6 * scale;
-        }
+        font::for_each_text_pixel(s, scale, /*uppercase=*/true,
+                                  [&](int dx, int dy) { blend(x + dx, y + dy, c, 1); });
     }
     Image to_image() const {
         auto img = Image::create(w_, h_, 3, SampleType::uint8, ColorSpace::srgb);

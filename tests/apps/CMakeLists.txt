@@ -20,3 +20,15 @@ target_compile_definitions(cli_test PRIVATE
   IMGTOOL_BINARY="$<TARGET_FILE:imgtool>"
   IMGTOOL_EXPECTED_VERSION="${PROJECT_VERSION}")
 add_dependencies(cli_test imgtool)
+
+# `imgtool demo NAME` (the rasterizer's annotated demos) end to end, and the label font of
+# apps/label_font.cpp in-process; the demo's SVG is parsed back by libxml2.
+find_package(LibXml2 REQUIRED)
+imgtool_add_test(cli_raster_demo_test
+  cli_run.cpp
+  cli_raster_demo_test.cpp
+  ${PROJECT_SOURCE_DIR}/apps/label_font.cpp
+  LIBS imgtool_color nlohmann_json::nlohmann_json GTest::gmock LibXml2::LibXml2)
+target_compile_definitions(cli_raster_demo_test PRIVATE
+  IMGTOOL_BINARY="$<TARGET_FILE:imgtool>")
+add_dependencies(cli_raster_demo_test imgtool)
