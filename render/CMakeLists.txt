@@ -45,6 +45,8 @@ add_library(imgtool_render STATIC
   raster/raster_kernels.cpp
   raster/rasterizer.cpp
   raster/fragment.cpp
+  raster/span_shader.cpp
+  raster/span_shader_avx2.cpp
   raster/simd.cpp
   raster/scene_renderer.cpp
   raster/texture_unit.cpp

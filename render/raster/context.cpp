@@ -189,6 +189,7 @@ void Context::Impl::submit(const DrawInput& in) {
             fs.tex.sampler = to.sampler;
             fs.tex.env = tex_env;
             fs.tex.env_color = tex_env_color;
+            fs.tex_view = detail::make_sampler_view(*to.texture, to.sampler);
         }
     }
     for (int k = 0; k < 2; ++k) {

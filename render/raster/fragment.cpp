@@ -33,12 +33,19 @@ void shade_fragment(const FragmentState& fs, const float* v, bool back, const fl
     if (fs.tex.texture) {
         // The texture unit: λ from the derivatives (§3.8.8), the filtered texel, the texture
         // function of table 3.22 on the primary colour (the secondary is added after, §3.10).
-        const Texture& tex = *fs.tex.texture;
         const float s = v[L.texcoord], t = v[L.texcoord + 1];
-        const double lambda = texture_lod(deriv[0], deriv[1], deriv[2], deriv[3], tex.width, tex.height);
-        const Vec4 texel = sample_rgba(tex, s, t, lambda, fs.tex.sampler);
-        primary = apply_tex_env(fs.tex.env, primary,
-                                {float(texel.x), float(texel.y), float(texel.z), float(texel.w)}, fs.tex.env_color);
+        Vec4f texel;
+        if (fs.tex_view.usable) {
+            float rgba[4];
+            sample_texture_span(fs.tex_view, 1, &s, &t, deriv, rgba, false);
+            texel = {rgba[0], rgba[1], rgba[2], rgba[3]};
+        } else {  // beyond the single-precision path's size: the double-precision lookup
+            const Texture& tex = *fs.tex.texture;
+            const double lambda = texture_lod(deriv[0], deriv[1], deriv[2], deriv[3], tex.width, tex.height);
+            const Vec4 d = sample_rgba(tex, s, t, lambda, fs.tex.sampler);
+            texel = {float(d.x), float(d.y), float(d.z), float(d.w)};
+        }
+        primary = apply_tex_env(fs.tex.env, primary, texel, fs.tex.env_color);
     }
     if (fs.texture) {
         const Vec3f f = fs.texture({v[L.world_pos], v[L.world_pos + 1], v[L.world_pos + 2]},
@@ -47,10 +54,15 @@ void shade_fragment(const FragmentState& fs, const float* v, bool back, const fl
         primary.y *= f.y;
         primary.z *= f.z;
     }
-    out[0] = primary.x + secondary.x;
-    out[1] = primary.y + secondary.y;
-    out[2] = primary.z + secondary.z;
+    out[0] = primary.x;
+    out[1] = primary.y;
+    out[2] = primary.z;
     out[3] = primary.w;
+    if (L.eye_normal >= 0 || L.secondary >= 0) {  // the separate specular colour (§3.10)
+        out[0] += secondary.x;
+        out[1] += secondary.y;
+        out[2] += secondary.z;
+    }
     if (fs.clamp)
         for (int k = 0; k < 4; ++k) out[k] = std::clamp(out[k], 0.0f, 1.0f);
 }

@@ -21,6 +21,7 @@
 #include "render/raster/detail/fragment.hpp"
 #include "render/raster/detail/pipeline.hpp"
 #include "render/raster/detail/raster_kernels.hpp"
+#include "render/raster/detail/span_shader.hpp"
 #include "render/raster/simd.hpp"
 
 namespace imgtool::render::raster::detail {
@@ -82,13 +83,6 @@ inline VertexRef vertex(const Batch& b, const Chunk& c, std::uint32_t id) {
 // The colour of a fragment: its varyings a = a0 + b·(a1 − a0) + c·(a2 − a0) (b, c the
 // perspective-correct weights, exact for constant attributes: a flat-coloured triangle keeps its
 // colour bit for bit), with flat shading's colour from the provoking vertex, then shaded.
-// Screen-space gradients of s/w, t/w and 1/w over a triangle (all linear in window x, y), from
-// which a fragment's ∂s/∂x = w·(∂(s/w)/∂x − s·∂(1/w)/∂x) follows (the quotient rule).
-struct TexGradients {
-    bool on = false;
-    float sw[2] = {0, 0}, tw[2] = {0, 0}, iw[2] = {0, 0};  // ∂/∂x, ∂/∂y
-};
-
 inline void fragment_derivatives(const TexGradients& g, float s, float t, float w, float d[4]) {
     if (!g.on) {
         d[0] = d[1] = d[2] = d[3] = 0;
@@ -191,6 +185,39 @@ void draw_triangle(const Batch& b, const Chunk& c, const Prim& p, TileTarget& t,
 
     if (t.samples == 1) {
         const bool late = fs.late_depth();
+        // The span shader takes the fragments whose colour is the interpolated colour and the
+        // texture unit (no per-pixel lighting, no procedural hook): eight at a time.
+        const bool use_span = fs.layout.eye_normal < 0 && !fs.texture && !fs.constant_light &&
+                              fs.layout.primary >= 0 && (!fs.tex.texture || fs.tex_view.usable);
+        SpanShadeSetup su;
+        SpanWrite wr;
+        if (use_span) {
+            wr.blend = fs.blend;
+            wr.src = fs.blend_src;
+            wr.dst = fs.blend_dst;
+            std::copy(fs.blend_color, fs.blend_color + 4, wr.constant);
+            wr.clamp = fs.clamp;
+            std::copy(fs.color_write, fs.color_write + 4, wr.mask);
+            su.vs = &vs;
+            std::copy(iw, iw + 3, su.iw);
+            su.primary = fs.layout.primary;
+            su.secondary = fs.layout.secondary;
+            su.texcoord = fs.layout.texcoord;
+            if (fs.shading == Shading::flat) {
+                su.flat_primary = pv.d + 4 + fs.layout.primary;
+                if (fs.layout.secondary >= 0) su.flat_secondary = pv.d + 4 + fs.layout.secondary;
+            }
+            su.clamp = fs.clamp;
+            if (fs.tex.texture) {
+                su.tex = &fs.tex_view;
+                su.grad = tg;
+                su.env = fs.tex.env;
+                su.env_color[0] = fs.tex.env_color.x;
+                su.env_color[1] = fs.tex.env_color.y;
+                su.env_color[2] = fs.tex.env_color.z;
+                su.env_color[3] = fs.tex.env_color.w;
+            }
+        }
         // Early depth: the span kernel tests depth before anything is shaded; late: coverage
         // only, and the tests run after shading in GL's order.
         TriangleSpan span{e, px0, px1, inv_area, z0, dz1, dz2, fs.depth_test && !late, fs.depth_func,
@@ -204,21 +231,42 @@ void draw_triangle(const Batch& b, const Chunk& c, const Prim& p, TileTarget& t,
             float* hz = t.hz;
             float* hl = t.hl;
             const int count = rasterize_span(span, sy, zrow, hits, hz, hl, t.st, simd);
-            for (int k = 0; k < count; ++k) {
-                const int px = int(hits[k]);
-                float wb, wc, ww;
-                perspective_weights(hl[2 * k], hl[2 * k + 1], iw, wb, wc, ww);
-                float col[4];
-                fragment_color(fs, vs, wb, wc, ww, tg, pv.d, back, t.avx2, col);
-                if (late) {
-                    if (!alpha_passes(fs, col[3]) || !stencil_and_depth(fs, hz[k], zrow[px], srow[px])) {
-                        ++t.st.fragments_discarded;
-                        continue;
-                    }
-                } else if (fs.depth_test && fs.depth_write) {
-                    zrow[px] = hz[k];
+            for (int k0 = 0; k0 < count; k0 += kShadeChunk) {
+                const int m = std::min(kShadeChunk, count - k0);
+                alignas(16) float cols[4 * kShadeChunk];
+                if (use_span && !late) {  // straight to the colour buffer
+                    if (fs.depth_test && fs.depth_write)
+                        for (int k = k0; k < k0 + m; ++k) zrow[hits[k]] = hz[k];
+                    wr.row = crow;
+                    wr.hits = hits + k0;
+                    su.write = &wr;
+                    shade_span(su, m, hl + 2 * k0, cols, t.avx2);
+                    continue;
                 }
-                write_color(fs, col, crow + std::size_t(px) * 4);
+                if (use_span) {
+                    su.write = nullptr;
+                    shade_span(su, m, hl + 2 * k0, cols, t.avx2);
+                } else {
+                    for (int k = 0; k < m; ++k) {
+                        float wb, wc, ww;
+                        perspective_weights(hl[2 * (k0 + k)], hl[2 * (k0 + k) + 1], iw, wb, wc, ww);
+                        fragment_color(fs, vs, wb, wc, ww, tg, pv.d, back, t.avx2, cols + 4 * k);
+                    }
+                }
+                for (int k = 0; k < m; ++k) {
+                    const int px = int(hits[k0 + k]);
+                    const float* col = cols + 4 * k;
+                    if (late) {
+                        if (!alpha_passes(fs, col[3]) ||
+                            !stencil_and_depth(fs, hz[k0 + k], zrow[px], srow[px])) {
+                            ++t.st.fragments_discarded;
+                            continue;
+                        }
+                    } else if (fs.depth_test && fs.depth_write) {
+                        zrow[px] = hz[k0 + k];
+                    }
+                    write_color(fs, col, crow + std::size_t(px) * 4);
+                }
             }
             t.st.fragments_shaded += std::uint64_t(count);
         }

@@ -16,6 +16,7 @@
 #include "render/raster/context.hpp"
 #include "render/raster/feedback.hpp"
 #include "render/raster/gl_types.hpp"
+#include "render/raster/detail/span_shader.hpp"
 #include "render/raster/lighting.hpp"
 #include "render/raster/texture_unit.hpp"
 
@@ -112,6 +113,7 @@ struct FragmentState {
     LitColor constant_color{};
     FragmentTexture texture;  // the scene renderer's procedural hook
     TextureUnitState tex;     // the texture unit (texture_2d enabled and an image bound)
+    SamplerView tex_view;     // its texture for the single-precision lookup (span_shader.hpp)
     float point_size = 1;
     float line_width = 1;
 };

@@ -17,7 +17,7 @@ else()
 endif()
 
 # The context and pipeline: fill rule, primitives, state, lists, depth, interpolation, threads.
-imgtool_add_test(raster_test context_test.cpp texture_unit_test.cpp LIBS imgtool_render imgtool_color)
+imgtool_add_test(raster_test context_test.cpp texture_unit_test.cpp span_shader_test.cpp LIBS imgtool_render imgtool_color)
 
 # The renderer of the shared scenes: agreement with the ray tracer, every shipped scene,
 # adaptive tessellation, statistics, errors, golden images (tolerance PSNR ≥ 40 dB).

@@ -1,0 +1,367 @@
+// The span shader's one source (see detail/span_shader.hpp), included twice: by span_shader.cpp
+// with IMGTOOL_SPAN_NS = span_portable and by span_shader_avx2.cpp with span_avx2 under the AVX2
+// target. Written with the GCC/Clang vector extensions (eight-lane float/int vectors for the
+// per-fragment arithmetic, four-lane RGBA vectors for texels and colours), which each build turns
+// into its own instructions; every operation is an element-wise IEEE operation, so both builds
+// compute the same bits. No include guard: each inclusion defines its own namespace.
+//
+// Everything here has internal linkage (an anonymous namespace) except the two entry points, so
+// no inline function compiled for AVX2 can stand in for a portable one at link time.
+#ifndef IMGTOOL_SPAN_NS
+#error "define IMGTOOL_SPAN_NS before including span_shader_impl.hpp"
+#endif
+
+namespace imgtool::render::raster::detail::IMGTOOL_SPAN_NS {
+
+namespace {
+
+using v8f = float __attribute__((vector_size(32)));
+using v8i = std::int32_t __attribute__((vector_size(32)));
+using v4f = float __attribute__((vector_size(16)));
+using v4i = std::int32_t __attribute__((vector_size(16)));
+
+#define SPAN_INLINE inline __attribute__((always_inline))
+
+SPAN_INLINE v8f splat(float x) { return v8f{} + x; }
+SPAN_INLINE v8i splati(std::int32_t x) { return v8i{} + x; }
+// Lane-wise m ? a : b for a mask m of all-ones / all-zero lanes.
+SPAN_INLINE v8f sel(v8i m, v8f a, v8f b) { return (v8f)(((v8i)a & m) | ((v8i)b & ~m)); }
+SPAN_INLINE v8i seli(v8i m, v8i a, v8i b) { return (a & m) | (b & ~m); }
+SPAN_INLINE v4f sel4(v4i m, v4f a, v4f b) { return (v4f)(((v4i)a & m) | ((v4i)b & ~m)); }
+SPAN_INLINE v8f to_float(v8i x) { return __builtin_convertvector(x, v8f); }
+// ⌊x⌋ for finite |x| < 2^30: truncate, then step down where truncation went up.
+SPAN_INLINE v8i floor_i(v8f x) {
+    const v8i i = __builtin_convertvector(x, v8i);
+    return i + (v8i)(to_float(i) > x);
+}
+SPAN_INLINE v8i finite(v8f x) { return ((v8i)x & 0x7f800000) != 0x7f800000; }
+
+SPAN_INLINE v4f load4(const float* p) {
+    v4f v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+}
+SPAN_INLINE void store4(float* p, v4f v) { std::memcpy(p, &v, sizeof v); }
+
+// log2 x for normal positive x (and +∞ → 128): x = 2^e·m with m renormalised into [√½, √2),
+// log2 m = (2/ln 2)·atanh y, y = (m − 1)/(m + 1), by its series y + y³/3 + … + y⁹/9 (|y| ≤ 0.172,
+// truncation error below 10⁻⁹: the result is good to float rounding, about 2·10⁻⁶ near λ = 16).
+SPAN_INLINE v8f log2_approx(v8f x) {
+    const v8i b = (v8i)x;
+    v8i e = ((b >> 23) & 255) - 127;
+    v8f m = (v8f)((b & 0x007fffff) | 0x3f800000);
+    const v8i big = m > 1.41421356f;
+    m = sel(big, m * 0.5f, m);
+    e = e - big;  // big lanes are −1
+    const v8f y = (m - 1.0f) / (m + 1.0f);
+    const v8f y2 = y * y;
+    const v8f p = (((y2 * (1.0f / 9) + 1.0f / 7) * y2 + 1.0f / 5) * y2 + 1.0f / 3) * y2 + 1.0f;
+    return to_float(e) + (y * p) * 2.88539008f;  // 2 / ln 2
+}
+
+// §3.8.7 wrap of integer texel coordinates i (|i| ≤ 2^24 + 1) into [0, size).
+SPAN_INLINE v8i mod_positive(v8i i, v8i size) {
+    v8i r = i - size * floor_i(to_float(i) / to_float(size));
+    r = r + (size & (r < 0));
+    r = r - (size & (r >= size));
+    return r;
+}
+SPAN_INLINE v8i wrap(v8i i, v8i size, TextureWrap mode, bool pow2) {
+    switch (mode) {
+        case TextureWrap::repeat: return pow2 ? (i & (size - 1)) : mod_positive(i, size);
+        case TextureWrap::clamp_to_edge: return seli(i < 0, splati(0), seli(i >= size, size - 1, i));
+        case TextureWrap::mirrored_repeat: {
+            const v8i period = size + size;
+            const v8i m = pow2 ? (i & (period - 1)) : mod_positive(i, period);
+            return seli(m < size, m, period - 1 - m);
+        }
+    }
+    return i;
+}
+// The wrap of i + 1 from the wrap r of i: REPEAT r + 1 or 0 past the end; CLAMP_TO_EDGE
+// min(r + 1, size − 1) unless i < 0 (then 0); MIRRORED_REPEAT computed afresh.
+SPAN_INLINE v8i wrap_next(v8i i, v8i r, v8i size, TextureWrap mode, bool pow2) {
+    switch (mode) {
+        case TextureWrap::repeat: {
+            const v8i n = r + 1;
+            return n - (size & (n >= size));
+        }
+        case TextureWrap::clamp_to_edge: return seli(i < -1, splati(0), seli(i + 1 >= size, size - 1, i + 1));
+        case TextureWrap::mirrored_repeat: return wrap(i + 1, size, mode, pow2);
+    }
+    return r;
+}
+
+// The texels of one level that a lookup reads, and their weights (§3.8.8): LINEAR
+// i0 = ⌊u − ½⌋, α = frac(u − ½) (the same for v), τ = (1−α)(1−β)τ00 + α(1−β)τ10 + (1−α)βτ01 +
+// αβτ11; NEAREST i = ⌊u⌋, j = ⌊v⌋ (only idx[0] is read).
+struct LevelTexels {
+    v8i idx[4];  // texel indices 00, 10, 01, 11 within the level
+    v8f w[4];
+};
+
+SPAN_INLINE void level_texels(const SamplerView& view, v8i level, v8f s, v8f t, v8i linear, LevelTexels& out) {
+    v8i W = splati(view.w0) >> level, H = splati(view.h0) >> level;
+    W = seli(W < 1, splati(1), W);
+    H = seli(H < 1, splati(1), H);
+    constexpr float kLimit = 16777216.0f;  // 2^24
+    v8f u = s * to_float(W), v = t * to_float(H);
+    u = sel(u > kLimit, splat(kLimit), sel(u < -kLimit, splat(-kLimit), u));
+    v = sel(v > kLimit, splat(kLimit), sel(v < -kLimit, splat(-kLimit), v));
+    const v8f half = sel(linear, splat(0.5f), splat(0.0f));
+    const v8f x = u - half, y = v - half;
+    const v8i i0 = floor_i(x), j0 = floor_i(y);
+    const v8f a = sel(linear, x - to_float(i0), splat(0.0f));
+    const v8f b = sel(linear, y - to_float(j0), splat(0.0f));
+    const v8i wi0 = wrap(i0, W, view.wrap_s, view.pow2), wi1 = wrap_next(i0, wi0, W, view.wrap_s, view.pow2);
+    const v8i rj0 = wrap(j0, H, view.wrap_t, view.pow2);
+    const v8i wj0 = rj0 * W, wj1 = wrap_next(j0, rj0, H, view.wrap_t, view.pow2) * W;
+    out.idx[0] = wj0 + wi0;
+    out.idx[1] = wj0 + wi1;
+    out.idx[2] = wj1 + wi0;
+    out.idx[3] = wj1 + wi1;
+    out.w[0] = (1.0f - a) * (1.0f - b);
+    out.w[1] = a * (1.0f - b);
+    out.w[2] = (1.0f - a) * b;
+    out.w[3] = a * b;
+}
+
+// Per lane: the levels d1, d2, the weight f of d2, LINEAR or NEAREST (§3.8.8 "Mipmapping",
+// §3.8.9), and the texels of both levels.
+struct Lookup8 {
+    v8i d1, d2, linear;
+    v8f f;
+    LevelTexels l1, l2;
+};
+
+SPAN_INLINE void lookup8(const SamplerView& view, v8f s, v8f t, v8f dsdx, v8f dtdx, v8f dsdy, v8f dtdy,
+                         Lookup8& out) {
+    // Non-finite coordinates read texel (0, 0).
+    const v8i bad = ~(finite(s) & finite(t));
+    s = sel(bad, splat(0), s);
+    t = sel(bad, splat(0), t);
+    v8i magnified = splati(0);
+    v8f lambda = splat(0);
+    if (view.needs_lod) {
+        // λ = ½·log2 ρ² (eq. 3.20 with ρ = max of the two lengths).
+        const float w0 = float(view.w0), h0 = float(view.h0);
+        const v8f ux = dsdx * w0, vx = dtdx * h0, uy = dsdy * w0, vy = dtdy * h0;
+        const v8f rx = ux * ux + vx * vx, ry = uy * uy + vy * vy;
+        const v8f rho2 = sel(rx > ry, rx, ry);
+        const v8i tiny = rho2 < 1.17549435e-38f;  // 0 or denormal: λ = −∞ (magnified)
+        lambda = sel(tiny, splat(-1e30f), log2_approx(sel(tiny, splat(1), rho2)) * 0.5f);
+        magnified = ~(lambda > view.threshold) | (rho2 != rho2);  // NaN magnifies too
+    }
+    const int q = view.levels - 1;
+    const float qf = float(q);
+    // λ limited for the integer conversions (λ may be +∞; magnified lanes do not use it).
+    v8f lc = sel(lambda > qf + 1.0f, splat(qf + 1.0f), lambda);
+    lc = sel(magnified, splat(0), lc);
+    v8i d1 = splati(0), d2 = splati(0);
+    v8f f = splat(0);
+    switch (view.mip) {
+        case SamplerView::Mip::none: break;
+        case SamplerView::Mip::nearest: {
+            // d = 0 for λ ≤ ½, ⌈λ + ½⌉ − 1 for ½ < λ ≤ q + ½, else q; ⌈x⌉ = −⌊−x⌋.
+            const v8i c = -floor_i(-(lc + 0.5f)) - 1;
+            d1 = seli(lc <= 0.5f, splati(0), seli(lc <= qf + 0.5f, c, splati(q)));
+            d2 = d1;
+            break;
+        }
+        case SamplerView::Mip::linear: {
+            const v8i below = lc < qf;
+            const v8i fl = floor_i(lc);
+            d1 = seli(below, fl, splati(q));
+            d2 = seli(below, fl + 1, splati(q));
+            f = sel(below, lc - to_float(fl), splat(0));
+            break;
+        }
+    }
+    d1 = seli(magnified, splati(0), d1);
+    d2 = seli(magnified, splati(0), d2);
+    f = sel(magnified, splat(0), f);
+    out.linear = seli(magnified, splati(view.mag_linear ? -1 : 0), splati(view.min_linear ? -1 : 0)) & ~bad;
+    out.d1 = d1;
+    out.d2 = d2;
+    out.f = f;
+    level_texels(view, d1, s, t, out.linear, out.l1);
+    if (view.mip == SamplerView::Mip::linear) level_texels(view, d2, s, t, out.linear, out.l2);
+}
+
+SPAN_INLINE v4f fetch(const float* level, const LevelTexels& l, int k, bool linear) {
+    if (!linear) return load4(level + 4 * std::size_t(l.idx[0][k]));
+    return ((load4(level + 4 * std::size_t(l.idx[0][k])) * l.w[0][k] +
+             load4(level + 4 * std::size_t(l.idx[1][k])) * l.w[1][k]) +
+            load4(level + 4 * std::size_t(l.idx[2][k])) * l.w[2][k]) +
+           load4(level + 4 * std::size_t(l.idx[3][k])) * l.w[3][k];
+}
+
+// Lane k's filtered texel: level d1, blended (1 − f)·τ1 + f·τ2 with level d2 when f ≠ 0.
+SPAN_INLINE v4f texel(const SamplerView& view, const Lookup8& l, int k) {
+    const bool linear = l.linear[k] != 0;
+    const v4f a = fetch(view.data[l.d1[k]], l.l1, k, linear);
+    const float f = l.f[k];
+    if (f == 0) return a;
+    const v4f b = fetch(view.data[l.d2[k]], l.l2, k, linear);
+    return a * (1.0f - f) + b * f;
+}
+
+// Table 3.22, RGBA rows (texture_unit.hpp).
+SPAN_INLINE v4f tex_env(TexEnvMode mode, v4f p, v4f s, v4f c) {
+    switch (mode) {
+        case TexEnvMode::replace: return s;
+        case TexEnvMode::modulate: return p * s;
+        case TexEnvMode::decal: {
+            v4f r = p * (1.0f - s[3]) + s * s[3];
+            r[3] = p[3];
+            return r;
+        }
+        case TexEnvMode::blend: {
+            v4f r = p * (1.0f - s) + c * s;
+            r[3] = p[3] * s[3];
+            return r;
+        }
+    }
+    return p;
+}
+
+// §4.1.8: one blend factor for source s and destination d (blend_factor of fragment.hpp).
+SPAN_INLINE v4f blend_factor4(BlendFactor f, v4f s, v4f d, v4f c) {
+    const v4f one{1, 1, 1, 1};
+    switch (f) {
+        case BlendFactor::zero: return v4f{0, 0, 0, 0};
+        case BlendFactor::one: return one;
+        case BlendFactor::src_color: return s;
+        case BlendFactor::one_minus_src_color: return one - s;
+        case BlendFactor::dst_color: return d;
+        case BlendFactor::one_minus_dst_color: return one - d;
+        case BlendFactor::src_alpha: return v4f{} + s[3];
+        case BlendFactor::one_minus_src_alpha: return v4f{} + (1.0f - s[3]);
+        case BlendFactor::dst_alpha: return v4f{} + d[3];
+        case BlendFactor::one_minus_dst_alpha: return v4f{} + (1.0f - d[3]);
+        case BlendFactor::constant_color: return c;
+        case BlendFactor::one_minus_constant_color: return one - c;
+        case BlendFactor::constant_alpha: return v4f{} + c[3];
+        case BlendFactor::one_minus_constant_alpha: return v4f{} + (1.0f - c[3]);
+        case BlendFactor::src_alpha_saturate: {
+            const float a = s[3], b = 1.0f - d[3];
+            const float i = b < a ? b : a;  // std::min(a, b)
+            return v4f{i, i, i, 1};
+        }
+    }
+    return one;
+}
+
+SPAN_INLINE v4f clamp01(v4f c) {
+    const v4f zero{0, 0, 0, 0}, one{1, 1, 1, 1};
+    return sel4(c < zero, zero, sel4(one < c, one, c));  // std::clamp's order
+}
+
+// Blending and the colour mask of one fragment; the commonest blend functions without the
+// factor switch (the same operations as the general case).
+enum class WriteKind { copy, over, add, general, masked };
+SPAN_INLINE WriteKind write_kind(const SpanWrite& w) {
+    if (!(w.mask[0] && w.mask[1] && w.mask[2] && w.mask[3])) return WriteKind::masked;
+    if (!w.blend) return WriteKind::copy;
+    if (w.src == BlendFactor::src_alpha && w.dst == BlendFactor::one_minus_src_alpha) return WriteKind::over;
+    if (w.src == BlendFactor::one && w.dst == BlendFactor::one) return WriteKind::add;
+    return WriteKind::general;
+}
+
+SPAN_INLINE void write_fragment(const SpanWrite& w, WriteKind kind, float* dst, v4f c, v4f constant) {
+    switch (kind) {
+        case WriteKind::copy: store4(dst, c); return;
+        case WriteKind::over: {  // the course's Destination = (1 − Sα)·Destination + Sα·Source
+            const v4f d = load4(dst);
+            c = c * (v4f{} + c[3]) + d * (v4f{} + (1.0f - c[3]));
+            store4(dst, w.clamp ? clamp01(c) : c);
+            return;
+        }
+        case WriteKind::add: {
+            const v4f one{1, 1, 1, 1};
+            c = c * one + load4(dst) * one;
+            store4(dst, w.clamp ? clamp01(c) : c);
+            return;
+        }
+        case WriteKind::general:
+        case WriteKind::masked: break;
+    }
+    if (w.blend) {
+        const v4f d = load4(dst);
+        c = c * blend_factor4(w.src, c, d, constant) + d * blend_factor4(w.dst, c, d, constant);
+        if (w.clamp) c = clamp01(c);
+    }
+    for (int k = 0; k < 4; ++k)
+        if (w.mask[k]) dst[k] = c[k];
+}
+
+SPAN_INLINE v8f gather8(const float* p, int stride, int n) {
+    alignas(32) float a[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+    for (int k = 0; k < n; ++k) a[k] = p[k * stride];
+    v8f v;
+    std::memcpy(&v, a, sizeof v);
+    return v;
+}
+
+}  // namespace
+
+void sample_texture_span(const SamplerView& view, int n, const float* s, const float* t, const float* deriv,
+                         float* out) {
+    for (int k0 = 0; k0 < n; k0 += 8) {
+        const int m = n - k0 < 8 ? n - k0 : 8;
+        Lookup8 l;
+        lookup8(view, gather8(s + k0, 1, m), gather8(t + k0, 1, m), gather8(deriv + 4 * k0, 4, m),
+                gather8(deriv + 4 * k0 + 1, 4, m), gather8(deriv + 4 * k0 + 2, 4, m),
+                gather8(deriv + 4 * k0 + 3, 4, m), l);
+        for (int k = 0; k < m; ++k) store4(out + 4 * (k0 + k), texel(view, l, k));
+    }
+}
+
+void shade_span(const SpanShadeSetup& su, int n, const float* lambda, float* rgba) {
+    const VaryingSetup& vs = *su.vs;
+    const bool flat = su.flat_primary != nullptr;
+    const v4f env_color = load4(su.env_color);
+    const v4f blend_color = su.write ? load4(su.write->constant) : v4f{0, 0, 0, 0};
+    const WriteKind kind = su.write ? write_kind(*su.write) : WriteKind::copy;
+    for (int k0 = 0; k0 < n; k0 += 8) {
+        const int m = n - k0 < 8 ? n - k0 : 8;
+        // Perspective-correct weights (rasterizer.cpp, perspective_weights): q_i = λ_i / w_i.
+        const v8f l1 = gather8(lambda + 2 * k0, 2, m), l2 = gather8(lambda + 2 * k0 + 1, 2, m);
+        const v8f q0 = ((1.0f - l1) - l2) * su.iw[0], q1 = l1 * su.iw[1], q2 = l2 * su.iw[2];
+        const v8f w = 1.0f / ((q0 + q1) + q2);
+        const v8f b = q1 * w, c = q2 * w;
+        Lookup8 l;
+        if (su.tex) {
+            const int tc = su.texcoord;
+            const v8f s = (vs.a0[tc] + b * vs.d1[tc]) + c * vs.d2[tc];
+            const v8f t = (vs.a0[tc + 1] + b * vs.d1[tc + 1]) + c * vs.d2[tc + 1];
+            const TexGradients& g = su.grad;
+            lookup8(*su.tex, s, t, w * (g.sw[0] - s * g.iw[0]), w * (g.tw[0] - t * g.iw[0]),
+                    w * (g.sw[1] - s * g.iw[1]), w * (g.tw[1] - t * g.iw[1]), l);
+        }
+        for (int k = 0; k < m; ++k) {
+            v4f col;
+            if (flat) {
+                col = load4(su.flat_primary);
+            } else {
+                const int p = su.primary;
+                col = (load4(vs.a0 + p) + b[k] * load4(vs.d1 + p)) + c[k] * load4(vs.d2 + p);
+            }
+            if (su.tex) col = tex_env(su.env, col, texel(*su.tex, l, k), env_color);
+            // + the separate specular colour (§3.10)
+            if (su.secondary >= 0 && su.flat_secondary) {
+                for (int j = 0; j < 3; ++j) col[j] += su.flat_secondary[j];
+            } else if (su.secondary >= 0) {
+                const int p = su.secondary;
+                for (int j = 0; j < 3; ++j) col[j] += (vs.a0[p + j] + b[k] * vs.d1[p + j]) + c[k] * vs.d2[p + j];
+            }
+            if (su.clamp) col = clamp01(col);
+            if (su.write) write_fragment(*su.write, kind, su.write->row + 4 * std::size_t(su.write->hits[k0 + k]), col, blend_color);
+            else store4(rgba + 4 * (k0 + k), col);
+        }
+    }
+}
+
+#undef SPAN_INLINE
+
+}  // namespace imgtool::render::raster::detail::IMGTOOL_SPAN_NS
