@@ -208,6 +208,7 @@ void Context::Impl::submit(const DrawInput& in) {
     gs.feedback = feedback != nullptr;
     if (used == batches.size()) batches.emplace_back();
     detail::Batch& b = batches[used];
+    b.is_clear = false;
     detail::build_batch(in, gs, b, scratch, stats);
     if (feedback) {
         for (const detail::Chunk& c : b.chunks) feedback->insert(feedback->end(), c.feedback.begin(), c.feedback.end());
@@ -305,7 +306,6 @@ void Context::clear(unsigned mask) {
     if (impl_->record([=](Context& c) { c.clear(mask); })) return;
     if (!impl_->outside_begin()) return;
     if (mask & ~15u) return impl_->set_error(GlError::invalid_value);
-    finish();  // earlier draws come first
     Impl& s = *impl_;
     // §4.2.3: clear honours the scissor box and the colour, depth and stencil write masks.
     int x0 = 0, y0 = 0, x1 = s.fb.width(), y1 = s.fb.height();
@@ -315,15 +315,21 @@ void Context::clear(unsigned mask) {
         x1 = std::clamp(s.scissor_box[0] + s.scissor_box[2], x0, x1);
         y1 = std::clamp(s.scissor_box[1] + s.scissor_box[3], y0, y1);
     }
-    const int rows = y1 - y0;
-    if (rows <= 0 || x1 <= x0) return;
-    const int bands = std::max(1, std::min(s.threads, rows / 16));
-    detail::parallel_for(bands, s.threads, [&](int band, int) {
-        const int a = y0 + rows * band / bands, b = y0 + rows * (band + 1) / bands;
-        s.fb.clear_rect(x0, x1, a, b, mask, s.clear_rgba, s.color_write, s.clear_z, s.depth_write,
-                        std::uint8_t(s.clear_s), s.stencil_write_mask);
-    });
+    if (y1 <= y0 || x1 <= x0) return;
+    if (mask & (color_buffer_bit | depth_buffer_bit | stencil_buffer_bit)) {
+        // Deferred into the batch stream: the tile pass clears tile by tile, in order with the draws.
+        if (s.used == s.batches.size()) s.batches.emplace_back();
+        detail::Batch& b = s.batches[s.used++];
+        b.is_clear = true;
+        for (detail::Chunk& c : b.chunks) c.prims.clear();
+        detail::ClearCommand& c = b.clear;
+        c = {x0, y0, x1, y1, mask & 7u, {}, {}, s.clear_z, s.depth_write, std::uint8_t(s.clear_s),
+             s.stencil_write_mask};
+        std::copy(s.clear_rgba, s.clear_rgba + 4, c.rgba);
+        std::copy(s.color_write, s.color_write + 4, c.color_mask);
+    }
     if (mask & accum_buffer_bit) {
+        finish();  // the accumulation buffer is not tiled: earlier work comes first
         float* acc = s.fb.accum();
         for (int y = y0; y < y1; ++y)
             for (std::size_t i = s.fb.index(x0, y); i < s.fb.index(x1 - 1, y, s.fb.samples() - 1) + 1; ++i)

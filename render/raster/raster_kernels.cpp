@@ -10,7 +10,7 @@
 namespace imgtool::render::raster::detail {
 
 namespace {
-constexpr int kMaxRow = 16384;
+constexpr int kMaxRow = kSpanLambda2;
 constexpr std::int64_t kHalf = 128;  // pixel centre offset on the 1/256 grid
 }  // namespace
 
@@ -48,8 +48,8 @@ int rasterize_span_scalar(const TriangleSpan& s, std::int64_t sy, const float* z
         }
         hits[n] = std::uint32_t(px);
         z[n] = zz;
-        lambda[2 * n] = l1;
-        lambda[2 * n + 1] = l2;
+        lambda[n] = l1;
+        lambda[kSpanLambda2 + n] = l2;
         ++n;
     }
     st.samples_covered += covered;
@@ -140,6 +140,14 @@ __attribute__((target("avx2"))) int rasterize_span_avx2(const TriangleSpan& s, s
                 rejected += unsigned(__builtin_popcount(unsigned(mask & ~pass)));
                 mask = pass;
             }
+            if (mask == 0xF) {  // the inside of a span: four fragments in a row
+                _mm_storeu_si128(reinterpret_cast<__m128i*>(hits + n), _mm_add_epi32(_mm_set1_epi32(px), _mm_setr_epi32(0, 1, 2, 3)));
+                _mm_storeu_ps(z + n, zz);
+                _mm_storeu_ps(lambda + n, l1);
+                _mm_storeu_ps(lambda + kSpanLambda2 + n, l2);
+                n += 4;
+                mask = 0;
+            }
             alignas(16) float a1[4], a2[4], az[4];
             _mm_store_ps(a1, l1);
             _mm_store_ps(a2, l2);
@@ -149,8 +157,8 @@ __attribute__((target("avx2"))) int rasterize_span_avx2(const TriangleSpan& s, s
                 mask &= mask - 1;
                 hits[n] = std::uint32_t(px + k);
                 z[n] = az[k];
-                lambda[2 * n] = a1[k];
-                lambda[2 * n + 1] = a2[k];
+                lambda[n] = a1[k];
+                lambda[kSpanLambda2 + n] = a2[k];
                 ++n;
             }
         }

@@ -16,6 +16,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <thread>
 
 #include "render/raster/detail/fragment.hpp"
@@ -108,6 +109,17 @@ inline void fragment_color(const FragmentState& fs, const VaryingSetup& vs, floa
         if (L.secondary >= 0) std::copy(provoking + 4 + L.secondary, provoking + 4 + L.secondary + 3, v + L.secondary);
     }
     shade_fragment(fs, v, back, deriv, out);
+}
+
+// Whether varyings [at, at + n) are the same at the three vertices, so that interpolating them
+// gives a0 exactly: d1 = d2 = +0 and no a0 is −0 (−0 + 0 would be +0).
+inline bool constant_varying(const VaryingSetup& vs, int at, int n) {
+    for (int k = at; k < at + n; ++k) {
+        std::uint32_t bits;
+        std::memcpy(&bits, &vs.a0[k], sizeof bits);
+        if (vs.d1[k] != 0 || vs.d2[k] != 0 || bits == 0x80000000u) return false;
+    }
+    return true;
 }
 
 // Perspective-correct weights (b, c) of vertices 1 and 2 from screen-space barycentrics λ1, λ2:
@@ -206,6 +218,8 @@ void draw_triangle(const Batch& b, const Chunk& c, const Prim& p, TileTarget& t,
             if (fs.shading == Shading::flat) {
                 su.flat_primary = pv.d + 4 + fs.layout.primary;
                 if (fs.layout.secondary >= 0) su.flat_secondary = pv.d + 4 + fs.layout.secondary;
+            } else if (constant_varying(vs, fs.layout.primary, 4)) {
+                su.flat_primary = vs.a0 + fs.layout.primary;  // one colour: nothing to interpolate
             }
             su.clamp = fs.clamp;
             if (fs.tex.texture) {
@@ -240,16 +254,16 @@ void draw_triangle(const Batch& b, const Chunk& c, const Prim& p, TileTarget& t,
                     wr.row = crow;
                     wr.hits = hits + k0;
                     su.write = &wr;
-                    shade_span(su, m, hl + 2 * k0, cols, t.avx2);
+                    shade_span(su, m, hl + k0, hl + kSpanLambda2 + k0, cols, t.avx2);
                     continue;
                 }
                 if (use_span) {
                     su.write = nullptr;
-                    shade_span(su, m, hl + 2 * k0, cols, t.avx2);
+                    shade_span(su, m, hl + k0, hl + kSpanLambda2 + k0, cols, t.avx2);
                 } else {
                     for (int k = 0; k < m; ++k) {
                         float wb, wc, ww;
-                        perspective_weights(hl[2 * (k0 + k)], hl[2 * (k0 + k) + 1], iw, wb, wc, ww);
+                        perspective_weights(hl[k0 + k], hl[kSpanLambda2 + k0 + k], iw, wb, wc, ww);
                         fragment_color(fs, vs, wb, wc, ww, tg, pv.d, back, t.avx2, cols + 4 * k);
                     }
                 }
@@ -443,6 +457,15 @@ void rasterize_batches(const Batch* batches, std::size_t count, Framebuffer& fb,
                      span_lambda_buffer(), chosen_simd(simd) == SimdLevel::avx2};
         for (std::size_t bi = 0; bi < count; ++bi) {
             const Batch& b = batches[bi];
+            if (b.is_clear) {  // this tile's part of a deferred clear
+                const ClearCommand& cc = b.clear;
+                const int x0 = std::max(cc.x0, tile_rect.x0), x1 = std::min(cc.x1, tile_rect.x1);
+                const int y0 = std::max(cc.y0, tile_rect.y0), y1 = std::min(cc.y1, tile_rect.y1);
+                if (x0 < x1 && y0 < y1)
+                    fb.clear_rect(x0, x1, y0, y1, cc.mask, cc.rgba, cc.color_mask, cc.depth, cc.depth_mask,
+                                  cc.stencil, cc.stencil_mask);
+                continue;
+            }
             // §4.1.2: the scissor box narrows the tile's rectangle for this draw.
             TileTarget t = tile_rect;
             if (b.fs.scissor) {

@@ -59,9 +59,9 @@ void sample_texture_span(const SamplerView& view, int n, const float* s, const f
     else span_portable::sample_texture_span(view, n, s, t, deriv, out);
 }
 
-void shade_span(const SpanShadeSetup& setup, int n, const float* lambda, float* rgba, bool avx2) {
-    if (avx2) span_avx2::shade_span(setup, n, lambda, rgba);
-    else span_portable::shade_span(setup, n, lambda, rgba);
+void shade_span(const SpanShadeSetup& setup, int n, const float* l1, const float* l2, float* rgba, bool avx2) {
+    if (avx2) span_avx2::shade_span(setup, n, l1, l2, rgba);
+    else span_portable::shade_span(setup, n, l1, l2, rgba);
 }
 
 }  // namespace imgtool::render::raster::detail

@@ -27,6 +27,8 @@ namespace imgtool::render::raster::detail::span_avx2 {
 void sample_texture_span(const SamplerView& v, int n, const float* s, const float* t, const float* d, float* o) {
     span_portable::sample_texture_span(v, n, s, t, d, o);
 }
-void shade_span(const SpanShadeSetup& su, int n, const float* l, float* o) { span_portable::shade_span(su, n, l, o); }
+void shade_span(const SpanShadeSetup& su, int n, const float* l1, const float* l2, float* o) {
+    span_portable::shade_span(su, n, l1, l2, o);
+}
 }  // namespace imgtool::render::raster::detail::span_avx2
 #endif

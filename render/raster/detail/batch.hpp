@@ -118,7 +118,22 @@ struct FragmentState {
     float line_width = 1;
 };
 
+// A deferred clear (§4.2.3): the rectangle (scissor box applied) and what clear() was told; the
+// tile pass clears each tile's part when it reaches the command, so that the cleared tile is in
+// the cache when the draws after it touch it.
+struct ClearCommand {
+    int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+    unsigned mask = 0;
+    float rgba[4] = {0, 0, 0, 0};
+    bool color_mask[4] = {true, true, true, true};
+    float depth = 1;
+    bool depth_mask = true;
+    std::uint8_t stencil = 0, stencil_mask = 0xff;
+};
+
 struct Batch {
+    bool is_clear = false;  // a ClearCommand, not a draw
+    ClearCommand clear;
     FragmentState fs;
     WindowVertices vertices;       // one per transformed vertex (front side), then back-lit copies
     std::vector<Chunk> chunks;

@@ -16,6 +16,8 @@ namespace imgtool::render::raster::detail {
 
 inline constexpr int kMaxVaryingsPadded = (kMaxVaryings + 7) / 8 * 8;
 
+inline constexpr int kSpanLambda2 = 16384;  // offset of λ2 in the lambda row (= its capacity)
+
 struct EdgeSetup {
     // E_i(p) = a_i·p_x + b_i·p_y + c_i on the fixed-point grid; inside when E_i + bias_i ≥ 0.
     std::int64_t a[3], b[3], c[3], bias[3];
@@ -32,8 +34,8 @@ struct TriangleSpan {
 };
 
 // Row with pixel-centre y `sy` (fixed point): writes the columns of the fragments that are
-// covered and pass the depth test to hits, their depths to z and (λ1, λ2) pairs to lambda;
-// returns how many. Counts covered samples and depth-rejected fragments in st.
+// covered and pass the depth test to hits, their depths to z, λ1 to lambda[k] and λ2 to
+// lambda[kSpanLambda2 + k]; returns how many. Counts covered samples and depth-rejected fragments in st.
 int rasterize_span(const TriangleSpan& s, std::int64_t sy, const float* zrow, std::uint32_t* hits,
                    float* z, float* lambda, RasterStats& st, bool simd);
 int rasterize_span_scalar(const TriangleSpan& s, std::int64_t sy, const float* zrow,

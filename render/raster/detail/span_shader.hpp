@@ -87,11 +87,10 @@ struct SpanShadeSetup {
     const SpanWrite* write = nullptr;  // null: colours to the caller's rgba array
 };
 
-// Colours of n fragments with screen-space barycentrics lambda[2k], lambda[2k + 1] (of vertices
-// 1 and 2) into rgba[4k..4k+3] — or, with setup.write, blended into the colour row at
+// Colours of n fragments with screen-space barycentrics l1[k], l2[k] (of vertices 1 and 2) into rgba[4k..4k+3] — or, with setup.write, blended into the colour row at
 // write->hits[k] (rgba unused): the same formulas as shade_fragment and write_color
 // (detail/fragment.hpp).
-void shade_span(const SpanShadeSetup& setup, int n, const float* lambda, float* rgba, bool avx2);
+void shade_span(const SpanShadeSetup& setup, int n, const float* l1, const float* l2, float* rgba, bool avx2);
 
 // Fragments per shade_span call of the rasterizer (its scratch is on the stack).
 inline constexpr int kShadeChunk = 64;
@@ -99,11 +98,11 @@ inline constexpr int kShadeChunk = 64;
 // Both builds (the tests compare them).
 namespace span_portable {
 void sample_texture_span(const SamplerView&, int, const float*, const float*, const float*, float*);
-void shade_span(const SpanShadeSetup&, int, const float*, float*);
+void shade_span(const SpanShadeSetup&, int, const float*, const float*, float*);
 }  // namespace span_portable
 namespace span_avx2 {
 void sample_texture_span(const SamplerView&, int, const float*, const float*, const float*, float*);
-void shade_span(const SpanShadeSetup&, int, const float*, float*);
+void shade_span(const SpanShadeSetup&, int, const float*, const float*, float*);
 }  // namespace span_avx2
 
 }  // namespace imgtool::render::raster::detail

@@ -36,6 +36,11 @@ SPAN_INLINE v8i floor_i(v8f x) {
 }
 SPAN_INLINE v8i finite(v8f x) { return ((v8i)x & 0x7f800000) != 0x7f800000; }
 
+SPAN_INLINE v8f load8(const float* p) {
+    v8f v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+}
 SPAN_INLINE v4f load4(const float* p) {
     v4f v;
     std::memcpy(&v, p, sizeof v);
@@ -84,7 +89,7 @@ SPAN_INLINE v8i wrap_next(v8i i, v8i r, v8i size, TextureWrap mode, bool pow2) {
     switch (mode) {
         case TextureWrap::repeat: {
             const v8i n = r + 1;
-            return n - (size & (n >= size));
+            return pow2 ? (n & (size - 1)) : n - (size & (n >= size));
         }
         case TextureWrap::clamp_to_edge: return seli(i < -1, splati(0), seli(i + 1 >= size, size - 1, i + 1));
         case TextureWrap::mirrored_repeat: return wrap(i + 1, size, mode, pow2);
@@ -101,9 +106,13 @@ struct LevelTexels {
 };
 
 SPAN_INLINE void level_texels(const SamplerView& view, v8i level, v8f s, v8f t, v8i linear, LevelTexels& out) {
-    v8i W = splati(view.w0) >> level, H = splati(view.h0) >> level;
-    W = seli(W < 1, splati(1), W);
-    H = seli(H < 1, splati(1), H);
+    v8i W = splati(view.w0), H = splati(view.h0);
+    if (view.mip != SamplerView::Mip::none) {  // level i: max(1, w0 >> i) × max(1, h0 >> i)
+        W = W >> level;
+        H = H >> level;
+        W = seli(W < 1, splati(1), W);
+        H = seli(H < 1, splati(1), H);
+    }
     constexpr float kLimit = 16777216.0f;  // 2^24
     v8f u = s * to_float(W), v = t * to_float(H);
     u = sel(u > kLimit, splat(kLimit), sel(u < -kLimit, splat(-kLimit), u));
@@ -252,9 +261,15 @@ SPAN_INLINE v4f blend_factor4(BlendFactor f, v4f s, v4f d, v4f c) {
     return one;
 }
 
+// std::clamp(c, 0, 1) = c < 0 ? 0 : (1 < c ? 1 : c), NaN kept; that is max(0, min(1, c)) with
+// SSE's MINPS/MAXPS (min(a, b) = a < b ? a : b, max(a, b) = a > b ? a : b).
 SPAN_INLINE v4f clamp01(v4f c) {
     const v4f zero{0, 0, 0, 0}, one{1, 1, 1, 1};
-    return sel4(c < zero, zero, sel4(one < c, one, c));  // std::clamp's order
+#if defined(__SSE__)
+    return __builtin_ia32_maxps(zero, __builtin_ia32_minps(one, c));
+#else
+    return sel4(c < zero, zero, sel4(one < c, one, c));
+#endif
 }
 
 // Blending and the colour mask of one fragment; the commonest blend functions without the
@@ -296,6 +311,7 @@ SPAN_INLINE void write_fragment(const SpanWrite& w, WriteKind kind, float* dst, 
 }
 
 SPAN_INLINE v8f gather8(const float* p, int stride, int n) {
+    if (stride == 1 && n == 8) return load8(p);
     alignas(32) float a[8] = {0, 0, 0, 0, 0, 0, 0, 0};
     for (int k = 0; k < n; ++k) a[k] = p[k * stride];
     v8f v;
@@ -317,47 +333,59 @@ void sample_texture_span(const SamplerView& view, int n, const float* s, const f
     }
 }
 
-void shade_span(const SpanShadeSetup& su, int n, const float* lambda, float* rgba) {
+void shade_span(const SpanShadeSetup& su, int n, const float* lambda1, const float* lambda2, float* rgba) {
     const VaryingSetup& vs = *su.vs;
     const bool flat = su.flat_primary != nullptr;
     const v4f env_color = load4(su.env_color);
     const v4f blend_color = su.write ? load4(su.write->constant) : v4f{0, 0, 0, 0};
     const WriteKind kind = su.write ? write_kind(*su.write) : WriteKind::copy;
-    for (int k0 = 0; k0 < n; k0 += 8) {
-        const int m = n - k0 < 8 ? n - k0 : 8;
-        // Perspective-correct weights (rasterizer.cpp, perspective_weights): q_i = λ_i / w_i.
-        const v8f l1 = gather8(lambda + 2 * k0, 2, m), l2 = gather8(lambda + 2 * k0 + 1, 2, m);
-        const v8f q0 = ((1.0f - l1) - l2) * su.iw[0], q1 = l1 * su.iw[1], q2 = l2 * su.iw[2];
-        const v8f w = 1.0f / ((q0 + q1) + q2);
-        const v8f b = q1 * w, c = q2 * w;
-        Lookup8 l;
-        if (su.tex) {
-            const int tc = su.texcoord;
-            const v8f s = (vs.a0[tc] + b * vs.d1[tc]) + c * vs.d2[tc];
-            const v8f t = (vs.a0[tc + 1] + b * vs.d1[tc + 1]) + c * vs.d2[tc + 1];
-            const TexGradients& g = su.grad;
-            lookup8(*su.tex, s, t, w * (g.sw[0] - s * g.iw[0]), w * (g.tw[0] - t * g.iw[0]),
-                    w * (g.sw[1] - s * g.iw[1]), w * (g.tw[1] - t * g.iw[1]), l);
+    // Two passes per 64 fragments: the vector work of all eight blocks first (weights, levels,
+    // texel indices — long dependency chains, independent between blocks), then the texel
+    // fetches and the colour per fragment, so that the two overlap in the processor.
+    constexpr int kBlocks = 8;
+    for (int c0 = 0; c0 < n; c0 += 8 * kBlocks) {
+        const int cn = n - c0 < 8 * kBlocks ? n - c0 : 8 * kBlocks;
+        v8f bw[kBlocks], cw[kBlocks];
+        Lookup8 look[kBlocks];
+        for (int j = 0; j * 8 < cn; ++j) {
+            const int k0 = c0 + 8 * j, m = n - k0 < 8 ? n - k0 : 8;
+            // Perspective-correct weights (rasterizer.cpp, perspective_weights): q_i = λ_i / w_i.
+            const v8f l1 = gather8(lambda1 + k0, 1, m), l2 = gather8(lambda2 + k0, 1, m);
+            const v8f q0 = ((1.0f - l1) - l2) * su.iw[0], q1 = l1 * su.iw[1], q2 = l2 * su.iw[2];
+            const v8f w = 1.0f / ((q0 + q1) + q2);
+            const v8f b = q1 * w, c = q2 * w;
+            bw[j] = b;
+            cw[j] = c;
+            if (su.tex) {
+                const int tc = su.texcoord;
+                const v8f s = (vs.a0[tc] + b * vs.d1[tc]) + c * vs.d2[tc];
+                const v8f t = (vs.a0[tc + 1] + b * vs.d1[tc + 1]) + c * vs.d2[tc + 1];
+                const TexGradients& g = su.grad;
+                lookup8(*su.tex, s, t, w * (g.sw[0] - s * g.iw[0]), w * (g.tw[0] - t * g.iw[0]),
+                        w * (g.sw[1] - s * g.iw[1]), w * (g.tw[1] - t * g.iw[1]), look[j]);
+            }
         }
-        for (int k = 0; k < m; ++k) {
+        for (int i = 0; i < cn; ++i) {
+            const int j = i >> 3, k = i & 7, at = c0 + i;
+            const float b = bw[j][k], c = cw[j][k];
             v4f col;
             if (flat) {
                 col = load4(su.flat_primary);
             } else {
                 const int p = su.primary;
-                col = (load4(vs.a0 + p) + b[k] * load4(vs.d1 + p)) + c[k] * load4(vs.d2 + p);
+                col = (load4(vs.a0 + p) + b * load4(vs.d1 + p)) + c * load4(vs.d2 + p);
             }
-            if (su.tex) col = tex_env(su.env, col, texel(*su.tex, l, k), env_color);
+            if (su.tex) col = tex_env(su.env, col, texel(*su.tex, look[j], k), env_color);
             // + the separate specular colour (§3.10)
             if (su.secondary >= 0 && su.flat_secondary) {
-                for (int j = 0; j < 3; ++j) col[j] += su.flat_secondary[j];
+                for (int q = 0; q < 3; ++q) col[q] += su.flat_secondary[q];
             } else if (su.secondary >= 0) {
                 const int p = su.secondary;
-                for (int j = 0; j < 3; ++j) col[j] += (vs.a0[p + j] + b[k] * vs.d1[p + j]) + c[k] * vs.d2[p + j];
+                for (int q = 0; q < 3; ++q) col[q] += (vs.a0[p + q] + b * vs.d1[p + q]) + c * vs.d2[p + q];
             }
             if (su.clamp) col = clamp01(col);
-            if (su.write) write_fragment(*su.write, kind, su.write->row + 4 * std::size_t(su.write->hits[k0 + k]), col, blend_color);
-            else store4(rgba + 4 * (k0 + k), col);
+            if (su.write) write_fragment(*su.write, kind, su.write->row + 4 * std::size_t(su.write->hits[at]), col, blend_color);
+            else store4(rgba + 4 * at, col);
         }
     }
 }

@@ -220,11 +220,10 @@ TEST(SpanShader, BothBuildsShadeAndBlendTheSameBits) {
             su.env = TexEnvMode(trial / 2 % 4);
             for (float& c : su.env_color) c = u(rng);
         }
-        std::vector<float> lambda(2 * n);
+        std::vector<float> l1(n), l2(n);
         for (int k = 0; k < n; ++k) {
-            const float l1 = u(rng), l2 = u(rng) * (1 - l1);
-            lambda[2 * k] = l1;
-            lambda[2 * k + 1] = l2;
+            l1[k] = u(rng);
+            l2[k] = u(rng) * (1 - l1[k]);
         }
         std::vector<float> a(4 * n), b(4 * n);
         if (trial % 3 == 2) {  // straight into a colour row, blended
@@ -242,16 +241,16 @@ TEST(SpanShader, BothBuildsShadeAndBlendTheSameBits) {
             w.hits = hits.data();
             w.row = ra.data();
             su.write = &w;
-            detail::span_portable::shade_span(su, n, lambda.data(), a.data());
+            detail::span_portable::shade_span(su, n, l1.data(), l2.data(), a.data());
             w.row = rb.data();
-            detail::span_avx2::shade_span(su, n, lambda.data(), b.data());
+            detail::span_avx2::shade_span(su, n, l1.data(), l2.data(), b.data());
             ASSERT_TRUE(same_bits(ra, rb)) << "trial " << trial;
             if (!w.blend) {
                 ASSERT_FALSE(same_bits(ra, row)) << "trial " << trial;  // it wrote
             }
         } else {
-            detail::span_portable::shade_span(su, n, lambda.data(), a.data());
-            detail::span_avx2::shade_span(su, n, lambda.data(), b.data());
+            detail::span_portable::shade_span(su, n, l1.data(), l2.data(), a.data());
+            detail::span_avx2::shade_span(su, n, l1.data(), l2.data(), b.data());
             ASSERT_TRUE(same_bits(a, b)) << "trial " << trial;
         }
     }
