@@ -2,6 +2,7 @@
 #include "render/raster/framebuffer.hpp"
 
 #include <algorithm>
+#include <cstring>
 #include <stdexcept>
 
 namespace imgtool::render::raster {
@@ -56,9 +57,13 @@ void Framebuffer::clear_rect(int x0, int x1, int y0, int y1, unsigned mask, cons
         const std::size_t a = index(x0, y), b = index(x1 - 1, y, samples_ - 1) + 1;
         if (mask & 1u) {
             float* c = color_[back_].data();
-            for (std::size_t i = a; i < b; ++i)
-                for (int k = 0; k < 4; ++k)
-                    if (all || color_mask[k]) c[i * 4 + k] = rgba[k];
+            if (all) {
+                for (std::size_t i = a; i < b; ++i) std::memcpy(c + i * 4, rgba, 4 * sizeof(float));
+            } else {
+                for (std::size_t i = a; i < b; ++i)
+                    for (int k = 0; k < 4; ++k)
+                        if (color_mask[k]) c[i * 4 + k] = rgba[k];
+            }
         }
         if ((mask & 2u) && depth_mask) std::fill(depth_.begin() + a, depth_.begin() + b, depth);
         if (mask & 4u) {

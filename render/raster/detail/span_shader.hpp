@@ -53,7 +53,7 @@ struct TexGradients {
 // The texture lookup for n fragments: coordinates s[k], t[k] and the derivatives
 // deriv[4k..4k+3] = ∂s/∂x, ∂t/∂x, ∂s/∂y, ∂t/∂y → RGBA texels out[4k..4k+3]. λ = ½·log2 ρ² with
 // ρ² = max((∂u/∂x)² + (∂v/∂x)², (∂u/∂y)² + (∂v/∂y)²), u = s·w0, v = t·h0 (eq. 3.20; log2 to
-// about 2·10⁻⁶); non-finite coordinates read texel (0, 0); coordinates beyond ±2^24 texels
+// about 4·10⁻⁷); non-finite coordinates read texel (0, 0); coordinates beyond ±2^24 texels
 // are clamped there (a float has no fraction left at that size).
 void sample_texture_span(const SamplerView& view, int n, const float* s, const float* t, const float* deriv,
                          float* out, bool avx2);

@@ -49,8 +49,8 @@ SPAN_INLINE v4f load4(const float* p) {
 SPAN_INLINE void store4(float* p, v4f v) { std::memcpy(p, &v, sizeof v); }
 
 // log2 x for normal positive x (and +∞ → 128): x = 2^e·m with m renormalised into [√½, √2),
-// log2 m = (2/ln 2)·atanh y, y = (m − 1)/(m + 1), by its series y + y³/3 + … + y⁹/9 (|y| ≤ 0.172,
-// truncation error below 10⁻⁹: the result is good to float rounding, about 2·10⁻⁶ near λ = 16).
+// log2 m = z·p(z), z = m − 1, with p of degree 6 fitted by least squares on Chebyshev nodes of
+// [√½ − 1, √2 − 1] (maximum error 3.4·10⁻⁷; no division: that was the slowest step).
 SPAN_INLINE v8f log2_approx(v8f x) {
     const v8i b = (v8i)x;
     v8i e = ((b >> 23) & 255) - 127;
@@ -58,10 +58,14 @@ SPAN_INLINE v8f log2_approx(v8f x) {
     const v8i big = m > 1.41421356f;
     m = sel(big, m * 0.5f, m);
     e = e - big;  // big lanes are −1
-    const v8f y = (m - 1.0f) / (m + 1.0f);
-    const v8f y2 = y * y;
-    const v8f p = (((y2 * (1.0f / 9) + 1.0f / 7) * y2 + 1.0f / 5) * y2 + 1.0f / 3) * y2 + 1.0f;
-    return to_float(e) + (y * p) * 2.88539008f;  // 2 / ln 2
+    const v8f z = m - 1.0f;
+    v8f p = z * 0.16517534650467458f + -0.27092670697062676f;
+    p = p * z + 0.29826039802982907f;
+    p = p * z + -0.35920394768500247f;
+    p = p * z + 0.480402376315231f;
+    p = p * z + -0.7213683925876211f;
+    p = p * z + 1.442701010414043f;
+    return to_float(e) + z * p;
 }
 
 // §3.8.7 wrap of integer texel coordinates i (|i| ≤ 2^24 + 1) into [0, size).
@@ -310,6 +314,68 @@ SPAN_INLINE void write_fragment(const SpanWrite& w, WriteKind kind, float* dst, 
         if (w.mask[k]) dst[k] = c[k];
 }
 
+// ---- two fragments at once: [RGBA of fragment k | RGBA of fragment k + 1] in one eight-lane
+// vector (one AVX register; two SSE registers in the portable build), the same element-wise
+// operations as the one-fragment code above, so the results are the same bits.
+template <int K>
+SPAN_INLINE v8f pair_lanes(v8f v) { return __builtin_shufflevector(v, v, K, K, K, K, K + 1, K + 1, K + 1, K + 1); }
+SPAN_INLINE v8f cat(v4f a, v4f b) { return __builtin_shufflevector(a, b, 0, 1, 2, 3, 4, 5, 6, 7); }
+SPAN_INLINE v4f low(v8f v) { return __builtin_shufflevector(v, v, 0, 1, 2, 3); }
+SPAN_INLINE v4f high(v8f v) { return __builtin_shufflevector(v, v, 4, 5, 6, 7); }
+SPAN_INLINE v8f pair_alpha(v8f v) { return __builtin_shufflevector(v, v, 3, 3, 3, 3, 7, 7, 7, 7); }
+// r with its alpha lanes (3 and 7) taken from a
+SPAN_INLINE v8f with_alpha(v8f r, v8f a) { return __builtin_shufflevector(r, a, 0, 1, 2, 11, 4, 5, 6, 15); }
+
+SPAN_INLINE v8f clamp01_pair(v8f c) {
+#if defined(__AVX__)
+    const v8f zero = splat(0), one = splat(1);
+    return __builtin_ia32_maxps256(zero, __builtin_ia32_minps256(one, c));
+#else
+    return cat(clamp01(low(c)), clamp01(high(c)));
+#endif
+}
+
+template <int K>
+SPAN_INLINE v8f fetch_pair(const float* level0, const float* level1, const LevelTexels& l, bool linear) {
+    auto tap = [&](int i) {
+        return cat(load4(level0 + 4 * std::size_t(l.idx[i][K])), load4(level1 + 4 * std::size_t(l.idx[i][K + 1])));
+    };
+    if (!linear) return tap(0);
+    return ((tap(0) * pair_lanes<K>(l.w[0]) + tap(1) * pair_lanes<K>(l.w[1])) + tap(2) * pair_lanes<K>(l.w[2])) +
+           tap(3) * pair_lanes<K>(l.w[3]);
+}
+
+// texel() of lanes K and K + 1; false where the two filter differently (the caller goes one by one).
+template <int K>
+SPAN_INLINE bool texel_pair(const SamplerView& view, const Lookup8& l, v8f& out) {
+    const bool linear = l.linear[K] != 0;
+    if (linear != (l.linear[K + 1] != 0)) return false;
+    const v8f a = fetch_pair<K>(view.data[l.d1[K]], view.data[l.d1[K + 1]], l.l1, linear);
+    const float f0 = l.f[K], f1 = l.f[K + 1];
+    if (f0 == 0 && f1 == 0) {
+        out = a;
+        return true;
+    }
+    const v8f b = fetch_pair<K>(view.data[l.d2[K]], view.data[l.d2[K + 1]], l.l2, linear);
+    const v8f f = pair_lanes<K>(l.f);
+    const v8f r = a * (1.0f - f) + b * f;
+    out = cat(f0 == 0 ? low(a) : low(r), f1 == 0 ? high(a) : high(r));
+    return true;
+}
+
+SPAN_INLINE v8f tex_env_pair(TexEnvMode mode, v8f p, v8f s, v8f c) {
+    switch (mode) {
+        case TexEnvMode::replace: return s;
+        case TexEnvMode::modulate: return p * s;
+        case TexEnvMode::decal: {
+            const v8f as = pair_alpha(s);
+            return with_alpha(p * (1.0f - as) + s * as, p);
+        }
+        case TexEnvMode::blend: return with_alpha(p * (1.0f - s) + c * s, p * s);
+    }
+    return p;
+}
+
 SPAN_INLINE v8f gather8(const float* p, int stride, int n) {
     if (stride == 1 && n == 8) return load8(p);
     alignas(32) float a[8] = {0, 0, 0, 0, 0, 0, 0, 0};
@@ -337,6 +403,7 @@ void shade_span(const SpanShadeSetup& su, int n, const float* lambda1, const flo
     const VaryingSetup& vs = *su.vs;
     const bool flat = su.flat_primary != nullptr;
     const v4f env_color = load4(su.env_color);
+    const v8f env_color2 = cat(env_color, env_color);
     const v4f blend_color = su.write ? load4(su.write->constant) : v4f{0, 0, 0, 0};
     const WriteKind kind = su.write ? write_kind(*su.write) : WriteKind::copy;
     // Two passes per 64 fragments: the vector work of all eight blocks first (weights, levels,
@@ -365,7 +432,7 @@ void shade_span(const SpanShadeSetup& su, int n, const float* lambda1, const flo
                         w * (g.sw[1] - s * g.iw[1]), w * (g.tw[1] - t * g.iw[1]), look[j]);
             }
         }
-        for (int i = 0; i < cn; ++i) {
+        auto one = [&](int i) {
             const int j = i >> 3, k = i & 7, at = c0 + i;
             const float b = bw[j][k], c = cw[j][k];
             v4f col;
@@ -386,7 +453,72 @@ void shade_span(const SpanShadeSetup& su, int n, const float* lambda1, const flo
             if (su.clamp) col = clamp01(col);
             if (su.write) write_fragment(*su.write, kind, su.write->row + 4 * std::size_t(su.write->hits[at]), col, blend_color);
             else store4(rgba + 4 * at, col);
+        };
+        // Fragments i, i + 1 = lanes K, K + 1 of block j together (no separate specular colour,
+        // and copy / SRC_ALPHA-ONE_MINUS_SRC_ALPHA / ONE-ONE writes); false: not taken.
+        auto two = [&]<int K>(int j, int at) -> bool {
+            v8f col;
+            if (flat) {
+                col = cat(load4(su.flat_primary), load4(su.flat_primary));
+            } else {
+                const int p = su.primary;
+                col = (cat(load4(vs.a0 + p), load4(vs.a0 + p)) + pair_lanes<K>(bw[j]) * cat(load4(vs.d1 + p), load4(vs.d1 + p))) +
+                      pair_lanes<K>(cw[j]) * cat(load4(vs.d2 + p), load4(vs.d2 + p));
+            }
+            if (su.tex) {
+                v8f tx;
+                if (!texel_pair<K>(*su.tex, look[j], tx)) return false;
+                col = tex_env_pair(su.env, col, tx, env_color2);
+            }
+            if (su.clamp) col = clamp01_pair(col);
+            if (!su.write) {
+                std::memcpy(rgba + 4 * at, &col, sizeof col);
+                return true;
+            }
+            const std::uint32_t h0 = su.write->hits[at], h1 = su.write->hits[at + 1];
+            float* p0 = su.write->row + 4 * std::size_t(h0);
+            float* p1 = su.write->row + 4 * std::size_t(h1);
+            const bool adjacent = h1 == h0 + 1;
+            if (kind != WriteKind::copy) {
+                v8f d;
+                if (adjacent) d = load8(p0);
+                else d = cat(load4(p0), load4(p1));
+                if (kind == WriteKind::over) {
+                    const v8f a = pair_alpha(col);
+                    col = col * a + d * (1.0f - a);
+                } else {
+                    col = col * 1.0f + d * 1.0f;
+                }
+                if (su.write->clamp) col = clamp01_pair(col);
+            }
+            if (adjacent) {
+                std::memcpy(p0, &col, sizeof col);
+            } else {
+                store4(p0, low(col));
+                store4(p1, high(col));
+            }
+            return true;
+        };
+        const bool pairs = su.secondary < 0 && (!su.write || kind == WriteKind::copy || kind == WriteKind::over ||
+                                                kind == WriteKind::add);
+        int i = 0;
+        if (pairs) {
+            for (; i + 1 < cn; i += 2) {
+                const int j = i >> 3, at = c0 + i;
+                bool done = false;
+                switch (i & 7) {
+                    case 0: done = two.template operator()<0>(j, at); break;
+                    case 2: done = two.template operator()<2>(j, at); break;
+                    case 4: done = two.template operator()<4>(j, at); break;
+                    case 6: done = two.template operator()<6>(j, at); break;
+                }
+                if (!done) {
+                    one(i);
+                    one(i + 1);
+                }
+            }
         }
+        for (; i < cn; ++i) one(i);
     }
 }
 

@@ -180,7 +180,8 @@ TEST(SpanShader, NonFiniteCoordinatesReadTexelZero) {
     }
 }
 
-// A span of fragments through both builds of shade_span, under every texture function and write mode.
+// A span of fragments through both builds of shade_span, under every texture function and write
+// mode, and fragment by fragment (no pairs, no blocks of eight).
 TEST(SpanShader, BothBuildsShadeAndBlendTheSameBits) {
     if (!have_avx2()) GTEST_SKIP() << "this CPU has no AVX2";
     std::mt19937 rng(17);
@@ -231,10 +232,16 @@ TEST(SpanShader, BothBuildsShadeAndBlendTheSameBits) {
             w.blend = trial % 7 != 0;
             w.src = factors[rng() % std::size(factors)];
             w.dst = factors[rng() % std::size(factors)];
+            if (trial % 4 == 0) {  // the blend functions with their own code path
+                w.src = BlendFactor::src_alpha;
+                w.dst = BlendFactor::one_minus_src_alpha;
+            } else if (trial % 4 == 1) {
+                w.src = w.dst = BlendFactor::one;
+            }
             if (trial % 11 == 0) w.mask[1] = false;
             for (float& c : w.constant) c = u(rng);
             std::vector<std::uint32_t> hits(n);
-            for (int k = 0; k < n; ++k) hits[k] = std::uint32_t(2 * k + (k % 3 == 0));
+            for (int k = 0; k < n; ++k) hits[k] = std::uint32_t(k + k / 5);  // runs of neighbours and gaps
             std::vector<float> row(4 * 2 * n + 8);
             for (float& x : row) x = u(rng);
             std::vector<float> ra = row, rb = row;
@@ -245,6 +252,14 @@ TEST(SpanShader, BothBuildsShadeAndBlendTheSameBits) {
             w.row = rb.data();
             detail::span_avx2::shade_span(su, n, l1.data(), l2.data(), b.data());
             ASSERT_TRUE(same_bits(ra, rb)) << "trial " << trial;
+            // Fragment by fragment (no pairs, no blocks): the same bits.
+            std::vector<float> rc = row;
+            w.row = rc.data();
+            for (int k = 0; k < n; ++k) {
+                w.hits = hits.data() + k;
+                detail::span_portable::shade_span(su, 1, l1.data() + k, l2.data() + k, a.data());
+            }
+            ASSERT_TRUE(same_bits(ra, rc)) << "trial " << trial;
             if (!w.blend) {
                 ASSERT_FALSE(same_bits(ra, row)) << "trial " << trial;  // it wrote
             }
@@ -252,6 +267,10 @@ TEST(SpanShader, BothBuildsShadeAndBlendTheSameBits) {
             detail::span_portable::shade_span(su, n, l1.data(), l2.data(), a.data());
             detail::span_avx2::shade_span(su, n, l1.data(), l2.data(), b.data());
             ASSERT_TRUE(same_bits(a, b)) << "trial " << trial;
+            std::vector<float> c(4 * n);
+            for (int k = 0; k < n; ++k)
+                detail::span_avx2::shade_span(su, 1, l1.data() + k, l2.data() + k, c.data() + 4 * k);
+            ASSERT_TRUE(same_bits(a, c)) << "trial " << trial;
         }
     }
 }
