@@ -335,6 +335,20 @@ void OsMesaGl::tex_env(render::raster::TexEnvMode mode) {
     const GLint m = mode == M::replace ? GL_REPLACE : mode == M::modulate ? GL_MODULATE : mode == M::decal ? GL_DECAL : GL_BLEND;
     glTexEnvi(GL_TEXTURE_ENV, GL_TEXTURE_ENV_MODE, m);
 }
+void OsMesaGl::tex_env_color(Vec4f c) { make_current(); glTexEnvfv(GL_TEXTURE_ENV, GL_TEXTURE_ENV_COLOR, fv(c)); }
+void OsMesaGl::tex_gen(int coord, render::raster::TexGenMode mode, Vec4f plane) {
+    make_current();
+    using M = render::raster::TexGenMode;
+    const GLenum c = coord == 0 ? GL_S : coord == 1 ? GL_T : 0;  // 0: GL records INVALID_ENUM
+    const GLint m = mode == M::object_linear ? GL_OBJECT_LINEAR : mode == M::eye_linear ? GL_EYE_LINEAR : GL_SPHERE_MAP;
+    glTexGeni(c, GL_TEXTURE_GEN_MODE, m);
+    if (mode == M::object_linear) glTexGenfv(c, GL_OBJECT_PLANE, fv(plane));
+    if (mode == M::eye_linear) glTexGenfv(c, GL_EYE_PLANE, fv(plane));
+}
+void OsMesaGl::tex_image_2d_level(int level, int width, int height, const float* rgba) {
+    make_current();
+    glTexImage2D(GL_TEXTURE_2D, level, GL_RGBA8, width, height, 0, GL_RGBA, GL_FLOAT, rgba);
+}
 void OsMesaGl::front_face(FrontFace f) { make_current(); glFrontFace(f == FrontFace::ccw ? GL_CCW : GL_CW); }
 void OsMesaGl::cull_face(Face f) { make_current(); glCullFace(gl_face(f)); }
 void OsMesaGl::polygon_mode(Face f, PolygonMode m) {

@@ -145,6 +145,16 @@ public:
     void tex_filter(render::MinFilter min, render::MagFilter mag);
     void tex_wrap(render::TextureWrap s, render::TextureWrap t);
     void tex_env(render::raster::TexEnvMode mode);
+    void tex_env_color(Vec4f c);  // GL_TEXTURE_ENV_COLOR (the C_c of BLEND)
+    // glTexGen for coord 0 = s, 1 = t (other values: INVALID_ENUM): the mode, and the plane of
+    // OBJECT_LINEAR (OBJECT_PLANE) or EYE_LINEAR (EYE_PLANE, which GL multiplies by the inverse of
+    // the current modelview); SPHERE_MAP sets the mode only — as raster::Context::tex_gen.
+    void tex_gen(int coord, render::raster::TexGenMode mode, Vec4f plane = {0, 0, 0, 0});
+    // Not in raster::Context: one mip-map level of the bound texture as given (RGBA floats stored
+    // as RGBA8, no glGenerateMipmap), so that a test can upload the very pyramid raster::Context
+    // built (render/scene/mipmap.hpp) instead of Mesa's own. Levels 0 .. down to 1 × 1 must all be
+    // given for a mip-mapped filter (texture completeness, §3.8.10).
+    void tex_image_2d_level(int level, int width, int height, const float* rgba);
 
     // ---- immediate mode ----
     void begin(Primitive p);

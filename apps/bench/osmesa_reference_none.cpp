@@ -42,6 +42,9 @@ void OsMesaGl::tex_image_2d(int, int, const float*) {}
 void OsMesaGl::tex_filter(render::MinFilter, render::MagFilter) {}
 void OsMesaGl::tex_wrap(render::TextureWrap, render::TextureWrap) {}
 void OsMesaGl::tex_env(render::raster::TexEnvMode) {}
+void OsMesaGl::tex_env_color(Vec4f) {}
+void OsMesaGl::tex_gen(int, render::raster::TexGenMode, Vec4f) {}
+void OsMesaGl::tex_image_2d_level(int, int, int, const float*) {}
 void OsMesaGl::scissor(int, int, int, int) {}
 void OsMesaGl::alpha_func(CompareFunc, float) {}
 void OsMesaGl::stencil_func(CompareFunc, int, unsigned) {}

@@ -79,7 +79,7 @@ VaryingLayout make_layout(const FragmentState& fs, bool hook, bool unit) {
         if (fs.lighting && fs.separate_specular) { l.secondary = n; n += 3; }
     }
     if (hook) { l.world_pos = n; n += 3; }
-    if (hook || unit) { l.texcoord = n; n += 2; }
+    if (hook || unit) { l.texcoord = n; n += 3; }  // s, t, q: divided per fragment (§3.8.8)
     l.count = n;
     return l;
 }
@@ -341,9 +341,11 @@ void build_batch(const DrawInput& in, const GeometryState& gs, Batch& out, Geome
                 }
                 const float tcv[4] = {tc.x, tc.y, tc.z, tc.w};
                 const Vec4f t = mul(texf, tcv);
-                const float iq = t.w != 0 ? 1.0f / t.w : 1.0f;
-                vy[L.texcoord] = t.x * iq;
-                vy[L.texcoord + 1] = t.y * iq;
+                // s, t and q are interpolated and divided per fragment (§3.5.1, §3.8.8), not per
+                // vertex: s/q is not linear across a primitive whose vertices differ in q.
+                vy[L.texcoord] = t.x;
+                vy[L.texcoord + 1] = t.y;
+                vy[L.texcoord + 2] = t.w;
             }
             if (!need_eye) {
                 // Unlit: the current colour, clamped to [0, 1] (§2.14.6).

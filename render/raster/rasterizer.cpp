@@ -101,7 +101,16 @@ inline void fragment_color(const FragmentState& fs, const VaryingSetup& vs, floa
     alignas(32) float v[kMaxVaryingsPadded];
     interpolate_varyings(vs, b, c, v, avx2);
     float deriv[4] = {0, 0, 0, 0};
-    if (fs.tex.texture) fragment_derivatives(tg, v[fs.layout.texcoord], v[fs.layout.texcoord + 1], w, deriv);
+    if (fs.layout.texcoord >= 0) {
+        // s/q, t/q per fragment; their derivatives by the quotient rule on the screen-linear
+        // s/w, t/w and q/w: ∂(s/q)/∂x = (w/q)·(∂(s/w)/∂x − (s/q)·∂(q/w)/∂x). With q = 1 every
+        // step is exact (÷1, ×1), as the span shader, which skips them there, relies on.
+        const int tc = fs.layout.texcoord;
+        const float rq = 1.0f / v[tc + 2];
+        v[tc] *= rq;
+        v[tc + 1] *= rq;
+        if (fs.tex.texture) fragment_derivatives(tg, v[tc], v[tc + 1], w * rq, deriv);
+    }
     if (fs.shading == Shading::flat) {
         // Flat shading holds the colours; positions and normals of per-pixel work still vary.
         const VaryingLayout& L = fs.layout;
@@ -191,7 +200,7 @@ void draw_triangle(const Batch& b, const Chunk& c, const Prim& p, TileTarget& t,
         const int tc = 4 + fs.layout.texcoord;
         grad(d[0][tc] * iw[0], d[1][tc] * iw[1], d[2][tc] * iw[2], tg.sw);
         grad(d[0][tc + 1] * iw[0], d[1][tc + 1] * iw[1], d[2][tc + 1] * iw[2], tg.tw);
-        grad(iw[0], iw[1], iw[2], tg.iw);
+        grad(d[0][tc + 2] * iw[0], d[1][tc + 2] * iw[1], d[2][tc + 2] * iw[2], tg.iw);  // q/w
         tg.on = true;
     }
 
@@ -215,6 +224,10 @@ void draw_triangle(const Batch& b, const Chunk& c, const Prim& p, TileTarget& t,
             su.primary = fs.layout.primary;
             su.secondary = fs.layout.secondary;
             su.texcoord = fs.layout.texcoord;
+            if (fs.layout.texcoord >= 0) {
+                const int q = 4 + fs.layout.texcoord + 2;
+                su.projective = !(d[0][q] == 1 && d[1][q] == 1 && d[2][q] == 1);
+            }
             if (fs.shading == Shading::flat) {
                 su.flat_primary = pv.d + 4 + fs.layout.primary;
                 if (fs.layout.secondary >= 0) su.flat_secondary = pv.d + 4 + fs.layout.secondary;

@@ -34,7 +34,7 @@ struct VaryingLayout {
     int eye_pos = -1;    // xyz: eye-space position (per-pixel Phong)
     int eye_normal = -1; // xyz (per-pixel Phong)
     int world_pos = -1;  // xyz (procedural / fragment textures)
-    int texcoord = -1;   // st
+    int texcoord = -1;   // s, t, q (the fragment uses s/q, t/q)
 };
 
 // A window-space vertex: x, y in 1/256 pixels, z in [0, 1] (after the depth range), 1/w, and the

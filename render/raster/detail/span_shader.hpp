@@ -43,11 +43,12 @@ struct SamplerView {
 };
 SamplerView make_sampler_view(const Texture& texture, const SamplerState& sampler);
 
-// Screen-space gradients of s/w, t/w and 1/w over a triangle (all linear in window x, y), from
-// which a fragment's ∂s/∂x = w·(∂(s/w)/∂x − s·∂(1/w)/∂x) follows (the quotient rule).
+// Screen-space gradients of s/w, t/w and q/w over a triangle (all linear in window x, y), from
+// which a fragment's ∂(s/q)/∂x = (w/q)·(∂(s/w)/∂x − (s/q)·∂(q/w)/∂x) follows (the quotient rule;
+// with q = 1, ∂s/∂x = w·(∂(s/w)/∂x − s·∂(1/w)/∂x)).
 struct TexGradients {
     bool on = false;
-    float sw[2] = {0, 0}, tw[2] = {0, 0}, iw[2] = {0, 0};  // ∂/∂x, ∂/∂y
+    float sw[2] = {0, 0}, tw[2] = {0, 0}, iw[2] = {0, 0};  // ∂/∂x, ∂/∂y; iw: of q/w
 };
 
 // The texture lookup for n fragments: coordinates s[k], t[k] and the derivatives
@@ -77,6 +78,7 @@ struct SpanShadeSetup {
     const VaryingSetup* vs = nullptr;
     float iw[3] = {0, 0, 0};
     int primary = -1, secondary = -1, texcoord = -1;  // varying offsets (−1: absent)
+    bool projective = false;  // q ≠ 1 at a vertex: s/q, t/q per fragment (else q = 1 exactly)
     const float* flat_primary = nullptr;    // flat shading: the provoking vertex's rgba
     const float* flat_secondary = nullptr;  // and its separate specular rgb (or null)
     bool clamp = true;

@@ -425,11 +425,18 @@ void shade_span(const SpanShadeSetup& su, int n, const float* lambda1, const flo
             cw[j] = c;
             if (su.tex) {
                 const int tc = su.texcoord;
-                const v8f s = (vs.a0[tc] + b * vs.d1[tc]) + c * vs.d2[tc];
-                const v8f t = (vs.a0[tc + 1] + b * vs.d1[tc + 1]) + c * vs.d2[tc + 1];
+                v8f s = (vs.a0[tc] + b * vs.d1[tc]) + c * vs.d2[tc];
+                v8f t = (vs.a0[tc + 1] + b * vs.d1[tc + 1]) + c * vs.d2[tc + 1];
+                v8f wq = w;
+                if (su.projective) {  // s/q, t/q and the derivatives' w/q (fragment_color's steps)
+                    const v8f rq = 1.0f / ((vs.a0[tc + 2] + b * vs.d1[tc + 2]) + c * vs.d2[tc + 2]);
+                    s = s * rq;
+                    t = t * rq;
+                    wq = w * rq;
+                }
                 const TexGradients& g = su.grad;
-                lookup8(*su.tex, s, t, w * (g.sw[0] - s * g.iw[0]), w * (g.tw[0] - t * g.iw[0]),
-                        w * (g.sw[1] - s * g.iw[1]), w * (g.tw[1] - t * g.iw[1]), look[j]);
+                lookup8(*su.tex, s, t, wq * (g.sw[0] - s * g.iw[0]), wq * (g.tw[0] - t * g.iw[0]),
+                        wq * (g.sw[1] - s * g.iw[1]), wq * (g.tw[1] - t * g.iw[1]), look[j]);
             }
         }
         auto one = [&](int i) {

@@ -9,10 +9,10 @@ imgtool_add_test(raster_lighting_test lighting_test.cpp LIBS imgtool_render imgt
 # apps/bench/osmesa_reference (PkgConfig::OSMESA comes from apps/CMakeLists.txt); without OSMesa
 # its stand-in is compiled and every comparison skips with "OSMesa not installed".
 if(OSMESA_FOUND AND TARGET PkgConfig::OSMESA)
-  imgtool_add_test(raster_gl_test gl_compare_test.cpp fragment_ops_test.cpp ${PROJECT_SOURCE_DIR}/apps/bench/osmesa_reference.cpp
+  imgtool_add_test(raster_gl_test gl_compare_test.cpp fragment_ops_test.cpp texture_gl_test.cpp ${PROJECT_SOURCE_DIR}/apps/bench/osmesa_reference.cpp
     LIBS imgtool_render imgtool_color PkgConfig::OSMESA)
 else()
-  imgtool_add_test(raster_gl_test gl_compare_test.cpp fragment_ops_test.cpp ${PROJECT_SOURCE_DIR}/apps/bench/osmesa_reference_none.cpp
+  imgtool_add_test(raster_gl_test gl_compare_test.cpp fragment_ops_test.cpp texture_gl_test.cpp ${PROJECT_SOURCE_DIR}/apps/bench/osmesa_reference_none.cpp
     LIBS imgtool_render imgtool_color)
 endif()
 

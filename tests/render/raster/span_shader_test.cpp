@@ -196,13 +196,15 @@ TEST(SpanShader, BothBuildsShadeAndBlendTheSameBits) {
     const int n = 45;
     for (int trial = 0; trial < 200; ++trial) {
         detail::VaryingSetup vs;
-        const int count = 4 + 3 + 2;  // primary, secondary, texcoord
+        const int count = 4 + 3 + 3;  // primary, secondary, texcoord (s, t, q)
         std::vector<float> v0(count), v1(count), v2(count);
         for (int k = 0; k < count; ++k) {
             v0[k] = any(rng);
             v1[k] = any(rng);
             v2[k] = any(rng);
         }
+        const bool projective = trial % 5 == 1;
+        for (std::vector<float>* v : {&v0, &v1, &v2}) (*v)[9] = projective ? 0.5f + 2 * u(rng) : 1.0f;
         detail::setup_varyings(v0.data(), v1.data(), v2.data(), count, vs);
         detail::SpanShadeSetup su;
         su.vs = &vs;
@@ -212,6 +214,7 @@ TEST(SpanShader, BothBuildsShadeAndBlendTheSameBits) {
         su.primary = 0;
         su.secondary = trial % 3 == 0 ? -1 : 4;
         su.texcoord = 7;
+        su.projective = projective;
         su.clamp = trial % 5 != 0;
         if (trial % 4 == 1) su.flat_primary = v2.data();
         if (trial % 2 == 0) {
@@ -313,6 +316,10 @@ Image textured_scene(ContextOptions o, MinFilter filter, TexEnvMode env) {
     gl.texcoord(0, 0); gl.vertex(-1, 0.2f, -2);
     gl.texcoord(1, 0); gl.vertex(1.5f, 0.5f, -3);
     gl.texcoord(0.5f, 1.5f); gl.vertex(0, 1.8f, -2.5f);
+    // projective texture coordinates (q ≠ 1, divided per fragment)
+    gl.texcoord(0, 0, 0, 1); gl.vertex(-2, 0.1f, -4);
+    gl.texcoord(2, 0, 0, 2); gl.vertex(-0.5f, 0.1f, -4);
+    gl.texcoord(0.3f, 1.2f, 0, 0.5f); gl.vertex(-1.2f, 1.5f, -4);
     gl.end();
     return gl.read_back_rgba();
 }
