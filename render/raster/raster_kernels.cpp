@@ -1,6 +1,8 @@
 // Span kernels (see detail/raster_kernels.hpp).
 #include <immintrin.h>
 
+#include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "render/raster/detail/fragment.hpp"
@@ -202,8 +204,33 @@ void interpolate_varyings(const VaryingSetup& s, float b, float c, float* out, b
     else interpolate_scalar(s, b, c, out);
 }
 
-int rasterize_span(const TriangleSpan& s, std::int64_t sy, const float* zrow, std::uint32_t* hits,
+// The columns of row sy where every edge function can be ≥ 0, from each edge's crossing of the
+// row (E is linear in x), widened by a pixel on both sides so that rounding never drops a pixel:
+// the kernels still test every column they are given, exactly, so only empty columns go.
+bool narrow_span(const TriangleSpan& s, std::int64_t sy, int& px0, int& px1) {
+    double lo = px0, hi = px1;
+    for (int i = 0; i < 3; ++i) {
+        const std::int64_t a = s.e.a[i];
+        // E(px) = a·(256·px + 128) + r, r = b·sy + c + bias
+        const double r = double(s.e.b[i]) * double(sy) + double(s.e.c[i]) + double(s.e.bias[i]);
+        if (a == 0) {
+            if (r < 0) return false;  // this row lies outside the edge
+            continue;
+        }
+        const double x = (-r / double(a) - 128.0) / 256.0;  // E(x) = 0
+        if (a > 0) lo = std::max(lo, std::floor(x) - 1);
+        else hi = std::min(hi, std::ceil(x) + 1);
+    }
+    if (lo > hi) return false;
+    px0 = int(lo);
+    px1 = int(hi);
+    return true;
+}
+
+int rasterize_span(const TriangleSpan& span, std::int64_t sy, const float* zrow, std::uint32_t* hits,
                    float* z, float* lambda, RasterStats& st, bool simd) {
+    TriangleSpan s = span;
+    if (!narrow_span(span, sy, s.px0, s.px1)) return 0;
     // Short spans (most triangles of a dense mesh) are not worth the vector setup.
     if (s.px1 - s.px0 >= 7 && chosen_simd(simd) == SimdLevel::avx2)
         return rasterize_span_avx2(s, sy, zrow, hits, z, lambda, st);

@@ -11,7 +11,9 @@
 #pragma GCC diagnostic ignored "-Wpsabi"
 #endif
 #define IMGTOOL_SPAN_NS span_portable
+#define IMGTOOL_SPAN_AVX 0
 #include "render/raster/detail/span_shader_impl.hpp"
+#undef IMGTOOL_SPAN_AVX
 #undef IMGTOOL_SPAN_NS
 
 namespace imgtool::render::raster::detail {

@@ -14,7 +14,9 @@
 #pragma GCC target("avx2")
 #endif
 #define IMGTOOL_SPAN_NS span_avx2
+#define IMGTOOL_SPAN_AVX 1
 #include "render/raster/detail/span_shader_impl.hpp"
+#undef IMGTOOL_SPAN_AVX
 #undef IMGTOOL_SPAN_NS
 #if defined(__clang__)
 #pragma clang attribute pop

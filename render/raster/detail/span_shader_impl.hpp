@@ -25,14 +25,24 @@ using v4i = std::int32_t __attribute__((vector_size(16)));
 SPAN_INLINE v8f splat(float x) { return v8f{} + x; }
 SPAN_INLINE v8i splati(std::int32_t x) { return v8i{} + x; }
 // Lane-wise m ? a : b for a mask m of all-ones / all-zero lanes.
-SPAN_INLINE v8f sel(v8i m, v8f a, v8f b) { return (v8f)(((v8i)a & m) | ((v8i)b & ~m)); }
+SPAN_INLINE v8f sel(v8i m, v8f a, v8f b) {
+#if IMGTOOL_SPAN_AVX
+    return __builtin_ia32_blendvps256(b, a, (v8f)m);  // by the sign bit: the same for full masks
+#else
+    return (v8f)(((v8i)a & m) | ((v8i)b & ~m));
+#endif
+}
 SPAN_INLINE v8i seli(v8i m, v8i a, v8i b) { return (a & m) | (b & ~m); }
 SPAN_INLINE v4f sel4(v4i m, v4f a, v4f b) { return (v4f)(((v4i)a & m) | ((v4i)b & ~m)); }
 SPAN_INLINE v8f to_float(v8i x) { return __builtin_convertvector(x, v8f); }
 // ⌊x⌋ for finite |x| < 2^30: truncate, then step down where truncation went up.
 SPAN_INLINE v8i floor_i(v8f x) {
+#if IMGTOOL_SPAN_AVX
+    return __builtin_convertvector(__builtin_ia32_roundps256(x, 0x09), v8i);  // round down, then exact
+#else
     const v8i i = __builtin_convertvector(x, v8i);
     return i + (v8i)(to_float(i) > x);
+#endif
 }
 SPAN_INLINE v8i finite(v8f x) { return ((v8i)x & 0x7f800000) != 0x7f800000; }
 
@@ -59,12 +69,12 @@ SPAN_INLINE v8f log2_approx(v8f x) {
     m = sel(big, m * 0.5f, m);
     e = e - big;  // big lanes are −1
     const v8f z = m - 1.0f;
-    v8f p = z * 0.16517534650467458f + -0.27092670697062676f;
-    p = p * z + 0.29826039802982907f;
-    p = p * z + -0.35920394768500247f;
-    p = p * z + 0.480402376315231f;
-    p = p * z + -0.7213683925876211f;
-    p = p * z + 1.442701010414043f;
+    // p(z) = c0 + c1 z + … + c6 z⁶ by Estrin's scheme (short dependency chains)
+    const v8f z2 = z * z, z4 = z2 * z2;
+    const v8f p01 = z * -0.7213683925876211f + 1.442701010414043f;
+    const v8f p23 = z * -0.35920394768500247f + 0.480402376315231f;
+    const v8f p45 = z * -0.27092670697062676f + 0.29826039802982907f;
+    const v8f p = (p01 + p23 * z2) + (p45 + z2 * 0.16517534650467458f) * z4;
     return to_float(e) + z * p;
 }
 
@@ -203,10 +213,11 @@ SPAN_INLINE void lookup8(const SamplerView& view, v8f s, v8f t, v8f dsdx, v8f dt
 
 SPAN_INLINE v4f fetch(const float* level, const LevelTexels& l, int k, bool linear) {
     if (!linear) return load4(level + 4 * std::size_t(l.idx[0][k]));
-    return ((load4(level + 4 * std::size_t(l.idx[0][k])) * l.w[0][k] +
-             load4(level + 4 * std::size_t(l.idx[1][k])) * l.w[1][k]) +
-            load4(level + 4 * std::size_t(l.idx[2][k])) * l.w[2][k]) +
-           load4(level + 4 * std::size_t(l.idx[3][k])) * l.w[3][k];
+    // (τ00·w00 + τ10·w10) + (τ01·w01 + τ11·w11): the rows first (two short chains)
+    return (load4(level + 4 * std::size_t(l.idx[0][k])) * l.w[0][k] +
+            load4(level + 4 * std::size_t(l.idx[1][k])) * l.w[1][k]) +
+           (load4(level + 4 * std::size_t(l.idx[2][k])) * l.w[2][k] +
+            load4(level + 4 * std::size_t(l.idx[3][k])) * l.w[3][k]);
 }
 
 // Lane k's filtered texel: level d1, blended (1 − f)·τ1 + f·τ2 with level d2 when f ≠ 0.
@@ -327,7 +338,7 @@ SPAN_INLINE v8f pair_alpha(v8f v) { return __builtin_shufflevector(v, v, 3, 3, 3
 SPAN_INLINE v8f with_alpha(v8f r, v8f a) { return __builtin_shufflevector(r, a, 0, 1, 2, 11, 4, 5, 6, 15); }
 
 SPAN_INLINE v8f clamp01_pair(v8f c) {
-#if defined(__AVX__)
+#if IMGTOOL_SPAN_AVX  // (the target pragma does not define __AVX__)
     const v8f zero = splat(0), one = splat(1);
     return __builtin_ia32_maxps256(zero, __builtin_ia32_minps256(one, c));
 #else
@@ -341,8 +352,8 @@ SPAN_INLINE v8f fetch_pair(const float* level0, const float* level1, const Level
         return cat(load4(level0 + 4 * std::size_t(l.idx[i][K])), load4(level1 + 4 * std::size_t(l.idx[i][K + 1])));
     };
     if (!linear) return tap(0);
-    return ((tap(0) * pair_lanes<K>(l.w[0]) + tap(1) * pair_lanes<K>(l.w[1])) + tap(2) * pair_lanes<K>(l.w[2])) +
-           tap(3) * pair_lanes<K>(l.w[3]);
+    return (tap(0) * pair_lanes<K>(l.w[0]) + tap(1) * pair_lanes<K>(l.w[1])) +
+           (tap(2) * pair_lanes<K>(l.w[2]) + tap(3) * pair_lanes<K>(l.w[3]));
 }
 
 // texel() of lanes K and K + 1; false where the two filter differently (the caller goes one by one).
