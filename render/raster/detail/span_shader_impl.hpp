@@ -115,7 +115,7 @@ SPAN_INLINE v8i wrap_next(v8i i, v8i r, v8i size, TextureWrap mode, bool pow2) {
 // i0 = ⌊u − ½⌋, α = frac(u − ½) (the same for v), τ = (1−α)(1−β)τ00 + α(1−β)τ10 + (1−α)βτ01 +
 // αβτ11; NEAREST i = ⌊u⌋, j = ⌊v⌋ (only idx[0] is read).
 struct LevelTexels {
-    v8i idx[4];  // texel indices 00, 10, 01, 11 within the level
+    v8i idx[4];  // float offsets (4 × texel index) of texels 00, 10, 01, 11 within the level
     v8f w[4];
 };
 
@@ -139,10 +139,10 @@ SPAN_INLINE void level_texels(const SamplerView& view, v8i level, v8f s, v8f t, 
     const v8i wi0 = wrap(i0, W, view.wrap_s, view.pow2), wi1 = wrap_next(i0, wi0, W, view.wrap_s, view.pow2);
     const v8i rj0 = wrap(j0, H, view.wrap_t, view.pow2);
     const v8i wj0 = rj0 * W, wj1 = wrap_next(j0, rj0, H, view.wrap_t, view.pow2) * W;
-    out.idx[0] = wj0 + wi0;
-    out.idx[1] = wj0 + wi1;
-    out.idx[2] = wj1 + wi0;
-    out.idx[3] = wj1 + wi1;
+    out.idx[0] = (wj0 + wi0) << 2;
+    out.idx[1] = (wj0 + wi1) << 2;
+    out.idx[2] = (wj1 + wi0) << 2;
+    out.idx[3] = (wj1 + wi1) << 2;
     out.w[0] = (1.0f - a) * (1.0f - b);
     out.w[1] = a * (1.0f - b);
     out.w[2] = (1.0f - a) * b;
@@ -212,12 +212,12 @@ SPAN_INLINE void lookup8(const SamplerView& view, v8f s, v8f t, v8f dsdx, v8f dt
 }
 
 SPAN_INLINE v4f fetch(const float* level, const LevelTexels& l, int k, bool linear) {
-    if (!linear) return load4(level + 4 * std::size_t(l.idx[0][k]));
+    if (!linear) return load4(level + std::size_t(l.idx[0][k]));
     // (τ00·w00 + τ10·w10) + (τ01·w01 + τ11·w11): the rows first (two short chains)
-    return (load4(level + 4 * std::size_t(l.idx[0][k])) * l.w[0][k] +
-            load4(level + 4 * std::size_t(l.idx[1][k])) * l.w[1][k]) +
-           (load4(level + 4 * std::size_t(l.idx[2][k])) * l.w[2][k] +
-            load4(level + 4 * std::size_t(l.idx[3][k])) * l.w[3][k]);
+    return (load4(level + std::size_t(l.idx[0][k])) * l.w[0][k] +
+            load4(level + std::size_t(l.idx[1][k])) * l.w[1][k]) +
+           (load4(level + std::size_t(l.idx[2][k])) * l.w[2][k] +
+            load4(level + std::size_t(l.idx[3][k])) * l.w[3][k]);
 }
 
 // Lane k's filtered texel: level d1, blended (1 − f)·τ1 + f·τ2 with level d2 when f ≠ 0.
@@ -349,7 +349,7 @@ SPAN_INLINE v8f clamp01_pair(v8f c) {
 template <int K>
 SPAN_INLINE v8f fetch_pair(const float* level0, const float* level1, const LevelTexels& l, bool linear) {
     auto tap = [&](int i) {
-        return cat(load4(level0 + 4 * std::size_t(l.idx[i][K])), load4(level1 + 4 * std::size_t(l.idx[i][K + 1])));
+        return cat(load4(level0 + std::size_t(l.idx[i][K])), load4(level1 + std::size_t(l.idx[i][K + 1])));
     };
     if (!linear) return tap(0);
     return (tap(0) * pair_lanes<K>(l.w[0]) + tap(1) * pair_lanes<K>(l.w[1])) +
