@@ -5,9 +5,9 @@
 
 #include "render/raster/detail/span_shader.hpp"
 
-#if defined(__GNUC__) && !defined(__clang__)
-// 32-byte vectors passed between the always-inline helpers of a non-AVX build: GCC notes the ABI
-// difference of such calls, which never happen across a boundary here.
+#if defined(__GNUC__)
+// 32-byte vectors passed between the always-inline helpers of a non-AVX build: GCC and Clang note
+// the ABI difference of such calls, which never happen across a boundary here.
 #pragma GCC diagnostic ignored "-Wpsabi"
 #endif
 #define IMGTOOL_SPAN_NS span_portable
