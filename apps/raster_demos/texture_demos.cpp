@@ -51,7 +51,7 @@ std::shared_ptr<const render::Texture> false_colour_texture() {
 }
 
 // A floor receding to the horizon, two texture periods per unit.
-Image mip_floor(render::MinFilter filter, bool false_colour) {
+Image mip_floor(render::MinFilter filter, bool false_colour, int anisotropy = 1) {
     rr::Context gl(kTile, kTile);
     clear(gl, 0.02f, 0.025f, 0.04f);
     look(gl, 50, {0, 0.45, 1}, {0, 0.25, -4}, 0.1, 200);
@@ -63,6 +63,7 @@ Image mip_floor(render::MinFilter filter, bool false_colour) {
         gl.tex_image_2d(kMipSize, kMipSize, tex.data());
     }
     gl.tex_filter(filter, render::MagFilter::linear);
+    gl.tex_anisotropy(anisotropy);
     gl.tex_env(rr::TexEnvMode::replace);
     gl.enable(rr::Capability::texture_2d);
     const float x = 60, z0 = 1, z1 = -120;
@@ -312,6 +313,9 @@ Status demo_mipmap(const DemoEnv&, DemoOutput& out) {
     tiles.push_back({mip_floor(render::MinFilter::linear_mipmap_linear, false), "trilinear",
                      "LINEAR_MIPMAP_LINEAR: bilinear in the two levels around lambda = log2 rho, blended. "
                      "The far checks average to grey instead of aliasing."});
+    tiles.push_back({mip_floor(render::MinFilter::linear_mipmap_linear, false, 8), "anisotropic x8",
+                     "EXT_texture_filter_anisotropic, at most 8: up to 8 trilinear lookups along the long "
+                     "axis of the footprint, each with lambda of that axis / 8. Sharper far checks."});
     tiles.push_back({std::move(legend), "level chosen",
                      "NEAREST_MIPMAP_NEAREST on a texture whose levels are solid colours: the level each "
                      "pixel reads, d = ceil(lambda + 1/2) - 1. It grows with distance and at grazing angles."});
@@ -323,7 +327,7 @@ Status demo_mipmap(const DemoEnv&, DemoOutput& out) {
     po.subtitle = "A 64 x 64 checkerboard (8 x 8 texels a check) repeated over a receding floor. Mip-mapping "
                   "(OpenGL 2.1 sec. 3.8.8): lambda from the screen-space derivatives of (s, t), the pyramid "
                   "from render/scene/mipmap.hpp.";
-    po.columns = 4;
+    po.columns = 5;
     return out.panel("mipmap.png", tiles, po, "minification with and without mip-maps, the level in false colour");
 }
 

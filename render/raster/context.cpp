@@ -860,6 +860,12 @@ void Context::tex_wrap(TextureWrap ws, TextureWrap wt) {
     s.wrap_s = ws;
     s.wrap_t = wt;
 }
+void Context::tex_anisotropy(int n) {
+    if (impl_->record([=](Context& g) { g.tex_anisotropy(n); })) return;
+    if (!impl_->outside_begin()) return;
+    if (n < 1 || n > 16) return impl_->set_error(GlError::invalid_value);
+    impl_->textures[impl_->bound_texture].sampler.max_anisotropy = n;
+}
 void Context::tex_env(TexEnvMode mode) {
     if (impl_->record([=](Context& g) { g.tex_env(mode); })) return;
     if (!impl_->outside_begin()) return;

@@ -184,6 +184,8 @@ public:
     void tex_image(std::shared_ptr<const Texture> image);  // an image texture loaded by render/scene
     void tex_filter(MinFilter min, MagFilter mag);
     void tex_wrap(TextureWrap s, TextureWrap t);
+    // TEXTURE_MAX_ANISOTROPY_EXT of the bound object: 1 (default) to 16; out of range: invalid_value
+    void tex_anisotropy(int max_anisotropy);
     void tex_env(TexEnvMode mode);
     void tex_env_color(Vec4f c);
     // coord 0 = s, 1 = t; the plane of OBJECT_LINEAR as given, of EYE_LINEAR transformed by the

@@ -209,7 +209,8 @@ void draw_triangle(const Batch& b, const Chunk& c, const Prim& p, TileTarget& t,
         // The span shader takes the fragments whose colour is the interpolated colour and the
         // texture unit (no per-pixel lighting, no procedural hook): eight at a time.
         const bool use_span = fs.layout.eye_normal < 0 && !fs.texture && !fs.constant_light &&
-                              fs.layout.primary >= 0 && (!fs.tex.texture || fs.tex_view.usable);
+                              fs.layout.primary >= 0 &&
+                              (!fs.tex.texture || (fs.tex_view.usable && fs.tex_view.max_anisotropy == 1));
         SpanShadeSetup su;
         SpanWrite wr;
         if (use_span) {

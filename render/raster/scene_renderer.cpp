@@ -229,6 +229,7 @@ std::vector<unsigned> setup_textures(Context& gl, const Scene& scene) {
         gl.tex_image(std::make_shared<const Texture>(t));
         gl.tex_filter(t.sampler.min_filter, t.sampler.mag_filter);
         gl.tex_wrap(t.sampler.wrap_s, t.sampler.wrap_t);
+        gl.tex_anisotropy(t.sampler.max_anisotropy);
     }
     return ids;
 }

@@ -1,5 +1,6 @@
 // The span shader's portable build and the dispatch (see detail/span_shader.hpp).
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 
@@ -49,6 +50,7 @@ SamplerView make_sampler_view(const Texture& texture, const SamplerState& sample
         case MinFilter::linear_mipmap_linear: v.min_linear = true; v.mip = SamplerView::Mip::linear; break;
     }
     v.needs_lod = v.mip != SamplerView::Mip::none || v.min_linear != v.mag_linear;
+    v.max_anisotropy = std::clamp(sampler.max_anisotropy, 1, 16);
     v.wrap_s = sampler.wrap_s;
     v.wrap_t = sampler.wrap_t;
     v.usable = true;

@@ -1,6 +1,7 @@
 // The span shader built for AVX2 (see detail/span_shader.hpp): the same source as the portable
 // build, compiled for the AVX2 target without FMA, so the compiler cannot contract a·b + c and
 // the results equal the portable build's bit for bit. Called only when the CPU has AVX2.
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 

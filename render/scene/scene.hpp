@@ -36,6 +36,9 @@ struct SamplerState {
     MinFilter min_filter = MinFilter::linear;
     MagFilter mag_filter = MagFilter::linear;
     TextureWrap wrap_s = TextureWrap::repeat, wrap_t = TextureWrap::repeat;
+    // TEXTURE_MAX_ANISOTROPY (EXT_texture_filter_anisotropic): 1 = isotropic (the default); N > 1
+    // lets the rasterizer take up to N mip-mapped lookups along the footprint's long axis.
+    int max_anisotropy = 1;
 };
 
 // One level of an image texture's mip-map pyramid: linear RGBA floats (straight alpha, 1 where

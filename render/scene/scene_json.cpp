@@ -49,6 +49,7 @@ SamplerState image_sampler(const json& j, const std::string& path) {
     else if (w == "mirror") s.wrap_s = TextureWrap::mirrored_repeat;
     else fail(key_path(path, "wrap"), "expected \"repeat\", \"clamp\" or \"mirror\"");
     s.wrap_t = s.wrap_s;
+    if (j.contains("anisotropy")) s.max_anisotropy = integer(j["anisotropy"], key_path(path, "anisotropy"), 1, 16);
     return s;
 }
 
@@ -101,7 +102,7 @@ struct Parser {
             if (space != "world" && space != "uv") fail(key_path(path, "space"), "expected \"world\" or \"uv\"");
             t.use_uv = space == "uv";
         } else if (type == "image") {
-            check_keys(j, path, {"type", "file", "filter", "mipmap", "wrap", "scale"});
+            check_keys(j, path, {"type", "file", "filter", "mipmap", "wrap", "scale", "anisotropy"});
             // The keys first: a typo should not cost decoding the image.
             t.sampler = image_sampler(j, path);
             t.uv_scale = opt_number(j, "scale", path, 1, range::uv_scale);

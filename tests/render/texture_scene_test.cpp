@@ -139,7 +139,11 @@ TEST(TextureScene, FilterMipmapAndWrapKeys) {
         EXPECT_EQ(p.texture.sampler.wrap_s, c.wrap);
         EXPECT_EQ(p.texture.sampler.wrap_t, c.wrap);
         EXPECT_EQ(p.texture.levels->size(), 2u);  // the pyramid is always there
+        EXPECT_EQ(p.texture.sampler.max_anisotropy, 1);  // off unless asked for
     }
+    const Parsed a = parse_texture(dir, R"({"type":"image","file":"a.png","filter":"trilinear","anisotropy":8})");
+    ASSERT_EQ(a.error, "");
+    EXPECT_EQ(a.texture.sampler.max_anisotropy, 8);
 }
 
 TEST(TextureScene, ErrorsNameTheKey) {
@@ -153,6 +157,8 @@ TEST(TextureScene, ErrorsNameTheKey) {
          R"(scene.textures.t.mipmap: "trilinear" filters between mip-map levels (needs true))"},
         {R"("wrap":"mirrored")", R"(scene.textures.t.wrap: expected "repeat", "clamp" or "mirror")"},
         {R"("mipmaps":true)", "scene.textures.t.mipmaps: unknown key"},
+        {R"("anisotropy":0)", "scene.textures.t.anisotropy: expected an integer in 1..16"},
+        {R"("anisotropy":2.5)", "scene.textures.t.anisotropy: expected an integer"},
     };
     for (const auto& [keys, message] : cases) {
         SCOPED_TRACE(keys);

@@ -40,6 +40,7 @@ struct SamplerView {
     // minification); otherwise the lookup skips the derivatives.
     bool needs_lod = true;
     TextureWrap wrap_s = TextureWrap::repeat, wrap_t = TextureWrap::repeat;
+    int max_anisotropy = 1;       // > 1: sample_texture_span takes the anisotropic lookup
 };
 SamplerView make_sampler_view(const Texture& texture, const SamplerState& sampler);
 
@@ -56,6 +57,13 @@ struct TexGradients {
 // ρ² = max((∂u/∂x)² + (∂v/∂x)², (∂u/∂y)² + (∂v/∂y)²), u = s·w0, v = t·h0 (eq. 3.20; log2 to
 // about 4·10⁻⁷); non-finite coordinates read texel (0, 0); coordinates beyond ±2^24 texels
 // are clamped there (a float has no fraction left at that size).
+//
+// With max_anisotropy N > 1 (EXT_texture_filter_anisotropic, in the way its specification
+// suggests): the footprint's axes have lengths P_x = √((∂u/∂x)² + (∂v/∂x)²) and P_y likewise;
+// with P_max, P_min the longer and shorter, K = min(⌈P_max / P_min⌉, N) lookups at
+// (s, t) + ((k + ½)/K − ½)·(∂s, ∂t along the long axis), k = 0 … K − 1, each with that axis's
+// derivatives divided by K (so λ = log2 max(P_max / K, P_min)), are averaged. K = 1 is the
+// isotropic lookup exactly.
 void sample_texture_span(const SamplerView& view, int n, const float* s, const float* t, const float* deriv,
                          float* out, bool avx2);
 

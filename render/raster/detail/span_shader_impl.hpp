@@ -398,8 +398,45 @@ SPAN_INLINE v8f gather8(const float* p, int stride, int n) {
 
 }  // namespace
 
+// One fragment's anisotropic lookup (span_shader.hpp): its K sub-lookups eight at a time.
+void sample_anisotropic(const SamplerView& view, float s, float t, const float* d, float* out) {
+    const float ux = d[0] * float(view.w0), vx = d[1] * float(view.h0);
+    const float uy = d[2] * float(view.w0), vy = d[3] * float(view.h0);
+    const float px = std::sqrt(ux * ux + vx * vx), py = std::sqrt(uy * uy + vy * vy);
+    const bool major_x = px >= py;
+    const float pmax = major_x ? px : py, pmin = major_x ? py : px;
+    int k_count = 1;
+    if (pmax > 0 && std::isfinite(pmax)) {
+        const float ratio = pmin > 0 ? pmax / pmin : float(view.max_anisotropy);
+        k_count = ratio >= float(view.max_anisotropy) ? view.max_anisotropy : int(std::ceil(ratio));
+        if (k_count < 1) k_count = 1;
+    }
+    float ds = major_x ? d[0] : d[2], dt = major_x ? d[1] : d[3];
+    v4f sum{0, 0, 0, 0};
+    for (int k0 = 0; k0 < k_count; k0 += 8) {
+        const int m = k_count - k0 < 8 ? k_count - k0 : 8;
+        alignas(32) float ss[8] = {}, tt[8] = {};
+        for (int k = 0; k < m; ++k) {
+            const float f = (float(k0 + k) + 0.5f) / float(k_count) - 0.5f;
+            ss[k] = k_count == 1 ? s : s + f * ds;
+            tt[k] = k_count == 1 ? t : t + f * dt;
+        }
+        const float kf = float(k_count);
+        const v8f dsx = splat(major_x ? d[0] / kf : d[0]), dtx = splat(major_x ? d[1] / kf : d[1]);
+        const v8f dsy = splat(major_x ? d[2] : d[2] / kf), dty = splat(major_x ? d[3] : d[3] / kf);
+        Lookup8 l;
+        lookup8(view, load8(ss), load8(tt), dsx, dtx, dsy, dty, l);
+        for (int k = 0; k < m; ++k) sum = sum + texel(view, l, k);
+    }
+    store4(out, k_count == 1 ? sum : sum * (1.0f / float(k_count)));
+}
+
 void sample_texture_span(const SamplerView& view, int n, const float* s, const float* t, const float* deriv,
                          float* out) {
+    if (view.max_anisotropy > 1) {
+        for (int k = 0; k < n; ++k) sample_anisotropic(view, s[k], t[k], deriv + 4 * k, out + 4 * k);
+        return;
+    }
     for (int k0 = 0; k0 < n; k0 += 8) {
         const int m = n - k0 < 8 ? n - k0 : 8;
         Lookup8 l;

@@ -180,6 +180,90 @@ TEST(SpanShader, NonFiniteCoordinatesReadTexelZero) {
     }
 }
 
+// EXT_texture_filter_anisotropic: a floor seen at a grazing angle (footprints long in t, short in
+// s). Trilinear blurs it (λ from the long axis); K lookups along the long axis keep the detail.
+// Reference: the same floor sampled at 8 × 8 points per pixel from level 0 and averaged (a box
+// filter over the pixel); anisotropic filtering must come closer to it than isotropic.
+Image floor_picture(int anisotropy, int supersample) {
+    const int W = 96, H = 64, S = supersample;
+    Context gl(W * S, H * S);
+    const int T = 64;
+    std::vector<float> texels(std::size_t(T) * T * 4);
+    for (int j = 0; j < T; ++j)
+        for (int i = 0; i < T; ++i) {
+            const float v = ((i / 2 + j / 2) % 2) ? 0.9f : 0.1f;  // 2 × 2-texel checks
+            float* p = &texels[(std::size_t(j) * T + i) * 4];
+            p[0] = v; p[1] = 0.5f * v; p[2] = 1 - v; p[3] = 1;
+        }
+    const unsigned tex = gl.gen_texture();
+    gl.bind_texture(tex);
+    gl.tex_image_2d(T, T, texels.data());
+    gl.tex_filter(S > 1 ? MinFilter::linear : MinFilter::linear_mipmap_linear, MagFilter::linear);
+    gl.tex_anisotropy(anisotropy);
+    gl.tex_env(TexEnvMode::replace);
+    gl.enable(Capability::texture_2d);
+    gl.matrix_mode(MatrixMode::projection);
+    gl.perspective(50, double(W) / H, 0.1, 100);
+    gl.matrix_mode(MatrixMode::modelview);
+    gl.look_at({0, 0.6, 0}, {0, 0, -8}, {0, 1, 0});
+    gl.begin(Primitive::quads);
+    gl.texcoord(0, 0); gl.vertex(-3, 0, -0.5f);
+    gl.texcoord(2, 0); gl.vertex(3, 0, -0.5f);
+    gl.texcoord(2, 12); gl.vertex(3, 0, -40);
+    gl.texcoord(0, 12); gl.vertex(-3, 0, -40);
+    gl.end();
+    Image big = gl.read_back_rgba();
+    if (S == 1) return big;
+    auto small = Image::create(W, H, 4, SampleType::float32);
+    EXPECT_TRUE(small.ok());
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x)
+            for (int c = 0; c < 4; ++c) {
+                double sum = 0;
+                for (int j = 0; j < S; ++j)
+                    for (int i = 0; i < S; ++i) sum += big.row_as<float>(y * S + j)[4 * (x * S + i) + c];
+                small->row_as<float>(y)[4 * x + c] = float(sum / (S * S));
+            }
+    return std::move(*small);
+}
+
+double rms(const Image& a, const Image& b) {
+    double sum = 0;
+    int n = 0;
+    for (int y = 0; y < a.height(); ++y)
+        for (int x = 0; x < a.width() * 4; ++x) {
+            const double d = double(a.row_as<float>(y)[x]) - b.row_as<float>(y)[x];
+            sum += d * d;
+            ++n;
+        }
+    return std::sqrt(sum / n);
+}
+
+TEST(SpanShader, AnisotropicFilteringComesCloserToTheSupersampledFloor) {
+    const Image reference = floor_picture(1, 8);
+    const Image iso = floor_picture(1, 1), aniso = floor_picture(8, 1);
+    const double e_iso = rms(iso, reference), e_aniso = rms(aniso, reference);
+    EXPECT_LT(e_aniso, 0.8 * e_iso) << "isotropic " << e_iso << ", 8× anisotropic " << e_aniso;
+    EXPECT_GT(e_iso - e_aniso, 0.002);
+    // One lookup (ratio 1, or max 1) is the isotropic lookup bit for bit.
+    std::mt19937 rng(2);
+    const Texture tex = random_texture(32, 32, rng);
+    SamplerState st{MinFilter::linear_mipmap_linear, MagFilter::linear, TextureWrap::repeat, TextureWrap::repeat};
+    const SamplerView iso_view = detail::make_sampler_view(tex, st);
+    st.max_anisotropy = 4;
+    const SamplerView aniso_view = detail::make_sampler_view(tex, st);
+    const float s = 0.3f, t = 0.7f, d[4] = {0.1f, 0, 0, 0.1f};  // a round footprint
+    float a[4], b[4];
+    detail::sample_texture_span(iso_view, 1, &s, &t, d, a, false);
+    detail::sample_texture_span(aniso_view, 1, &s, &t, d, b, false);
+    for (int k = 0; k < 4; ++k) EXPECT_EQ(a[k], b[k]);
+    Context gl(4, 4);
+    gl.tex_anisotropy(0);
+    EXPECT_EQ(gl.get_error(), GlError::invalid_value);
+    gl.tex_anisotropy(17);
+    EXPECT_EQ(gl.get_error(), GlError::invalid_value);
+}
+
 // A span of fragments through both builds of shade_span, under every texture function and write
 // mode, and fragment by fragment (no pairs, no blocks of eight).
 TEST(SpanShader, BothBuildsShadeAndBlendTheSameBits) {
