@@ -400,16 +400,49 @@ LocalShape Parser::shape(const json& j, const std::string& path, const std::stri
         s.polygon.material = mat;
         if (!prepare_polygon(s.polygon)) fail(vp, "degenerate polygon (zero area or not planar)");
     } else if (type == "mesh") {
-        check_keys(j, path, {"type", "material", "transform", "keyframes", "file", "smooth"});
+        check_keys(j, path, {"type", "material", "transform", "keyframes", "file", "smooth", "texgen"});
         s.kind = PrimKind::triangle;
         std::string file = resolve(string(j, "file", path));
         bool smooth = boolean(j, "smooth", path, true);
         std::string key = file + (smooth ? "#s" : "#f") + std::to_string(mat);
+        // "texgen": texture coordinates from planes in the file's coordinates (OpenGL's
+        // OBJECT_LINEAR, §2.11.4; the course's linear mapping) for meshes without vt: s = a·x +
+        // b·y + c·z + d per vertex, and t likewise — linear, so interpolating them over a triangle
+        // is the per-point mapping exactly, in both renderers.
+        double planes[2][4] = {};
+        const bool texgen = j.contains("texgen");
+        if (texgen) {
+            const std::string tp = key_path(path, "texgen");
+            const json& g = j["texgen"];
+            if (!g.is_object()) fail(tp, "expected an object {\"s\": [a, b, c, d], \"t\": [a, b, c, d]}");
+            check_keys(g, tp, {"mode", "s", "t"});
+            if (string(g, "mode", tp, "object_linear") != "object_linear")
+                fail(key_path(tp, "mode"), "expected \"object_linear\" (eye-linear and sphere mapping are the rasterizer API's)");
+            for (int k = 0; k < 2; ++k) {
+                const char* name = k == 0 ? "s" : "t";
+                const std::string pp = key_path(tp, name);
+                if (!g.contains(name) || !g[name].is_array() || g[name].size() != 4) fail(pp, "expected [a, b, c, d]");
+                for (int c = 0; c < 4; ++c)
+                    planes[k][c] = number(g[name][std::size_t(c)], pp + "[" + std::to_string(c) + "]", range::scale);
+                key += "#g";
+                for (double v : planes[k]) key += ":" + std::to_string(v);
+            }
+        }
         auto it = mesh_cache.find(key);
         if (it == mesh_cache.end()) {
             auto m = load_obj(file, smooth, mat);
             if (!m) fail(key_path(path, "file"), m.error().describe(), m.error().kind);
-            it = mesh_cache.emplace(key, *m).first;
+            std::shared_ptr<const std::vector<Triangle>> mesh = *m;
+            if (texgen) {
+                auto generated = std::make_shared<std::vector<Triangle>>(*mesh);
+                for (Triangle& tri : *generated)
+                    for (int v = 0; v < 3; ++v)
+                        for (int k = 0; k < 2; ++k)
+                            tri.uv[v][k] = planes[k][0] * tri.p[v].x + planes[k][1] * tri.p[v].y +
+                                           planes[k][2] * tri.p[v].z + planes[k][3];
+                mesh = generated;
+            }
+            it = mesh_cache.emplace(key, mesh).first;
         }
         s.mesh = it->second;
     } else if (type == "parametric") {

@@ -166,6 +166,27 @@ TEST(TextureScene, ErrorsNameTheKey) {
     }
 }
 
+TEST(TextureScene, TexgenErrorsNameTheKey) {
+    const std::string obj = std::string(IMGTOOL_SOURCE_DIR) + "/data/meshes/bunny.obj";
+    const std::pair<std::string, std::string> cases[] = {
+        {R"("texgen": 1)", R"(scene.objects[0].texgen: expected an object {"s": [a, b, c, d], "t": [a, b, c, d]})"},
+        {R"("texgen": {"s": [1, 0, 0]})", "scene.objects[0].texgen.s: expected [a, b, c, d]"},
+        {R"("texgen": {"s": [1, 0, 0, 0]})", "scene.objects[0].texgen.t: expected [a, b, c, d]"},
+        {R"("texgen": {"s": [1, 0, 0, 0], "t": [0, 1, 0, "x"]})", "scene.objects[0].texgen.t[3]: expected a number"},
+        {R"("texgen": {"mode": "sphere_map", "s": [1, 0, 0, 0], "t": [0, 1, 0, 0]})",
+         R"(scene.objects[0].texgen.mode: expected "object_linear" (eye-linear and sphere mapping are the rasterizer API's))"},
+        {R"("texgen": {"s": [1, 0, 0, 0], "t": [0, 1, 0, 0], "r": [0, 0, 1, 0]})", "scene.objects[0].texgen.r: unknown key"},
+    };
+    for (const auto& [keys, message] : cases) {
+        SCOPED_TRACE(keys);
+        const std::string text = R"({"camera": {"eye": [0,0,5], "look_at": [0,0,0]}, "objects": [{"type": "mesh", "file": ")" +
+                                 obj + R"(", )" + keys + "}]}";
+        auto r = parse_scene(text, "t.json", ".");
+        ASSERT_FALSE(r.ok());
+        EXPECT_EQ(r.error().message, message);
+    }
+}
+
 TEST(TextureScene, FloatAlphaOutsideZeroOneIsAnError) {
     const fs::path dir = scratch();
     auto img = Image::create(1, 1, 4, SampleType::float32);

@@ -201,6 +201,63 @@ TEST(RasterScene, ImageTexturesGoThroughTheTextureUnitAndMatchTheRayTracer) {
     EXPECT_GE(e->psnr_db, 30.0);
 }
 
+TEST(RasterScene, TexgenGivesAMeshWithoutVtItsCoordinatesInBothRenderers) {
+    // A square mesh without vt, textured through "texgen" (object-linear planes s = x/2 + ½,
+    // t = z/2 + ½ in the file's coordinates): both renderers show the same checkerboard, and
+    // without texgen the square is one colour (every uv is 0).
+    auto img = Image::create(8, 8, 3, SampleType::uint8, ColorSpace::srgb);
+    ASSERT_TRUE(img.ok());
+    for (int y = 0; y < 8; ++y)
+        for (int x = 0; x < 8; ++x) {
+            std::uint8_t* p = img->row_as<std::uint8_t>(y) + 3 * x;
+            const bool a = ((x / 2) + (y / 2)) % 2;
+            p[0] = a ? 230 : 30;
+            p[1] = a ? 210 : 80;
+            p[2] = a ? 50 : 190;
+        }
+    const std::string dir = std::string(IMGTOOL_TEST_TMP);
+    ASSERT_TRUE(write_image(dir + "/texgen_checks.png", img->view()).ok());
+    {
+        std::ofstream obj(dir + "/texgen_square.obj");
+        obj << "v -1 0 -1\nv 1 0 -1\nv 1 0 1\nv -1 0 1\nvn 0 1 0\nf 1//1 3//1 2//1\nf 1//1 4//1 3//1\n";
+    }
+    auto scene_with = [&](const std::string& texgen) {
+        return parse(std::string(R"({
+          "camera": {"eye": [0.2, 3.2, 0.4], "look_at": [0, 0, 0], "fov": 45, "width": 96, "height": 72},
+          "ambient": 0.4,
+          "textures": {"t": {"type": "image", "file": ")") + dir + R"(/texgen_checks.png"}},
+          "materials": {"m": {"ka": 1, "kd": 0.8, "texture": "t"}},
+          "lights": [{"type": "directional", "direction": [0.1, -1, 0.2], "intensity": 0.7}],
+          "objects": [{"type": "mesh", "file": ")" + dir + R"(/texgen_square.obj", "material": "m")" + texgen + R"(}]
+        })");
+    };
+    const Scene scene = scene_with(R"(, "texgen": {"s": [0.5, 0, 0, 0.5], "t": [0, 0, 0.5, 0.5]})");
+    auto ray = reference_render(scene);
+    ASSERT_TRUE(ray.ok());
+    SceneRasterOptions o;
+    o.msaa = 16;
+    auto ras = render_scene_raster(scene, o);
+    ASSERT_TRUE(ras.ok()) << ras.error().describe();
+    auto e = error_stats(srgb8(96, 72, ray->rgb).view(), srgb8(96, 72, ras->rgb).view());
+    ASSERT_TRUE(e.ok());
+    EXPECT_GE(e->psnr_db, 30.0);
+    // the checks show: many distinct reds at the centre row
+    auto spread = [](const std::vector<float>& rgb, int w, int h) {
+        float lo = 1e9f, hi = -1e9f;
+        for (int x = w / 4; x < 3 * w / 4; ++x) {
+            const float r = rgb[3 * (std::size_t(h / 2) * w + x)];
+            lo = std::min(lo, r);
+            hi = std::max(hi, r);
+        }
+        return hi - lo;
+    };
+    EXPECT_GT(spread(ras->rgb, 96, 72), 0.2f);
+    EXPECT_GT(spread(ray->rgb, 96, 72), 0.2f);
+    auto flat = render_scene_raster(scene_with(""), o);
+    ASSERT_TRUE(flat.ok());
+    EXPECT_LT(spread(flat->rgb, 96, 72), 0.05f);
+}
+
 SceneDesc load_desc(const std::string& name) {
     auto d = load_scene(std::string(IMGTOOL_SOURCE_DIR) + "/data/scenes/" + name + ".json");
     EXPECT_TRUE(d.ok());
