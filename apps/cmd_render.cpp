@@ -1,7 +1,9 @@
 // imgtool render SCENE.json -o OUT.{png,exr} ...: the Whitted ray tracer of render/ on a JSON
 // scene (render/scene/SCENE.md). PNG output is 8-bit sRGB; EXR output is linear, with optional AOV
 // channels (depth, normal, albedo). --stats prints counters and timings as JSON (stdout or a
-// file); --json prints a one-object summary.
+// file); --json prints a one-object summary. --frames A:B renders an animation, one file per
+// frame from an -o pattern with one %d / %04d (the scene loaded once).
+#include <cctype>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -9,7 +11,9 @@
 #include <iostream>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <sstream>
+#include <stdexcept>
 
 #include "apps/cli.hpp"
 #include "apps/image_formats.hpp"
@@ -48,6 +52,7 @@ struct RenderArgs {
     int accum = 1;        // accumulation passes (jittered AA, depth of field, motion blur)
     std::string shutter;  // A:B frames of the motion-blur shutter
     std::string vector, vector_style = "fill";  // --vector OUT.svg|OUT.eps (run_render_vector)
+    std::string frames;  // --frames A:B: every frame A..B, -o a pattern with one %d / %0Nd
 };
 
 // "A:B" with two finite numbers, A < B.
@@ -122,7 +127,7 @@ int emit_stats(const nlohmann::json& stats, const RenderArgs& args, bool stats_g
     return kExitOk;
 }
 
-int run_render(const RenderArgs& args, bool stats_given) {
+int run_render(const RenderArgs& args, bool stats_given, const render::SceneDesc* loaded = nullptr) {
     using Clock = std::chrono::steady_clock;
     WriteRequest out;
     out.format = args.format;
@@ -146,8 +151,13 @@ int run_render(const RenderArgs& args, bool stats_given) {
         return kExitUsage;
     }
     const auto t0 = Clock::now();
-    auto desc = render::load_scene(args.scene);
-    if (!desc) return report(desc.error());
+    std::optional<render::SceneDesc> own;  // when the caller has not loaded the scene (--frames has)
+    if (!loaded) {
+        auto d = render::load_scene(args.scene);
+        if (!d) return report(d.error());
+        own = std::move(*d);
+    }
+    const render::SceneDesc* desc = loaded ? loaded : &*own;
     if (args.frame < 0 || args.frame > desc->frames - 1) {
         return report(make_error(ErrorKind::invalid_argument,
                                  "--frame " + std::to_string(args.frame) + " is outside 0.." +
@@ -368,6 +378,96 @@ int run_render_vector(const RenderArgs& args, bool stats_given) {
     return emit_stats(stats, args, stats_given);
 }
 
+// The file name of frame f from a pattern with one printf integer conversion (%d, %5d, %04d);
+// empty when the pattern has none, several, or another conversion ("%%" is a literal %).
+std::string frame_path(const std::string& pattern, int f) {
+    std::string out;
+    int conversions = 0;
+    for (std::size_t i = 0; i < pattern.size(); ++i) {
+        if (pattern[i] != '%') {
+            out += pattern[i];
+            continue;
+        }
+        if (i + 1 < pattern.size() && pattern[i + 1] == '%') {
+            out += '%';
+            ++i;
+            continue;
+        }
+        std::size_t j = i + 1;
+        const bool zero = j < pattern.size() && pattern[j] == '0';
+        if (zero) ++j;
+        int width = 0;
+        while (j < pattern.size() && std::isdigit(static_cast<unsigned char>(pattern[j])) && width < 100)
+            width = width * 10 + (pattern[j++] - '0');
+        if (j >= pattern.size() || pattern[j] != 'd' || width > 32) return "";
+        std::string digits = std::to_string(f);
+        if (int(digits.size()) < width) digits.insert(0, std::size_t(width) - digits.size(), zero ? '0' : ' ');
+        out += digits;
+        ++conversions;
+        i = j;
+    }
+    return conversions == 1 ? out : "";
+}
+
+// --frames A:B: the scene is loaded once (keyframes and simulations are evaluated per frame from
+// it), then frame A, A + 1, …, B is rendered and written (atomically, each file on its own) to the
+// -o pattern; a failing frame stops the run with its error, the frames before it stay written.
+int run_render_frames(const RenderArgs& args, bool stats_given) {
+    auto usage = [](const std::string& m) {
+        std::cerr << "imgtool: render: " << m << "\n";
+        return kExitUsage;
+    };
+    const auto colon = args.frames.find(':');
+    int a = 0, b = 0;
+    try {
+        std::size_t used = 0;
+        if (colon == std::string::npos) throw std::invalid_argument("no colon");
+        a = std::stoi(args.frames.substr(0, colon), &used);
+        if (used != colon) throw std::invalid_argument("junk");
+        const std::string rest = args.frames.substr(colon + 1);
+        b = std::stoi(rest, &used);
+        if (used != rest.size()) throw std::invalid_argument("junk");
+    } catch (const std::exception&) {
+        return usage("--frames expects A:B, two integer frames with A <= B (got '" + args.frames + "')");
+    }
+    if (a < 0 || b < a) return usage("--frames expects A:B with 0 <= A <= B (got '" + args.frames + "')");
+    if (args.output.empty() || args.output == "-")
+        return usage("--frames needs -o with a file name pattern, e.g. -o 'out/frame%04d.png'");
+    if (frame_path(args.output, 0).empty())
+        return usage("-o '" + args.output + "': with --frames the name needs exactly one %d (or %04d, ...) for the frame number");
+    if (!args.vector.empty()) return usage("--vector writes one frame; use --frame N");
+    auto desc = render::load_scene(args.scene);
+    if (!desc) return report(desc.error());
+    if (b > desc->frames - 1)
+        return report(make_error(ErrorKind::invalid_argument,
+                                 "--frames " + args.frames + " goes past the scene's last frame " +
+                                     std::to_string(desc->frames - 1),
+                                 args.scene));
+    for (int f = a; f <= b; ++f) {  // the directories of every frame's file, before any work
+        const std::filesystem::path dir = std::filesystem::path(frame_path(args.output, f)).parent_path();
+        if (!dir.empty() && !std::filesystem::is_directory(dir))
+            return report(make_error(ErrorKind::write_failed, "the folder does not exist", dir.string()));
+    }
+    Progress progress("render", b - a + 1);
+    nlohmann::json frames = nlohmann::json::array();
+    for (int f = a; f <= b; ++f) {
+        RenderArgs one = args;
+        one.frames.clear();
+        one.frame = f;
+        one.output = frame_path(args.output, f);
+        one.json = false;
+        progress.step("frame " + std::to_string(f));
+        const auto t0 = std::chrono::steady_clock::now();
+        if (int rc = run_render(one, false, &*desc); rc != kExitOk) return rc;
+        frames.push_back({{"frame", f}, {"output", one.output},
+                          {"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()}});
+    }
+    progress.done();
+    if (args.json || stats_given)
+        print_json({{"scene", args.scene}, {"renderer", args.renderer}, {"frames", frames}});
+    return kExitOk;
+}
+
 }  // namespace
 
 Subcommand render_command() {
@@ -438,6 +538,9 @@ Subcommand render_command() {
                                              "Print render statistics as JSON (or write them to FILE)")
                                   ->expected(0, 1);
                 sub.add_option("--frame", args->frame, "Frame of an animated scene")->capture_default_str();
+                sub.add_option("--frames", args->frames,
+                               "Render frames A..B (A:B, inclusive) of an animated scene; -o is a pattern "
+                               "with one %d or %04d, e.g. 'out/frame%04d.png'");
                 sub.add_option("--seed", args->seed, "Seed of the per-pixel random numbers")->capture_default_str();
                 sub.add_flag("--no-packets", args->no_packets,
                              "Trace every primary ray alone instead of in 8x8 packets (for comparison)");
@@ -447,10 +550,12 @@ Subcommand render_command() {
                                    "imgtool render data/scenes/whitted.json -o w.png --aa adaptive --stats",
                                    "imgtool render data/scenes/dof.json -o dof.png --spp 64",
                                    "imgtool render data/scenes/animation.json -o f10.png --frame 10",
+                                   "imgtool render data/scenes/animation.json --frames 0:23 -o 'out/frame%04d.png'",
                                    "imgtool render data/scenes/whitted.json --renderer raster --shading phong --msaa 4 -o w.png",
                                    "imgtool render data/scenes/polygons.json --renderer raster --vector p.svg -o p.png"});
                 return [args, stats] {
                     const bool given = stats->count() > 0;
+                    if (!args->frames.empty()) return run_render_frames(*args, given);
                     return args->vector.empty() && !args->output.empty() ? run_render(*args, given)
                                                                           : run_render_vector(*args, given);
                 };

@@ -11,6 +11,7 @@ imgtool_add_test(cli_test
   cli_seq_test.cpp
   cli_color_test.cpp
   cli_render_test.cpp
+  cli_frames_test.cpp
   cli_jpeg_test.cpp
   cli_color_convert_test.cpp
   cli_quantize_test.cpp
