@@ -13,8 +13,13 @@ function(imgtool_add_test name)
     IMGTOOL_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     IMGTOOL_TEST_TMP="${CMAKE_BINARY_DIR}/test-tmp")
   add_dependencies(${name} imgtool_oiio)  # image files beyond PNG/PNM are read through it
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
+  # The stress suite: tests named Suite.Stress* (adversarial inputs, each stating the bound it
+  # checks) carry the CTest label `stress` (`ctest -L stress`); every other test is discovered
+  # apart from them, so each runs once.
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "-*.Stress*" TEST_LIST ${name}_plain
     PROPERTIES TIMEOUT 300 ENVIRONMENT "${IMGTOOL_TEST_ENVIRONMENT}")
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 TEST_FILTER "*.Stress*" TEST_LIST ${name}_stress
+    PROPERTIES TIMEOUT 300 LABELS stress ENVIRONMENT "${IMGTOOL_TEST_ENVIRONMENT}")
 endfunction()
 
 file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/test-tmp)

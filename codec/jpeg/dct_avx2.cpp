@@ -2,8 +2,9 @@
 // same descaling), eight 32-bit lanes per register: one register holds a row of the block, a 1-D
 // pass runs on all eight rows or columns at once, and 8×8 transposes switch between them. Only
 // called after __builtin_cpu_supports("avx2") (dct.cpp dispatches); the arithmetic wraps in
-// 32 bits, which gives exactly the 64-bit scalar results for every block of valid 8-bit JPEG
-// data (|dequantized coefficient| < 2^13, tested against the scalar path in dct_test).
+// 32 bits, which gives exactly the 64-bit scalar results for every block whose dequantized
+// coefficients sum to less than 2^14 in absolute value (the decoding IDCT checks and hands other
+// blocks to the scalar code; tested against the scalar path in dct_test).
 #include <immintrin.h>
 
 #include <cstddef>
@@ -119,6 +120,24 @@ IMGTOOL_AVX2 void idct_islow_u8_avx2(const std::int16_t* coef, const std::uint16
         const __m128i q = _mm_loadu_si128(reinterpret_cast<const __m128i*>(quant + 8 * r));
         v[r] = _mm256_mullo_epi32(_mm256_cvtepi16_epi32(c), _mm256_cvtepu16_epi32(q));
     }
+    // The 32-bit lanes wrap where the 64-bit scalar code does not: every intermediate value is
+    // a linear form in the dequantized coefficients, largest (measured per position) for a single
+    // coefficient of about 34 000, so blocks whose coefficients sum to |c·q| ≥ 2^14 in absolute
+    // value — far beyond what an 8-bit image's FDCT gives, but a hostile file can hold them — take
+    // the scalar path: the same bytes on every CPU (DctTest.StressExtremeBlocks).
+    V m = _mm256_abs_epi32(v[0]), l1 = m;
+    for (int r = 1; r < 8; ++r) {
+        const V a = _mm256_abs_epi32(v[r]);
+        m = _mm256_max_epu32(m, a);
+        l1 = add(l1, a);
+    }
+    // |c·q| < 2^31 each; a lane over 2^24 alone decides (and the sums below cannot wrap then).
+    const bool big = !_mm256_testz_si256(m, _mm256_set1_epi32(~((1 << 24) - 1)));
+    if (big) return idct_islow_u8_scalar(coef, quant, out, stride);
+    const __m128i h = _mm_add_epi32(_mm256_castsi256_si128(l1), _mm256_extracti128_si256(l1, 1));
+    const __m128i h2 = _mm_add_epi32(h, _mm_shuffle_epi32(h, 0x4e));
+    const int sum = _mm_cvtsi128_si32(_mm_add_epi32(h2, _mm_shuffle_epi32(h2, 0xb1)));
+    if (sum >= (1 << 14)) return idct_islow_u8_scalar(coef, quant, out, stride);
     idct_pass(v);  // columns: lane = column
     for (V& x : v) x = descale(x, kConstBits - kPass1Bits);
     transpose8(v);

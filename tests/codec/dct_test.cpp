@@ -240,3 +240,54 @@ TEST(DctTest, FastPathsEqualScalarPaths) {
 
 }  // namespace
 }  // namespace imgtool::codec::jpeg
+
+namespace imgtool::codec::jpeg {
+namespace {
+
+// Stress: the extreme blocks. (1) Every coefficient at the ends of the 12-bit range (all +2047,
+// all −2048, alternating signs) with Q = 1: the decoding IDCT must stay in 0..255 and equal its
+// scalar twin — bound: exact agreement and no wrap-around. (2) The 0/255 checkerboard (all energy
+// in the highest frequency) and the flat 0 and 255 blocks through fdct_quantize with Q = 1 and
+// back: bound |error| ≤ 1 per sample (Q = 1 keeps every coefficient to rounding).
+TEST(DctTest, StressExtremeBlocks) {
+    std::uint16_t q1[64];
+    std::fill(q1, q1 + 64, std::uint16_t(1));
+    const int patterns = 4;
+    for (int p = 0; p < patterns; ++p) {
+        std::int16_t coef[64];
+        for (int i = 0; i < 64; ++i)
+            coef[i] = std::int16_t(p == 0 ? 2047 : p == 1 ? -2048 : p == 2 ? ((i % 2) ? 2047 : -2048)
+                                                                            : (((i / 8 + i) % 2) ? -2048 : 2047));
+        std::uint8_t a[64], b[64];
+        idct_islow_u8(coef, q1, a, 8);
+        idct_islow_u8_scalar(coef, q1, b, 8);
+        for (int i = 0; i < 64; ++i) ASSERT_EQ(a[i], b[i]) << "pattern " << p << " sample " << i;
+        std::int32_t raw[64];
+        idct_islow(coef, q1, raw);  // unclamped: finite and large, no overflow to the other sign
+        if (p == 0) {
+            EXPECT_GT(raw[0], 255);
+        }
+        if (p == 1) {
+            EXPECT_LT(raw[0], 0);
+        }
+    }
+    const QuantDivisors div(q1);
+    for (int kind = 0; kind < 3; ++kind) {
+        std::uint8_t px[64];
+        for (int y = 0; y < 8; ++y)
+            for (int x = 0; x < 8; ++x)
+                px[y * 8 + x] = kind == 0 ? std::uint8_t(((x + y) % 2) ? 255 : 0) : kind == 1 ? 0 : 255;
+        std::int16_t c[64];
+        fdct_quantize(px, 8, div, c);
+        for (int i = 0; i < 64; ++i) {
+            EXPECT_GE(c[i], -2048);
+            EXPECT_LE(c[i], 2047);
+        }
+        std::uint8_t back[64];
+        idct_islow_u8(c, q1, back, 8);
+        for (int i = 0; i < 64; ++i) EXPECT_LE(std::abs(int(back[i]) - int(px[i])), 1) << "kind " << kind << " i " << i;
+    }
+}
+
+}  // namespace
+}  // namespace imgtool::codec::jpeg

@@ -247,7 +247,7 @@ TEST(HuffmanCodeLengths, LimitedCodesAreOptimalOnSmallAlphabets) {
     }
 }
 
-TEST(HuffmanCodeLengths, FibonacciFrequenciesRespectThe15BitLimitOptimally) {
+TEST(HuffmanCodeLengths, StressFibonacciFrequenciesRespectThe15BitLimitOptimally) {
     const Freqs f = fibonacci(40);  // unlimited Huffman would need 39-bit codes
     EXPECT_EQ(max_length(reference_huffman(f)), 39);
     const Bytes len = huffman_code_lengths(f, 15);
@@ -272,7 +272,7 @@ TEST(HuffmanCodeLengths, RaisesTheLimitWhenTooManySymbols) {
     EXPECT_EQ(cost(Freqs(5, 1), len), 12u);  // 2+2+2+3+3
 }
 
-TEST(HuffmanCodeLengths, HugeFrequenciesDoNotOverflow) {
+TEST(HuffmanCodeLengths, StressHugeFrequenciesDoNotOverflow) {
     const std::uint64_t big = std::numeric_limits<std::uint64_t>::max() / 3;
     const Bytes len = huffman_code_lengths(Freqs{big, big, big, 1, 1}, 15);
     EXPECT_EQ(kraft_units(len), kKraftOne);
@@ -409,7 +409,7 @@ TEST(HuffmanDecoder, DecodesEveryCodeIncludingSecondLevelOnes) {
     EXPECT_GE(second_level, 10);  // many of the codes had second-level tables
 }
 
-TEST(HuffmanDecoder, HandlesFifteenBitCodesOfFibonacciLengths) {
+TEST(HuffmanDecoder, StressHandlesFifteenBitCodesOfFibonacciLengths) {
     const Freqs f = fibonacci(40);
     const Bytes len = huffman_code_lengths(f, 15);
     Result<HuffmanEncoder> enc = HuffmanEncoder::from_lengths(len);

@@ -309,7 +309,7 @@ TEST(DiffRoundTrip, EveryPredictorChannelCountTypeAndShape) {
     }
 }
 
-TEST(DiffRoundTrip, ExtremeValuesAndEmptyImages) {
+TEST(DiffRoundTrip, StressExtremeValuesAndEmptyImages) {
     for (SampleType t : kTypes) {
         const std::uint32_t top = t == SampleType::uint8 ? 255 : 65535;
         // A checkerboard of 0 and the maximum: the largest residuals in both directions.

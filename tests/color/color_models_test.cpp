@@ -45,7 +45,7 @@ TEST(ColorModels, CourseDefinitions) {
     expect_near3(rgb_to_ycbcr({0, 0, 1}, kBt709), {0.0722, 0.5, -0.045847}, 1e-6, "blue 709");
 }
 
-TEST(ColorModels, HueNear0And360) {
+TEST(ColorModels, StressHueNear0And360) {
     // A red with a tiny blue excess has hue just below 360, never 360 itself.
     const double h = rgb_to_hls({1, 0, 1e-13})[0];
     EXPECT_LT(h, 360);
@@ -58,7 +58,7 @@ TEST(ColorModels, HueNear0And360) {
     expect_near3(hls_to_rgb({359.999999, 0.5, 1}), {1, 0, 1.6666e-8}, 1e-10, "just below 360");
 }
 
-TEST(ColorModels, OutOfRangeNanAndInf) {
+TEST(ColorModels, StressOutOfRangeNanAndInf) {
     // HLS/HSV clamp to the RGB cube; the linear models pass values through.
     expect_near3(rgb_to_hls({1.5, -0.5, 0}), rgb_to_hls({1, 0, 0}), 0, "clamped");
     expect_near3(rgb_to_hsv({kInf, 0, -kInf}), rgb_to_hsv({1, 0, 0}), 0, "inf clamps");

@@ -38,7 +38,7 @@ TEST(ImageConvert, Uint8ToUint16AndBackIsLossless) {
     EXPECT_TRUE(same_pixels(src.view(), back->view()));
 }
 
-TEST(ImageConvert, FloatOutOfRangeAndNaNClampWithoutWraparound) {
+TEST(ImageConvert, StressFloatOutOfRangeAndNaNClampWithoutWraparound) {
     auto img = Image::create(6, 1, 1, SampleType::float32);
     ASSERT_TRUE(img.ok());
     const float values[] = {-3.0f, 1.5f, std::numeric_limits<float>::quiet_NaN(),

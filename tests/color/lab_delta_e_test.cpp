@@ -62,7 +62,7 @@ TEST(DeltaE, BasicProperties) {
     EXPECT_NEAR(delta_e2000({100, 0, 0}, {0, 0, 0}), 100, 1e-9);
 }
 
-TEST(Lab, WhiteAndBlack) {
+TEST(Lab, StressWhiteAndBlack) {
     const Vec3 white = xyz_to_lab(xy_to_xyz(kWhiteD65));
     EXPECT_NEAR(white[0], 100, 1e-12);
     EXPECT_NEAR(white[1], 0, 1e-12);

@@ -41,7 +41,7 @@ TEST(Transfer, InversesInDoubleAndFloat) {
     EXPECT_NEAR(srgb_decode(1.0), 1.0, 1e-15);
 }
 
-TEST(Transfer, OutOfRangeNanAndInfinity) {
+TEST(Transfer, StressOutOfRangeNanAndInfinity) {
     // Odd extension below zero; the same formula above one.
     EXPECT_DOUBLE_EQ(srgb_encode(-0.5), -srgb_encode(0.5));
     EXPECT_DOUBLE_EQ(srgb_decode(-0.5), -srgb_decode(0.5));

@@ -45,7 +45,7 @@ bool hits_any(const std::vector<Triangle>& tris, const Ray& r) {
     return false;
 }
 
-TEST(Watertight, RaysThroughSharedEdgesNeverMissBoth) {
+TEST(Watertight, StressRaysThroughSharedEdgesNeverMissBoth) {
     // Every ray aims at a point exactly on a shared edge (a lerp of its two end points, in
     // floating point) or exactly at the shared centre vertex, from random origins.
     for (double scale : {1e-3, 1.0, 1e5}) {
@@ -65,7 +65,7 @@ TEST(Watertight, RaysThroughSharedEdgesNeverMissBoth) {
     }
 }
 
-TEST(Watertight, CountsAtLeastOneHitOnTheSharedVertexOfAGrid) {
+TEST(Watertight, StressCountsAtLeastOneHitOnTheSharedVertexOfAGrid) {
     // A 2×2 grid of quads (8 triangles) sharing the centre vertex; rays exactly through the
     // centre vertex and along the grid lines.
     std::vector<Triangle> tris;

@@ -36,7 +36,7 @@ TEST(Sphere, RayFromInsideHitsTheFarSide) {
     EXPECT_DOUBLE_EQ(best, 1.0);
 }
 
-TEST(Sphere, FarAwaySmallSphereKeepsPrecision) {
+TEST(Sphere, StressFarAwaySmallSphereKeepsPrecision) {
     // A sphere of radius 1e-3 at distance 1e5: the naive b² − 4ac loses all digits here.
     Sphere s{{0, 0, -1e5}, 1e-3, 0};
     Hit h;
@@ -46,7 +46,7 @@ TEST(Sphere, FarAwaySmallSphereKeepsPrecision) {
     EXPECT_NEAR(best, expected, 1e-9);
 }
 
-TEST(Quadratic, NoCancellation) {
+TEST(Quadratic, StressNoCancellation) {
     double x0, x1;
     // x² − 1e8 x + 1 = 0: roots ≈ 1e-8 and 1e8; the textbook formula gives 0 for the small one.
     ASSERT_TRUE(solve_quadratic(1, -1e8, 1, x0, x1));
@@ -76,7 +76,7 @@ TEST(Quadric, ClipBoxDiscardsHitsOutside) {
     EXPECT_FALSE(intersect(q, ray({0, 1.5, 5}, {0, 0, -1}), best, h));
 }
 
-TEST(Plane, HitDistanceAndParallelRays) {
+TEST(Plane, StressHitDistanceAndParallelRays) {
     Plane p{{0, -1, 0}, {0, 1, 0}, 0};
     Hit h;
     double best = INFINITY;
@@ -135,7 +135,7 @@ TEST(PointInPolygon, VerticesOnTheTestRayCountOnce) {
     EXPECT_FALSE(point_in_polygon(step, 5, 0));
 }
 
-TEST(Polygon, DegeneratePolygonsAreRejected) {
+TEST(Polygon, StressDegeneratePolygonsAreRejected) {
     Polygon line;
     line.vertices = {{0, 0, 0}, {1, 0, 0}, {2, 0, 0}};
     EXPECT_FALSE(prepare_polygon(line));

@@ -154,7 +154,7 @@ TEST(TriangulatePolygon, ClockwiseInputIsCounterClockwiseAboutItsNormal) {
     EXPECT_EQ(clockwise_triangles(m), 0u);
 }
 
-TEST(TriangulatePolygon, CollinearVerticesAndDegenerateInput) {
+TEST(TriangulatePolygon, StressCollinearVerticesAndDegenerateInput) {
     // A square with a vertex in the middle of every side and two on the bottom: 10 vertices,
     // 8 triangles, none of zero area.
     const Polygon p = make_polygon(tilted({{0, 0}, {1, 0}, {2, 0}, {4, 0}, {4, 2}, {4, 4}, {2, 4}, {0, 4}, {0, 3}, {0, 2}}));
@@ -460,7 +460,7 @@ TEST(TessellatePlane, BehindTheCameraIsEmpty) {
     EXPECT_EQ(tessellate_plane(Plane{{0, -5, 0}, {0, 1, 0}, 0}, 0.05, up.view).triangle_count(), 0u);
 }
 
-TEST(TessellatePlane, GrazingViewsAndTheCap) {
+TEST(TessellatePlane, StressGrazingViewsAndTheCap) {
     const Plane ground{{0, 0, 0}, {0, 1, 0}, 0};
     // The eye in the plane: nothing non-finite, within the cap.
     const TriangleMesh edge_on = tessellate_plane(ground, 0.05, camera({0, 0, 6}, {0, 0, 0}).view);

@@ -152,13 +152,13 @@ void scale_scene(Scene& s, double k) {
     for (Texture& t : s.textures) t.scale *= k;
 }
 
-TEST(Robustness, SameImageAtScales1eMinus3And1e5) {
+TEST(Robustness, StressSameImageAtScales1eMinus4To1e6) {
     Scene base = load("whitted");
     RenderOptions o;
     o.width = 96;
     o.height = 72;
     RenderResult ref = run(base, o);
-    for (double k : {1e-3, 1e5}) {
+    for (double k : {1e-4, 1e-3, 1e5, 1e6}) {
         Scene s = base;
         scale_scene(s, k);
         RenderResult r = run(s, o);

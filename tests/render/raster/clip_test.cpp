@@ -178,7 +178,7 @@ TEST(Clip, VaryingsAreLinearInClipSpace) {
 // A triangle through gluPerspective(60°, 1, 0.1, 100): one vertex in front, one almost in the eye
 // plane (w ≈ 0) and one behind the eye (w < 0). The clipped points lie on or in front of the
 // near plane (w ≥ n), inside everything, and divide to finite NDC in [−1, 1].
-TEST(Clip, NearZeroAndNegativeWThroughARealProjection) {
+TEST(Clip, StressNearZeroAndNegativeWThroughARealProjection) {
     Mat4 proj;
     ASSERT_TRUE(perspective_matrix(60, 1, 0.1, 100, proj));
     auto project = [&](double x, double y, double z) {
@@ -210,7 +210,7 @@ TEST(Clip, NearZeroAndNegativeWThroughARealProjection) {
 }
 
 // A triangle wholly behind the eye is outside; one crossing w = 0 keeps only its front part.
-TEST(Clip, BehindTheEyeInClipSpace) {
+TEST(Clip, StressBehindTheEyeInClipSpace) {
     EXPECT_EQ(clip({cv(0, 0, 0, -1), cv(0.5f, 0, 0, -2), cv(0, 0.5f, 0, -1)}).size, 0);
     const ClippedPolygon out = clip({cv(0, 0, 0, 1), cv(0.2f, 0, 0, 1e-7f), cv(0, 0.2f, 0, -1)});
     ASSERT_GE(out.size, 3);
@@ -259,7 +259,7 @@ TEST(Clip, SharedEdgesClipToBitIdenticalPoints) {
     EXPECT_GT(compared, 500);
 }
 
-TEST(Clip, RandomTrianglesNeverGiveNaNOrOutsidePoints) {
+TEST(Clip, StressRandomTrianglesNeverGiveNaNOrOutsidePoints) {
     std::mt19937 rng(12345);
     std::uniform_real_distribution<float> u(-3, 3);
     std::uniform_int_distribution<int> pick(0, 9);
@@ -398,7 +398,7 @@ TEST(ClipLine, DiagonalPastTheCornerIsRejectedByAlpha) {
     EXPECT_FALSE(clip_line(c, d, 0));
 }
 
-TEST(ClipLine, BehindTheEyeEndsOnTheNearPlane) {
+TEST(ClipLine, StressBehindTheEyeEndsOnTheNearPlane) {
     Mat4 proj;
     ASSERT_TRUE(frustum_matrix(-0.1, 0.1, -0.1, 0.1, 0.1, 100, proj));
     auto project = [&](double x, double y, double z) {

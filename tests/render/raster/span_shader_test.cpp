@@ -163,7 +163,7 @@ TEST(SpanShader, MipLevelFromHandComputedDerivatives) {
     }
 }
 
-TEST(SpanShader, NonFiniteCoordinatesReadTexelZero) {
+TEST(SpanShader, StressNonFiniteCoordinatesReadTexelZero) {
     std::mt19937 rng(3);
     const Texture tex = random_texture(8, 8, rng);
     const SamplerView v = detail::make_sampler_view(tex, {MinFilter::linear, MagFilter::linear, TextureWrap::repeat,

@@ -233,7 +233,7 @@ TEST(Transform, InverseTimesMatrixIsTheIdentity) {
     expect_matrix_near(inv, a.inverse_affine(), 1e-14);
 }
 
-TEST(Transform, SingularMatricesAreRefusedButBadScalingIsNot) {
+TEST(Transform, StressSingularMatricesAreRefusedButBadScalingIsNot) {
     const Mat4 s = sentinel();
     Mat4 out = s;
     EXPECT_FALSE(invert(scaling_matrix(1, 0, 1), out));
