@@ -53,6 +53,7 @@ struct RenderArgs {
     std::string shutter;  // A:B frames of the motion-blur shutter
     std::string vector, vector_style = "fill";  // --vector OUT.svg|OUT.eps (run_render_vector)
     std::string frames;  // --frames A:B: every frame A..B, -o a pattern with one %d / %0Nd
+    std::string shard;   // --shard I/N with --frames: only frames A + I, A + I + N, …
 };
 
 // "A:B" with two finite numbers, A < B.
@@ -431,6 +432,23 @@ int run_render_frames(const RenderArgs& args, bool stats_given) {
         return usage("--frames expects A:B, two integer frames with A <= B (got '" + args.frames + "')");
     }
     if (a < 0 || b < a) return usage("--frames expects A:B with 0 <= A <= B (got '" + args.frames + "')");
+    int shard_i = 0, shard_n = 1;
+    if (!args.shard.empty()) {
+        const auto slash = args.shard.find('/');
+        try {
+            std::size_t used = 0;
+            if (slash == std::string::npos) throw std::invalid_argument("no slash");
+            shard_i = std::stoi(args.shard.substr(0, slash), &used);
+            if (used != slash) throw std::invalid_argument("junk");
+            const std::string rest = args.shard.substr(slash + 1);
+            shard_n = std::stoi(rest, &used);
+            if (used != rest.size()) throw std::invalid_argument("junk");
+        } catch (const std::exception&) {
+            shard_n = 0;
+        }
+        if (shard_n < 1 || shard_i < 0 || shard_i >= shard_n)
+            return usage("--shard expects I/N with 0 <= I < N (got '" + args.shard + "')");
+    }
     if (args.output.empty() || args.output == "-")
         return usage("--frames needs -o with a file name pattern, e.g. -o 'out/frame%04d.png'");
     if (frame_path(args.output, 0).empty())
@@ -448,9 +466,11 @@ int run_render_frames(const RenderArgs& args, bool stats_given) {
         if (!dir.empty() && !std::filesystem::is_directory(dir))
             return report(make_error(ErrorKind::write_failed, "the folder does not exist", dir.string()));
     }
-    Progress progress("render", b - a + 1);
+    // --shard I/N: frames A + I, A + I + N, … — a fixed subset, so N machines (GNU parallel,
+    // a Slurm array) together write every frame once, each file the same whoever made it.
+    Progress progress("render", (b - a - shard_i) / shard_n + 1);
     nlohmann::json frames = nlohmann::json::array();
-    for (int f = a; f <= b; ++f) {
+    for (int f = a + shard_i; f <= b; f += shard_n) {
         RenderArgs one = args;
         one.frames.clear();
         one.frame = f;
@@ -464,7 +484,8 @@ int run_render_frames(const RenderArgs& args, bool stats_given) {
     }
     progress.done();
     if (args.json || stats_given)
-        print_json({{"scene", args.scene}, {"renderer", args.renderer}, {"frames", frames}});
+        print_json({{"scene", args.scene}, {"renderer", args.renderer}, {"shard", std::to_string(shard_i) + "/" + std::to_string(shard_n)},
+                    {"frames", frames}});
     return kExitOk;
 }
 
@@ -541,6 +562,9 @@ Subcommand render_command() {
                 sub.add_option("--frames", args->frames,
                                "Render frames A..B (A:B, inclusive) of an animated scene; -o is a pattern "
                                "with one %d or %04d, e.g. 'out/frame%04d.png'");
+                sub.add_option("--shard", args->shard,
+                               "With --frames: render only shard I of N (I/N, 0 <= I < N): frames A+I, A+I+N, ... "
+                               "(for GNU parallel or a Slurm job array; see scripts/render_shards_*)");
                 sub.add_option("--seed", args->seed, "Seed of the per-pixel random numbers")->capture_default_str();
                 sub.add_flag("--no-packets", args->no_packets,
                              "Trace every primary ray alone instead of in 8x8 packets (for comparison)");
@@ -556,6 +580,10 @@ Subcommand render_command() {
                 return [args, stats] {
                     const bool given = stats->count() > 0;
                     if (!args->frames.empty()) return run_render_frames(*args, given);
+                    if (!args->shard.empty()) {
+                        std::cerr << "imgtool: render: --shard selects frames of --frames A:B\n";
+                        return kExitUsage;
+                    }
                     return args->vector.empty() && !args->output.empty() ? run_render(*args, given)
                                                                           : run_render_vector(*args, given);
                 };

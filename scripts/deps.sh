@@ -19,6 +19,7 @@ PACKAGES=(
   libtinyobjloader-dev libembree-dev libtbb-dev povray
   libosmesa6-dev libgl-dev
   clang libclang-rt-14-dev
+  parallel
 )
 
 missing=()

@@ -1,6 +1,8 @@
 // End-to-end tests of `imgtool render --frames A:B -o PATTERN` (animations): one file per frame,
 // the same pictures as one `--frame N` run each, for both renderers; usage errors for a bad range
 // or a pattern without its one %d, and nothing written when the range or the folder is wrong.
+#include <cstdio>
+
 #include "cli_run.hpp"
 
 namespace imgtool::clitest {
@@ -63,6 +65,63 @@ TEST_F(RenderFrames, UsageErrorsAndNothingWritten) {
         EXPECT_THAT(r.err, HasSubstr(c.message)) << r;
     }
     EXPECT_EQ(entry_count(scratch()), 1u) << "only the tmp folder";  // no frame was written
+}
+
+TEST_F(RenderFrames, ShardsTogetherWriteEveryFrameOnceWithTheSameBytes) {
+    auto all = imgtool({"render", scene(), "--frames", "2:8", "-o", path("all_%02d.png"), "--width", "32",
+                        "--height", "24"});
+    ASSERT_EQ(all.exit_code, 0) << all;
+    for (int i = 0; i < 3; ++i) {
+        auto r = imgtool({"render", scene(), "--frames", "2:8", "--shard", std::to_string(i) + "/3", "-o",
+                          path("sh_%02d.png"), "--width", "32", "--height", "24", "--json"});
+        ASSERT_EQ(r.exit_code, 0) << r;
+        const nlohmann::json j = parse_json(r);
+        for (const auto& f : j["frames"]) EXPECT_EQ((f["frame"].get<int>() - 2) % 3, i);  // its own frames only
+    }
+    for (int f = 2; f <= 8; ++f) {
+        char a[32], b[32];
+        std::snprintf(a, sizeof a, "all_%02d.png", f);
+        std::snprintf(b, sizeof b, "sh_%02d.png", f);
+        EXPECT_EQ(read_bytes(path(b)), read_bytes(path(a))) << "frame " << f;
+    }
+    for (const char* bad : {"3/3", "-1/2", "1/0", "1-2", "x/2"}) {
+        auto r = imgtool({"render", scene(), "--frames", "2:8", "--shard", bad, "-o", path("x%d.png")});
+        EXPECT_EQ(r.exit_code, 2) << r;
+        EXPECT_THAT(r.err, HasSubstr("--shard expects I/N")) << r;
+    }
+    auto no_frames = imgtool({"render", scene(), "--shard", "0/2", "-o", path("x.png")});
+    EXPECT_EQ(no_frames.exit_code, 2) << no_frames;
+}
+
+// The documented way to spread frames over cores or ssh hosts: GNU parallel runs the shards
+// (scripts/render_shards_parallel.sh), then the frames are joined into one sequence file; the
+// result is byte-identical to rendering and joining on one machine.
+TEST_F(RenderFrames, GnuParallelShardsJoinToTheSameSequenceAsOneRun) {
+    if (run({"/bin/sh", "-c", "command -v parallel"}).exit_code != 0) GTEST_SKIP() << "GNU parallel not installed";
+    const std::string script = repo_path("scripts/render_shards_parallel.sh");
+    auto r = shell("bash " + shell_quote(script) + " " + shell_quote(scene()) + " 0:5 2 " + shell_quote(path("par")) +
+                   " -j 2");
+    ASSERT_EQ(r.exit_code, 0) << r;
+    fs::create_directory(path("one"));
+    auto one = imgtool({"render", scene(), "--frames", "0:5", "-o", path("one/frame%04d.png")});
+    ASSERT_EQ(one.exit_code, 0) << one;
+    for (int f = 0; f <= 5; ++f) {
+        char name[32];
+        std::snprintf(name, sizeof name, "/frame%04d.png", f);
+        EXPECT_EQ(read_bytes(path("par") + name), read_bytes(path("one") + name)) << f;
+    }
+    std::vector<std::string> args = {"seq", "encode"};
+    for (int f = 0; f <= 5; ++f) {
+        char name[32];
+        std::snprintf(name, sizeof name, "/frame%04d.png", f);
+        args.push_back(path("one") + name);
+    }
+    args.insert(args.end(), {"-o", path("one.itc")});
+    auto joined = imgtool(args);
+    ASSERT_EQ(joined.exit_code, 0) << joined;
+    const std::string seq = read_bytes(path("par/animation.itc"));
+    EXPECT_FALSE(seq.empty());
+    EXPECT_EQ(seq, read_bytes(path("one.itc")));
 }
 
 }  // namespace
