@@ -12,6 +12,10 @@ add_library(imgtool_cli_common OBJECT
   jpeg_options.cpp
   seq_report.cpp
   bench/inputs.cpp
+  # `imgtool pipeline`'s core (one codec: encode, decode, compare, time), here so that the bench
+  # module can run its reference coders through it too.
+  pipeline/codec_spec.cpp
+  pipeline/pipeline.cpp
 )
 target_link_libraries(imgtool_cli_common PUBLIC
   imgtool_color imgtool_codec imgtool_quantize imgtool_render
@@ -39,6 +43,10 @@ add_executable(imgtool
   gamut_diagram.cpp
   cmd_render.cpp
   render_output.cpp
+  cmd_pipeline.cpp
+  pipeline/pipeline_input.cpp
+  pipeline/pipeline_report.cpp
+  pipeline/error_map.cpp
 )
 target_link_libraries(imgtool PRIVATE imgtool_cli_common
   imgtool_color imgtool_codec imgtool_quantize imgtool_render

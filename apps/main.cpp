@@ -5,6 +5,7 @@
 #include <string_view>
 
 #include "apps/cli.hpp"
+#include "apps/pipeline/command.hpp"
 #include "color/core/module_loader.hpp"
 #include "render/raster/simd.hpp"
 
@@ -68,6 +69,7 @@ int main(int argc, char** argv) {
         seq_command(),
         quantize_command(),
         render_command(),
+        pipeline_command(),
         bench_entry(argc, argv),
         demo_command(),
     };

@@ -1,0 +1,77 @@
+// The codec list of `imgtool pipeline --codecs LIST`: parsing and validating the names, mapped
+// onto the project's real APIs. LIST is comma-separated; each entry is one of
+//
+//   jpeg[:qQ][:rdo][:progressive][:optimize][:444|422|420]
+//        the project's JPEG encoder (codec/jpeg/jpeg_encoder.hpp): quality Q 1–100 (default 75),
+//        trellis RDO, progressive (spectral selection), optimized Huffman tables, chroma
+//        subsampling (default 4:2:0)                                              → .jpg
+//   lossless
+//        the `lossless` chain preset (codec/lossless/chain.hpp encode_lossless)      → .itc
+//   CHAIN
+//        an explicit chain, stages rle, rle-packbits, diff, huffman, deflate joined with '+'
+//        (`rle`, `diff+huffman`, `diff+rle+huffman`, ...; parse_chain's rules)      → .itc
+//   png[:LEVEL]
+//        libpng through the project's PNG writer (color/core/image_io.hpp), zlib LEVEL 0–9
+//        (default 6, libpng's): the reference row of the lossless codecs            → .png
+//   quantize:N[:METHOD][:DITHER][:SPACE]
+//        colour quantization to N colours (1–256, quantize/quantizer.hpp), METHOD kmeans
+//        (default), median-cut, octree, popularity; DITHER none (default), fs, bayer4, bayer8;
+//        SPACE rgb (default), weighted, linear, lab — in any order after N; written as a
+//        paletted PNG (quantize/paletted_png.hpp)                                   → .png
+//   depth:BITS[:DITHER]
+//        uniform depth reduction (quantize/depth.hpp), BITS 565, 555, 444, 332, 4444, 5551 or
+//        one digit n; written as the packed frame-buffer words                   → .rgb565 ...
+//
+// Every name and number is checked here (ranges with the libraries' own validators), so a bad
+// list is a usage error before anything runs; failures that depend on the input (JPEG of an
+// image with alpha, ...) happen when the codec runs and are reported in its row.
+#pragma once
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "codec/jpeg/jpeg_encoder.hpp"
+#include "codec/lossless/chain.hpp"
+#include "color/core/error.hpp"
+#include "quantize/depth.hpp"
+#include "quantize/palette.hpp"
+
+namespace imgtool::pipeline {
+
+// The list of the issue ("Pipelines"), run when --codecs is not given.
+inline constexpr const char* kDefaultCodecs =
+    "jpeg:q75,jpeg:q90,jpeg:q75:rdo,jpeg:q75:progressive,lossless,rle,diff+huffman,"
+    "quantize:256:kmeans,quantize:64:median-cut:fs,depth:565";
+
+enum class CodecKind { jpeg, chain, png, quantize, depth };
+
+struct CodecSpec {
+    std::string text;  // as listed, e.g. "jpeg:q75:rdo"
+    CodecKind kind = CodecKind::jpeg;
+    codec::JpegEncodeOptions jpeg;                     // jpeg
+    std::optional<codec::Chain> chain;                 // chain: nullopt = the `lossless` preset
+    int png_level = 6;                                 // png
+    quantize::QuantizeOptions quantize;                // quantize (threads are the pipeline's)
+    quantize::DepthFormat depth;                       // depth
+    quantize::Dither dither = quantize::Dither::none;  // depth (quantize: in `quantize`)
+
+    // File name stem of the codec's outputs: the text with ':' replaced by '-' ("jpeg-q75-rdo").
+    std::string file_stem() const;
+    // Extension of the coded file, with the dot (".jpg", ".itc", ".png", ".rgb565"); depth
+    // names its packed fields, which for an input of 4 channels include alpha (".rgba5658").
+    std::string extension(int channels = 3) const;
+    // One line saying what runs ("JPEG q75 4:2:0, trellis RDO").
+    std::string description() const;
+};
+
+// One entry; invalid-argument naming the entry and, for an unknown name, the valid syntax.
+Result<CodecSpec> parse_codec_spec(std::string_view text);
+// The comma-separated list: every entry parsed, none empty, no two with the same file stem.
+Result<std::vector<CodecSpec>> parse_codec_list(std::string_view list);
+
+// The syntax of the entries, one per line (for --help and usage errors).
+std::string codec_syntax();
+
+}  // namespace imgtool::pipeline
