@@ -71,6 +71,7 @@ add_library(imgtool_bench MODULE
   bench/libimagequant_ref.cpp
   bench/bench_startup.cpp
   bench/bench_raster.cpp
+  bench/bench_sim.cpp
 )
 set_target_properties(imgtool_bench PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${IMGTOOL_MODULE_DIR})
 target_link_libraries(imgtool_bench PRIVATE imgtool_cli_common

@@ -1,6 +1,6 @@
 // imgtool bench AREA ...: run-time benchmarks, one sub-subcommand per area, all printing through
 // the shared harness (table, --json lines, --csv file). Areas: io, codec, seq, color, quantize,
-// render, raster.
+// render, raster, sim.
 #include <malloc.h>
 
 #include <memory>
@@ -13,6 +13,7 @@
 #include "apps/bench/bench_quantize.hpp"
 #include "apps/bench/bench_raster.hpp"
 #include "apps/bench/bench_seq.hpp"
+#include "apps/bench/bench_sim.hpp"
 #include "apps/bench/bench_startup.hpp"
 #include "apps/cli.hpp"
 
@@ -196,6 +197,27 @@ Subcommand bench_command() {
                 add_output_options(*ras, *ras_out);
                 set_examples(*ras, {"imgtool bench raster", "imgtool bench raster --threads 1 --json",
                                     "imgtool bench raster --skip-mesh --save out"});
+                CLI::App* simb = sub.add_subcommand(
+                    "sim", "Scene simulation: explicit Euler, symplectic Euler and RK4 per step dt "
+                           "— ns per step, position error of a projectile and of a mass on a spring "
+                           "against their closed forms, energy drift of the spring over 10^4 steps");
+                auto sim_args = std::make_shared<bench::SimBenchOptions>();
+                auto sim_out = std::make_shared<OutputArgs>();
+                simb->add_option("--integrators", sim_args->integrators, "Integrators to measure")
+                    ->delimiter(',')
+                    ->check(CLI::IsMember({"euler", "symplectic", "rk4"}))
+                    ->capture_default_str();
+                simb->add_option("--steps", sim_args->steps, "Steps dt in seconds")
+                    ->delimiter(',')
+                    ->check(CLI::Range(1e-6, 1.0))
+                    ->capture_default_str();
+                simb->add_option("--energy-steps", sim_args->energy_steps,
+                                 "Steps of the energy-drift (and timing) run")
+                    ->check(CLI::Range(1, 10000000))
+                    ->capture_default_str();
+                add_output_options(*simb, *sim_out);
+                set_examples(*simb, {"imgtool bench sim", "imgtool bench sim --integrators rk4 --steps 0.01,0.005 --json",
+                                     "imgtool bench sim --csv sim.csv"});
                 CLI::App* color = sub.add_subcommand(
                     "color", "Colour conversions of 8-bit sRGB images (linear, XYZ, Lab): MP/s "
                              "and max error, with OpenColorIO and lcms2 in the same run");
@@ -263,9 +285,10 @@ Subcommand bench_command() {
                                    "imgtool bench color data/images",
                                    "imgtool bench quantize data/images",
                                    "imgtool bench render", "imgtool bench raster",
-                                   "imgtool bench startup"});
+                                   "imgtool bench sim", "imgtool bench startup"});
                 return [io, io_args, io_out, codec, codec_args, codec_out, lossy, lossy_args, seq,
-                        seq_args, seq_out, rnd, rnd_args, rnd_out, ras, ras_args, ras_out, color,
+                        seq_args, seq_out, rnd, rnd_args, rnd_out, ras, ras_args, ras_out, simb,
+                        sim_args, sim_out, color,
                         color_args, color_out, quant, quant_args, quant_out, startup, startup_args,
                         startup_out] {
                     steady_malloc();
@@ -286,6 +309,12 @@ Subcommand bench_command() {
                         auto report = bench::run_raster_bench(*ras_args);
                         if (!report) return cli::report(report.error());
                         return emit(*report, *ras_out);
+                    }
+                    if (simb->parsed()) {
+                        sim_args->timing.runs = sim_out->runs;
+                        auto report = bench::run_sim_bench(*sim_args);
+                        if (!report) return cli::report(report.error());
+                        return emit(*report, *sim_out);
                     }
                     if (color->parsed()) {
                         color_args->timing.runs = color_out->runs;

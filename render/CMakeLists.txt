@@ -11,6 +11,8 @@ add_library(imgtool_render STATIC
   scene/scene_json.cpp
   scene/scene_fields.cpp
   scene/hierarchy.cpp
+  scene/simulation.cpp
+  scene/simulation_json.cpp
   scene/tessellate.cpp
   scene/tessellate_plane.cpp
   scene/tessellate_quadric.cpp

@@ -10,6 +10,7 @@
 #include "render/scene/scene_fields.hpp"
 #include "render/scene/scene_json.hpp"
 #include "render/scene/polygon.hpp"
+#include "render/scene/simulation.hpp"
 
 namespace imgtool::render {
 
@@ -172,7 +173,8 @@ void add_billboard(Scene& s, const LocalShape& sh, const Mat4& m) {
     }
 }
 
-void add_shape(Scene& s, const LocalShape& sh, const Mat4& m) {
+// `bodies`: the simulated spheres' centres at this frame (SCENE.md, "Simulation"), or null.
+void add_shape(Scene& s, const LocalShape& sh, const Mat4& m, const std::vector<Vec3>* bodies) {
     if (sh.is_billboard) {
         add_billboard(s, sh, m);
         return;
@@ -181,7 +183,17 @@ void add_shape(Scene& s, const LocalShape& sh, const Mat4& m) {
     switch (sh.kind) {
         case PrimKind::sphere: {
             double k;
-            if (similarity(m, k)) {
+            if (sh.body >= 0 && bodies) {
+                // A body is a top-level sphere without transform (simulation_json.cpp): its
+                // centre is the simulation's, in world space.
+                Sphere w{(*bodies)[std::size_t(sh.body)], sh.sphere.radius, sh.sphere.material};
+                const double lim = scene_fields::range::kMaxCoordinate;
+                if (!(std::abs(w.center.x) <= lim && std::abs(w.center.y) <= lim && std::abs(w.center.z) <= lim))
+                    throw SceneFail{sh.path + ": simulated centre left " +
+                                    scene_fields::describe(scene_fields::range::coordinate) +
+                                    " (the integration diverged: a smaller dt or another integrator)"};
+                s.spheres.push_back(w);
+            } else if (similarity(m, k)) {
                 Sphere w{m.point(sh.sphere.center), sh.sphere.radius * k, sh.sphere.material};
                 check_world(w.center, sh.path);
                 check_world(Vec3(w.radius), sh.path);
@@ -269,12 +281,13 @@ std::size_t flat_count(const SceneDesc& d, int i, std::vector<std::size_t>& memo
     return memo[i] = std::min(n, kMaxFlatPrimitives + 1);
 }
 
-void walk(const SceneDesc& d, int node, const Mat4& parent, double frame, Scene& s, int depth) {
+void walk(const SceneDesc& d, int node, const Mat4& parent, double frame, Scene& s, int depth,
+          const std::vector<Vec3>* bodies) {
     if (depth > 64) throw SceneFail{"scene: hierarchy nested deeper than 64 levels"};
     const Node& n = d.nodes[node];
     const Mat4 m = parent * key_matrix(n.keys, frame) * n.transform;
-    for (const LocalShape& sh : n.shapes) add_shape(s, sh, m);
-    for (int c : n.children) walk(d, c, m, frame, s, depth + 1);
+    for (const LocalShape& sh : n.shapes) add_shape(s, sh, m, bodies);
+    for (int c : n.children) walk(d, c, m, frame, s, depth + 1, bodies);
 }
 
 }  // namespace
@@ -307,8 +320,11 @@ Result<Scene> scene_at_frame(const SceneDesc& d, double frame) {
             return make_error(ErrorKind::limit_exceeded, "scene: more than " + std::to_string(kMaxFlatPrimitives) +
                                                              " primitives after instancing");
     }
+    // Simulated spheres: the state at t = frame / fps, integrated from t = 0 (cached).
+    std::vector<Vec3> bodies;
+    if (d.simulation) bodies = d.simulation->positions_at_frame(frame);
     try {
-        if (!d.nodes.empty()) walk(d, 0, Mat4{}, frame, s, 0);
+        if (!d.nodes.empty()) walk(d, 0, Mat4{}, frame, s, 0, d.simulation ? &bodies : nullptr);
     } catch (const SceneFail& e) {
         return make_error(ErrorKind::invalid_argument, e.message);
     }

@@ -14,6 +14,10 @@
 
 namespace imgtool::render {
 
+namespace sim {
+class Simulation;  // render/scene/simulation.hpp
+}
+
 // ---- textures (render/scene/texture.hpp samples them, render/scene/mipmap.hpp builds the
 // pyramid); the sampler state is OpenGL's (2.1 §3.8.4 TEXTURE_MIN_FILTER, TEXTURE_MAG_FILTER,
 // TEXTURE_WRAP_S/T) ----
@@ -189,6 +193,9 @@ struct LocalShape {
     bool is_billboard = false;
     Billboard billboard{};
     std::string path;            // JSON path, for errors found while flattening
+    // A sphere moved by the scene's simulation: index of its body, whose centre at the frame's
+    // time replaces sphere.center (render/scene/hierarchy.cpp); -1: not simulated.
+    int body = -1;
 };
 
 struct Node {
@@ -203,6 +210,9 @@ struct SceneDesc {
     std::vector<CameraKey> camera_keys;
     std::vector<Node> nodes;  // nodes[0] is the root
     int frames = 1;
+    // The "simulation" block (SCENE.md, "Simulation"), or null. Shared by copies of the
+    // description, with its cache of states (thread-safe).
+    std::shared_ptr<const sim::Simulation> simulation;
 };
 
 }  // namespace imgtool::render

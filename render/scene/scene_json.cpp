@@ -13,6 +13,7 @@
 #include "render/scene/mesh.hpp"
 #include "render/scene/scene_fields.hpp"
 #include "render/scene/polygon.hpp"
+#include "render/scene/simulation_json.hpp"
 #include "render/scene/texture.hpp"
 
 namespace imgtool::render {
@@ -350,12 +351,12 @@ LocalShape Parser::shape(const json& j, const std::string& path, const std::stri
     s.path = path;
     const int mat = material_ref(j, path);
     if (type == "sphere") {
-        check_keys(j, path, {"type", "material", "transform", "keyframes", "center", "radius"});
+        check_keys(j, path, {"type", "name", "material", "transform", "keyframes", "center", "radius"});
         s.kind = PrimKind::sphere;
         s.sphere = {req_vec3(j, "center", path), req_number(j, "radius", path, range::coordinate), mat};
         if (!(s.sphere.radius > 0)) fail(key_path(path, "radius"), "must be > 0");
     } else if (type == "plane") {
-        check_keys(j, path, {"type", "material", "transform", "keyframes", "point", "normal"});
+        check_keys(j, path, {"type", "name", "material", "transform", "keyframes", "point", "normal"});
         s.kind = PrimKind::plane;
         Vec3 n = req_vec3(j, "normal", path);
         if (!(length(n) > 0)) fail(key_path(path, "normal"), "zero vector");
@@ -535,7 +536,7 @@ SceneDesc parse(const json& root, const std::string& base_dir) {
     p.base_dir = base_dir;
     const std::string path = "scene";
     check_keys(root, path, {"camera", "camera_keyframes", "frames", "background", "ambient", "settings",
-                            "textures", "materials", "lights", "models", "objects"});
+                            "textures", "materials", "lights", "models", "objects", "simulation"});
     if (!root.contains("camera")) fail("scene.camera", "missing");
     p.camera(root["camera"], "scene.camera");
     p.desc.base.background = color(root, "background", path, Vec3(0));
@@ -580,7 +581,33 @@ SceneDesc parse(const json& root, const std::string& base_dir) {
         for (auto it = root["models"].begin(); it != root["models"].end(); ++it) p.model_json[it.key()] = &it.value();
     }
     const json& objs = array(root, "objects", path);
-    for (std::size_t i = 0; i < objs.size(); ++i) p.object(objs[i], index_path("scene.objects", i), 0);
+    // What the simulation refers to: each top-level object's type, "name" (spheres and planes
+    // may have one, unique) and where its shape went.
+    std::vector<TopLevelObject> top;
+    std::map<std::string, std::size_t> names;
+    for (std::size_t i = 0; i < objs.size(); ++i) {
+        const std::string op = index_path("scene.objects", i);
+        const std::size_t shapes = p.desc.nodes[0].shapes.size(), children = p.desc.nodes[0].children.size();
+        p.object(objs[i], op, 0);
+        TopLevelObject t;
+        t.type = objs[i]["type"].get<std::string>();  // checked by object()
+        if (p.desc.nodes[0].shapes.size() > shapes) {
+            t.node = 0;
+            t.shape = int(shapes);
+        } else if (p.desc.nodes[0].children.size() > children) {
+            t.node = p.desc.nodes[0].children[children];
+            if (!p.desc.nodes[std::size_t(t.node)].shapes.empty()) t.shape = 0;
+        }
+        if (objs[i].contains("name")) {
+            t.name = string(objs[i], "name", op);
+            if (auto [it, fresh] = names.emplace(t.name, i); !fresh)
+                fail(key_path(op, "name"), "\"" + t.name + "\" is already the name of scene.objects[" +
+                                               std::to_string(it->second) + "]");
+        }
+        top.push_back(std::move(t));
+    }
+    if (root.contains("simulation"))
+        p.desc.simulation = parse_simulation(root["simulation"], "scene.simulation", p.desc, top);
     return std::move(p.desc);
 }
 

@@ -158,6 +158,46 @@ TEST_F(BenchIo, UnknownFormatFails) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// imgtool bench sim
+
+class BenchSim : public CliTest {};
+
+// One row per integrator and step, the closed-form errors as extras: the orders show (Euler 1,
+// RK4 4), explicit Euler's spring energy grows, symplectic Euler's stays in its band.
+TEST_F(BenchSim, JsonRowsPerIntegratorAndStepAndCsv) {
+    auto r = imgtool({"bench", "sim", "--steps", "0.02,0.01", "--energy-steps", "2000", "--json", "--csv",
+                      path("sim.csv")});
+    ASSERT_EQ(r.exit_code, 0) << r;
+    const auto lines = r.out_lines();
+    ASSERT_EQ(lines.size(), 6u) << r;
+    std::map<std::pair<std::string, double>, nlohmann::json> rows;
+    for (const std::string& line : lines) {
+        const auto j = nlohmann::json::parse(line);
+        EXPECT_EQ(j.value("area", ""), "sim");
+        EXPECT_EQ(j["measured"].value("unit", ""), "ns");
+        EXPECT_GT(j["measured"].value("value", 0.0), 0.0);
+        EXPECT_EQ(j.value("energy_steps", 0), 2000);
+        rows[{j.value("variant", ""), j.value("dt", 0.0)}] = j;
+    }
+    ASSERT_EQ(rows.size(), 6u);
+    auto row = [&](const char* integrator, double dt) { return rows[{integrator, dt}]; };
+    EXPECT_NEAR(row("euler", 0.01)["spring_order"].get<double>(), 1, 0.1);
+    EXPECT_NEAR(row("symplectic", 0.01)["spring_order"].get<double>(), 1, 0.1);
+    EXPECT_NEAR(row("rk4", 0.01)["spring_order"].get<double>(), 4, 0.2);
+    EXPECT_TRUE(row("rk4", 0.02)["spring_order"].is_null()) << "no coarser step to compare with";
+    EXPECT_LT(row("rk4", 0.01).value("projectile_err_m", 1.0), 1e-12);
+    EXPECT_GT(row("euler", 0.02).value("energy_drift", 0.0), row("euler", 0.01).value("energy_drift", 0.0));
+    EXPECT_GT(row("euler", 0.02).value("energy_drift", 0.0), 0.5);
+    EXPECT_LE(row("symplectic", 0.02).value("max_energy_drift", 1.0), 0.02 / (2 - 0.02) * (1 + 1e-9));
+    const auto csv = lines_of(read_bytes(path("sim.csv")));
+    ASSERT_EQ(csv.size(), 7u);
+    EXPECT_THAT(csv[0], HasSubstr("spring_err_m"));
+
+    auto bad = imgtool({"bench", "sim", "--integrators", "verlet"});
+    EXPECT_EQ(bad.exit_code, 2) << bad;
+}
+
+// ---------------------------------------------------------------------------------------------
 // imgtool demo
 
 const std::vector<std::string> kDemoSteps = {"png-8",    "png-16",   "exr-float",

@@ -53,6 +53,23 @@ TEST_F(Render, ExrWithAovChannels) {
                 ::testing::ElementsAre("R", "G", "B", "Z", "N.x", "N.y", "N.z", "albedo.R", "albedo.G", "albedo.B"));
 }
 
+// data/scenes/bounce.json: spheres moved by the scene's simulation (render/scene/SCENE.md,
+// "Simulation"); two frames differ in both renderers, the same frame twice gives the same bytes.
+TEST_F(Render, SimulatedSceneMovesBetweenFramesInBothRenderers) {
+    for (const char* renderer : {"ray", "raster"}) {
+        SCOPED_TRACE(renderer);
+        auto frame = [&](const char* f, const std::string& out) {
+            auto r = imgtool({"render", scene("bounce"), "-o", path(out), "--width", "48", "--height", "36",
+                              "--renderer", renderer, "--frame", f});
+            EXPECT_EQ(r.exit_code, 0) << r;
+            return read_bytes(path(out));
+        };
+        const std::string f0 = frame("0", "f0.png"), f30 = frame("30", "f30.png"), again = frame("30", "again.png");
+        EXPECT_NE(f0, f30);
+        EXPECT_EQ(f30, again);
+    }
+}
+
 TEST_F(Render, BadSceneNamesTheJsonPathAndWritesNothing) {
     write_bytes(path("bad.json"),
                 R"({"camera": {"eye": [0,0,5], "look_at": [0,0,0]}, "objects": [{"type":"sphere","center":[0,0,0],"radius":"x"}]})");

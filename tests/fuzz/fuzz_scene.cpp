@@ -5,7 +5,8 @@
 // Input: scene text. Files are resolved against a folder that does not exist, so meshes and
 // image textures fail cleanly. Invariants: parsing either succeeds or returns an error whose
 // message starts with the JSON path root "scene" (or reports invalid JSON); a parsed scene
-// flattens or returns an error; a flattened scene of moderate size renders 8×6 pixels with
+// flattens or returns an error (at the last frame too, where a simulation is cheap enough to
+// integrate); a flattened scene of moderate size renders 8×6 pixels with
 // finite, non-negative colours, and rendering it twice gives the same pixels; the rasterizer
 // either renders (same invariants) or returns an error for what it cannot draw.
 #include <cmath>
@@ -17,6 +18,7 @@
 #include "render/scene/scene_json.hpp"
 #include "render/raster/scene_renderer.hpp"
 #include "render/ray/tracer.hpp"
+#include "render/scene/simulation.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     using namespace imgtool::render;
@@ -27,6 +29,19 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         const std::string& m = desc.error().message;
         FUZZ_CHECK(m.rfind("scene", 0) == 0 || m.rfind("invalid JSON", 0) == 0);
         return 0;
+    }
+    // The simulation (render/scene/SCENE.md, "Simulation"), integrated to the last frame where
+    // that is cheap (the parser allows up to 1e9 terms, seconds per input): it flattens, or a
+    // diverging integration is an error naming the sphere; simulated centres are finite.
+    if (desc->simulation &&
+        sim::work_per_step(desc->simulation->params()) * double(desc->simulation->total_steps()) <= 1e6) {
+        auto last = scene_at_frame(*desc, desc->frames - 1);
+        if (last) {
+            for (const Sphere& s : last->spheres)
+                FUZZ_CHECK(std::isfinite(s.center.x) && std::isfinite(s.center.y) && std::isfinite(s.center.z));
+        } else {
+            FUZZ_CHECK(last.error().message.rfind("scene", 0) == 0);
+        }
     }
     auto scene = scene_at_frame(*desc, 0);
     if (!scene) return 0;

@@ -1,10 +1,11 @@
-# Tests of the render library: intersection routines, shading formulas, the scene parser, the
-# tracer (determinism, skip-rule statistics, scale robustness, golden images).
+# Tests of the render library: intersection routines, shading formulas, the scene parser and its
+# simulation block, the tracer (determinism, skip-rule statistics, scale robustness, golden images).
 imgtool_add_test(render_test
   shapes_test.cpp
   mesh_test.cpp
   shade_test.cpp
   scene_json_test.cpp
+  simulation_test.cpp
   tracer_test.cpp
   packet_test.cpp
   golden_test.cpp
