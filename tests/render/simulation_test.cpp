@@ -132,7 +132,7 @@ TEST(Simulation, SpringPositionErrorOrders) {
 // ×e ≈ 2.718 here); symplectic Euler keeps x² + v² − dt·x·v exactly, so E/E0 = 1 + dt·x·v/…
 // stays within the band |E − E0|/E0 ≤ dt/(2 − dt) for all time and reaches it; RK4's
 // amplification |R(i·dt)|² = 1 − dt⁶/72 + O(dt⁸) loses about n·dt⁶/72 = 1.4e−10.
-TEST(Simulation, SpringEnergyEulerGrowsSymplecticStaysInItsBandRk4SlowlyLoses) {
+TEST(Simulation, StressSpringEnergyEulerGrowsSymplecticStaysInItsBandRk4SlowlyLoses) {
     const double dt = 0.01;
     const int n = 10000;
     for (Integrator in : kAll) {
@@ -461,7 +461,7 @@ TEST(SimulationJson, ErrorsNameTheirPath) {
               "scene.simulation.planes[0]: objects[4] has keyframes: a collision plane must stand still");
 }
 
-TEST(SimulationJson, TooMuchWorkIsALimitErrorAndDivergenceAFrameError) {
+TEST(SimulationJson, StressTooMuchWorkIsALimitErrorAndDivergenceAFrameError) {
     std::string text = scene_with(R"({"bodies": [{"object": 1}], "dt": 1e-6})");
     text.replace(text.find("\"frames\": 10"), 12, "\"frames\": 100000");
     auto r = parse_scene(text, "t.json", ".");
