@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <array>
 #include <fstream>
 #include <sstream>
 
@@ -167,21 +168,23 @@ TEST(RasterScene, GouraudKeepsThePoolOfASpotLightOnAPlane) {
     EXPECT_GT(brightest, 0.5f);
 }
 
-TEST(RasterScene, ImageTexturesGoThroughTheTextureUnitAndMatchTheRayTracer) {
-    // An 8 × 8 two-colour image on a floor seen from above (texels magnified): the ray tracer
-    // (level 0, bilinear) and the rasterizer (texture unit, trilinear, MODULATE) must agree.
+// An 8 × 8 sRGB PNG of 2 × 2-texel checks in colours a and b.
+void write_checks_png(const std::string& path, std::array<std::uint8_t, 3> a, std::array<std::uint8_t, 3> b) {
     auto img = Image::create(8, 8, 3, SampleType::uint8, ColorSpace::srgb);
     ASSERT_TRUE(img.ok());
     for (int y = 0; y < 8; ++y)
         for (int x = 0; x < 8; ++x) {
-            std::uint8_t* p = img->row_as<std::uint8_t>(y) + 3 * x;
-            const bool a = ((x / 2) + (y / 2)) % 2;
-            p[0] = a ? 230 : 40;
-            p[1] = a ? 200 : 90;
-            p[2] = a ? 60 : 200;
+            const auto& c = ((x / 2) + (y / 2)) % 2 ? a : b;
+            std::copy(c.begin(), c.end(), img->row_as<std::uint8_t>(y) + 3 * x);
         }
+    ASSERT_TRUE(write_image(path, img->view()).ok());
+}
+
+TEST(RasterScene, ImageTexturesGoThroughTheTextureUnitAndMatchTheRayTracer) {
+    // An 8 × 8 two-colour image on a floor seen from above (texels magnified): the ray tracer
+    // (level 0, bilinear) and the rasterizer (texture unit, trilinear, MODULATE) must agree.
     const std::string png = std::string(IMGTOOL_TEST_TMP) + "/raster_floor_texture.png";
-    ASSERT_TRUE(write_image(png, img->view()).ok());
+    write_checks_png(png, {230, 200, 60}, {40, 90, 200});
     const Scene scene = parse(std::string(R"({
       "camera": {"eye": [0.3, 4, 0.5], "look_at": [0, 0, 0], "fov": 40, "width": 120, "height": 90},
       "ambient": 0.3,
@@ -205,18 +208,8 @@ TEST(RasterScene, TexgenGivesAMeshWithoutVtItsCoordinatesInBothRenderers) {
     // A square mesh without vt, textured through "texgen" (object-linear planes s = x/2 + ½,
     // t = z/2 + ½ in the file's coordinates): both renderers show the same checkerboard, and
     // without texgen the square is one colour (every uv is 0).
-    auto img = Image::create(8, 8, 3, SampleType::uint8, ColorSpace::srgb);
-    ASSERT_TRUE(img.ok());
-    for (int y = 0; y < 8; ++y)
-        for (int x = 0; x < 8; ++x) {
-            std::uint8_t* p = img->row_as<std::uint8_t>(y) + 3 * x;
-            const bool a = ((x / 2) + (y / 2)) % 2;
-            p[0] = a ? 230 : 30;
-            p[1] = a ? 210 : 80;
-            p[2] = a ? 50 : 190;
-        }
     const std::string dir = std::string(IMGTOOL_TEST_TMP);
-    ASSERT_TRUE(write_image(dir + "/texgen_checks.png", img->view()).ok());
+    write_checks_png(dir + "/texgen_checks.png", {230, 210, 50}, {30, 80, 190});
     {
         std::ofstream obj(dir + "/texgen_square.obj");
         obj << "v -1 0 -1\nv 1 0 -1\nv 1 0 1\nv -1 0 1\nvn 0 1 0\nf 1//1 3//1 2//1\nf 1//1 4//1 3//1\n";
