@@ -24,12 +24,13 @@ endfunction()
 
 file(MAKE_DIRECTORY ${CMAKE_BINARY_DIR}/test-tmp)
 
-# Sanitizer builds: known leaks inside OpenImageIO are suppressed (see lsan.supp); the test
-# processes and the imgtool processes they start inherit this environment.
+# Sanitizer builds: known leaks inside OpenImageIO are suppressed (see lsan.supp), and thread-local
+# storage is not scanned (use_tls=0: GCC 12's LeakSanitizer crashes reading a resized DTV, see
+# lsan.supp); the test processes and the imgtool processes they start inherit this environment.
 set(IMGTOOL_TEST_ENVIRONMENT "")
 if(IMGTOOL_SANITIZE)
   set(IMGTOOL_TEST_ENVIRONMENT
-    "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0")
+    "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp:print_suppressions=0:use_tls=0")
 endif()
 
 add_subdirectory(color)
