@@ -168,6 +168,29 @@ TEST(RasterScene, GouraudKeepsThePoolOfASpotLightOnAPlane) {
     EXPECT_GT(brightest, 0.5f);
 }
 
+// A scene (camera of w × h) by the ray tracer and by the rasterizer with 16× MSAA, and the PSNR of
+// their 8-bit pictures.
+struct BothRenders {
+    std::vector<float> ray, raster;
+    double psnr_db = 0;
+};
+BothRenders ray_vs_raster(const Scene& scene, int w, int h) {
+    BothRenders b;
+    auto ray = reference_render(scene);
+    EXPECT_TRUE(ray.ok());
+    SceneRasterOptions o;
+    o.msaa = 16;
+    auto ras = render_scene_raster(scene, o);
+    EXPECT_TRUE(ras.ok()) << ras.error().describe();
+    if (!ray.ok() || !ras.ok()) return b;
+    auto e = error_stats(srgb8(w, h, ray->rgb).view(), srgb8(w, h, ras->rgb).view());
+    EXPECT_TRUE(e.ok());
+    b.ray = ray->rgb;
+    b.raster = ras->rgb;
+    b.psnr_db = e.ok() ? e->psnr_db : 0;
+    return b;
+}
+
 // An 8 × 8 sRGB PNG of 2 × 2-texel checks in colours a and b.
 void write_checks_png(const std::string& path, std::array<std::uint8_t, 3> a, std::array<std::uint8_t, 3> b) {
     auto img = Image::create(8, 8, 3, SampleType::uint8, ColorSpace::srgb);
@@ -193,15 +216,7 @@ TEST(RasterScene, ImageTexturesGoThroughTheTextureUnitAndMatchTheRayTracer) {
       "lights": [{"type": "directional", "direction": [0.2, -1, 0.1], "intensity": 0.8}],
       "objects": [{"type": "plane", "point": [0, 0, 0], "normal": [0, 1, 0], "material": "floor"}]
     })");
-    auto ray = reference_render(scene);
-    ASSERT_TRUE(ray.ok());
-    SceneRasterOptions o;
-    o.msaa = 16;
-    auto ras = render_scene_raster(scene, o);
-    ASSERT_TRUE(ras.ok()) << ras.error().describe();
-    auto e = error_stats(srgb8(120, 90, ray->rgb).view(), srgb8(120, 90, ras->rgb).view());
-    ASSERT_TRUE(e.ok());
-    EXPECT_GE(e->psnr_db, 30.0);
+    EXPECT_GE(ray_vs_raster(scene, 120, 90).psnr_db, 30.0);
 }
 
 TEST(RasterScene, TexgenGivesAMeshWithoutVtItsCoordinatesInBothRenderers) {
@@ -225,15 +240,8 @@ TEST(RasterScene, TexgenGivesAMeshWithoutVtItsCoordinatesInBothRenderers) {
         })");
     };
     const Scene scene = scene_with(R"(, "texgen": {"s": [0.5, 0, 0, 0.5], "t": [0, 0, 0.5, 0.5]})");
-    auto ray = reference_render(scene);
-    ASSERT_TRUE(ray.ok());
-    SceneRasterOptions o;
-    o.msaa = 16;
-    auto ras = render_scene_raster(scene, o);
-    ASSERT_TRUE(ras.ok()) << ras.error().describe();
-    auto e = error_stats(srgb8(96, 72, ray->rgb).view(), srgb8(96, 72, ras->rgb).view());
-    ASSERT_TRUE(e.ok());
-    EXPECT_GE(e->psnr_db, 30.0);
+    const BothRenders both = ray_vs_raster(scene, 96, 72);
+    EXPECT_GE(both.psnr_db, 30.0);
     // the checks show: many distinct reds at the centre row
     auto spread = [](const std::vector<float>& rgb, int w, int h) {
         float lo = 1e9f, hi = -1e9f;
@@ -244,8 +252,10 @@ TEST(RasterScene, TexgenGivesAMeshWithoutVtItsCoordinatesInBothRenderers) {
         }
         return hi - lo;
     };
-    EXPECT_GT(spread(ras->rgb, 96, 72), 0.2f);
-    EXPECT_GT(spread(ray->rgb, 96, 72), 0.2f);
+    EXPECT_GT(spread(both.raster, 96, 72), 0.2f);
+    EXPECT_GT(spread(both.ray, 96, 72), 0.2f);
+    SceneRasterOptions o;
+    o.msaa = 16;
     auto flat = render_scene_raster(scene_with(""), o);
     ASSERT_TRUE(flat.ok());
     EXPECT_LT(spread(flat->rgb, 96, 72), 0.05f);
