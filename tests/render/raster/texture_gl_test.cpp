@@ -203,6 +203,20 @@ constexpr MinFilter kMinFilters[] = {MinFilter::nearest,
 
 class TextureGl : public GlCompare {};
 
+// The frame of the perspective tests: viewport, cleared colour and depth, a perspective projection
+// (fovy degrees, aspect, near, far) and an identity modelview.
+template <class GL>
+void perspective_frame(GL& gl, double fovy, double aspect, double near, double far) {
+    gl.viewport(0, 0, kW, kH);
+    gl.clear_color(0, 0, 0, 0);
+    gl.clear(color_buffer_bit | depth_buffer_bit);
+    gl.matrix_mode(MatrixMode::projection);
+    gl.load_identity();
+    gl.perspective(fovy, aspect, near, far);
+    gl.matrix_mode(MatrixMode::modelview);
+    gl.load_identity();
+}
+
 // ---- 1. magnification: NEAREST and LINEAR × every wrap mode, power-of-two and not ----
 // The quad covers window [16, 240)² with s, t from −1.3 to 2.2: 64 pixels per unit, so the
 // pixel centre x + ½ samples s = −1.3 + (x − 16 + ½)/64 exactly (orthographic, w = 1). With 4 or 5
@@ -355,14 +369,7 @@ TEST_F(TextureGl, MinificationOnAPerspectivePlaneMatchesMesaStatistically) {
     ASSERT_TRUE(made.ok());
     auto floor = [&](MinFilter min, MagFilter mag) {
         return [&tex, min, mag](auto& gl) {
-            gl.viewport(0, 0, kW, kH);
-            gl.clear_color(0, 0, 0, 0);
-            gl.clear(color_buffer_bit | depth_buffer_bit);
-            gl.matrix_mode(MatrixMode::projection);
-            gl.load_identity();
-            gl.perspective(60, 1, 0.5, 100);
-            gl.matrix_mode(MatrixMode::modelview);
-            gl.load_identity();
+            perspective_frame(gl, 60, 1, 0.5, 100);
             bind_new_texture(gl, tex, min, mag, TextureWrap::repeat, TextureWrap::repeat, Pyramid::ours_uploaded);
             gl.tex_env(TexEnvMode::replace);
             gl.begin(Primitive::quads);
@@ -491,14 +498,7 @@ TEST_F(TextureGl, TexGenObjectAndEyeLinearMatchMesa) {
     const TexImage tex = distinct_texels(8, 8);
     for (TexGenMode mode : {TexGenMode::object_linear, TexGenMode::eye_linear}) {
         auto scene = [&](auto& gl) {
-            gl.viewport(0, 0, kW, kH);
-            gl.clear_color(0, 0, 0, 0);
-            gl.clear(color_buffer_bit | depth_buffer_bit);
-            gl.matrix_mode(MatrixMode::projection);
-            gl.load_identity();
-            gl.perspective(50, 1, 1, 20);
-            gl.matrix_mode(MatrixMode::modelview);
-            gl.load_identity();
+            perspective_frame(gl, 50, 1, 1, 20);
             gl.translate(0.4, -0.2, -5);
             gl.rotate(-20, 0, 1, 0);
             gl.tex_gen(0, mode, {0.3f, 0.1f, 0.05f, 0.5f});
