@@ -11,6 +11,7 @@ add_library(imgtool_cli_common OBJECT
   image_formats.cpp
   jpeg_options.cpp
   seq_report.cpp
+  svg_plot.cpp
   bench/inputs.cpp
   # `imgtool pipeline`'s core (one codec: encode, decode, compare, time), here so that the bench
   # module can run its reference coders through it too.
@@ -31,6 +32,10 @@ add_executable(imgtool
   cmd_quantize.cpp
   cmd_demo.cpp
   demo_extras.cpp
+  demo_report/html_page.cpp
+  demo_report/report_images.cpp
+  demo_report/demo_runs.cpp
+  demo_report/demo_report.cpp
   demo_panel.cpp
   label_font.cpp
   raster_demos/raster_demos.cpp

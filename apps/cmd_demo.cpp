@@ -1,11 +1,14 @@
-// imgtool demo: the main job's pipeline on shipped data. Reads each image in
-// DATA/images, convert it through several formats, sample types and layouts, read it back,
-// compare with the original and print a table; code each image losslessly into the .itc
-// container; code DATA/sequence by temporal differences in its three modes; then the extras of
-// demo_extras.hpp (own JPEG, quantization, gamut diagram, ray-traced scene).
+// imgtool demo: the main job on shipped data, written as one self-contained HTML report
+// (OUT/index.html, apps/demo_report/): the Whitted scene rendered by both renderers and a shipped
+// photograph, each through the pipeline of `imgtool pipeline` (every codec: size, error, time,
+// error maps, RD and time-against-error plots); a short rendered animation under the sequence
+// codec's three modes; every image of DATA/images written in several formats, sample types and
+// layouts, read back and compared, coded into the .itc container, by imgtool's JPEG and its
+// quantizer; DATA/sequence by temporal differences; the gamut diagram. Prints the report's path
+// and a short summary table (--json: everything as one object).
 //
-// `imgtool demo NAME` runs one of the rasterizer's annotated demos instead (issue 14,
-// apps/raster_demos/raster_demos.hpp), `imgtool demo all` every one, `imgtool demo --list` names
+// `imgtool demo NAME` runs one of the rasterizer's annotated demos instead
+// (apps/raster_demos/raster_demos.hpp), `imgtool demo all` every one, `imgtool demo --list` names
 // them. A named demo writes into OUT/NAME (OUT is --out, default out/demo, the same root as the
 // main pipeline's outputs) and prints every file it wrote.
 #include <algorithm>
@@ -16,11 +19,13 @@
 #include <iostream>
 #include <memory>
 #include <string_view>
+#include <tuple>
 
 #include "apps/bench/inputs.hpp"
 #include "apps/cli.hpp"
 #include "apps/image_formats.hpp"
 #include "apps/demo_extras.hpp"
+#include "apps/demo_report/demo_report.hpp"
 #include "apps/raster_demos/raster_demos.hpp"
 #include "apps/seq_report.hpp"
 #include "codec/lossless/container.hpp"
@@ -92,7 +97,82 @@ std::string num(double v, int digits) {
     return s.str();
 }
 
+// Prints a report table aligned, column widths from the cells.
+void print_table(const demo_page::Table& t) {
+    std::vector<std::size_t> w(t.header.size(), 0);
+    auto width = [](const std::string& s) {  // code points, so that "×" and "Δ" count once
+        std::size_t n = 0;
+        for (unsigned char c : s) n += (c & 0xC0) != 0x80;
+        return n;
+    };
+    for (std::size_t c = 0; c < t.header.size(); ++c) w[c] = width(t.header[c]);
+    for (const auto& row : t.rows)
+        for (std::size_t c = 0; c < row.size() && c < w.size(); ++c) w[c] = std::max(w[c], width(row[c]));
+    auto line = [&](const std::vector<std::string>& cells) {
+        for (std::size_t c = 0; c < cells.size() && c < w.size(); ++c) {
+            const std::string pad(w[c] - width(cells[c]), ' ');
+            std::cout << (c ? "  " : "") << (c ? pad + cells[c] : cells[c] + pad);
+        }
+        std::cout << "\n";
+    };
+    line(t.header);
+    for (const auto& row : t.rows) line(row);
+}
+
+nlohmann::json record_json(const pipeline::CodecRecord& r) {
+    if (!r.ok())
+        return {{"codec", r.codec}, {"status", "error"}, {"stage", r.failed_stage}, {"error", r.error->describe()}};
+    return {{"codec", r.codec},
+            {"status", "ok"},
+            {"bytes", r.coded.size()},
+            {"bits_per_pixel", r.bits_per_pixel},
+            {"psnr_db", std::isinf(r.psnr_db) ? nlohmann::json("inf") : nlohmann::json(r.psnr_db)},
+            {"ssim", r.ssim},
+            {"delta_e00_mean", r.delta_e_mean},
+            {"delta_e00_max", r.delta_e_max},
+            {"exact", r.exact},
+            {"encode_ms", r.encode_s * 1e3},
+            {"decode_ms", r.decode_s * 1e3}};
+}
+
+// The report's runs: the Whitted scene by both renderers and the first photograph through the
+// pipeline, the animation under the sequence codec. A scene that is not shipped is left out.
+Status run_report_pipelines(const DemoArgs& args, const std::vector<std::string>& photos,
+                            demo_page::ReportInputs& in) {
+    auto codecs = pipeline::parse_codec_list(std::string(pipeline::kDefaultCodecs) + ",png");
+    if (!codecs) return codecs.error();
+    const fs::path scenes = fs::path(args.data) / "scenes";
+    const fs::path whitted = scenes / "whitted.json";
+    std::vector<std::tuple<std::string, std::string, pipeline::InputOptions>> jobs;
+    if (fs::exists(whitted)) {
+        jobs.push_back({"whitted-ray", "Whitted scene, ray tracer", {whitted.string(), "ray", 400, 300, 0}});
+        jobs.push_back({"whitted-raster", "Whitted scene, rasterizer", {whitted.string(), "raster", 400, 300, 0}});
+    }
+    if (!photos.empty())
+        jobs.push_back({"photo", "Photograph " + fs::path(photos.front()).filename().string(),
+                        {photos.front(), "ray", 0, 0, 0}});
+    // The animation: bounce.json (spheres under gravity, integrated by the scene's simulation
+    // block, seen by a still camera: what temporal difference coding is for).
+    const fs::path anim = scenes / "bounce.json";
+    Progress progress("demo report", jobs.size() + (fs::exists(anim) ? 1 : 0));
+    for (auto& [id, title, io] : jobs) {
+        progress.step(title);
+        auto run = demo_page::run_pipeline_in_memory(id, title, io, *codecs);
+        if (!run) return run.error();
+        in.pipelines.push_back(std::move(*run));
+    }
+    if (fs::exists(anim)) {
+        progress.step("animation");
+        auto a = demo_page::run_animation(anim.string(), 0, 15, 240, 180, 8, 16);
+        if (!a) return a.error();
+        in.animation = std::move(*a);
+    }
+    progress.done();
+    return Status::success();
+}
+
 int run_demo(const DemoArgs& args) {
+    const auto start = std::chrono::steady_clock::now();
     auto files = bench::expand_inputs({(fs::path(args.data) / "images").string()});
     if (!files) return report(files.error());
     std::error_code ec;
@@ -100,12 +180,6 @@ int run_demo(const DemoArgs& args) {
     if (ec) return report(make_error(ErrorKind::write_failed, ec.message(), args.out));
 
     nlohmann::json rows = nlohmann::json::array();
-    if (!args.json) {
-        std::cout << std::left << std::setw(14) << "image" << std::setw(13) << "step"
-                  << std::right << std::setw(10) << "bytes" << std::setw(8) << "bpp"
-                  << std::setw(10) << "PSNR dB" << std::setw(9) << "SSIM" << std::setw(8)
-                  << "maxerr" << std::setw(9) << "ms" << "\n";
-    }
     Progress progress("demo", files->size() * std::size(kSteps));
     for (const std::string& file : *files) {
         auto original = load_image(file);
@@ -152,14 +226,6 @@ int run_demo(const DemoArgs& args) {
             row["psnr_db"] = std::isinf(stats->psnr_db) ? nlohmann::json("inf")
                                                         : nlohmann::json(stats->psnr_db);
             rows.push_back(row);
-            if (!args.json) {
-                progress.done();
-                std::cout << std::left << std::setw(14) << stem << std::setw(13) << step.name
-                          << std::right << std::setw(10) << bytes << std::setw(8) << num(bpp, 2)
-                          << std::setw(10) << num(stats->psnr_db, 2) << std::setw(9)
-                          << num(*s, 4) << std::setw(8) << stats->max_abs_error << std::setw(9)
-                          << num(ms, 1) << "\n";
-            }
         }
     }
     progress.done();
@@ -176,8 +242,6 @@ int run_demo(const DemoArgs& args) {
             if (!img) return report(img.error());
             frames.push_back(std::move(*img));
         }
-        if (!args.json) std::cout << "\nsequence " << seq_dir.string() << ", " << frames.size()
-                                  << " frames, keyframe every 16, step 8:\n";
         for (codec::TemporalMode mode : {codec::TemporalMode::lossless,
                                          codec::TemporalMode::open_loop,
                                          codec::TemporalMode::closed_loop}) {
@@ -194,18 +258,55 @@ int run_demo(const DemoArgs& args) {
             nlohmann::json j = to_json(*r);
             j["output"] = path;
             seq_rows.push_back(j);
-            if (!args.json) {
-                std::cout << "  " << std::left << std::setw(12) << codec::to_string(mode)
-                          << std::right << std::setw(9) << r->bytes.size() << " bytes "
-                          << num(r->bits_per_pixel, 3) << " bpp, max error per frame:";
-                for (const FrameReport& f : r->frames) std::cout << " " << f.max_abs_error;
-                std::cout << "\n";
-            }
         }
     }
-    auto extras = run_demo_extras(*files, args.data, args.out, !args.json);
+    auto extras = run_demo_extras(*files, args.data, args.out, false);
     if (!extras) return report(extras.error());
-    if (args.json) print_json({{"images", rows}, {"sequences", seq_rows}, {"extras", *extras}});
+
+    demo_page::ReportInputs in;
+    in.formats = rows;
+    in.sequences = seq_rows;
+    in.extras = *extras;
+    in.data_dir = args.data;
+    in.command = "imgtool demo --data " + args.data + " --out " + args.out;
+    if (Status st = run_report_pipelines(args, *files, in); !st) return report(st.error());
+    in.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    auto html = demo_page::report_html(in);
+    if (!html) return report(html.error());
+    const std::string page = (fs::path(args.out) / "index.html").string();
+    if (Status st = write_file_atomic(page, std::span(reinterpret_cast<const std::uint8_t*>(html->data()), html->size()));
+        !st)
+        return report(st.error());
+
+    if (args.json) {
+        nlohmann::json pipelines = nlohmann::json::array();
+        for (const demo_page::PipelineRun& run : in.pipelines) {
+            nlohmann::json r = nlohmann::json::array();
+            for (const pipeline::CodecRecord& rec : run.rows) r.push_back(record_json(rec));
+            pipelines.push_back({{"id", run.id},
+                                 {"title", run.title},
+                                 {"width", run.input.reference.width()},
+                                 {"height", run.input.reference.height()},
+                                 {"render_ms", run.input.render_s * 1e3},
+                                 {"rows", r}});
+        }
+        nlohmann::json out{{"images", rows},       {"sequences", seq_rows}, {"extras", *extras},
+                           {"pipelines", pipelines}, {"report", page},       {"seconds", in.seconds}};
+        if (in.animation) {
+            nlohmann::json modes = nlohmann::json::array();
+            for (const SequenceReport& m : in.animation->modes) modes.push_back(to_json(m));
+            out["animation"] = {{"scene", in.animation->scene},
+                                {"frames", in.animation->frames.size()},
+                                {"intra_lossless_bytes", in.animation->intra_lossless_bytes},
+                                {"modes", modes}};
+        }
+        print_json(out);
+        return kExitOk;
+    }
+    print_table(demo_page::summary_table(in));
+    std::cout << "\n" << rows.size() << " file round trips, " << seq_rows.size() << " sequence codings, "
+              << in.pipelines.size() << " pipelines in " << num(in.seconds, 1) << " s\n"
+              << "report: " << page << "\n";
     return kExitOk;
 }
 

@@ -122,10 +122,19 @@ Result<nlohmann::json> run_demo_extras(const std::vector<std::string>& images,
     }
 
     nlohmann::json result{{"images", rows}};
-    if (!images.empty()) {
+    // The gamut diagram plots chromaticities: of the first colour image (a grey one has none).
+    std::string colour_image;
+    for (const std::string& file : images) {
+        auto info = probe_image(file);
+        if (info && info->channels >= 3) {
+            colour_image = file;
+            break;
+        }
+    }
+    if (!colour_image.empty()) {
         GamutJob job;
         job.spaces = {"srgb", "p3", "rec2020", "printer"};
-        job.image = images.front();
+        job.image = colour_image;
         job.output = (out / "gamut.png").string();
         job.size = 700;
         auto g = gamut_job(job);

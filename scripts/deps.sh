@@ -20,6 +20,7 @@ PACKAGES=(
   libosmesa6-dev libgl-dev
   clang libclang-rt-14-dev
   parallel
+  chromium chromium-driver python3-selenium
 )
 
 missing=()

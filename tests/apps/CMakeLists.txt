@@ -34,3 +34,13 @@ imgtool_add_test(cli_raster_demo_test
 target_compile_definitions(cli_raster_demo_test PRIVATE
   IMGTOOL_BINARY="$<TARGET_FILE:imgtool>")
 add_dependencies(cli_raster_demo_test imgtool)
+
+# The demo's HTML report opened in headless Chromium through Selenium (Debian's chromium,
+# chromium-driver, python3-selenium; scripts/deps.sh): every image loads, every section and table
+# is there, no console error; a screenshot is written. Exit 77 = skipped (no browser).
+add_test(NAME demo_report_browser
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/demo_report_browser_test.py
+    --imgtool $<TARGET_FILE:imgtool> --source ${PROJECT_SOURCE_DIR}
+    --work ${CMAKE_BINARY_DIR}/test-tmp/demo_report_browser)
+set_tests_properties(demo_report_browser PROPERTIES
+  SKIP_RETURN_CODE 77 TIMEOUT 1200 ENVIRONMENT "${IMGTOOL_TEST_ENVIRONMENT}")

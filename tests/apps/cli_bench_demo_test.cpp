@@ -1,4 +1,5 @@
 // End-to-end tests of `imgtool bench io` (JSON Lines, CSV, table) and `imgtool demo`.
+#include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
@@ -10,7 +11,13 @@ namespace {
 
 using ::testing::HasSubstr;
 using ::testing::IsEmpty;
+using ::testing::Not;
 using ::testing::StartsWith;
+
+std::string read_text(const std::string& path) {
+    std::ifstream in(path, std::ios::binary);
+    return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
 
 std::vector<std::string> split(const std::string& line, char sep) {
     std::vector<std::string> fields;
@@ -251,8 +258,8 @@ TEST_F(Demo, JsonRowsForEveryStep) {
     EXPECT_EQ(steps, kDemoSteps);
     EXPECT_EQ(rows[0].value("step", ""), "png-8");
     EXPECT_EQ(rows[0]["psnr_db"], "inf");
-    EXPECT_EQ(entry_count(out_dir), kDemoSteps.size() + 1)
-        << "one file per step and the extras folder, no leftovers";
+    EXPECT_EQ(entry_count(out_dir), kDemoSteps.size() + 2)
+        << "one file per step, the extras folder and the report, no leftovers";
     EXPECT_THAT(leftover_temporaries(out_dir), IsEmpty());
     // The extras: own JPEG and 256-colour quantization of the image, a gamut diagram.
     const auto extras = doc["extras"]["images"];
@@ -271,27 +278,66 @@ TEST_F(Demo, JsonRowsForEveryStep) {
     EXPECT_THAT(leftover_temporaries(fs::path(out_dir) / "extras"), IsEmpty());
 }
 
-TEST_F(Demo, TextTableAndOutputFiles) {
+// Text mode prints the short summary table (one row per pipeline input) and the report's path;
+// the report is one self-contained page: its pictures are data: URIs, not files.
+TEST_F(Demo, SummaryTableReportAndOutputFiles) {
     const std::string out_dir = path("deeper/out");  // created by demo
     auto r = imgtool({"demo", "--data", path("data"), "--out", out_dir});
     ASSERT_EQ(r.exit_code, 0) << r;
     const auto lines = r.out_lines();
-    ASSERT_GE(lines.size(), 1 + kDemoSteps.size()) << r;
-    EXPECT_THAT(r.out, HasSubstr("own-jpeg-q75")) << r;
-    EXPECT_THAT(r.out, HasSubstr("kmeans-256")) << r;
-    EXPECT_THAT(r.out, HasSubstr("gamut diagram")) << r;
-    EXPECT_THAT(lines[0], HasSubstr("PSNR")) << r;
-    EXPECT_THAT(lines[0], HasSubstr("SSIM")) << r;
-    for (std::size_t k = 0; k < kDemoSteps.size(); ++k) {
-        EXPECT_THAT(lines[k + 1], StartsWith("small")) << r;
-        EXPECT_THAT(lines[k + 1], HasSubstr(kDemoSteps[k])) << r;
-    }
-    EXPECT_THAT(lines[1], HasSubstr("inf")) << "png-8 is lossless" << r;
+    ASSERT_GE(lines.size(), 4u) << r;
+    EXPECT_THAT(lines[0], StartsWith("input")) << r;
+    EXPECT_THAT(lines[0], HasSubstr("JPEG q75 PSNR")) << r;
+    EXPECT_THAT(lines[1], StartsWith("Photograph small.png")) << r;
+    EXPECT_THAT(lines[1], HasSubstr("96×64")) << r;
+    const std::string page = (fs::path(out_dir) / "index.html").string();
+    EXPECT_EQ(lines.back(), "report: " + page) << r;
+    ASSERT_TRUE(fs::exists(page));
+    const std::string html = read_text(page);
+    EXPECT_THAT(html, StartsWith("<!DOCTYPE html>"));
+    EXPECT_THAT(html, HasSubstr("<section id=\"photo\">"));
+    EXPECT_THAT(html, HasSubstr("<section id=\"formats\">"));
+    EXPECT_THAT(html, HasSubstr("<section id=\"gamut\">"));
+    EXPECT_THAT(html, Not(HasSubstr("<section id=\"renders\">"))) << "no scenes in this data";
+    EXPECT_THAT(html, HasSubstr("<svg")) << "the RD and time plots are inline";
+    EXPECT_THAT(html, Not(HasSubstr("src=\"out"))) << "no picture is a file reference";
+    std::size_t images = 0;
+    for (std::size_t at = html.find("<img src=\"data:image/png;base64,"); at != std::string::npos;
+         at = html.find("<img src=\"data:image/png;base64,", at + 1))
+        ++images;
+    EXPECT_GE(images, 20u) << "per codec a crop and an error map";
+    EXPECT_EQ(html.find("<img src=\"\""), std::string::npos);
     for (const char* f : {"small.png-8.png", "small.png-16.png", "small.exr-float.exr",
                           "small.tiff-16.tif", "small.ppm-8.ppm", "small.jpeg-q90.jpg",
                           "small.jpeg-q50.jpg", "small.gray-pgm.pgm", "small.itc-lossless.itc"}) {
         EXPECT_TRUE(fs::exists(fs::path(out_dir) / f)) << f;
     }
+    EXPECT_THAT(leftover_temporaries(out_dir), IsEmpty());
+}
+
+// --json: the pipeline rows of the report, with the lossless ones exact.
+TEST_F(Demo, JsonHasThePipelinesAndTheReport) {
+    auto r = imgtool({"demo", "--data", path("data"), "--out", path("out"), "--json"});
+    ASSERT_EQ(r.exit_code, 0) << r;
+    const auto doc = parse_json(r);
+    EXPECT_EQ(doc.value("report", ""), (fs::path(path("out")) / "index.html").string());
+    const auto pipelines = doc["pipelines"];
+    ASSERT_EQ(pipelines.size(), 1u) << "the photograph only: no scenes here" << r;
+    EXPECT_EQ(pipelines[0].value("width", 0), 96);
+    std::map<std::string, nlohmann::json> rows;
+    for (const auto& row : pipelines[0]["rows"]) rows[row.value("codec", "")] = row;
+    for (const char* c : {"jpeg:q75", "lossless", "rle", "diff+huffman", "png", "quantize:256:kmeans"})
+        ASSERT_TRUE(rows.count(c)) << c << r;
+    for (const char* c : {"lossless", "rle", "diff+huffman", "png"}) {
+        EXPECT_EQ(rows[c].value("status", ""), "ok") << c;
+        EXPECT_TRUE(rows[c].value("exact", false)) << c;
+        EXPECT_EQ(rows[c]["psnr_db"], "inf") << c;
+    }
+    // The test image is a smooth synthetic one: JPEG loses a little (and, on so smooth an image,
+    // is larger than the lossless coders); the quantizer's 256 colours stay close.
+    EXPECT_FALSE(rows["jpeg:q75"].value("exact", true));
+    EXPECT_GT(rows["jpeg:q75"].value("psnr_db", 0.0), 20.0);
+    EXPECT_LT(rows["quantize:256:kmeans"].value("delta_e00_mean", 99.0), 2.0);
 }
 
 // An image with alpha: the steps into formats without alpha (PPM, JPEG) must still run
