@@ -17,6 +17,7 @@ add_library(imgtool_cli_common OBJECT
   # module can run its reference coders through it too.
   pipeline/codec_spec.cpp
   pipeline/pipeline.cpp
+  pipeline/references.cpp
 )
 target_link_libraries(imgtool_cli_common PUBLIC
   imgtool_color imgtool_codec imgtool_quantize imgtool_render
@@ -52,6 +53,8 @@ add_executable(imgtool
   pipeline/pipeline_input.cpp
   pipeline/pipeline_report.cpp
   pipeline/error_map.cpp
+  pipeline/frames.cpp
+  pipeline/frames_report.cpp
 )
 target_link_libraries(imgtool PRIVATE imgtool_cli_common
   imgtool_color imgtool_codec imgtool_quantize imgtool_render
@@ -77,6 +80,8 @@ add_library(imgtool_bench MODULE
   bench/bench_startup.cpp
   bench/bench_raster.cpp
   bench/bench_sim.cpp
+  # the reference rows of `imgtool pipeline` (apps/pipeline/references.hpp)
+  bench/pipeline_references.cpp
 )
 set_target_properties(imgtool_bench PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${IMGTOOL_MODULE_DIR})
 target_link_libraries(imgtool_bench PRIVATE imgtool_cli_common

@@ -1,6 +1,7 @@
 // Render statistics JSON and the multi-channel EXR writer (see render_output.hpp).
 #include "apps/render_output.hpp"
 
+#include <charconv>
 #include <cmath>
 
 #include "color/core/image_io.hpp"
@@ -41,6 +42,24 @@ nlohmann::json render_stats_json(const render::RenderResult& r) {
          {{"load", r.times.load_s}, {"build", r.times.build_s}, {"trace", r.times.trace_s},
           {"write", r.times.write_s}}},
     };
+}
+
+Result<std::pair<int, int>> parse_frame_span(const std::string& text) {
+    auto whole = [](std::string_view s, int& v) {
+        auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+        return !s.empty() && ec == std::errc() && p == s.data() + s.size();
+    };
+    const auto colon = text.find(':');
+    int a = 0, b = 0;
+    if (colon == std::string::npos || !whole(std::string_view(text).substr(0, colon), a) ||
+        !whole(std::string_view(text).substr(colon + 1), b))
+        return make_error(ErrorKind::invalid_argument,
+                          "--frames expects A:B, two integer frames with A <= B (got '" + text +
+                              "')");
+    if (a < 0 || b < a)
+        return make_error(ErrorKind::invalid_argument,
+                          "--frames expects A:B with 0 <= A <= B (got '" + text + "')");
+    return std::pair<int, int>(a, b);
 }
 
 Status write_exr_with_aovs(const std::string& path, const render::RenderResult& r,

@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 
 #include "color/core/error.hpp"
 #include "render/ray/tracer.hpp"
@@ -17,6 +18,11 @@ struct AovSelection {
 };
 
 nlohmann::json render_stats_json(const render::RenderResult& r);
+
+// The frame range of a --frames A:B option: two whole numbers with 0 <= A <= B (the rule of
+// `imgtool render --frames`); invalid-argument saying what is expected otherwise. Whether B is
+// a frame of the scene is the caller's check.
+Result<std::pair<int, int>> parse_frame_span(const std::string& text);
 
 // Half-float RGB (linear) plus the selected AOVs in float, ZIP-compressed.
 Status write_exr_with_aovs(const std::string& path, const render::RenderResult& r,

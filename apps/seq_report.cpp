@@ -31,7 +31,7 @@ Result<SequenceReport> analyse_sequence(const std::vector<Image>& frames,
         auto st = error_stats(frames[i].view(), (*decoded)[i].view());
         if (!st) return st.error();
         r.frames.push_back({info->frames[i].keyframe, info->frames[i].bytes, st->max_abs_error,
-                            st->psnr_db});
+                            st->psnr_db, st->mse});
     }
     const double pixels = double(frames[0].width()) * frames[0].height() * double(frames.size());
     r.bits_per_pixel = 8.0 * double(r.bytes.size()) / pixels;

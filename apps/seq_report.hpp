@@ -15,6 +15,7 @@ struct FrameReport {
     bool keyframe = false;
     std::uint64_t bytes = 0;
     double max_abs_error = 0, psnr_db = 0;
+    double mse = 0;  // mean squared error over the frame's samples
 };
 
 struct SequenceReport {

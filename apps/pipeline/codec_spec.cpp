@@ -115,6 +115,91 @@ Result<CodecSpec> parse_depth(std::string_view text, const std::vector<std::stri
     return s;
 }
 
+// turbojpeg[:qQ][:444|422|420]: quality and subsampling in `jpeg`, as the own JPEG's.
+Result<CodecSpec> parse_turbojpeg(std::string_view text,
+                                  const std::vector<std::string_view>& parts) {
+    CodecSpec s;
+    s.text = std::string(text);
+    s.kind = CodecKind::turbojpeg;
+    bool quality_given = false, sub_given = false;
+    for (std::size_t i = 1; i < parts.size(); ++i) {
+        const std::string_view p = parts[i];
+        if (!p.empty() && p[0] == 'q' && !quality_given) {
+            auto q = to_int(p.substr(1));
+            if (!q || *q < 1 || *q > 100)
+                return bad(text, "quality must be q1..q100, not '" + std::string(p) + "'");
+            s.jpeg.quality = *q;
+            quality_given = true;
+        } else if ((p == "444" || p == "422" || p == "420") && !sub_given) {
+            s.jpeg.subsampling = p == "444"   ? codec::JpegSubsampling::s444
+                                 : p == "422" ? codec::JpegSubsampling::s422
+                                              : codec::JpegSubsampling::s420;
+            sub_given = true;
+        } else {
+            return bad(text, "unknown or repeated TurboJPEG option '" + std::string(p) +
+                                 "' (qQ, 444, 422, 420)");
+        }
+    }
+    return s;
+}
+
+// liq:N[:sS][:fs]
+Result<CodecSpec> parse_liq(std::string_view text, const std::vector<std::string_view>& parts) {
+    CodecSpec s;
+    s.text = std::string(text);
+    s.kind = CodecKind::liq;
+    if (parts.size() < 2) return bad(text, "needs the palette size: liq:N (1..256)");
+    auto n = to_int(parts[1]);
+    if (!n || *n < 1 || *n > 256)
+        return bad(text, "palette size must be 1..256, not '" + std::string(parts[1]) + "'");
+    s.liq_colors = *n;
+    bool speed_given = false;
+    for (std::size_t i = 2; i < parts.size(); ++i) {
+        const std::string_view p = parts[i];
+        if (!p.empty() && p[0] == 's' && !speed_given) {
+            // libimagequant's liq_set_speed range.
+            auto sp = to_int(p.substr(1));
+            if (!sp || *sp < 1 || *sp > 10)
+                return bad(text, "speed must be s1..s10, not '" + std::string(p) + "'");
+            s.liq_speed = *sp;
+            speed_given = true;
+        } else if (p == "fs" && !s.liq_dither) {
+            s.liq_dither = true;
+        } else {
+            return bad(text, "unknown or repeated libimagequant option '" + std::string(p) +
+                                 "' (sS speed 1..10, fs)");
+        }
+    }
+    return s;
+}
+
+// seq:lossless, seq:closed:STEP, seq:open:STEP (the TemporalModes of codec/lossless/sequence.hpp).
+Result<CodecSpec> parse_sequence(std::string_view text,
+                                 const std::vector<std::string_view>& parts) {
+    CodecSpec s;
+    s.text = std::string(text);
+    s.kind = CodecKind::sequence;
+    const std::string_view mode = parts.size() > 1 ? parts[1] : std::string_view();
+    if (mode == "lossless" && parts.size() == 2) {
+        s.sequence.mode = codec::TemporalMode::lossless;
+        return s;
+    }
+    if ((mode == "closed" || mode == "open") && parts.size() == 3) {
+        s.sequence.mode =
+            mode == "closed" ? codec::TemporalMode::closed_loop : codec::TemporalMode::open_loop;
+        auto step = to_int(parts[2]);
+        if (!step || *step < 1 || *step > 255)
+            return bad(text, "quantizer step must be 1..255, not '" + std::string(parts[2]) + "'");
+        s.sequence.step = *step;
+        return s;
+    }
+    return make_error(ErrorKind::invalid_argument,
+                      "unknown sequence codec '" + std::string(text) +
+                          "' (seq:lossless, seq:closed:STEP, seq:open:STEP with STEP 1-255); "
+                          "valid codecs:\n" +
+                          codec_syntax());
+}
+
 }  // namespace
 
 std::string codec_syntax() {
@@ -132,7 +217,22 @@ std::string codec_syntax() {
            "rgb|weighted|linear|lab;\n"
            "                                            paletted PNG, .png\n"
            "  depth:BITS[:DITHER]                       565|555|444|332|4444|5551|n, packed words, "
-           ".rgbBITS\n";
+           ".rgbBITS\n"
+           "  turbojpeg[:qQ][:444|422|420]              reference: libjpeg-turbo's TurboJPEG, Q "
+           "1-100 (75), .jpg\n"
+           "  liq:N[:sS][:fs]                           reference: libimagequant, N 1-256 colours, "
+           "speed S\n"
+           "                                            1-10 (4), fs: its dithering; paletted "
+           "PNG, .png\n"
+           "                                            (both from the bench module "
+           "imgtool_bench.so)\n"
+           "  seq:lossless | seq:closed:STEP | seq:open:STEP\n"
+           "                                            with --frames only: the sequence codec "
+           "(temporal\n"
+           "                                            differences, keyframes), STEP 1-255, "
+           ".itc; with\n"
+           "                                            --frames every other codec codes each "
+           "frame alone\n";
 }
 
 Result<CodecSpec> parse_codec_spec(std::string_view text) {
@@ -141,6 +241,9 @@ Result<CodecSpec> parse_codec_spec(std::string_view text) {
     if (head == "jpeg") return parse_jpeg(text, parts);
     if (head == "quantize") return parse_quantize(text, parts);
     if (head == "depth") return parse_depth(text, parts);
+    if (head == "turbojpeg") return parse_turbojpeg(text, parts);
+    if (head == "liq") return parse_liq(text, parts);
+    if (head == "seq") return parse_sequence(text, parts);
     if (head == "png") {
         CodecSpec s;
         s.text = std::string(text);
@@ -198,11 +301,14 @@ std::string CodecSpec::file_stem() const {
 std::string CodecSpec::extension(int channels) const {
     switch (kind) {
         case CodecKind::jpeg:
+        case CodecKind::turbojpeg:
             return ".jpg";
         case CodecKind::chain:
+        case CodecKind::sequence:  // the .itc container of kind 1 (cmd_seq.cpp writes .itc too)
             return ".itc";
         case CodecKind::png:
         case CodecKind::quantize:
+        case CodecKind::liq:
             return ".png";
         case CodecKind::depth: {
             // The packed fields (pipeline.cpp): alpha only for an image that has it.
@@ -238,6 +344,23 @@ std::string CodecSpec::description() const {
         case CodecKind::depth:
             return "depth " + quantize::depth_name(depth) + ", dither " +
                    std::string(quantize::to_string(dither)) + " (packed words)";
+        case CodecKind::turbojpeg: {
+            const char* sub = jpeg.subsampling == codec::JpegSubsampling::s444   ? "4:4:4"
+                              : jpeg.subsampling == codec::JpegSubsampling::s422 ? "4:2:2"
+                                                                                 : "4:2:0";
+            return "TurboJPEG q" + std::to_string(jpeg.quality) + " " + sub +
+                   " (libjpeg-turbo, accurate DCT, standard tables)";
+        }
+        case CodecKind::liq:
+            return "libimagequant " + std::to_string(liq_colors) + " colours, speed " +
+                   std::to_string(liq_speed) + (liq_dither ? ", dithered" : ", no dither") +
+                   " (paletted PNG)";
+        case CodecKind::sequence: {
+            std::string d = "sequence codec, " + std::string(codec::to_string(sequence.mode));
+            if (sequence.mode != codec::TemporalMode::lossless)
+                d += ", step " + std::to_string(sequence.step);
+            return d + ", keyframe every " + std::to_string(sequence.keyframe_interval);
+        }
     }
     return text;
 }

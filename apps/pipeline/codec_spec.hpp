@@ -21,6 +21,22 @@
 //   depth:BITS[:DITHER]
 //        uniform depth reduction (quantize/depth.hpp), BITS 565, 555, 444, 332, 4444, 5551 or
 //        one digit n; written as the packed frame-buffer words                   → .rgb565 ...
+//   turbojpeg[:qQ][:444|422|420]
+//        reference row: libjpeg-turbo's TurboJPEG API (baseline, standard tables, accurate
+//        integer DCT; decoded by TurboJPEG), Q 1–100 (default 75), 4:2:0 by default   → .jpg
+//   liq:N[:sS][:fs]
+//        reference row: libimagequant (pngquant's library), at most N colours (1–256), speed S
+//        1 (best) .. 10 (fastest), default 4 (the library's), `fs` its Floyd–Steinberg dithering
+//        (default none); written as a paletted PNG like quantize                      → .png
+//        Both run in the bench module imgtool_bench.so (apps/bench/pipeline_references.cpp),
+//        loaded only when such a codec is listed; without it (or without the library) the row
+//        reports the error and the other rows still run.
+//   seq:lossless | seq:closed:STEP | seq:open:STEP          (only with --frames A:B)
+//        the frame-sequence codec (codec/lossless/sequence.hpp) on the rendered frames in its
+//        three TemporalModes: lossless, closed-loop and open-loop quantization of the temporal
+//        differences with quantizer step STEP 1–255; keyframe interval --keyframe-interval
+//        (default 8); one sequence container                                          → .itc
+//        With --frames every other codec codes each frame on its own.
 //
 // Every name and number is checked here (ranges with the libraries' own validators), so a bad
 // list is a usage error before anything runs; failures that depend on the input (JPEG of an
@@ -34,6 +50,7 @@
 
 #include "codec/jpeg/jpeg_encoder.hpp"
 #include "codec/lossless/chain.hpp"
+#include "codec/lossless/sequence.hpp"
 #include "color/core/error.hpp"
 #include "quantize/depth.hpp"
 #include "quantize/palette.hpp"
@@ -43,9 +60,13 @@ namespace imgtool::pipeline {
 // The list of the issue ("Pipelines"), run when --codecs is not given.
 inline constexpr const char* kDefaultCodecs =
     "jpeg:q75,jpeg:q90,jpeg:q75:rdo,jpeg:q75:progressive,lossless,rle,diff+huffman,"
-    "quantize:256:kmeans,quantize:64:median-cut:fs,depth:565";
+    "quantize:256:kmeans,quantize:64:median-cut:fs,depth:565,turbojpeg:q75,liq:256";
 
-enum class CodecKind { jpeg, chain, png, quantize, depth };
+// The list of `--frames A:B` when --codecs is not given: the sequence codec in its three modes
+// and the JPEG of every frame alone.
+inline constexpr const char* kDefaultFrameCodecs = "seq:lossless,seq:closed:8,seq:open:8,jpeg:q75";
+
+enum class CodecKind { jpeg, chain, png, quantize, depth, turbojpeg, liq, sequence };
 
 struct CodecSpec {
     std::string text;  // as listed, e.g. "jpeg:q75:rdo"
@@ -56,6 +77,15 @@ struct CodecSpec {
     quantize::QuantizeOptions quantize;                // quantize (threads are the pipeline's)
     quantize::DepthFormat depth;                       // depth
     quantize::Dither dither = quantize::Dither::none;  // depth (quantize: in `quantize`)
+    // turbojpeg: quality and subsampling in `jpeg` (its other fields unused)
+    int liq_colors = 256, liq_speed = 4;  // liq
+    bool liq_dither = false;
+    // sequence: mode and step; keyframe_interval is set by --keyframe-interval
+    codec::SequenceOptions sequence;
+
+    bool is_sequence() const { return kind == CodecKind::sequence; }
+    // A reference row whose runner comes from the bench module (apps/pipeline/references.hpp).
+    bool is_reference() const { return kind == CodecKind::turbojpeg || kind == CodecKind::liq; }
 
     // File name stem of the codec's outputs: the text with ':' replaced by '-' ("jpeg-q75-rdo").
     std::string file_stem() const;

@@ -5,6 +5,7 @@
 #include <exception>
 
 #include "apps/jpeg_options.hpp"
+#include "apps/pipeline/references.hpp"
 #include "codec/jpeg/jpeg_decoder.hpp"
 #include "codec/lossless/container.hpp"
 #include "color/core/image_convert.hpp"
@@ -120,10 +121,12 @@ Result<Bytes> encode_quantized(ConstImageView input, quantize::QuantizeOptions o
     return quantize::encode_paletted_png(*indexed);
 }
 
+}  // namespace
+
 // PNG (plain or paletted) back to pixels with libpng; the palette is expanded to RGB(A). A
 // palette of an RGBA image whose entries are all opaque has no tRNS chunk and reads as RGB:
 // the alpha it stands for (opaque) is added back.
-Result<Image> decode_png(std::span<const std::uint8_t> bytes, const codec::ImageShape& shape) {
+Result<Image> decode_png_rgb(std::span<const std::uint8_t> bytes, const codec::ImageShape& shape) {
     auto img = decode_image(bytes, "png");
     if (!img) return img.error();
     if (img->channels() == 3 && shape.channels == 4) {
@@ -134,6 +137,8 @@ Result<Image> decode_png(std::span<const std::uint8_t> bytes, const codec::Image
     img->set_color_space(ColorSpace::srgb);
     return img;
 }
+
+namespace {
 
 double seconds_since(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -173,7 +178,7 @@ CodecRunner make_runner(const CodecSpec& spec, int threads, int channels) {
             o.compression = std::to_string(spec.png_level);
             r.encode = [o](ConstImageView in) { return encode_image(in, "png", o); };
             r.decode = [](std::span<const std::uint8_t> b, const codec::ImageShape& s) {
-                return decode_png(b, s);
+                return decode_png_rgb(b, s);
             };
             break;
         }
@@ -181,7 +186,7 @@ CodecRunner make_runner(const CodecSpec& spec, int threads, int channels) {
             const quantize::QuantizeOptions o = spec.quantize;
             r.encode = [o, threads](ConstImageView in) { return encode_quantized(in, o, threads); };
             r.decode = [](std::span<const std::uint8_t> b, const codec::ImageShape& s) {
-                return decode_png(b, s);
+                return decode_png_rgb(b, s);
             };
             break;
         }
@@ -193,6 +198,21 @@ CodecRunner make_runner(const CodecSpec& spec, int threads, int channels) {
             };
             r.decode = [f](std::span<const std::uint8_t> b, const codec::ImageShape& s) {
                 return decode_depth(b, s, f);
+            };
+            break;
+        }
+        case CodecKind::turbojpeg:
+        case CodecKind::liq:
+            return reference_runner(spec, channels);
+        case CodecKind::sequence: {
+            const std::string why =
+                "codec '" + spec.text + "' codes a frame sequence (--frames A:B), not one image";
+            r.encode = [why](ConstImageView) -> Result<Bytes> {
+                return make_error(ErrorKind::invalid_argument, why);
+            };
+            r.decode = [why](std::span<const std::uint8_t>,
+                             const codec::ImageShape&) -> Result<Image> {
+                return make_error(ErrorKind::invalid_argument, why);
             };
             break;
         }

@@ -55,7 +55,16 @@ struct CodecRunner {
 //             top to bottom, no header (565: 2 bytes per pixel, 332: 1); decoding expands every
 //             field back to 8 bits (quantize/depth.hpp expand_bits)
 // `channels` is the input's (3 or 4): it decides the packed depth layout's extension.
+// The reference kinds (turbojpeg, liq) come from the bench module (references.hpp
+// reference_runner: loaded on first use; when it cannot be, the row's encode says why). The
+// sequence kind codes frames, not one image: its runner's encode returns an error saying so
+// (frames.hpp run_sequence_codec codes it).
 CodecRunner make_runner(const CodecSpec& spec, int threads, int channels = 3);
+
+// A PNG file (plain or paletted) decoded by libpng, the palette expanded; an RGB result for an
+// RGBA `shape` gets opaque alpha (a palette without tRNS). What the png, quantize and liq rows
+// decode with.
+Result<Image> decode_png_rgb(std::span<const std::uint8_t> bytes, const codec::ImageShape& shape);
 
 struct CodecRecord {
     std::string codec, extension, description;

@@ -39,6 +39,43 @@ Result<PipelineInput> read_input_image(const InputOptions& o) {
     return in;
 }
 
+// One frame of a loaded scene by the chosen renderer, with the defaults of `imgtool render`;
+// `tiles` shows the ray tracer's tile progress (the single-image input; frames show frames).
+Result<render::RenderResult> render_one(const render::Scene& scene, const InputOptions& o,
+                                        bool tiles, PipelineInput& in) {
+    render::RenderResult film;
+    if (o.renderer == "raster") {
+        render::raster::SceneRasterOptions ro;
+        ro.width = o.width;
+        ro.height = o.height;
+        ro.threads = o.threads;
+        auto r = render::raster::render_scene_raster(scene, ro);
+        if (!r) return with_path(r.error(), o.path);
+        in.notes = r->notes;
+        film.width = r->width;
+        film.height = r->height;
+        film.rgb = std::move(r->rgb);
+        in.source = "rasterizer (Gouraud, course lighting)";
+        return film;
+    }
+    render::RenderOptions ro;
+    ro.width = o.width;
+    ro.height = o.height;
+    ro.threads = o.threads;
+    cli::Progress progress("render", 0);
+    std::mutex mu;
+    if (tiles)
+        ro.progress = [&](int done, int total) {
+            std::lock_guard<std::mutex> lock(mu);
+            progress.step(std::to_string(done) + "/" + std::to_string(total) + " tiles");
+        };
+    auto r = render::render(scene, ro);
+    progress.done();
+    if (!r) return with_path(r.error(), o.path);
+    in.source = "ray tracer (centre sampling, 1 spp)";
+    return std::move(*r);
+}
+
 Result<PipelineInput> render_input_scene(const InputOptions& o) {
     const auto t0 = std::chrono::steady_clock::now();
     auto desc = render::load_scene(o.path);
@@ -47,39 +84,11 @@ Result<PipelineInput> render_input_scene(const InputOptions& o) {
     if (!scene) return with_path(scene.error(), o.path);
     PipelineInput in;
     in.scene = true;
-    render::RenderResult film;
-    if (o.renderer == "raster") {
-        render::raster::SceneRasterOptions ro;
-        ro.width = o.width;
-        ro.height = o.height;
-        ro.threads = o.threads;
-        auto r = render::raster::render_scene_raster(*scene, ro);
-        if (!r) return with_path(r.error(), o.path);
-        in.notes = r->notes;
-        film.width = r->width;
-        film.height = r->height;
-        film.rgb = std::move(r->rgb);
-        in.source = "rasterizer (Gouraud, course lighting)";
-    } else {
-        render::RenderOptions ro;
-        ro.width = o.width;
-        ro.height = o.height;
-        ro.threads = o.threads;
-        cli::Progress progress("render", 0);
-        std::mutex mu;
-        ro.progress = [&](int done, int total) {
-            std::lock_guard<std::mutex> lock(mu);
-            progress.step(std::to_string(done) + "/" + std::to_string(total) + " tiles");
-        };
-        auto r = render::render(*scene, ro);
-        progress.done();
-        if (!r) return with_path(r.error(), o.path);
-        film = std::move(*r);
-        in.source = "ray tracer (centre sampling, 1 spp)";
-    }
-    auto srgb = render::to_srgb8(film);  // as `imgtool render` writes PNG
+    auto film = render_one(*scene, o, true, in);
+    if (!film) return film.error();
+    auto srgb = render::to_srgb8(*film);  // as `imgtool render` writes PNG
     if (!srgb) return srgb.error();
-    auto linear = render::to_linear_float(film);
+    auto linear = render::to_linear_float(*film);
     if (!linear) return linear.error();
     in.reference = std::move(*srgb);
     in.linear = std::move(*linear);
@@ -93,6 +102,42 @@ bool is_scene_path(const std::string& path) { return file_extension(path) == "js
 
 Result<PipelineInput> prepare_input(const InputOptions& options) {
     return is_scene_path(options.path) ? render_input_scene(options) : read_input_image(options);
+}
+
+}  // namespace imgtool::pipeline
+
+namespace imgtool::pipeline {
+
+Result<FramesInput> render_frames(const InputOptions& o, int first, int last) {
+    const auto t0 = std::chrono::steady_clock::now();
+    auto desc = render::load_scene(o.path);
+    if (!desc) return desc.error();
+    if (first < 0 || last < first || last > desc->frames - 1)
+        return make_error(ErrorKind::invalid_argument,
+                          "--frames " + std::to_string(first) + ":" + std::to_string(last) +
+                              " goes past the scene's frames 0.." +
+                              std::to_string(desc->frames - 1),
+                          o.path);
+    FramesInput out;
+    out.first = first;
+    out.last = last;
+    cli::Progress progress("pipeline: render", std::size_t(last - first + 1));
+    for (int f = first; f <= last; ++f) {
+        progress.step("frame " + std::to_string(f));
+        auto scene = render::scene_at_frame(*desc, f);
+        if (!scene) return with_path(scene.error(), o.path);
+        PipelineInput in;
+        auto film = render_one(*scene, o, false, in);
+        if (!film) return film.error();
+        auto srgb = render::to_srgb8(*film);  // as `imgtool render` writes PNG
+        if (!srgb) return srgb.error();
+        out.frames.push_back(std::move(*srgb));
+        out.source = in.source;
+        if (f == first) out.notes = in.notes;
+    }
+    progress.done();
+    out.render_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    return out;
 }
 
 }  // namespace imgtool::pipeline

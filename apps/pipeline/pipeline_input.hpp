@@ -37,6 +37,21 @@ struct PipelineInput {
     double render_s = 0;
 };
 
+// The frames of `--frames A:B`: every frame rendered once, in order, from the scene loaded once
+// (keyframes interpolated and simulations integrated per frame by render::scene_at_frame, as
+// `imgtool render --frames` does), each converted to 8-bit sRGB like the single image above.
+struct FramesInput {
+    int first = 0, last = 0;    // scene frames A..B
+    std::vector<Image> frames;  // uint8 RGB sRGB, frame A first
+    std::string source;         // "ray tracer (...)" / "rasterizer (...)"
+    std::vector<std::string> notes;
+    double render_s = 0;  // all frames
+};
+
+// Renders frames first..last of the scene at options.path (frame progress on stderr when it is
+// a terminal); invalid-argument when the range goes past the scene's last frame.
+Result<FramesInput> render_frames(const InputOptions& options, int first, int last);
+
 // True for a scene file (.json).
 bool is_scene_path(const std::string& path);
 

@@ -1,6 +1,7 @@
 // The pipeline's table and JSON (see pipeline_report.hpp).
 #include "apps/pipeline/pipeline_report.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <iomanip>
 #include <iostream>
@@ -11,22 +12,6 @@
 namespace imgtool::pipeline {
 
 namespace {
-
-std::string fixed(double v, int digits) {
-    if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-    if (std::isnan(v)) return "nan";
-    std::ostringstream s;
-    s << std::fixed << std::setprecision(digits) << v;
-    return s.str();
-}
-
-// Finite numbers as they are; +inf (identical images) as "inf", which JSON lacks (as `imgtool
-// compare` and `imgtool quantize` write it).
-nlohmann::json number(double v) {
-    if (std::isfinite(v)) return v;
-    if (std::isnan(v)) return nullptr;
-    return v > 0 ? "inf" : "-inf";
-}
 
 // Characters on screen of a UTF-8 string (continuation bytes do not count).
 std::size_t display_width(const std::string& s) {
@@ -42,7 +27,47 @@ std::string pad(const std::string& s, std::size_t width, bool right) {
     return right ? fill + s : s + fill;
 }
 
+std::string fixed(double v, int digits) { return format_fixed(v, digits); }
+nlohmann::json number(double v) { return json_number(v); }
+
 }  // namespace
+
+std::string format_fixed(double v, int digits) {
+    if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+    if (std::isnan(v)) return "nan";
+    std::ostringstream s;
+    s << std::fixed << std::setprecision(digits) << v;
+    return s.str();
+}
+
+// Finite numbers as they are; +inf (identical images) as "inf", which JSON lacks (as `imgtool
+// compare` and `imgtool quantize` write it).
+nlohmann::json json_number(double v) {
+    if (std::isfinite(v)) return v;
+    if (std::isnan(v)) return nullptr;
+    return v > 0 ? "inf" : "-inf";
+}
+
+std::string format_columns(const std::vector<std::string>& head,
+                           const std::vector<std::vector<std::string>>& cells) {
+    std::vector<std::size_t> width(head.size());
+    for (std::size_t c = 0; c < head.size(); ++c) {
+        width[c] = display_width(head[c]);
+        for (const auto& row : cells)
+            if (c < row.size()) width[c] = std::max(width[c], display_width(row[c]));
+    }
+    std::ostringstream out;
+    auto line = [&](const std::vector<std::string>& row) {
+        for (std::size_t c = 0; c < row.size(); ++c) {
+            const bool last = c + 1 == row.size();
+            out << (c ? "  " : "") << (last ? row[c] : pad(row[c], width[c], c > 0));
+        }
+        out << "\n";
+    };
+    line(head);
+    for (const auto& row : cells) line(row);
+    return out.str();
+}
 
 int PipelineReport::failed() const {
     int n = 0;
@@ -77,20 +102,7 @@ void print_table(const PipelineReport& rep) {
                          fixed(r.delta_e_max, 2), fixed(r.encode_s * 1e3, 1),
                          fixed(r.decode_s * 1e3, 1), r.exact ? "ok, exact" : "ok"});
     }
-    std::vector<std::size_t> width(head.size());
-    for (std::size_t c = 0; c < head.size(); ++c) {
-        width[c] = display_width(head[c]);
-        for (const auto& row : cells) width[c] = std::max(width[c], display_width(row[c]));
-    }
-    auto line = [&](const std::vector<std::string>& row) {
-        for (std::size_t c = 0; c < row.size(); ++c) {
-            const bool last = c + 1 == row.size();
-            out << (c ? "  " : "") << (last ? row[c] : pad(row[c], width[c], c > 0));
-        }
-        out << "\n";
-    };
-    line(head);
-    for (const auto& row : cells) line(row);
+    out << format_columns(head, cells);
     out << "error maps: ΔE00 (CIEDE2000) per pixel, 0 black, 1 dark blue, 2 purple, 4 crimson, 8 "
            "orange, "
            "16+ pale yellow";

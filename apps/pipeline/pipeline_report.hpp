@@ -38,4 +38,14 @@ struct PipelineReport {
 void print_table(const PipelineReport& report);
 nlohmann::json to_json(const PipelineReport& report);
 
+// Shared by the tables of pipeline and frames (frames_report.hpp):
+// v with `digits` decimals; "inf"/"-inf"/"nan" for the non-finite.
+std::string format_fixed(double v, int digits);
+// A finite number as it is; +inf as "inf" (JSON has none), NaN as null.
+nlohmann::json json_number(double v);
+// Columns two spaces apart, widths by the widest cell (UTF-8 characters counted once), the first
+// column left-aligned, the others right-aligned, the last one unpadded; one line per row.
+std::string format_columns(const std::vector<std::string>& head,
+                           const std::vector<std::vector<std::string>>& rows);
+
 }  // namespace imgtool::pipeline

@@ -3,7 +3,9 @@
 // rows finite in a plausible range, bytes = the written file, decoded images and error maps
 // that decode at the input's size), the JSON against the table, the default codec list and
 // output folder, usage errors naming the valid codecs, and a codec that fails on its input
-// (JPEG of an image with alpha) while the other rows run and nothing of it is left behind.
+// (JPEG of an image with alpha) while the other rows run and nothing of it is left behind; the
+// reference rows of the bench module (TurboJPEG within 0.5 dB of the own JPEG at the same
+// quality, libimagequant) and their error rows when the module cannot be loaded.
 #include <algorithm>
 #include <cmath>
 #include <map>
@@ -263,7 +265,9 @@ TEST_F(PipelineCli, DefaultCodecsAndDefaultOutputFolder) {
                                                "diff+huffman",
                                                "quantize:256:kmeans",
                                                "quantize:64:median-cut:fs",
-                                               "depth:565"};
+                                               "depth:565",
+                                               "turbojpeg:q75",
+                                               "liq:256"};
     const fs::path dir = scratch() / "out" / "pipeline" / "small";
     EXPECT_EQ(j["out"], "out/pipeline/small");
     check_rows(j, expected, dir);
@@ -305,6 +309,58 @@ TEST_F(PipelineCli, UsageErrorsNameTheValidCodecsAndWriteNothing) {
     auto help = imgtool({"pipeline", "--help"});
     EXPECT_EQ(help.exit_code, 0);
     EXPECT_THAT(help.out, HasSubstr("quantize:N[:METHOD][:DITHER][:SPACE]"));
+}
+
+TEST_F(PipelineCli, ReferenceRowsFromTheBenchModule) {
+    // TurboJPEG and libimagequant run in imgtool_bench.so, loaded for these rows only.
+    write_textured_png(path("in.png"), 64, 48);
+    const std::vector<std::string> codecs = {"jpeg:q75",     "turbojpeg:q75", "turbojpeg:q90:444",
+                                             "quantize:256", "liq:256",       "liq:16:s1:fs"};
+    const fs::path dir = path("out");
+    auto r = imgtool(
+        {"pipeline", path("in.png"), "--codecs", joined(codecs), "--out", dir.string(), "--json"});
+    ASSERT_EQ(r.exit_code, 0) << r;
+    auto j = parse_json(r);
+    check_rows(j, codecs, dir);
+    EXPECT_EQ(probe((dir / "turbojpeg-q75.jpg").string()).format, "jpeg");
+    EXPECT_EQ(probe((dir / "liq-16-s1-fs.png").string()).bits_per_sample, 4);  // 16 entries
+    // The same standard at the same quality and subsampling (baseline JPEG, the Annex K tables
+    // scaled as libjpeg scales them, standard Huffman tables, accurate integer DCT, 4:2:0): the
+    // two PSNRs agree within 0.5 dB. Measured with libjpeg-turbo 2.1.5 (Debian 12) the agreement
+    // is exact, here and on kodim01: the own encoder writes the same bytes as TurboJPEG and the
+    // own decoder gives the same pixels, so the difference is 0 dB; the test keeps the margin of
+    // the claim (same standard, same quality) rather than byte identity, which another
+    // libjpeg-turbo version (its JFIF header, its rounding) need not keep.
+    const double own = j["rows"][0]["psnr_db"], turbo = j["rows"][1]["psnr_db"];
+    EXPECT_NEAR(own, turbo, 0.5);
+    auto photo = imgtool({"pipeline", kodim01(), "--codecs", "jpeg:q75,turbojpeg:q75", "--out",
+                          path("k"), "--json"});
+    ASSERT_EQ(photo.exit_code, 0) << photo;
+    auto k = parse_json(photo);
+    EXPECT_NEAR(k["rows"][0]["psnr_db"].get<double>(), k["rows"][1]["psnr_db"].get<double>(), 0.5);
+
+    // Without a loadable module the reference rows say why; the other rows still run.
+    fs::create_directories(path("mods"));
+    write_bytes(path("mods/imgtool_bench.so"), "not a shared object");
+    auto broken = shell("IMGTOOL_MODULE_DIR=" + shell_quote(path("mods")) +
+                        " \"$IMGTOOL\" pipeline " + shell_quote(path("in.png")) +
+                        " --codecs jpeg:q75,turbojpeg:q75,liq:64 --out " + shell_quote(path("b")));
+    EXPECT_EQ(broken.exit_code, 1) << broken;
+    EXPECT_THAT(broken.err, HasSubstr("2 of 3 codecs failed"));
+    auto rows = table_rows(broken);
+    ASSERT_EQ(rows.size(), 3u) << broken;
+    EXPECT_EQ(rows["jpeg:q75"].status, "ok");
+    EXPECT_THAT(rows["turbojpeg:q75"].status, HasSubstr("error (encode)"));
+    EXPECT_THAT(rows["turbojpeg:q75"].status, HasSubstr("cannot load module"));
+    EXPECT_THAT(rows["liq:64"].status, HasSubstr("cannot load module"));
+
+    for (const char* bad : {"turbojpeg:q0", "turbojpeg:q75:rdo", "liq", "liq:0", "liq:300",
+                            "liq:256:s11", "liq:256:fs:fs", "liq:256:bayer4"}) {
+        auto u = imgtool({"pipeline", path("in.png"), "--codecs", bad, "--out", path("u")});
+        EXPECT_EQ(u.exit_code, 2) << u;
+        EXPECT_THAT(u.err, HasSubstr("imgtool: pipeline: codec '")) << u;
+    }
+    EXPECT_FALSE(fs::exists(path("u")));
 }
 
 TEST_F(PipelineCli, AFailingCodecKeepsTheOtherRowsAndLeavesNothingOfItsOwn) {
