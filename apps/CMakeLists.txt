@@ -80,6 +80,11 @@ add_library(imgtool_bench MODULE
   bench/bench_startup.cpp
   bench/bench_raster.cpp
   bench/bench_sim.cpp
+  # `imgtool bench`'s area table and `bench all` (summary.md, plots)
+  bench/bench_commands.cpp
+  bench/bench_all.cpp
+  bench/bench_summary.cpp
+  bench/bench_plots.cpp
   # the reference rows of `imgtool pipeline` (apps/pipeline/references.hpp)
   bench/pipeline_references.cpp
 )

@@ -1,7 +1,8 @@
 // The lossless codec bench. Every timed run does the operation alone, in memory: encode = chain
 // encoding plus container serialisation; decode = container parsing, CRC check and chain
 // decoding. Each imgtool result is verified bit-exact before it is reported. The reference for
-// the ratio is libpng at zlib level 6 (its default), the target the issue sets.
+// the ratio is libpng at zlib level 6 (its default), the target the issue sets. Every coder,
+// ours and the references (reference_codecs.hpp), runs through measure_codec (harness.hpp).
 #include "apps/bench/bench_codec.hpp"
 
 #include <filesystem>
@@ -11,7 +12,6 @@
 #include "apps/bench/reference_codecs.hpp"
 #include "apps/cli.hpp"
 #include "codec/lossless/container.hpp"
-#include "codec/lossless/deflate.hpp"
 #include "color/core/image_io.hpp"
 
 namespace imgtool::bench {
@@ -24,10 +24,6 @@ struct Figures {
     double bpp = 0;
     Timing encode, decode;
 };
-
-Measurement mps(const std::string& name, double mp, const Timing& t) {
-    return {name, "MP/s", mp / t.median_s, t};
-}
 
 // Accumulates per-variant totals for the "mean" rows: mean bpp, throughput = total MP / total s.
 struct MeanAccumulator {
@@ -70,8 +66,8 @@ void add_rows(Report& report, const std::string& input, const std::string& varia
         r.operation = op;
         r.variant = variant;
         const bool enc = std::string(op) == "encode";
-        r.measured = mps(name, mp, enc ? f.encode : f.decode);
-        if (ref) r.reference = mps(ref_name, mp, enc ? ref->encode : ref->decode);
+        r.measured = megapixels_per_second(name, mp, enc ? f.encode : f.decode);
+        if (ref) r.reference = megapixels_per_second(ref_name, mp, enc ? ref->encode : ref->decode);
         r.extra = extra;
         r.extra["bits_per_pixel"] = f.bpp;
         if (ref) r.extra["reference_bits_per_pixel"] = ref->bpp;
@@ -90,58 +86,31 @@ Result<Report> run_lossless_codec_bench(const CodecBenchOptions& options) {
     for (const std::string& file : *files) {
         auto img = read_image(file);
         if (!img) return img.error();
-        const double pixels = double(img->width()) * img->height();
-        const double mp = pixels / 1e6;
+        const double mp = double(img->width()) * img->height() / 1e6;
         const codec::ImageShape shape{img->width(), img->height(), img->channels(), img->type()};
         const std::string stem = fs::path(file).filename().string();
 
-        // References first: the ratio of every chain row is taken against libpng level 6.
+        // References first: the ratio of every chain row is taken against libpng level 6. A
+        // reference that cannot code the image (libpng and QOI: 8-bit only) is left out.
+        const ConstImageView v = img->view();
+        const CodecMeasureOptions measure_options{options.timing, true, false, {}};
         std::optional<Figures> png6;
-        auto reference = [&](const std::string& variant, const std::string& name, auto encode,
-                             auto decode) -> std::optional<Figures> {
+        auto reference = [&](const std::string& variant, const std::string& name,
+                             const CoderPair& coder) -> std::optional<Figures> {
             progress.step(stem + " " + variant);
-            auto encoded = encode();
-            if (!encoded) return std::nullopt;
-            std::vector<std::uint8_t> decoded;
-            if (!decode(*encoded, decoded)) return std::nullopt;
-            Figures f;
-            f.bpp = 8.0 * double(encoded->size()) / pixels;
-            f.encode = time_operation([&] { encoded = encode(); }, options.timing);
-            f.decode = time_operation([&] { decode(*encoded, decoded); }, options.timing);
-            add_rows(report, file, variant, name, mp, f, nullptr, "", {{"bytes", encoded->size()}});
+            auto m = measure_codec(v, coder, measure_options);
+            if (!m) return std::nullopt;
+            const Figures f{m->bits_per_pixel, m->encode, *m->decode};
+            add_rows(report, file, variant, name, mp, f, nullptr, "", {{"bytes", m->bytes}});
             means.add(variant, name, mp, f, nullptr, "");
             return f;
         };
-        const ConstImageView v = img->view();
-        const int ch = img->channels();
         for (int level : {6, 9}) {
-            auto f = reference(
-                "png-" + std::to_string(level), "libpng", [&] { return png_encode(v, level); },
-                [&](const std::vector<std::uint8_t>& e, std::vector<std::uint8_t>& d) {
-                    return png_decode(e, ch, d);
-                });
+            auto f = reference("png-" + std::to_string(level), "libpng", png_coder(v, level));
             if (level == 6) png6 = f;
         }
-        if (qoi_available()) {
-            reference(
-                "qoi", "qoi", [&] { return qoi_encode_image(v); },
-                [&](const std::vector<std::uint8_t>& e, std::vector<std::uint8_t>& d) {
-                    return qoi_decode_image(e, ch, d);
-                });
-        }
-        reference(
-            "zlib-9", "zlib",
-            [&]() -> std::optional<std::vector<std::uint8_t>> {
-                return codec::deflate_encode({reinterpret_cast<const std::uint8_t*>(img->data()),
-                                              img->size_bytes()},
-                                             9);
-            },
-            [&](const std::vector<std::uint8_t>& e, std::vector<std::uint8_t>& d) {
-                auto r = codec::deflate_decode(e, img->size_bytes());
-                if (!r) return false;
-                d = std::move(*r);
-                return true;
-            });
+        if (qoi_available()) reference("qoi", "qoi", qoi_coder(v));
+        reference("zlib-9", "zlib", zlib_coder(v, 9));
 
         for (const std::string& text : options.chains) {
             progress.step(stem + " " + text);
@@ -152,27 +121,25 @@ Result<Report> run_lossless_codec_bench(const CodecBenchOptions& options) {
                 if (!codec::check_chain(*c, img->type())) continue;  // e.g. diff on float
                 chain = *c;
             }
-            auto encode = [&]() -> Result<std::vector<std::uint8_t>> {
-                auto enc = chain ? codec::encode_chain(v, *chain) : codec::encode_lossless(v);
-                if (!enc) return enc.error();
-                return codec::write_container(shape, img->color_space(), *enc);
-            };
-            auto file_bytes = encode();
-            if (!file_bytes) return file_bytes.error();
-            auto back = codec::decode_container(*file_bytes);
-            if (!back) return back.error();
-            if (!same_pixels(v, back->view())) {
+            // encode = chain encoding + container; decode = parsing, CRC check, chain decoding.
+            const CoderPair coder = byte_coder(
+                [&](ConstImageView in) -> Result<Bytes> {
+                    auto enc = chain ? codec::encode_chain(in, *chain) : codec::encode_lossless(in);
+                    if (!enc) return enc.error();
+                    return codec::write_container(shape, img->color_space(), *enc);
+                },
+                keep_image([](const Bytes& bytes) { return codec::decode_container(bytes); }));
+            auto m = measure_codec(v, coder, measure_options);
+            if (!m) return m.error();
+            if (!m->exact) {
                 return make_error(ErrorKind::corrupt_data,
                                   "codec " + text + " did not round-trip bit-exactly", file);
             }
-            auto info = codec::read_container_info(*file_bytes);
-            Figures f;
-            f.bpp = 8.0 * double(file_bytes->size()) / pixels;
-            f.encode = time_operation([&] { (void)encode(); }, options.timing);
-            f.decode = time_operation([&] { (void)codec::decode_container(*file_bytes); },
-                                      options.timing);
+            auto info = codec::read_container_info(m->coded);
+            if (!info) return info.error();
+            const Figures f{m->bits_per_pixel, m->encode, *m->decode};
             add_rows(report, file, text, "imgtool", mp, f, png6 ? &*png6 : nullptr, "libpng-6",
-                     {{"bytes", file_bytes->size()}, {"chain", info->chain.to_string()}});
+                     {{"bytes", m->bytes}, {"chain", info->chain.to_string()}});
             means.add(text, "imgtool", mp, f, png6 ? &*png6 : nullptr, "libpng-6");
         }
     }

@@ -23,7 +23,6 @@ namespace imgtool::bench {
 namespace {
 
 namespace fs = std::filesystem;
-using Bytes = std::vector<std::uint8_t>;
 
 struct Quality {
     double bpp = 0, psnr_rgb = 0, psnr_y = 0, ssim = 0;
@@ -45,13 +44,31 @@ double psnr_luma(ConstImageView a, ConstImageView b) {
     return psnr_from_mse(se / double(a.pixel_count()), 255.0);
 }
 
-Result<Quality> measure(ConstImageView original, ConstImageView decoded, std::size_t bytes) {
-    auto stats = error_stats(original, decoded);
-    if (!stats) return stats.error();
-    auto s = ssim(original, decoded);
-    if (!s) return s.error();
-    return Quality{8.0 * double(bytes) / double(original.pixel_count()), stats->psnr_db,
-                   psnr_luma(original, decoded), *s};
+// One coder through measure_codec (harness.hpp): bits per pixel, PSNR of RGB and of luma, SSIM,
+// the encode time and, when asked for, the decode time.
+struct Measured {
+    Quality quality;
+    Timing encode;
+    std::optional<Timing> decode;
+};
+
+Result<Measured> measure(ConstImageView original, const CoderPair& coder, const TimingOptions& timing,
+                         bool time_decode, const std::string& file) {
+    double psnr_y = 0;
+    CodecMeasureOptions o{timing, time_decode, true, {}};
+    o.inspect = [&](std::size_t, ConstImageView in, ConstImageView out) {
+        psnr_y = psnr_luma(in, out);
+        return Status{};
+    };
+    auto m = measure_codec(original, coder, o);
+    if (!m) return Error{m.error().kind, m.error().message, file, {}};
+    return Measured{{m->bits_per_pixel, m->psnr_db, psnr_y, *m->ssim}, m->encode, m->decode};
+}
+
+// The project's encoder with these options, and its decoder.
+CoderPair jpeg_coder(const codec::JpegEncodeOptions& o) {
+    return byte_coder([o](ConstImageView in) { return codec::encode_jpeg(in, o); },
+                      keep_image([](const Bytes& bytes) { return codec::decode_jpeg(bytes); }));
 }
 
 nlohmann::json quality_json(const Quality& q, const std::string& prefix) {
@@ -63,10 +80,6 @@ nlohmann::json quality_json(const Quality& q, const std::string& prefix) {
 
 void merge(nlohmann::json& into, const nlohmann::json& from) {
     for (auto it = from.begin(); it != from.end(); ++it) into[it.key()] = it.value();
-}
-
-Measurement mps(const std::string& name, double mp, const Timing& t) {
-    return {name, "MP/s", mp / t.median_s, t};
 }
 
 codec::JpegSubsampling parse_sub(const std::string& s) {
@@ -111,7 +124,6 @@ Result<Report> run_lossy_codec_bench(const LossyBenchOptions& options) {
         auto img8 = convert_type(loaded->view(), SampleType::uint8);
         if (!img8) return img8.error();
         const ConstImageView v = img8->view();
-        const int ch = v.channels();
         const double mp = double(v.pixel_count()) / 1e6;
         const std::string stem = fs::path(file).filename().string();
         for (const std::string& sub : options.subsamplings) {
@@ -126,41 +138,22 @@ Result<Report> run_lossy_codec_bench(const LossyBenchOptions& options) {
                 o.subsampling = parse_sub(sub);
 
                 // Ours, standard tables.
-                auto encode = [&] { return codec::encode_jpeg(v, o); };
-                auto bytes = encode();
-                if (!bytes) return Error{bytes.error().kind, bytes.error().message, file, {}};
-                auto decoded = codec::decode_jpeg(*bytes);
-                if (!decoded) return Error{decoded.error().kind, decoded.error().message, file, {}};
-                auto ours = measure(v, decoded->view(), bytes->size());
+                auto ours = measure(v, jpeg_coder(o), options.timing, true, file);
                 if (!ours) return ours.error();
-                const Timing enc = time_operation([&] { (void)encode(); }, options.timing);
-                const Timing dec = time_operation([&] { (void)codec::decode_jpeg(*bytes); }, options.timing);
-                sums[key]["imgtool"].add(*ours, mp, enc.median_s, dec.median_s);
-                curves["imgtool"].push_back({ours->bpp, ours->psnr_rgb});
+                sums[key]["imgtool"].add(ours->quality, mp, ours->encode.median_s, ours->decode->median_s);
+                curves["imgtool"].push_back({ours->quality.bpp, ours->quality.psnr_rgb});
 
                 // libjpeg-turbo, standard tables (TurboJPEG).
                 std::optional<Measurement> ref_enc, ref_dec;
                 nlohmann::json ref_extra = nlohmann::json::object();
                 if (ref) {
-                    auto theirs = turbojpeg_encode(v, q, std::stoi(sub));
-                    Bytes pixels;
-                    if (!theirs || !turbojpeg_decode(*theirs, ch, pixels)) {
-                        return Error{ErrorKind::invalid_argument, "TurboJPEG failed", file, {}};
-                    }
-                    const ConstImageView tv(reinterpret_cast<const std::byte*>(pixels.data()), v.width(),
-                                            v.height(), ch, SampleType::uint8,
-                                            std::ptrdiff_t(v.width()) * ch, v.color_space());
-                    auto tq = measure(v, tv, theirs->size());
+                    auto tq = measure(v, turbojpeg_coder(v, q, std::stoi(sub)), options.timing, true, file);
                     if (!tq) return tq.error();
-                    const Timing te = time_operation([&] { (void)turbojpeg_encode(v, q, std::stoi(sub)); },
-                                                     options.timing);
-                    const Timing td = time_operation([&] { (void)turbojpeg_decode(*theirs, ch, pixels); },
-                                                     options.timing);
-                    ref_enc = mps("turbojpeg", mp, te);
-                    ref_dec = mps("turbojpeg", mp, td);
-                    ref_extra = quality_json(*tq, "reference_");
-                    sums[key]["turbojpeg"].add(*tq, mp, te.median_s, td.median_s);
-                    curves["turbojpeg"].push_back({tq->bpp, tq->psnr_rgb});
+                    ref_enc = megapixels_per_second("turbojpeg", mp, tq->encode);
+                    ref_dec = megapixels_per_second("turbojpeg", mp, *tq->decode);
+                    ref_extra = quality_json(tq->quality, "reference_");
+                    sums[key]["turbojpeg"].add(tq->quality, mp, tq->encode.median_s, tq->decode->median_s);
+                    curves["turbojpeg"].push_back({tq->quality.bpp, tq->quality.psnr_rgb});
                 }
                 for (const char* op : {"encode", "decode"}) {
                     Record r;
@@ -169,69 +162,49 @@ Result<Report> run_lossy_codec_bench(const LossyBenchOptions& options) {
                     r.operation = op;
                     r.variant = variant;
                     const bool is_enc = std::string(op) == "encode";
-                    r.measured = mps("imgtool", mp, is_enc ? enc : dec);
+                    r.measured = megapixels_per_second("imgtool", mp, is_enc ? ours->encode : *ours->decode);
                     r.reference = is_enc ? ref_enc : ref_dec;
-                    r.extra = quality_json(*ours, "");
+                    r.extra = quality_json(ours->quality, "");
                     merge(r.extra, ref_extra);
                     report.add(std::move(r));
                 }
 
                 // Optimized Huffman tables: ours (exact length-limited codes) vs libjpeg's.
                 o.optimize = true;
-                auto obytes = codec::encode_jpeg(v, o);
-                if (!obytes) return obytes.error();
-                auto odec = codec::decode_jpeg(*obytes);
-                if (!odec) return odec.error();
-                auto oq = measure(v, odec->view(), obytes->size());
+                auto oq = measure(v, jpeg_coder(o), options.timing, false, file);
                 if (!oq) return oq.error();
-                const Timing oenc = time_operation([&] { (void)codec::encode_jpeg(v, o); }, options.timing);
-                sums[key]["imgtool --optimize"].add(*oq, mp, oenc.median_s, 0);
-                curves["imgtool --optimize"].push_back({oq->bpp, oq->psnr_rgb});
+                sums[key]["imgtool --optimize"].add(oq->quality, mp, oq->encode.median_s, 0);
+                curves["imgtool --optimize"].push_back({oq->quality.bpp, oq->quality.psnr_rgb});
                 Record r;
                 r.area = "codec-lossy";
                 r.input = file;
                 r.operation = "encode";
                 r.variant = variant + " optimize";
-                r.measured = mps("imgtool", mp, oenc);
-                r.extra = quality_json(*oq, "");
+                r.measured = megapixels_per_second("imgtool", mp, oq->encode);
+                r.extra = quality_json(oq->quality, "");
                 if (ref) {
-                    auto lj = libjpeg_encode_optimized(v, q, std::stoi(sub));
-                    Bytes pixels;
-                    if (!lj || !turbojpeg_decode(*lj, ch, pixels)) {
-                        return Error{ErrorKind::invalid_argument, "libjpeg failed", file, {}};
-                    }
-                    const ConstImageView lv(reinterpret_cast<const std::byte*>(pixels.data()), v.width(),
-                                            v.height(), ch, SampleType::uint8,
-                                            std::ptrdiff_t(v.width()) * ch, v.color_space());
-                    auto lq = measure(v, lv, lj->size());
+                    auto lq = measure(v, libjpeg_optimized_coder(v, q, std::stoi(sub)), options.timing, false, file);
                     if (!lq) return lq.error();
-                    const Timing le = time_operation(
-                        [&] { (void)libjpeg_encode_optimized(v, q, std::stoi(sub)); }, options.timing);
-                    r.reference = mps("libjpeg-opt", mp, le);
-                    merge(r.extra, quality_json(*lq, "reference_"));
-                    sums[key]["libjpeg -optimize"].add(*lq, mp, le.median_s, 0);
-                    curves["libjpeg -optimize"].push_back({lq->bpp, lq->psnr_rgb});
+                    r.reference = megapixels_per_second("libjpeg-opt", mp, lq->encode);
+                    merge(r.extra, quality_json(lq->quality, "reference_"));
+                    sums[key]["libjpeg -optimize"].add(lq->quality, mp, lq->encode.median_s, 0);
+                    curves["libjpeg -optimize"].push_back({lq->quality.bpp, lq->quality.psnr_rgb});
                 }
                 report.add(std::move(r));
 
                 // Rate-distortion optimized quantization (trellis), against libjpeg -optimize.
                 o.rdo = true;
-                auto rbytes = codec::encode_jpeg(v, o);
-                if (!rbytes) return rbytes.error();
-                auto rdec = codec::decode_jpeg(*rbytes);
-                if (!rdec) return rdec.error();
-                auto rq = measure(v, rdec->view(), rbytes->size());
+                auto rq = measure(v, jpeg_coder(o), options.timing, false, file);
                 if (!rq) return rq.error();
-                const Timing renc = time_operation([&] { (void)codec::encode_jpeg(v, o); }, options.timing);
-                sums[key]["imgtool --rdo"].add(*rq, mp, renc.median_s, 0);
-                curves["imgtool --rdo"].push_back({rq->bpp, rq->psnr_rgb});
+                sums[key]["imgtool --rdo"].add(rq->quality, mp, rq->encode.median_s, 0);
+                curves["imgtool --rdo"].push_back({rq->quality.bpp, rq->quality.psnr_rgb});
                 Record rr;
                 rr.area = "codec-lossy";
                 rr.input = file;
                 rr.operation = "encode";
                 rr.variant = variant + " rdo";
-                rr.measured = mps("imgtool", mp, renc);
-                rr.extra = quality_json(*rq, "");
+                rr.measured = megapixels_per_second("imgtool", mp, rq->encode);
+                rr.extra = quality_json(rq->quality, "");
                 report.add(std::move(rr));
             }
             // Bjøntegaard delta rate of our curves against libjpeg-turbo -optimize.
@@ -270,14 +243,14 @@ Result<Report> run_lossy_codec_bench(const LossyBenchOptions& options) {
             Timing t;
             t.median_s = is_enc ? s.enc_s : s.dec_s;
             t.runs = options.timing.runs;
-            r.measured = mps("imgtool", s.mp, t);
+            r.measured = megapixels_per_second("imgtool", s.mp, t);
             r.extra = quality_json(s.mean(), "");
             if (per.count("turbojpeg")) {
                 const Sum& ts = per["turbojpeg"];
                 Timing tt;
                 tt.median_s = is_enc ? ts.enc_s : ts.dec_s;
                 tt.runs = options.timing.runs;
-                r.reference = mps("turbojpeg", ts.mp, tt);
+                r.reference = megapixels_per_second("turbojpeg", ts.mp, tt);
                 merge(r.extra, quality_json(ts.mean(), "reference_"));
             }
             r.extra["images"] = s.n;

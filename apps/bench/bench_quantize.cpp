@@ -1,11 +1,13 @@
 // The quantization bench. Every timed run does the whole job alone: palette generation and the
 // mapping of every pixel (imgtool: quantize_image; libimagequant: attr + image + quantize +
 // remap). PSNR is over the RGB(A) samples (color/core/metrics.hpp), ΔE00 the CIEDE2000 mean
-// (color/delta_e.hpp); both are computed outside the timed runs.
+// (color/delta_e.hpp); both are computed outside the timed runs, by measure_codec (harness.hpp)
+// with each quantizer as a coder.
 #include "apps/bench/bench_quantize.hpp"
 
 #include <filesystem>
 #include <map>
+#include <memory>
 
 #include "apps/bench/inputs.hpp"
 #include "apps/bench/libimagequant_ref.hpp"
@@ -31,15 +33,46 @@ struct Sum {
     std::string name;
 };
 
-Result<Figures> score(ConstImageView ref, ConstImageView out) {
-    auto e = error_stats(ref, out);
-    if (!e) return e.error();
-    auto d = color::delta_e2000_stats(ref, out);
-    if (!d) return d.error();
+// A quantizer through measure_codec (harness.hpp): PSNR from its comparison, the mean ΔE00 from
+// the decoded pixels, the time of the whole job (encode() = palette + mapping; decode() is the
+// palette lookup, run once and not timed).
+Result<Figures> score(ConstImageView src, const CoderPair& quantizer, const TimingOptions& timing) {
+    double delta_e = 0;
+    CodecMeasureOptions o{timing, false, false, {}};
+    o.inspect = [&](std::size_t, ConstImageView in, ConstImageView out) -> Status {
+        auto d = color::delta_e2000_stats(in, out);
+        if (!d) return d.error();
+        delta_e = d->mean;
+        return {};
+    };
+    auto m = measure_codec(src, quantizer, o);
+    if (!m) return m.error();
     Figures f;
-    f.psnr = e->psnr_db;
-    f.delta_e = d->mean;
+    f.psnr = m->psnr_db;
+    f.delta_e = delta_e;
+    f.timing = m->encode;
     return f;
+}
+
+// The project's quantizer: encode() keeps the indexed image, decode() expands it to RGB(A).
+CoderPair quantizer_coder(const quantize::QuantizeOptions& o, std::size_t* palette_size) {
+    auto indexed = std::make_shared<quantize::IndexedImage>();
+    auto expanded = std::make_shared<Image>();
+    CoderPair c;
+    c.encode = [o, indexed, palette_size](std::span<const ConstImageView> frames) -> Result<std::size_t> {
+        auto ix = quantize::quantize_image(frames[0], o);
+        if (!ix) return ix.error();
+        *indexed = std::move(*ix);
+        *palette_size = indexed->palette.size();
+        return std::size_t{0};
+    };
+    c.decode = [indexed, expanded]() -> Result<std::vector<ConstImageView>> {
+        auto out = quantize::expand(*indexed);
+        if (!out) return out.error();
+        *expanded = std::move(*out);
+        return std::vector<ConstImageView>{expanded->view()};
+    };
+    return c;
 }
 
 Measurement psnr_measurement(const std::string& name, const Figures& f) {
@@ -95,7 +128,6 @@ Result<Report> run_quantize_bench(const QuantizeBenchOptions& options) {
         if (!rgb) return Error{rgb.error().kind, rgb.error().message, file, {}};
         rgb->set_color_space(ColorSpace::srgb);
         const ConstImageView src = rgb->view();
-        const int ch = src.channels();
         const LiqInput liq_in = make_liq_input(src);
         const std::string stem = std::filesystem::path(file).filename().string();
         for (int colors : options.colors) {
@@ -109,16 +141,9 @@ Result<Report> run_quantize_bench(const QuantizeBenchOptions& options) {
                         progress.step(stem + " " + op + " liq-s" + std::to_string(speed));
                         const bool fs = dither == q::Dither::floyd_steinberg;
                         int size = 0;
-                        auto out = liq_quantize(liq_in, colors, speed, fs, ch, &size);
-                        if (!out) return make_error(ErrorKind::invalid_argument, "libimagequant failed", file);
-                        const ConstImageView ov(reinterpret_cast<const std::byte*>(out->data()), src.width(),
-                                                src.height(), ch, SampleType::uint8,
-                                                std::ptrdiff_t(src.width()) * ch, ColorSpace::srgb);
-                        auto f = score(src, ov);
-                        if (!f) return f.error();
+                        auto f = score(src, liq_coder(liq_in, src, colors, speed, fs, &size), options.timing);
+                        if (!f) return Error{f.error().kind, f.error().message, file, {}};
                         f->palette = size;
-                        f->timing = time_operation([&] { (void)liq_quantize(liq_in, colors, speed, fs, ch); },
-                                                   options.timing);
                         Record r;
                         r.area = "quantize";
                         r.input = file;
@@ -138,14 +163,10 @@ Result<Report> run_quantize_bench(const QuantizeBenchOptions& options) {
                     o.method = m;
                     o.dither = dither;
                     o.threads = options.threads;
-                    auto ix = q::quantize_image(src, o);
-                    if (!ix) return Error{ix.error().kind, ix.error().message, file, {}};
-                    auto out = q::expand(*ix);
-                    if (!out) return out.error();
-                    auto f = score(src, out->view());
-                    if (!f) return f.error();
-                    f->palette = ix->palette.size();
-                    f->timing = time_operation([&] { (void)q::quantize_image(src, o); }, options.timing);
+                    std::size_t palette = 0;
+                    auto f = score(src, quantizer_coder(o, &palette), options.timing);
+                    if (!f) return Error{f.error().kind, f.error().message, file, {}};
+                    f->palette = int(palette);
                     Record r;
                     r.area = "quantize";
                     r.input = file;

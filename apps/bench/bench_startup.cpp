@@ -79,7 +79,17 @@ std::string joined(const std::vector<std::string>& argv) {
     return s;
 }
 
-bool on_path(const std::string& program) {
+struct Scratch {
+    fs::path dir;
+    ~Scratch() {
+        std::error_code ec;
+        if (!dir.empty()) fs::remove_all(dir, ec);
+    }
+};
+
+}  // namespace
+
+bool program_on_path(const std::string& program) {
     const char* path = std::getenv("PATH");
     std::string p = path ? path : "";
     std::size_t start = 0;
@@ -92,15 +102,7 @@ bool on_path(const std::string& program) {
     return false;
 }
 
-struct Scratch {
-    fs::path dir;
-    ~Scratch() {
-        std::error_code ec;
-        if (!dir.empty()) fs::remove_all(dir, ec);
-    }
-};
-
-}  // namespace
+std::vector<std::string> startup_reference_programs() { return {"djpeg", "convert", "oiiotool"}; }
 
 Result<Report> run_startup_bench(const StartupBenchOptions& options) {
     std::error_code ec;
@@ -174,7 +176,7 @@ Result<Report> run_startup_bench(const StartupBenchOptions& options) {
         r.measured = *ours;
         r.extra["command"] = joined(c.ours);
         r.extra["min_ms"] = 1e3 * ours->timing.min_s;
-        if (!c.reference.empty() && on_path(c.reference[0])) {
+        if (!c.reference.empty() && program_on_path(c.reference[0])) {
             if (auto ref = time_command(c.reference_name, c.reference, options.runs)) {
                 r.reference = *ref;
                 r.extra["reference_command"] = joined(c.reference);

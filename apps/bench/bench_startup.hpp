@@ -6,6 +6,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "apps/bench/harness.hpp"
 
@@ -21,5 +22,10 @@ struct StartupBenchOptions {
 // convert (the OpenImageIO module's load) vs `oiiotool`. Ratio = our time / the reference's
 // (lower is better here).
 Result<Report> run_startup_bench(const StartupBenchOptions& options);
+
+// The reference programs of the start-up bench, and whether a program is on $PATH (a row whose
+// reference is missing is measured without it).
+std::vector<std::string> startup_reference_programs();
+bool program_on_path(const std::string& program);
 
 }  // namespace imgtool::bench

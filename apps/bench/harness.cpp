@@ -6,9 +6,12 @@
 #include <cstdio>
 #include <iomanip>
 #include <iostream>
+#include <memory>
 #include <sstream>
+#include <utility>
 
 #include "color/core/file_io.hpp"
+#include "color/core/metrics.hpp"
 
 namespace imgtool::bench {
 
@@ -160,6 +163,110 @@ Status Report::write_csv(const std::string& path) const {
     std::string text = s.str();
     return write_file_atomic(path, std::span(reinterpret_cast<const std::uint8_t*>(text.data()),
                                              text.size()));
+}
+
+Measurement megapixels_per_second(const std::string& name, double megapixels, const Timing& t) {
+    return {name, "MP/s", megapixels / t.median_s, t};
+}
+
+// ---- Codec measurements ------------------------------------------------------------------------
+
+CoderPair byte_coder(std::function<Result<Bytes>(ConstImageView)> encode, DecodeFn decode) {
+    auto kept = std::make_shared<Bytes>();
+    CoderPair c;
+    c.encode = [kept, encode = std::move(encode)](std::span<const ConstImageView> frames) -> Result<std::size_t> {
+        if (frames.size() != 1)
+            return make_error(ErrorKind::invalid_argument, "a still-image coder codes one frame");
+        auto bytes = encode(frames[0]);
+        if (!bytes) return bytes.error();
+        *kept = std::move(*bytes);
+        return kept->size();
+    };
+    c.decode = [kept, decode = std::move(decode)]() -> Result<std::vector<ConstImageView>> {
+        auto view = decode(*kept);
+        if (!view) return view.error();
+        return std::vector<ConstImageView>{*view};
+    };
+    c.coded = [kept] { return std::span<const std::uint8_t>(*kept); };
+    return c;
+}
+
+DecodeFn keep_image(std::function<Result<Image>(const Bytes&)> decode) {
+    auto kept = std::make_shared<Image>();
+    return [kept, decode = std::move(decode)](const Bytes& bytes) -> Result<ConstImageView> {
+        auto image = decode(bytes);
+        if (!image) return image.error();
+        *kept = std::move(*image);
+        return std::as_const(*kept).view();
+    };
+}
+
+ConstImageView packed_like(const Bytes& pixels, ConstImageView like) {
+    return ConstImageView(reinterpret_cast<const std::byte*>(pixels.data()), like.width(), like.height(),
+                          like.channels(), like.type(), std::ptrdiff_t(like.row_bytes()), like.color_space());
+}
+
+DecodeFn into_buffer(std::function<bool(const Bytes&, Bytes&)> decode, ConstImageView like, std::string failure) {
+    auto pixels = std::make_shared<Bytes>();
+    return [pixels, like, decode = std::move(decode), failure](const Bytes& bytes) -> Result<ConstImageView> {
+        if (!decode(bytes, *pixels)) return make_error(ErrorKind::corrupt_data, failure);
+        if (pixels->size() != like.row_bytes() * std::size_t(like.height()))
+            return make_error(ErrorKind::size_mismatch, failure + ": decoded size differs from the input");
+        return packed_like(*pixels, like);
+    };
+}
+
+Result<CodecMeasurement> measure_codec(std::span<const ConstImageView> frames, const CoderPair& coder,
+                                       const CodecMeasureOptions& options) {
+    if (frames.empty()) return make_error(ErrorKind::invalid_argument, "no frames to code");
+    CodecMeasurement m;
+    auto size = coder.encode(frames);
+    if (!size) return size.error();
+    m.bytes = *size;
+    if (coder.coded) {
+        const auto bytes = coder.coded();
+        m.coded.assign(bytes.begin(), bytes.end());
+    }
+    auto decoded = coder.decode();
+    if (!decoded) return decoded.error();
+    if (decoded->size() != frames.size()) {
+        return make_error(ErrorKind::corrupt_data, "decoded " + std::to_string(decoded->size()) + " frames of " +
+                                                       std::to_string(frames.size()));
+    }
+    double pixels = 0, mse = 0, ssim_sum = 0, peak = 0;
+    m.exact = true;
+    for (std::size_t i = 0; i < frames.size(); ++i) {
+        const ConstImageView in = frames[i], out = (*decoded)[i];
+        auto st = error_stats(in, out);
+        if (!st) return st.error();
+        FrameFigures f{st->psnr_db, st->max_abs_error, st->mse, std::nullopt};
+        if (options.ssim) {
+            auto s = ssim(in, out);
+            if (!s) return s.error();
+            f.ssim = *s;
+            ssim_sum += *s;
+        }
+        m.exact = m.exact && same_pixels(in, out);
+        if (options.inspect) {
+            if (Status s = options.inspect(i, in, out); !s) return s.error();
+        }
+        pixels += double(in.pixel_count());
+        mse += st->mse;
+        peak = st->peak;
+        m.max_abs_error = std::max(m.max_abs_error, st->max_abs_error);
+        m.frames.push_back(f);
+    }
+    m.bits_per_pixel = 8.0 * double(m.bytes) / pixels;
+    m.psnr_db = frames.size() == 1 ? m.frames[0].psnr_db : psnr_from_mse(mse / double(frames.size()), peak);
+    if (options.ssim && !frames.empty()) m.ssim = ssim_sum / double(frames.size());
+    m.encode = time_operation([&] { (void)coder.encode(frames); }, options.timing);
+    if (options.time_decode) m.decode = time_operation([&] { (void)coder.decode(); }, options.timing);
+    return m;
+}
+
+Result<CodecMeasurement> measure_codec(ConstImageView input, const CoderPair& coder,
+                                       const CodecMeasureOptions& options) {
+    return measure_codec(std::span<const ConstImageView>(&input, 1), coder, options);
 }
 
 }  // namespace imgtool::bench

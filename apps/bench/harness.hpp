@@ -1,16 +1,20 @@
 // The benchmark machinery every `imgtool bench AREA` uses: warm-up runs, then the median of
 // at least five timed runs of the operation alone (setup stays outside the timed function),
 // measured in-process with a monotonic clock; results as a table, JSON Lines or CSV, with a
-// reference library's figure and the ratio when one ran in the same process.
+// reference library's figure and the ratio when one ran in the same process; and the block
+// every codec-like bench runs (measure_codec: code, decode, compare, time).
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "color/core/error.hpp"
+#include "color/core/image.hpp"
 
 namespace imgtool::bench {
 
@@ -68,5 +72,76 @@ public:
 private:
     std::vector<Record> records_;
 };
+
+// Throughput: `megapixels` over the median time of `t`, in MP/s.
+Measurement megapixels_per_second(const std::string& name, double megapixels, const Timing& t);
+
+// ---- Codec measurements ------------------------------------------------------------------------
+// The block of the codec-like benches (lossless chains, JPEG, quantizers, frame sequences and
+// their reference libraries): encode once, decode once, compare the decoded frames with the
+// input (outside the timed runs), then time encode alone and, optionally, decode alone.
+//
+// A coder under test keeps its coded form between the two calls: encode() codes the frames and
+// keeps what it produced (bytes, or a quantizer's palette and indices), returning its size in
+// bytes (0 when it is no byte string); decode() rebuilds the frames from what encode() kept.
+// Both are the timed operations, so they do the operation alone.
+using Bytes = std::vector<std::uint8_t>;
+
+struct CoderPair {
+    std::function<Result<std::size_t>(std::span<const ConstImageView> frames)> encode;
+    // One view per input frame, valid until the next call of either function.
+    std::function<Result<std::vector<ConstImageView>>()> decode;
+    // The bytes encode() kept (byte coders); empty for other coders.
+    std::function<std::span<const std::uint8_t>()> coded;
+};
+
+// Decoding of a byte coder: the pixels of `bytes`, as a view of storage the function keeps
+// (valid until its next call).
+using DecodeFn = std::function<Result<ConstImageView>(const Bytes& bytes)>;
+
+// The common case: one still image to bytes and back.
+CoderPair byte_coder(std::function<Result<Bytes>(ConstImageView)> encode, DecodeFn decode);
+// A DecodeFn of a decoder that returns an Image (the last one is kept).
+DecodeFn keep_image(std::function<Result<Image>(const Bytes&)> decode);
+// A DecodeFn of a decoder that fills a byte buffer (resized as needed, reused across calls, as
+// the reference libraries are called) with pixels laid out as `like`: its width, height,
+// channels, sample type and colour space, packed rows. `failure` is the error message.
+DecodeFn into_buffer(std::function<bool(const Bytes& bytes, Bytes& pixels)> decode, ConstImageView like,
+                     std::string failure);
+// `pixels` viewed with the layout of `like` (packed rows).
+ConstImageView packed_like(const Bytes& pixels, ConstImageView like);
+
+struct CodecMeasureOptions {
+    TimingOptions timing;
+    bool time_decode = true;  // false: decode() runs once, for the comparison only
+    bool ssim = false;        // also SSIM (color/core/metrics.hpp, on luma) per frame
+    // Called once per frame with the input and the decoded frame, before the timed runs, for
+    // the caller's own figures (luma PSNR, ΔE00); an error aborts the measurement.
+    std::function<Status(std::size_t frame, ConstImageView input, ConstImageView decoded)> inspect;
+};
+
+// The comparison of one decoded frame with its input (color/core/metrics.hpp error_stats).
+struct FrameFigures {
+    double psnr_db = 0, max_abs_error = 0, mse = 0;
+    std::optional<double> ssim;
+};
+
+struct CodecMeasurement {
+    std::size_t bytes = 0;      // what encode() returned
+    double bits_per_pixel = 0;  // 8 · bytes / pixels of all frames
+    double psnr_db = 0;         // one frame: its PSNR; several: from the frames' mean MSE
+    double max_abs_error = 0;   // the largest over all frames
+    std::optional<double> ssim; // the frames' mean (when asked for)
+    bool exact = false;         // every decoded sample equals the input's (same_pixels)
+    std::vector<FrameFigures> frames;
+    Bytes coded;                // the coded bytes of a byte coder (a copy), else empty
+    Timing encode;
+    std::optional<Timing> decode;  // when timed
+};
+
+Result<CodecMeasurement> measure_codec(std::span<const ConstImageView> frames, const CoderPair& coder,
+                                       const CodecMeasureOptions& options);
+Result<CodecMeasurement> measure_codec(ConstImageView input, const CoderPair& coder,
+                                       const CodecMeasureOptions& options);
 
 }  // namespace imgtool::bench

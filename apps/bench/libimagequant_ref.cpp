@@ -1,5 +1,7 @@
 #include "apps/bench/libimagequant_ref.hpp"
 
+#include <memory>
+
 #if __has_include(<libimagequant.h>)
 #include <libimagequant.h>
 #define IMGTOOL_HAVE_LIQ 1
@@ -68,5 +70,22 @@ std::optional<std::vector<std::uint8_t>> liq_quantize(const LiqInput&, int, int,
     return std::nullopt;
 }
 #endif
+
+CoderPair liq_coder(const LiqInput& in, ConstImageView like, int colors, int speed, bool dither,
+                    int* palette_size) {
+    auto pixels = std::make_shared<std::vector<std::uint8_t>>();
+    CoderPair c;
+    c.encode = [&in, like, colors, speed, dither, palette_size, pixels](std::span<const ConstImageView>)
+        -> Result<std::size_t> {
+        auto out = liq_quantize(in, colors, speed, dither, like.channels(), palette_size);
+        if (!out) return make_error(ErrorKind::invalid_argument, "libimagequant failed");
+        *pixels = std::move(*out);
+        return std::size_t{0};
+    };
+    c.decode = [pixels, like]() -> Result<std::vector<ConstImageView>> {
+        return std::vector<ConstImageView>{packed_like(*pixels, like)};
+    };
+    return c;
+}
 
 }  // namespace imgtool::bench

@@ -7,6 +7,7 @@
 #include <optional>
 #include <vector>
 
+#include "apps/bench/harness.hpp"
 #include "color/core/image.hpp"
 
 namespace imgtool::bench {
@@ -24,5 +25,12 @@ LiqInput make_liq_input(ConstImageView rgb8);
 std::optional<std::vector<std::uint8_t>> liq_quantize(const LiqInput& in, int colors, int speed,
                                                       bool dither, int channels,
                                                       int* palette_size = nullptr);
+
+// liq_quantize as a CoderPair for measure_codec: encode() quantizes and remaps `in` (the input
+// frame it is given must be the image `in` was made from; `in` must outlive the coder) and keeps
+// the pixels, laid out as `like` (no byte form: size 0); decode() shows them. `palette_size`,
+// when given, receives the palette's size at every encode.
+CoderPair liq_coder(const LiqInput& in, ConstImageView like, int colors, int speed, bool dither,
+                    int* palette_size = nullptr);
 
 }  // namespace imgtool::bench

@@ -1,11 +1,12 @@
-// Bjøntegaard delta rate and the SVG rate-distortion plot; see rd_curves.hpp.
+// Bjøntegaard delta rate and the SVG rate-distortion plot (drawn by apps/svg_plot.hpp); see
+// rd_curves.hpp.
 #include "apps/bench/rd_curves.hpp"
 
 #include <algorithm>
 #include <array>
 #include <cmath>
-#include <iomanip>
-#include <sstream>
+
+#include "apps/svg_plot.hpp"
 
 namespace imgtool::bench {
 
@@ -76,62 +77,17 @@ std::optional<double> bd_rate_percent(const std::vector<RdPoint>& reference,
 }
 
 std::string rd_plot_svg(const std::vector<RdCurve>& curves, const std::string& title) {
-    constexpr double W = 720, H = 480, L = 70, R = 170, T = 40, B = 60;
-    double x0 = 1e9, x1 = -1e9, y0 = 1e9, y1 = -1e9;
+    cli::Plot plot;
+    plot.title = title;
+    plot.x = {"bits per pixel", false, 0.0, {}};  // from 0: rates compare as proportions
+    plot.y = {"PSNR RGB (dB)", false, {}, {}};
     for (const RdCurve& c : curves) {
-        for (const RdPoint& p : c.points) {
-            x0 = std::min(x0, p.bpp), x1 = std::max(x1, p.bpp);
-            y0 = std::min(y0, p.psnr_db), y1 = std::max(y1, p.psnr_db);
-        }
+        cli::PlotSeries s;
+        s.name = c.name;
+        for (const RdPoint& p : c.points) s.points.push_back({p.bpp, p.psnr_db, ""});
+        plot.series.push_back(std::move(s));
     }
-    if (x0 > x1) x0 = 0, x1 = 1, y0 = 20, y1 = 50;
-    x0 = 0;
-    x1 = std::ceil(x1 * 2) / 2;
-    y0 = std::floor(y0 / 2) * 2;
-    y1 = std::ceil(y1 / 2) * 2;
-    if (x1 <= x0) x1 = x0 + 1;
-    if (y1 <= y0) y1 = y0 + 2;
-    auto X = [&](double v) { return L + (v - x0) / (x1 - x0) * (W - L - R); };
-    auto Y = [&](double v) { return H - B - (v - y0) / (y1 - y0) * (H - T - B); };
-    std::ostringstream s;
-    s << std::fixed << std::setprecision(1);
-    s << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << W << "\" height=\"" << H
-      << "\" font-family=\"sans-serif\" font-size=\"12\">\n"
-      << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
-      << "<text x=\"" << W / 2 << "\" y=\"22\" text-anchor=\"middle\" font-size=\"15\">" << title << "</text>\n";
-    // Axes, grid and ticks.
-    for (int i = 0; i <= 10; ++i) {
-        const double xv = x0 + (x1 - x0) * i / 10, yv = y0 + (y1 - y0) * i / 10;
-        s << "<line x1=\"" << X(xv) << "\" y1=\"" << T << "\" x2=\"" << X(xv) << "\" y2=\"" << H - B
-          << "\" stroke=\"#e4e4e4\"/>\n<text x=\"" << X(xv) << "\" y=\"" << H - B + 16
-          << "\" text-anchor=\"middle\">" << std::setprecision(2) << xv << std::setprecision(1) << "</text>\n";
-        s << "<line x1=\"" << L << "\" y1=\"" << Y(yv) << "\" x2=\"" << W - R << "\" y2=\"" << Y(yv)
-          << "\" stroke=\"#e4e4e4\"/>\n<text x=\"" << L - 6 << "\" y=\"" << Y(yv) + 4
-          << "\" text-anchor=\"end\">" << yv << "</text>\n";
-    }
-    s << "<rect x=\"" << L << "\" y=\"" << T << "\" width=\"" << W - L - R << "\" height=\"" << H - T - B
-      << "\" fill=\"none\" stroke=\"black\"/>\n"
-      << "<text x=\"" << (L + W - R) / 2 << "\" y=\"" << H - 18 << "\" text-anchor=\"middle\">bits per pixel</text>\n"
-      << "<text x=\"18\" y=\"" << (T + H - B) / 2 << "\" text-anchor=\"middle\" transform=\"rotate(-90 18 "
-      << (T + H - B) / 2 << ")\">PSNR RGB (dB)</text>\n";
-    const char* colors[] = {"#d62728", "#1f77b4", "#2ca02c", "#9467bd", "#ff7f0e", "#8c564b"};
-    for (std::size_t i = 0; i < curves.size(); ++i) {
-        const char* col = colors[i % 6];
-        std::vector<RdPoint> pts = curves[i].points;
-        std::sort(pts.begin(), pts.end(), [](const RdPoint& a, const RdPoint& b) { return a.bpp < b.bpp; });
-        s << "<polyline fill=\"none\" stroke=\"" << col << "\" stroke-width=\"2\" points=\"";
-        for (const RdPoint& p : pts) s << X(p.bpp) << "," << Y(p.psnr_db) << " ";
-        s << "\"/>\n";
-        for (const RdPoint& p : pts) {
-            s << "<circle cx=\"" << X(p.bpp) << "\" cy=\"" << Y(p.psnr_db) << "\" r=\"3\" fill=\"" << col << "\"/>\n";
-        }
-        const double ly = T + 20 + 20 * double(i);
-        s << "<line x1=\"" << W - R + 12 << "\" y1=\"" << ly << "\" x2=\"" << W - R + 36 << "\" y2=\"" << ly
-          << "\" stroke=\"" << col << "\" stroke-width=\"2\"/>\n<text x=\"" << W - R + 42 << "\" y=\""
-          << ly + 4 << "\">" << curves[i].name << "</text>\n";
-    }
-    s << "</svg>\n";
-    return s.str();
+    return cli::plot_svg(plot);
 }
 
 }  // namespace imgtool::bench

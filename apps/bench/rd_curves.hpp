@@ -1,6 +1,6 @@
 // Rate-distortion curves of the lossy bench: the Bjøntegaard delta rate (VCEG-M33, 2001) between
-// two curves of (bits per pixel, PSNR) points, and a plain SVG plot of bpp against PSNR with one
-// polyline per codec.
+// two curves of (bits per pixel, PSNR) points, and an SVG plot of bpp against PSNR with one
+// polyline per codec (apps/svg_plot.hpp, the plotting code of every report).
 #pragma once
 
 #include <optional>
@@ -25,8 +25,8 @@ struct RdCurve {
 std::optional<double> bd_rate_percent(const std::vector<RdPoint>& reference,
                                       const std::vector<RdPoint>& test);
 
-// A self-contained SVG document (axes with ticks, one coloured polyline with markers and a
-// legend entry per curve).
+// A self-contained SVG document (cli::plot_svg: axes from 0 bpp with nice ticks, one coloured
+// polyline with markers and a legend entry per curve).
 std::string rd_plot_svg(const std::vector<RdCurve>& curves, const std::string& title);
 
 }  // namespace imgtool::bench

@@ -6,6 +6,8 @@
 #include <cstdlib>
 #include <cstring>
 
+#include "codec/lossless/deflate.hpp"
+
 #if __has_include(<qoi.h>)
 #define QOI_IMPLEMENTATION
 #define QOI_NO_STDIO
@@ -100,5 +102,46 @@ bool qoi_decode_image(const std::vector<std::uint8_t>&, int, std::vector<std::ui
     return false;
 }
 #endif
+
+namespace {
+template <class T>
+Result<Bytes> or_error(std::optional<T> bytes, const char* what) {
+    if (!bytes) return make_error(ErrorKind::invalid_argument, std::string(what) + " cannot code this image");
+    return std::move(*bytes);
+}
+}  // namespace
+
+CoderPair png_coder(ConstImageView image, int zlib_level) {
+    const int ch = image.channels();
+    return byte_coder([zlib_level](ConstImageView in) { return or_error(png_encode(in, zlib_level), "libpng"); },
+                      into_buffer([ch](const Bytes& e, Bytes& d) { return png_decode(e, ch, d); }, image,
+                                  "libpng could not decode its PNG"));
+}
+
+CoderPair qoi_coder(ConstImageView image) {
+    const int ch = image.channels();
+    return byte_coder([](ConstImageView in) { return or_error(qoi_encode_image(in), "QOI"); },
+                      into_buffer([ch](const Bytes& e, Bytes& d) { return qoi_decode_image(e, ch, d); }, image,
+                                  "QOI could not decode its file"));
+}
+
+CoderPair zlib_coder(ConstImageView image, int level) {
+    const std::size_t raw = image.row_bytes() * std::size_t(image.height());
+    return byte_coder(
+        [level](ConstImageView in) -> Result<Bytes> {
+            if (in.stride_bytes() != std::ptrdiff_t(in.row_bytes()))
+                return make_error(ErrorKind::invalid_argument, "zlib reference: rows must be packed");
+            return codec::deflate_encode(
+                {reinterpret_cast<const std::uint8_t*>(in.row(0)), in.row_bytes() * std::size_t(in.height())}, level);
+        },
+        into_buffer(
+            [raw](const Bytes& e, Bytes& d) {
+                auto r = codec::deflate_decode(e, raw);
+                if (!r) return false;
+                d = std::move(*r);
+                return true;
+            },
+            image, "zlib could not inflate its stream"));
+}
 
 }  // namespace imgtool::bench

@@ -111,4 +111,32 @@ bool turbojpeg_decode(const std::vector<std::uint8_t>&, int, std::vector<std::ui
 
 #endif
 
+namespace {
+DecodeFn turbojpeg_decoder(ConstImageView image) {
+    const int ch = image.channels();
+    return into_buffer([ch](const Bytes& jpeg, Bytes& pixels) { return turbojpeg_decode(jpeg, ch, pixels); }, image,
+                       "TurboJPEG failed");
+}
+}  // namespace
+
+CoderPair turbojpeg_coder(ConstImageView image, int quality, int subsampling) {
+    return byte_coder(
+        [quality, subsampling](ConstImageView in) -> Result<Bytes> {
+            auto bytes = turbojpeg_encode(in, quality, subsampling);
+            if (!bytes) return make_error(ErrorKind::invalid_argument, "TurboJPEG failed");
+            return std::move(*bytes);
+        },
+        turbojpeg_decoder(image));
+}
+
+CoderPair libjpeg_optimized_coder(ConstImageView image, int quality, int subsampling) {
+    return byte_coder(
+        [quality, subsampling](ConstImageView in) -> Result<Bytes> {
+            auto bytes = libjpeg_encode_optimized(in, quality, subsampling);
+            if (!bytes) return make_error(ErrorKind::invalid_argument, "libjpeg failed");
+            return std::move(*bytes);
+        },
+        turbojpeg_decoder(image));
+}
+
 }  // namespace imgtool::bench

@@ -9,6 +9,7 @@
 #include <optional>
 #include <vector>
 
+#include "apps/bench/harness.hpp"
 #include "color/core/image.hpp"
 
 namespace imgtool::bench {
@@ -24,5 +25,10 @@ std::optional<std::vector<std::uint8_t>> libjpeg_encode_optimized(ConstImageView
 // Decodes into `out` (width·height·channels bytes, resized as needed).
 bool turbojpeg_decode(const std::vector<std::uint8_t>& jpeg, int channels,
                       std::vector<std::uint8_t>& out);
+
+// The same as CoderPairs for measure_codec, decoding into pixels laid out as `image`:
+// TurboJPEG both ways, and libjpeg -optimize encoding with TurboJPEG decoding.
+CoderPair turbojpeg_coder(ConstImageView image, int quality, int subsampling);
+CoderPair libjpeg_optimized_coder(ConstImageView image, int quality, int subsampling);
 
 }  // namespace imgtool::bench

@@ -7,6 +7,7 @@ imgtool_add_test(cli_test
   cli_convert_test.cpp
   cli_compare_test.cpp
   cli_bench_demo_test.cpp
+  cli_bench_all_test.cpp
   cli_codec_test.cpp
   cli_seq_test.cpp
   cli_color_test.cpp

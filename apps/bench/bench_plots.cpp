@@ -1,0 +1,195 @@
+// The plots of `bench all` (see bench_plots.hpp).
+#include "apps/bench/bench_plots.hpp"
+
+#include <cmath>
+#include <map>
+#include <optional>
+#include <sstream>
+
+#include "apps/bench/rd_curves.hpp"
+#include "apps/svg_plot.hpp"
+
+namespace imgtool::bench {
+
+namespace {
+
+using cli::Plot;
+using cli::PlotPoint;
+using cli::PlotSeries;
+
+const Report* report_of(const std::vector<AreaResult>& areas, const std::string& name) {
+    for (const AreaResult& a : areas)
+        if (a.name == name && a.report && !a.report->records().empty()) return &*a.report;
+    return nullptr;
+}
+
+double number(const Record& r, const char* key, double fallback = NAN) {
+    return r.extra.contains(key) && r.extra[key].is_number() ? r.extra[key].get<double>() : fallback;
+}
+
+std::string word(const std::string& s, int n) {
+    std::istringstream in(s);
+    std::string w;
+    for (int i = 0; i <= n; ++i)
+        if (!(in >> w)) return "";
+    return w;
+}
+
+// Means of (x, y) points per series and point key, both in first-seen order.
+class MeanPoints {
+public:
+    void add(const std::string& series, const std::string& key, double x, double y) {
+        if (!std::isfinite(x) || !std::isfinite(y)) return;
+        if (!series_.count(series)) order_.push_back(series);
+        auto& s = series_[series];
+        if (!s.sums.count(key)) s.keys.push_back(key);
+        auto& m = s.sums[key];
+        m.x += x, m.y += y, ++m.n;
+    }
+    // One series per name (in `names` order when given, else first-seen), points labelled by key.
+    std::vector<PlotSeries> series(bool line, bool labels, const std::vector<std::string>& names = {}) const {
+        std::vector<PlotSeries> out;
+        for (const std::string& name : names.empty() ? order_ : names) {
+            const auto it = series_.find(name);
+            if (it == series_.end()) continue;
+            PlotSeries s;
+            s.name = name;
+            s.line = line;
+            for (const std::string& key : it->second.keys) {
+                const auto& m = it->second.sums.at(key);
+                s.points.push_back({m.x / m.n, m.y / m.n, labels ? key : ""});
+            }
+            out.push_back(std::move(s));
+        }
+        return out;
+    }
+    bool empty() const { return order_.empty(); }
+
+private:
+    struct Sum {
+        double x = 0, y = 0;
+        int n = 0;
+    };
+    struct Series {
+        std::vector<std::string> keys;
+        std::map<std::string, Sum> sums;
+    };
+    std::map<std::string, Series> series_;
+    std::vector<std::string> order_;
+};
+
+// rd.svg: the JPEG coders' rate-distortion curves, through rd_plot_svg (the lossy bench's plot).
+std::optional<PlotFile> rd_plot(const Report& report) {
+    std::string sub;
+    MeanPoints mean;
+    for (const Record& r : report.records()) {
+        if (r.input == "mean" || r.operation != "encode") continue;
+        if (sub.empty()) sub = word(r.variant, 1);
+        if (word(r.variant, 1) != sub) continue;
+        const std::string q = word(r.variant, 0), mode = word(r.variant, 2);
+        const char* ours = mode == "optimize" ? "imgtool --optimize" : mode == "rdo" ? "imgtool --rdo" : "imgtool";
+        const char* theirs = mode == "optimize" ? "libjpeg -optimize" : "turbojpeg";
+        mean.add(ours, q, number(r, "bits_per_pixel"), number(r, "psnr_rgb"));
+        if (mode != "rdo") mean.add(theirs, q, number(r, "reference_bits_per_pixel"), number(r, "reference_psnr_rgb"));
+    }
+    if (mean.empty()) return std::nullopt;
+    std::vector<RdCurve> curves;
+    for (const PlotSeries& s : mean.series(true, false, {"turbojpeg", "libjpeg -optimize", "imgtool",
+                                                         "imgtool --optimize", "imgtool --rdo"})) {
+        RdCurve c{s.name, {}};
+        for (const PlotPoint& p : s.points) c.points.push_back({p.x, p.y});
+        curves.push_back(std::move(c));
+    }
+    return PlotFile{"rd.svg", rd_plot_svg(curves, "JPEG rate-distortion, " + sub + " (mean over the images)")};
+}
+
+// aa.svg: per scene, each AA mode's render time against its RMSE (markers labelled by mode).
+std::optional<PlotFile> aa_plot(const Report& report) {
+    MeanPoints points;
+    for (const Record& r : report.records())
+        if (r.operation == "render") points.add(r.input, r.variant, r.measured.value, number(r, "rmse_vs_reference"));
+    if (points.empty()) return std::nullopt;
+    Plot p;
+    p.title = "Ray tracer anti-aliasing: time vs error against the reference render";
+    p.x = {"render time (ms)", true, {}, {}};
+    p.y = {"RMSE vs high-sample reference", true, {}, {}};
+    p.series = points.series(false, true);
+    return PlotFile{"aa.svg", cli::plot_svg(p)};
+}
+
+// quantize.svg: PSNR against palette size per method (one dither mode), mean over the images.
+std::optional<PlotFile> quantize_plot(const Report& report) {
+    std::string dither;
+    for (const Record& r : report.records()) {
+        const std::string d = r.operation.substr(r.operation.find('/') + 1);
+        if (dither.empty() || d == "none") dither = d;
+    }
+    MeanPoints points;
+    for (const Record& r : report.records()) {
+        if (r.input == "mean" || r.input == "target") continue;
+        const auto slash = r.operation.find('/');
+        if (r.operation.substr(slash + 1) != dither) continue;
+        const std::string colors = r.operation.substr(0, slash);
+        const std::string name = r.measured.name == "imgtool" ? r.variant : "libimagequant " + r.variant;
+        points.add(name, colors, std::stod(colors), r.measured.value);
+    }
+    if (points.empty()) return std::nullopt;
+    Plot p;
+    p.title = "Colour quantization: PSNR vs palette size, dither " + dither;
+    p.x = {"colours", true, {}, {}};
+    p.y = {"PSNR (dB)", false, {}, {}};
+    p.series = points.series(true, false);
+    return PlotFile{"quantize.svg", cli::plot_svg(p)};
+}
+
+// sim.svg: the spring's position error against dt per integrator.
+std::optional<PlotFile> sim_plot(const Report& report) {
+    MeanPoints points;
+    for (const Record& r : report.records())
+        points.add(r.variant, r.input, number(r, "dt"), number(r, "spring_err_m"));
+    if (points.empty()) return std::nullopt;
+    Plot p;
+    p.title = "Integrators: mass on a spring, max position error over 10 s";
+    p.x = {"step dt (s)", true, {}, {}};
+    p.y = {"max position error (m)", true, {}, {}};
+    p.series = points.series(true, false);
+    return PlotFile{"sim.svg", cli::plot_svg(p)};
+}
+
+// lossless.svg: size against encode speed per chain and reference coder.
+std::optional<PlotFile> lossless_plot(const Report& report) {
+    bool has_mean = false;
+    for (const Record& r : report.records()) has_mean = has_mean || r.input == "mean";
+    MeanPoints points;
+    for (const Record& r : report.records()) {
+        if (r.operation != "encode" || (has_mean && r.input != "mean")) continue;
+        points.add(r.measured.name == "imgtool" ? "imgtool chains" : "reference coders", r.variant,
+                   r.measured.value, number(r, "bits_per_pixel"));
+    }
+    if (points.empty()) return std::nullopt;
+    Plot p;
+    p.title = "Lossless coding: size vs encode speed";
+    p.x = {"encode MP/s", true, {}, {}};
+    p.y = {"bits per pixel", false, {}, {}};
+    p.series = points.series(false, true);
+    return PlotFile{"lossless.svg", cli::plot_svg(p)};
+}
+
+}  // namespace
+
+std::vector<PlotFile> summary_plots(const std::vector<AreaResult>& areas) {
+    struct Source {
+        const char* area;
+        std::optional<PlotFile> (*plot)(const Report&);
+    };
+    const Source sources[] = {{"codec-lossy", rd_plot}, {"render", aa_plot}, {"quantize", quantize_plot},
+                              {"sim", sim_plot},        {"codec-lossless", lossless_plot}};
+    std::vector<PlotFile> files;
+    for (const Source& s : sources) {
+        if (const Report* r = report_of(areas, s.area))
+            if (auto f = s.plot(*r)) files.push_back(std::move(*f));
+    }
+    return files;
+}
+
+}  // namespace imgtool::bench
