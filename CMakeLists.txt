@@ -59,6 +59,8 @@ find_package(ZLIB REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json CONFIG REQUIRED)
 find_package(Threads REQUIRED)
+# oneTBB (Debian libtbb-dev): the one parallel mechanism, behind color/core/parallel.hpp.
+find_package(TBB CONFIG REQUIRED)
 
 # The fixed top level: color is the base; codec, quantize and render depend on it only;
 # apps joins them.

@@ -4,7 +4,9 @@
 // OpenColorIO (config from --ocio-config, else $OCIO, else the shipped data/ocio/config.ocio;
 // color/ocio.hpp). Float -> integer clamps to [0, 1] and rounds half up. Files are read and
 // written through the CLI's format registry (apps/image_formats.hpp): JPEG by the project's own
-// codec unless --decoder/--encoder oiio, .itc by the container.
+// codec unless --decoder/--encoder oiio, .itc by the container. `convert IN... --out-dir DIR
+// --ext E [--shard I/N]` converts several inputs (the batch form, apps/cli.hpp).
+#include <chrono>
 #include <iostream>
 #include <memory>
 
@@ -27,6 +29,8 @@ struct ConvertArgs {
     std::string codec;  // "" or "jpeg" (must agree with the output's format)
     std::string format, input_format, decoder = "own", encoder = "own";
     std::string from, to, ocio_config;  // colour conversion (both spaces or neither)
+    bool json = false;
+    BatchArgs batch;  // IN OUT, or IN... --out-dir DIR
 };
 
 // "srgb8" is the project's name for 8-bit sRGB; in the OCIO config the space is "srgb" (the
@@ -68,7 +72,8 @@ int channels_from_layout(const std::string& layout) {
     return 0;
 }
 
-int run_convert(const ConvertArgs& args) {
+// The write request of the options (the same for every output).
+Result<WriteRequest> write_request(const ConvertArgs& args) {
     WriteRequest out;
     out.format = args.format;
     out.codec = args.codec;
@@ -78,22 +83,24 @@ int run_convert(const ConvertArgs& args) {
     JpegCliOptions jpeg;
     jpeg.quality = args.quality;
     auto jopts = jpeg.encode_options();
-    if (!jopts) return report(jopts.error());
+    if (!jopts) return jopts.error();
     out.jpeg = *jopts;
-    // A contradiction between --codec and the output is found before any work is done.
-    if (auto st = check_codec_matches(args.output, out); !st) return report(st.error());
-    auto format = output_format(args.output, out);
-    if (!format) return report(format.error());
+    return out;
+}
 
+// One input to one output in `format` (checked against --codec already).
+Result<nlohmann::json> convert_one(const ConvertArgs& args, const WriteRequest& out,
+                                   const std::string& format) {
+    const auto t0 = std::chrono::steady_clock::now();
     ReadRequest in;
     in.format = args.input_format;
     in.decoder = args.decoder;
     auto img = load_image(args.input, in);
-    if (!img) return report(img.error());
+    if (!img) return img.error();
     SampleType type = img->type();
     if (!args.to.empty()) {
         auto colored = convert_colors(args, *img);
-        if (!colored) return report(colored.error());
+        if (!colored) return colored.error();
         if (args.to == "srgb8") type = SampleType::uint8;
         img = std::move(*colored);
     }
@@ -105,13 +112,14 @@ int run_convert(const ConvertArgs& args) {
     ConstImageView out_view = img->view();
     if (type != img->type() || channels != img->channels()) {
         auto c = convert(img->view(), type, channels);
-        if (!c) return report(c.error());
+        if (!c) return c.error();
         converted = std::move(*c);
         out_view = converted.view();
     }
-    if (*format != kJpeg && *format != kItc) {
-        if (auto caps = format_capabilities(*format); caps) {
-            SampleType stored = storable_type(*caps, out_view.type());
+    SampleType stored = out_view.type();
+    if (format != kJpeg && format != kItc) {
+        if (auto caps = format_capabilities(format); caps) {
+            stored = storable_type(*caps, out_view.type());
             if (stored != out_view.type()) {
                 warn(caps->name + " stores no " + std::string(to_string(out_view.type())) +
                      " samples; writing " + std::string(to_string(stored)) +
@@ -119,8 +127,39 @@ int run_convert(const ConvertArgs& args) {
             }
         }
     }
-    if (auto st = save_image(args.output, out_view, out); !st) return report(st.error());
-    return kExitOk;
+    if (auto st = save_image(args.output, out_view, out); !st) return st.error();
+    return nlohmann::json{{"input", args.input},
+                          {"output", args.output},
+                          {"format", format},
+                          {"width", out_view.width()},
+                          {"height", out_view.height()},
+                          {"channels", out_view.channels()},
+                          {"sample_type", std::string(to_string(stored))},
+                          {"seconds", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()}};
+}
+
+int run_convert(const ConvertArgs& args) {
+    // Batch outputs: DIR/<stem>.<--ext>, the extension defaulting to --format's name.
+    BatchPlan plan;
+    if (int rc = plan_batch("convert", args.batch, args.format, plan); rc != kExitOk) return rc;
+    auto out = write_request(args);
+    if (!out) return report(out.error());
+    // A contradiction between --codec and the output is found before any work is done; the
+    // format is the same for every output of a batch (one extension).
+    const std::string probe = plan.jobs.empty() ? "x." + (args.batch.ext.empty() ? args.format : args.batch.ext)
+                                                : plan.jobs.front().output;
+    if (auto st = check_codec_matches(probe, *out); !st) return report(st.error());
+    auto format = output_format(probe, *out);
+    if (!format) return report(format.error());
+    return run_batch(
+        "convert", plan, args.json,
+        [&](const BatchJob& job) {
+            ConvertArgs one = args;
+            one.input = job.input;
+            one.output = job.output;
+            return convert_one(one, *out, *format);
+        },
+        [](const nlohmann::json&) {});  // the text form prints nothing
 }
 
 }  // namespace
@@ -129,12 +168,14 @@ Subcommand convert_command() {
     return {"convert", "Convert an image between file formats, sample types and channel layouts",
             [](CLI::App& sub) -> std::function<int()> {
                 auto args = std::make_shared<ConvertArgs>();
-                sub.add_option("IN", args->input, "Input image: " + read_formats_help())
-                    ->required();
-                sub.add_option("OUT", args->output,
-                               "Output image, format from the extension or --format: " +
-                                   write_formats_help())
-                    ->required();
+                add_batch_options(sub, args->batch,
+                                  "IN OUT: the input image (" + read_formats_help() +
+                                      ") and the output image, format from the extension or --format (" +
+                                      write_formats_help() + "); with --out-dir: the inputs IN...",
+                                  "the outputs' extension, which chooses their format like OUT's "
+                                  "would (default: --format's name; one of both is needed)");
+                sub.add_flag("--json", args->json,
+                             "Print one JSON object per output (with --out-dir: an array)");
                 sub.add_option("--format", args->format,
                                "Output format, overriding the extension (png, jpeg, itc, pnm, "
                                "exr, tiff, ...); needed to write anything but PNM to '-'");
@@ -191,7 +232,10 @@ Subcommand convert_command() {
                                    "acescg --type float",
                                    "imgtool convert k1-acescg.exr k1.png --from acescg --to srgb8",
                                    "OCIO=/path/studio.ocio imgtool convert a.exr b.exr --from "
-                                   "ACEScg --to 'Linear Rec.709 (sRGB)'"});
+                                   "ACEScg --to 'Linear Rec.709 (sRGB)'",
+                                   "imgtool convert data/images --out-dir out/exr --ext exr --type float",
+                                   "imgtool convert a.png b.png c.png --out-dir out --format jpeg "
+                                   "--quality 80 --shard 1/2 --json"});
                 return [args] { return run_convert(*args); };
             }};
 }

@@ -432,22 +432,11 @@ int run_render_frames(const RenderArgs& args, bool stats_given) {
         return usage("--frames expects A:B, two integer frames with A <= B (got '" + args.frames + "')");
     }
     if (a < 0 || b < a) return usage("--frames expects A:B with 0 <= A <= B (got '" + args.frames + "')");
-    int shard_i = 0, shard_n = 1;
+    Shard shard;  // parse_shard (apps/cli.hpp): frame A + k is rendered when shard.selects(k)
     if (!args.shard.empty()) {
-        const auto slash = args.shard.find('/');
-        try {
-            std::size_t used = 0;
-            if (slash == std::string::npos) throw std::invalid_argument("no slash");
-            shard_i = std::stoi(args.shard.substr(0, slash), &used);
-            if (used != slash) throw std::invalid_argument("junk");
-            const std::string rest = args.shard.substr(slash + 1);
-            shard_n = std::stoi(rest, &used);
-            if (used != rest.size()) throw std::invalid_argument("junk");
-        } catch (const std::exception&) {
-            shard_n = 0;
-        }
-        if (shard_n < 1 || shard_i < 0 || shard_i >= shard_n)
-            return usage("--shard expects I/N with 0 <= I < N (got '" + args.shard + "')");
+        auto parsed = parse_shard(args.shard);
+        if (!parsed) return usage(parsed.error().message);
+        shard = *parsed;
     }
     if (args.output.empty() || args.output == "-")
         return usage("--frames needs -o with a file name pattern, e.g. -o 'out/frame%04d.png'");
@@ -468,9 +457,9 @@ int run_render_frames(const RenderArgs& args, bool stats_given) {
     }
     // --shard I/N: frames A + I, A + I + N, … — a fixed subset, so N machines (GNU parallel,
     // a Slurm array) together write every frame once, each file the same whoever made it.
-    Progress progress("render", (b - a - shard_i) / shard_n + 1);
+    Progress progress("render", (b - a - shard.index) / shard.count + 1);
     nlohmann::json frames = nlohmann::json::array();
-    for (int f = a + shard_i; f <= b; f += shard_n) {
+    for (int f = a + shard.index; f <= b; f += shard.count) {
         RenderArgs one = args;
         one.frames.clear();
         one.frame = f;
@@ -484,7 +473,7 @@ int run_render_frames(const RenderArgs& args, bool stats_given) {
     }
     progress.done();
     if (args.json || stats_given)
-        print_json({{"scene", args.scene}, {"renderer", args.renderer}, {"shard", std::to_string(shard_i) + "/" + std::to_string(shard_n)},
+        print_json({{"scene", args.scene}, {"renderer", args.renderer}, {"shard", shard.to_string()},
                     {"frames", frames}});
     return kExitOk;
 }

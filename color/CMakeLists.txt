@@ -14,6 +14,7 @@ add_library(imgtool_color STATIC
   core/oiio_loader.cpp
   core/metrics.cpp
   core/ssim.cpp
+  core/parallel.cpp
   transfer.cpp
   chromaticity.cpp
   spectral.cpp
@@ -30,7 +31,7 @@ add_library(imgtool_color STATIC
 target_include_directories(imgtool_color PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(imgtool_color
   PUBLIC imgtool_options ${CMAKE_DL_LIBS}
-  PRIVATE PNG::PNG PkgConfig::OCIO Threads::Threads)
+  PRIVATE PNG::PNG PkgConfig::OCIO Threads::Threads TBB::tbb)
 
 # OpenImageIO lives in a module that image_io.cpp dlopen()s on first use (see
 # core/detail/oiio_backend.hpp): linking it into the programs would load its whole dependency

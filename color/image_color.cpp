@@ -10,10 +10,10 @@
 #include <cmath>
 #include <cstring>
 #include <optional>
-#include <thread>
 
 #include "color/lab.hpp"
 #include "color/rgb_space.hpp"
+#include "color/core/parallel.hpp"
 #include "color/core/sample_type.hpp"
 #include "color/transfer.hpp"
 
@@ -349,28 +349,16 @@ Result<Plan> make_plan(ConstImageView src, std::string_view from, std::string_vi
     return p;
 }
 
+// Rows in blocks of about kThreadMinPixels / 4 pixels (color/core/parallel.hpp); every row is
+// converted on its own, so the output does not depend on the thread count.
 void run(const Plan& p, ConstImageView src, ImageView dst, const ImageColorOptions& options) {
     int threads = options.threads;
-    if (threads <= 0) {
-        threads = src.pixel_count() >= kThreadMinPixels
-                      ? int(std::max(1u, std::thread::hardware_concurrency()))
-                      : 1;
-    }
-    threads = std::clamp(threads, 1, std::max(1, src.height()));
-    auto band = [&](int k) {
-        const int y0 = int(std::int64_t(src.height()) * k / threads);
-        const int y1 = int(std::int64_t(src.height()) * (k + 1) / threads);
-        for (int y = y0; y < y1; ++y) convert_row(p, src, dst, y);
-    };
-    if (threads == 1) {
-        band(0);
-    } else {
-        std::vector<std::thread> pool;
-        pool.reserve(std::size_t(threads - 1));
-        for (int k = 1; k < threads; ++k) pool.emplace_back(band, k);
-        band(0);
-        for (std::thread& th : pool) th.join();
-    }
+    if (threads <= 0 && src.pixel_count() < kThreadMinPixels) threads = 1;
+    const std::size_t rows_per_block =
+        std::max<std::size_t>(1, std::size_t(kThreadMinPixels / 4) / std::size_t(std::max(1, src.width())));
+    parallel_for(std::size_t(src.height()), threads, rows_per_block, [&](std::size_t y0, std::size_t y1) {
+        for (std::size_t y = y0; y < y1; ++y) convert_row(p, src, dst, int(y));
+    });
 }
 
 }  // namespace

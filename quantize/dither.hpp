@@ -12,19 +12,22 @@
 //                   error: kodim01 +2.6 dB PSNR and −0.2 mean ΔE00, kodim05 +2.2 dB, −0.4).
 //   Bayer n×n       ordered dither (Bayer 1973): target = pixel + ((M[y%n][x%n] + 0.5)/n² − 0.5)
 //                   · spread, with the index matrix M_2n = [[4M, 4M+2], [4M+3, 4M+1]].
-// Only R, G, B are dithered; alpha is passed to the picker as it is. Rows are split among
-// threads for none and Bayer (each thread its own Picker copy); Floyd–Steinberg is sequential.
+// Only R, G, B are dithered; alpha is passed to the picker as it is. For none and Bayer, blocks
+// of 16 rows run in parallel (color/core/parallel.hpp), each worker with its own Picker copy
+// (a picker's cache only remembers its own answers, so which copy maps a pixel never changes
+// the code); Floyd–Steinberg is sequential.
 #pragma once
 
 #include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "color/core/image.hpp"
+#include "color/core/parallel.hpp"
 #include "quantize/palette.hpp"
-#include "quantize/parallel.hpp"
 
 namespace imgtool::quantize {
 
@@ -61,8 +64,11 @@ void dither_image(ConstImageView src, Dither mode, const std::array<float, 3>& s
                 offset[i][std::size_t(c)] =
                     mode == Dither::none ? 0.0f
                                          : ((float(m[i]) + 0.5f) / float(n * n) - 0.5f) * spread[std::size_t(c)];
-        parallel_for(std::size_t(h), threads, 16, [&](std::size_t y0, std::size_t y1) {
-            Picker pick = picker;
+        std::vector<std::optional<Picker>> pickers(std::size_t(max_workers(threads)));
+        parallel_for_workers(std::size_t(h), threads, 16, [&](std::size_t y0, std::size_t y1, int worker) {
+            std::optional<Picker>& slot = pickers[std::size_t(worker)];
+            if (!slot) slot.emplace(picker);
+            Picker& pick = *slot;
             for (std::size_t y = y0; y < y1; ++y) {
                 const auto* row = src.row_as<std::uint8_t>(int(y));
                 for (int x = 0; x < w; ++x) {

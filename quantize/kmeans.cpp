@@ -7,7 +7,7 @@
 #include <limits>
 
 #include "quantize/palette_methods.hpp"
-#include "quantize/parallel.hpp"
+#include "color/core/parallel.hpp"
 
 namespace imgtool::quantize {
 

@@ -1,13 +1,12 @@
 // The render bench (see bench_render.hpp).
 #include "apps/bench/bench_render.hpp"
 
-#include <atomic>
 #include <cmath>
 #include <numbers>
-#include <thread>
 
 #include "apps/bench/embree_reference.hpp"
 #include "apps/cli.hpp"
+#include "color/core/parallel.hpp"
 #include "render/scene/camera.hpp"
 #include "render/ray/intersect.hpp"
 #include "render/scene/mesh.hpp"
@@ -31,21 +30,12 @@ double rmse(const std::vector<float>& a, const std::vector<float>& b) {
     return std::sqrt(e / double(a.size()));
 }
 
-// Runs fn(begin, end) over [0, n) in chunks on `threads` threads (dynamic scheduling).
+// Runs fn(begin, end) over [0, n) in chunks [k·chunk, (k+1)·chunk) on `threads` threads
+// (oneTBB work stealing, color/core/parallel.hpp): the chunks are aligned, so b / chunk indexes a
+// per-chunk slot.
 template <class Fn>
-void parallel_chunks(std::size_t n, int threads, Fn&& fn, std::size_t chunk = 4096) {
-    std::atomic<std::size_t> next{0};
-    auto work = [&] {
-        for (;;) {
-            std::size_t b = next.fetch_add(chunk);
-            if (b >= n) return;
-            fn(b, std::min(n, b + chunk));
-        }
-    };
-    std::vector<std::thread> pool;
-    for (int i = 1; i < threads; ++i) pool.emplace_back(work);
-    work();
-    for (auto& t : pool) t.join();
+void parallel_chunks(std::size_t n, int threads, const Fn& fn, std::size_t chunk = 4096) {
+    imgtool::parallel_for(n, threads, chunk, fn);
 }
 
 // A torus of about `n` triangles (bumpy, so the BVH is not trivially regular).

@@ -13,12 +13,11 @@
 // α(β) = β·z1 / ((1 − β)·z2 + β·z1).
 // Lines: Bresenham's midpoint algorithm (see draw_line). Points: GL's non-antialiased squares.
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstring>
-#include <thread>
 
+#include "color/core/parallel.hpp"
 #include "render/raster/detail/fragment.hpp"
 #include "render/raster/detail/pipeline.hpp"
 #include "render/raster/detail/raster_kernels.hpp"
@@ -27,22 +26,14 @@
 
 namespace imgtool::render::raster::detail {
 
+// On oneTBB through color/core/parallel.hpp: one item per task, load-balanced by work stealing,
+// worker ∈ [0, min(threads, n)). threads ≤ 1 runs inline (as the pipeline's callers expect of 0).
 void parallel_for(int n, int threads, const std::function<void(int, int)>& f) {
     if (n <= 0) return;
-    if (threads <= 1 || n == 1) {
-        for (int i = 0; i < n; ++i) f(i, 0);
-        return;
-    }
-    const int workers = std::min(threads, n);
-    std::atomic<int> next{0};
-    auto run = [&](int id) {
-        for (int i = next.fetch_add(1); i < n; i = next.fetch_add(1)) f(i, id);
-    };
-    std::vector<std::thread> pool;
-    pool.reserve(workers - 1);
-    for (int w = 1; w < workers; ++w) pool.emplace_back(run, w);
-    run(0);
-    for (auto& t : pool) t.join();
+    imgtool::parallel_for_workers(std::size_t(n), std::max(1, threads), 1,
+                                  [&](std::size_t begin, std::size_t end, int worker) {
+                                      for (std::size_t i = begin; i < end; ++i) f(int(i), worker);
+                                  });
 }
 
 namespace {

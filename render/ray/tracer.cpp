@@ -4,8 +4,8 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <thread>
 
+#include "color/core/parallel.hpp"
 #include "color/transfer.hpp"
 #include "render/scene/camera.hpp"
 #include "render/ray/packet.hpp"
@@ -236,30 +236,22 @@ Result<RenderResult> render(const Scene& scene, const RenderOptions& options) {
     Renderer r{scene, options, camera, ctx, out.width, out.height, out};
     const int tiles_x = (out.width + kTile - 1) / kTile, tiles_y = (out.height + kTile - 1) / kTile;
     const int tiles = tiles_x * tiles_y;
-    int threads = options.threads > 0 ? options.threads : int(std::thread::hardware_concurrency());
-    threads = std::clamp(threads, 1, std::max(1, tiles));
-    out.threads = threads;
-    std::vector<Stats> per_thread(threads);
-    std::atomic<int> next{0}, done{0};
-    auto worker = [&](int id) {
-        for (;;) {
-            const int t = next.fetch_add(1);
-            if (t >= tiles) return;
-            r.tile(t % tiles_x, t / tiles_x, per_thread[id]);
+    // Tiles are handed out one at a time by oneTBB's work stealing (color/core/parallel.hpp):
+    // each tile writes only its own pixels, so the image does not depend on the thread count or
+    // the schedule; the integer counters are summed per worker.
+    out.threads = std::min(resolve_threads(options.threads), std::max(1, tiles));
+    std::vector<Stats> per_worker(std::size_t(max_workers(out.threads)));
+    std::atomic<int> done{0};
+    const auto t_trace = Clock::now();
+    parallel_for_workers(std::size_t(tiles), out.threads, 1, [&](std::size_t begin, std::size_t end, int worker) {
+        for (std::size_t t = begin; t < end; ++t) {
+            r.tile(int(t) % tiles_x, int(t) / tiles_x, per_worker[std::size_t(worker)]);
             const int d = done.fetch_add(1) + 1;
             if (options.progress) options.progress(d, tiles);
         }
-    };
-    const auto t_trace = Clock::now();
-    if (threads == 1) {
-        worker(0);
-    } else {
-        std::vector<std::thread> pool;
-        for (int i = 0; i < threads; ++i) pool.emplace_back(worker, i);
-        for (auto& th : pool) th.join();
-    }
+    });
     out.times.trace_s = seconds_since(t_trace);
-    for (const Stats& s : per_thread) out.stats += s;
+    for (const Stats& s : per_worker) out.stats += s;
     return out;
 }
 

@@ -19,6 +19,7 @@ imgtool_add_test(cli_test
   cli_formats_test.cpp
   cli_pipeline_test.cpp
   cli_pipeline_frames_test.cpp
+  cli_batch_test.cpp
   LIBS imgtool_color nlohmann_json::nlohmann_json GTest::gmock)
 target_compile_definitions(cli_test PRIVATE
   IMGTOOL_BINARY="$<TARGET_FILE:imgtool>"

@@ -7,6 +7,7 @@ imgtool_add_test(color_test
   image_io_test.cpp
   metrics_test.cpp
   ssim_test.cpp
+  parallel_test.cpp
   colorimetry_test.cpp
   lab_delta_e_test.cpp
   transfer_test.cpp
