@@ -2,7 +2,6 @@
 // data, full and --quick), running it, and writing the CSVs, summary.md and the plots.
 #include "apps/bench/bench_all.hpp"
 
-#include <charconv>
 #include <chrono>
 #include <filesystem>
 #include <iostream>
@@ -30,21 +29,6 @@ namespace fs = std::filesystem;
 
 // ---- Shards -----------------------------------------------------------------------------------
 
-Result<Shard> parse_shard(std::string_view text) {
-    const auto slash = text.find('/');
-    Shard s;
-    auto number = [](std::string_view part, int& out) {
-        const auto [end, ec] = std::from_chars(part.data(), part.data() + part.size(), out);
-        return ec == std::errc() && end == part.data() + part.size() && !part.empty();
-    };
-    if (slash == std::string_view::npos || !number(text.substr(0, slash), s.index) ||
-        !number(text.substr(slash + 1), s.count) || s.count < 1 || s.index < 0 || s.index >= s.count) {
-        return make_error(ErrorKind::invalid_argument,
-                          "shard must be I/N with integers 0 <= I < N, not '" + std::string(text) + "'");
-    }
-    return s;
-}
-
 void add_shard_option(CLI::App& sub, std::string& shard_text, const std::string& help) {
     sub.add_option("--shard", shard_text, help)
         ->check(CLI::Validator(
@@ -58,7 +42,7 @@ void add_shard_option(CLI::App& sub, std::string& shard_text, const std::string&
 std::vector<std::string> shard_of(const std::vector<std::string>& files, const Shard& shard) {
     std::vector<std::string> mine;
     for (std::size_t k = 0; k < files.size(); ++k)
-        if (int(k % std::size_t(shard.count)) == shard.index) mine.push_back(files[k]);
+        if (shard.selects(k)) mine.push_back(files[k]);
     return mine;
 }
 

@@ -29,18 +29,16 @@
 #include <string_view>
 #include <vector>
 
+#include "apps/cli.hpp"
 #include "color/core/error.hpp"
 
 namespace imgtool::bench {
 
 // ---- Shards ---------------------------------------------------------------------------------
-// A local parser of "I/N"; apps/cli.hpp is to get a shared parse_shard, which this one can be
-// merged into.
-struct Shard {
-    int index = 0, count = 1;  // 0 <= index < count
-};
-// "I/N" with integers 0 <= I < N, N >= 1; invalid-argument otherwise.
-Result<Shard> parse_shard(std::string_view text);
+// The project's one shard rule and parser (apps/cli.hpp): of the items k = 0, 1, ... shard I/N
+// takes those with k % N == I.
+using cli::Shard;
+using cli::parse_shard;
 // Adds `--shard I/N` (validated while parsing: a bad value is a usage error).
 void add_shard_option(CLI::App& sub, std::string& shard_text,
                       const std::string& help = "Run only input k of the expanded inputs with k % N == I "
