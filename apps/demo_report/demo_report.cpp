@@ -2,12 +2,11 @@
 
 #include <cmath>
 #include <filesystem>
-#include <iomanip>
-#include <sstream>
 
 #include "apps/demo_report/report_images.hpp"
 #include "apps/image_formats.hpp"
 #include "apps/pipeline/error_map.hpp"
+#include "apps/pipeline/pipeline_report.hpp"
 #include "apps/svg_plot.hpp"
 #include "color/core/image_io.hpp"
 #include "color/core/metrics.hpp"
@@ -18,13 +17,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string fmt(double v, int digits) {
-    if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-    if (std::isnan(v)) return "–";
-    std::ostringstream s;
-    s << std::fixed << std::setprecision(digits) << v;
-    return s.str();
-}
+// As the pipeline's table writes numbers ("inf" for identical images); "–" for none.
+std::string fmt(double v, int digits) { return std::isnan(v) ? "–" : pipeline::format_fixed(v, digits); }
 
 std::string json_num(const nlohmann::json& j, const char* key, int digits) {
     if (!j.contains(key)) return "–";
@@ -324,6 +318,7 @@ void formats_section(HtmlPage& page, const ReportInputs& in) {
                  "JPEG and its k-means quantizer.");
     Table t;
     t.header = {"image", "step", "bytes", "bpp", "PSNR dB", "SSIM", "max error", "ms"};
+    t.numeric = {false, false, true, true, true, true, true, true};
     for (const auto& r : in.formats)
         t.rows.push_back({fs::path(r.value("image", "")).stem().string(), r.value("step", ""),
                           std::to_string(r.value("file_bytes", std::uint64_t{0})), json_num(r, "bits_per_pixel", 2),
@@ -334,6 +329,7 @@ void formats_section(HtmlPage& page, const ReportInputs& in) {
     if (in.extras.contains("images")) {
         Table e;
         e.header = {"image", "step", "bytes", "bpp", "PSNR dB", "ΔE00 mean", "ms"};
+        e.numeric = {false, false, true, true, true, true, true};
         for (const auto& r : in.extras["images"])
             e.rows.push_back({fs::path(r.value("image", "")).stem().string(), r.value("step", ""),
                               std::to_string(r.value("file_bytes", std::uint64_t{0})),
