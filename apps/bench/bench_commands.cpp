@@ -64,7 +64,9 @@ Runner codec_setup(CLI::App& sub) {
         ->check(CLI::IsMember({"444", "422", "420"}))
         ->capture_default_str();
     sub.add_option("--plot", lossy_o->plot, "Lossy: write the rate-distortion plot (bpp vs PSNR) as SVG");
-    return [lossless_o, lossy_o, lossy, shard](int runs) -> Result<Report> {
+    // Every object an option writes into is kept alive by the runner (CLI11 stores references).
+    return [lossless_o, lossy_o, lossless, lossy, shard](int runs) -> Result<Report> {
+        (void)lossless;  // kept for its flag only: --lossless is the default
         if (Status st = apply_shard(lossless_o->inputs, *shard); !st) return st.error();
         if (*lossy) {
             lossy_o->inputs = lossless_o->inputs;

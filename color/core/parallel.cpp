@@ -2,6 +2,8 @@
 #include "color/core/parallel.hpp"
 
 #include <algorithm>
+#include <cstdlib>
+#include <new>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -26,17 +28,38 @@ namespace {
 
 // One arena per thread count, made on first use and kept for the life of the process: creating
 // and destroying a task_arena per loop cost 100–560 µs per call on the 2-core test machine
-// (workers leave and rejoin), a kept one 1.6 µs. The table is never destroyed, so no arena is
-// torn down after oneTBB's own shutdown at exit. Arenas are thread-safe: concurrent loops with the
+// (workers leave and rejoin), a kept one 1.6 µs. Arenas are thread-safe: concurrent loops with the
 // same count share one (their threads hold distinct slots, so worker ids stay unique).
+//
+// At exit the arenas are terminated and oneTBB is finalized (tbb::finalize waits until its worker
+// threads have ended): without it the workers outlive main(), so their thread_local objects (the
+// rasterizer's span buffers, for one) are never destroyed and a leak checker reports them. The
+// table itself is never destroyed, so nothing is torn down twice.
+struct ArenaTable {
+    std::mutex mutex;
+    tbb::task_scheduler_handle scheduler{tbb::attach{}};  // before any arena: finalize needs it
+    std::map<int, std::unique_ptr<tbb::task_arena>> arenas;
+};
+
+ArenaTable& arena_table() {
+    static ArenaTable* const table = [] {
+        auto* t = new ArenaTable;
+        std::atexit([] {
+            ArenaTable& tt = arena_table();
+            std::lock_guard<std::mutex> lock(tt.mutex);
+            for (auto& [threads, arena] : tt.arenas) arena->terminate();
+            tt.arenas.clear();
+            (void)tbb::finalize(tt.scheduler, std::nothrow);  // false: a worker still busy; exit anyway
+        });
+        return t;
+    }();
+    return *table;
+}
+
 tbb::task_arena& arena_for(int threads) {
-    struct Table {
-        std::mutex mutex;
-        std::map<int, std::unique_ptr<tbb::task_arena>> arenas;
-    };
-    static Table* const table = new Table;
-    std::lock_guard<std::mutex> lock(table->mutex);
-    std::unique_ptr<tbb::task_arena>& a = table->arenas[threads];
+    ArenaTable& table = arena_table();
+    std::lock_guard<std::mutex> lock(table.mutex);
+    std::unique_ptr<tbb::task_arena>& a = table.arenas[threads];
     if (!a) a = std::make_unique<tbb::task_arena>(threads);
     return *a;
 }
