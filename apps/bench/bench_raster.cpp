@@ -7,7 +7,6 @@
 #include <cstring>
 #include <functional>
 #include <numbers>
-#include <thread>
 #include <tuple>
 #include <unordered_map>
 
@@ -15,6 +14,7 @@
 #include "apps/cli.hpp"
 #include "color/core/image_io.hpp"
 #include "color/core/metrics.hpp"
+#include "color/core/parallel.hpp"
 #include "render/raster/context.hpp"
 #include "render/scene/mesh.hpp"
 
@@ -435,7 +435,7 @@ Status measure_fill(const RasterBenchOptions& o, int threads, Report& report, cl
 }  // namespace
 
 Result<Report> run_raster_bench(const RasterBenchOptions& o) {
-    const int threads = o.threads > 0 ? o.threads : std::max(1, int(std::thread::hardware_concurrency()));
+    const int threads = resolve_threads(o.threads);
     // llvmpipe reads LP_NUM_THREADS when the process creates its first OSMesa context.
     if (!OsMesaGl::available()) {
         cli::warn("bench raster: OSMesa not installed; measuring the rasterizer alone");

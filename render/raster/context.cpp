@@ -8,8 +8,8 @@
 #include <cmath>
 #include <map>
 #include <stdexcept>
-#include <thread>
 
+#include "color/core/parallel.hpp"
 #include "render/raster/detail/pipeline.hpp"
 #include "render/raster/framebuffer.hpp"
 #include "render/raster/transform.hpp"
@@ -99,7 +99,7 @@ struct Context::Impl {
     RasterStats stats;
 
     Impl(int w, int h, const ContextOptions& o) : fb(w, h, o.samples), opt(o) {
-        threads = o.threads > 0 ? o.threads : int(std::max(1u, std::thread::hardware_concurrency()));
+        threads = resolve_threads(o.threads);
         grid.tile = std::clamp(o.tile, 8, 1024);
         grid.tiles_x = (w + grid.tile - 1) / grid.tile;
         grid.tiles_y = (h + grid.tile - 1) / grid.tile;

@@ -6,8 +6,8 @@
 #include <cmath>
 #include <numbers>
 #include <optional>
-#include <thread>
 
+#include "color/core/parallel.hpp"
 #include "render/raster/framebuffer.hpp"
 #include "render/raster/transform.hpp"
 #include "render/scene/scene_json.hpp"
@@ -418,7 +418,7 @@ Result<SceneRasterResult> render_scene_raster(const Scene& scene, const SceneRas
     if (Status st = prepare_scene(scene, o, prep, out); !st) return st.error();
     const auto t_draw = Clock::now();
     Context gl(out.width, out.height, context_options(o));
-    out.threads = o.threads > 0 ? o.threads : int(std::max(1u, std::thread::hardware_concurrency()));
+    out.threads = resolve_threads(o.threads);
     if (o.feedback) gl.feedback(o.feedback);
     draw_scene(gl, scene, prep, o, setup_textures(gl, scene), {});
     if (Status st = state_error(gl); !st) return st.error();
@@ -444,7 +444,7 @@ Result<SceneRasterResult> render_scene_raster_accum(const SceneDesc& desc, doubl
     if (Status st = prepare_scene(*first, o, prep, out); !st) return st.error();
     const auto t_draw = Clock::now();
     Context gl(out.width, out.height, context_options(o));
-    out.threads = o.threads > 0 ? o.threads : int(std::max(1u, std::thread::hardware_concurrency()));
+    out.threads = resolve_threads(o.threads);
     const std::vector<unsigned> textures = setup_textures(gl, *first);
     gl.clear_accum(0, 0, 0, 0);
     gl.clear(accum_buffer_bit);
