@@ -18,6 +18,7 @@
 #include <iomanip>
 #include <iostream>
 #include <memory>
+#include <sstream>
 #include <string_view>
 #include <tuple>
 
@@ -26,6 +27,7 @@
 #include "apps/image_formats.hpp"
 #include "apps/demo_extras.hpp"
 #include "apps/demo_report/demo_report.hpp"
+#include "apps/pipeline/pipeline_report.hpp"
 #include "apps/raster_demos/raster_demos.hpp"
 #include "apps/seq_report.hpp"
 #include "codec/lossless/container.hpp"
@@ -97,26 +99,18 @@ std::string num(double v, int digits) {
     return s.str();
 }
 
-// Prints a report table aligned, column widths from the cells.
+// Prints a report table aligned as the pipeline's tables are (pipeline::format_columns); an
+// empty last column keeps the figures right-aligned, its separator trimmed.
 void print_table(const demo_page::Table& t) {
-    std::vector<std::size_t> w(t.header.size(), 0);
-    auto width = [](const std::string& s) {  // code points, so that "×" and "Δ" count once
-        std::size_t n = 0;
-        for (unsigned char c : s) n += (c & 0xC0) != 0x80;
-        return n;
-    };
-    for (std::size_t c = 0; c < t.header.size(); ++c) w[c] = width(t.header[c]);
-    for (const auto& row : t.rows)
-        for (std::size_t c = 0; c < row.size() && c < w.size(); ++c) w[c] = std::max(w[c], width(row[c]));
-    auto line = [&](const std::vector<std::string>& cells) {
-        for (std::size_t c = 0; c < cells.size() && c < w.size(); ++c) {
-            const std::string pad(w[c] - width(cells[c]), ' ');
-            std::cout << (c ? "  " : "") << (c ? pad + cells[c] : cells[c] + pad);
-        }
-        std::cout << "\n";
-    };
-    line(t.header);
-    for (const auto& row : t.rows) line(row);
+    std::vector<std::string> head = t.header;
+    head.push_back("");
+    std::vector<std::vector<std::string>> rows = t.rows;
+    for (auto& row : rows) row.push_back("");
+    std::istringstream lines(pipeline::format_columns(head, rows));
+    for (std::string line; std::getline(lines, line);) {
+        while (!line.empty() && line.back() == ' ') line.pop_back();
+        std::cout << line << "\n";
+    }
 }
 
 nlohmann::json record_json(const pipeline::CodecRecord& r) {
