@@ -67,6 +67,28 @@ Result<Measured> measure(ConstImageView original, const CoderPair& coder, const 
     return Measured{{m->bits_per_pixel, m->psnr_db, psnr_y, *m->ssim}, m->encode, m->decode};
 }
 
+// Ours and a reference coder of the same image, their encodes (and decodes) timed in
+// alternation (measure_codec_pair), so that the printed ratio is steady between invocations.
+Result<std::pair<Measured, Measured>> measure_pair(ConstImageView original, const CoderPair& ours,
+                                                   const CoderPair& reference, const TimingOptions& timing,
+                                                   bool time_decode, const std::string& file) {
+    double psnr_a = 0, psnr_b = 0;
+    CodecMeasureOptions a{timing, time_decode, true, {}}, b = a;
+    a.inspect = [&](std::size_t, ConstImageView in, ConstImageView out) {
+        psnr_a = psnr_luma(in, out);
+        return Status{};
+    };
+    b.inspect = [&](std::size_t, ConstImageView in, ConstImageView out) {
+        psnr_b = psnr_luma(in, out);
+        return Status{};
+    };
+    auto m = measure_codec_pair(original, ours, a, reference, b);
+    if (!m) return Error{m.error().kind, m.error().message, file, {}};
+    const auto& [ma, mb] = *m;
+    return std::pair{Measured{{ma.bits_per_pixel, ma.psnr_db, psnr_a, *ma.ssim}, ma.encode, ma.decode},
+                     Measured{{mb.bits_per_pixel, mb.psnr_db, psnr_b, *mb.ssim}, mb.encode, mb.decode}};
+}
+
 // The project's encoder with these options, and its decoder: one JpegDecoder and one output
 // image kept across the timed runs, as TurboJPEG is called with one handle and one pixel buffer
 // (a fresh decoder and image per run measure the allocator and first-touch page faults instead:
@@ -240,9 +262,19 @@ Result<Report> run_lossy_codec_bench(const LossyBenchOptions& options) {
                 o.quality = q;
                 o.subsampling = parse_sub(sub);
 
-                // Ours, standard tables.
-                auto ours = measure(v, jpeg_coder(o), options.timing, true, file);
-                if (!ours) return ours.error();
+                // Ours, standard tables, timed in alternation with TurboJPEG's when it is there.
+                std::optional<Measured> ours, tq;
+                if (ref) {
+                    auto both = measure_pair(v, jpeg_coder(o), turbojpeg_coder(v, q, sub_int), options.timing,
+                                             true, file);
+                    if (!both) return both.error();
+                    ours = std::move(both->first);
+                    tq = std::move(both->second);
+                } else {
+                    auto m = measure(v, jpeg_coder(o), options.timing, true, file);
+                    if (!m) return m.error();
+                    ours = std::move(*m);
+                }
                 sums[key]["imgtool"].add(ours->quality, mp, ours->encode.median_s, ours->decode->median_s,
                                          ours->encode.min_s, ours->decode->min_s);
                 curves["imgtool"].push_back({ours->quality.bpp, ours->quality.psnr_rgb});
@@ -251,9 +283,7 @@ Result<Report> run_lossy_codec_bench(const LossyBenchOptions& options) {
                 // libjpeg-turbo, standard tables (TurboJPEG).
                 std::optional<Measurement> ref_enc, ref_dec;
                 nlohmann::json ref_extra = nlohmann::json::object();
-                if (ref) {
-                    auto tq = measure(v, turbojpeg_coder(v, q, sub_int), options.timing, true, file);
-                    if (!tq) return tq.error();
+                if (tq) {
                     ref_enc = megapixels_per_second("turbojpeg", mp, tq->encode);
                     ref_dec = megapixels_per_second("turbojpeg", mp, *tq->decode);
                     ref_extra = quality_json(tq->quality, "reference_");
@@ -284,8 +314,8 @@ Result<Report> run_lossy_codec_bench(const LossyBenchOptions& options) {
                     const int mcu = gray || o.subsampling == codec::JpegSubsampling::s444 ? 8 : 16;
                     t.restart_interval = (v.width() + mcu - 1) / mcu;
                     t.threads = 2;
-                    auto tq = measure(v, jpeg_coder(t, 2), options.timing, true, file);
-                    if (!tq) return tq.error();
+                    auto tm = measure(v, jpeg_coder(t, 2), options.timing, true, file);
+                    if (!tm) return tm.error();
                     for (const char* op : {"encode", "decode"}) {
                         Record r;
                         r.area = "codec-lossy";
@@ -293,17 +323,27 @@ Result<Report> run_lossy_codec_bench(const LossyBenchOptions& options) {
                         r.operation = op;
                         r.variant = variant + " rst-row t2";
                         const bool is_enc = std::string(op) == "encode";
-                        r.measured = megapixels_per_second("imgtool", mp, is_enc ? tq->encode : *tq->decode);
+                        r.measured = megapixels_per_second("imgtool", mp, is_enc ? tm->encode : *tm->decode);
                         r.reference = is_enc ? ref_enc : ref_dec;
-                        r.extra = quality_json(tq->quality, "");
+                        r.extra = quality_json(tm->quality, "");
                         report.add(std::move(r));
                     }
                 }
 
                 // Optimized Huffman tables: ours (exact length-limited codes) vs libjpeg's.
                 o.optimize = true;
-                auto oq = measure(v, jpeg_coder(o), options.timing, false, file);
-                if (!oq) return oq.error();
+                std::optional<Measured> oq, lq;
+                if (ref) {
+                    auto both = measure_pair(v, jpeg_coder(o), libjpeg_optimized_coder(v, q, sub_int),
+                                             options.timing, false, file);
+                    if (!both) return both.error();
+                    oq = std::move(both->first);
+                    lq = std::move(both->second);
+                } else {
+                    auto m = measure(v, jpeg_coder(o), options.timing, false, file);
+                    if (!m) return m.error();
+                    oq = std::move(*m);
+                }
                 sums[key]["imgtool --optimize"].add(oq->quality, mp, oq->encode.median_s, 0);
                 curves["imgtool --optimize"].push_back({oq->quality.bpp, oq->quality.psnr_rgb});
                 metric_curves["imgtool --optimize"].add(oq->quality);
@@ -315,9 +355,7 @@ Result<Report> run_lossy_codec_bench(const LossyBenchOptions& options) {
                 r.variant = variant + " optimize";
                 r.measured = megapixels_per_second("imgtool", mp, oq->encode);
                 r.extra = quality_json(oq->quality, "");
-                if (ref) {
-                    auto lq = measure(v, libjpeg_optimized_coder(v, q, sub_int), options.timing, false, file);
-                    if (!lq) return lq.error();
+                if (lq) {
                     r.reference = megapixels_per_second("libjpeg-opt", mp, lq->encode);
                     merge(r.extra, quality_json(lq->quality, "reference_"));
                     sums[key]["libjpeg -optimize"].add(lq->quality, mp, lq->encode.median_s, 0);
@@ -366,13 +404,17 @@ Result<Report> run_lossy_codec_bench(const LossyBenchOptions& options) {
                 po.quality = q;
                 po.subsampling = o.subsampling;
                 po.progressive = true;
-                auto pq = measure(v, jpeg_coder(po), options.timing, true, file);
-                if (!pq) return pq.error();
-                std::optional<Measured> tp;
+                std::optional<Measured> pq, tp;
                 if (ref) {
-                    auto t = measure(v, turbojpeg_progressive_coder(v, q, sub_int), options.timing, true, file);
-                    if (!t) return t.error();
-                    tp = std::move(*t);
+                    auto both = measure_pair(v, jpeg_coder(po), turbojpeg_progressive_coder(v, q, sub_int),
+                                             options.timing, true, file);
+                    if (!both) return both.error();
+                    pq = std::move(both->first);
+                    tp = std::move(both->second);
+                } else {
+                    auto m = measure(v, jpeg_coder(po), options.timing, true, file);
+                    if (!m) return m.error();
+                    pq = std::move(*m);
                 }
                 // A row of ours (timing t) against TurboJPEG's progressive file (timing ref_t).
                 auto progressive_row = [&](const char* op, const std::string& what, const Measured& m,

@@ -21,6 +21,49 @@ double median(std::vector<double> v) {
     return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+namespace {
+
+Timing summarise(const std::vector<double>& seconds) {
+    Timing t;
+    t.runs = int(seconds.size());
+    t.median_s = median(seconds);
+    t.min_s = *std::min_element(seconds.begin(), seconds.end());
+    t.max_s = *std::max_element(seconds.begin(), seconds.end());
+    return t;
+}
+
+}  // namespace
+
+std::vector<Timing> time_interleaved(std::span<const std::function<void()>> ops,
+                                     const TimingOptions& options) {
+    using clock = std::chrono::steady_clock;
+    for (int i = 0; i < options.warmup_runs; ++i) {
+        for (const auto& op : ops) op();
+    }
+    std::vector<std::vector<double>> seconds(ops.size());
+    std::vector<double> total(ops.size(), 0.0);
+    const std::size_t runs = std::size_t(std::max(5, options.runs));
+    auto done = [&] {
+        for (std::size_t k = 0; k < ops.size(); ++k) {
+            if (seconds[k].size() >= 1000) return true;
+            if (seconds[k].size() < runs || total[k] < options.min_seconds) return false;
+        }
+        return true;
+    };
+    while (!done()) {
+        for (std::size_t k = 0; k < ops.size(); ++k) {
+            auto t0 = clock::now();
+            ops[k]();
+            const double s = std::chrono::duration<double>(clock::now() - t0).count();
+            seconds[k].push_back(s);
+            total[k] += s;
+        }
+    }
+    std::vector<Timing> out;
+    for (const auto& s : seconds) out.push_back(summarise(s));
+    return out;
+}
+
 Timing time_operation(const std::function<void()>& op, const TimingOptions& options) {
     using clock = std::chrono::steady_clock;
     for (int i = 0; i < options.warmup_runs; ++i) op();
@@ -262,14 +305,41 @@ Result<CodecMeasurement> measure_codec(std::span<const ConstImageView> frames, c
     m.bits_per_pixel = 8.0 * double(m.bytes) / pixels;
     m.psnr_db = frames.size() == 1 ? m.frames[0].psnr_db : psnr_from_mse(mse / double(frames.size()), peak);
     if (options.ssim && !frames.empty()) m.ssim = ssim_sum / double(frames.size());
-    m.encode = time_operation([&] { (void)coder.encode(frames); }, options.timing);
-    if (options.time_decode) m.decode = time_operation([&] { (void)coder.decode(); }, options.timing);
+    if (options.time_encode) m.encode = time_operation([&] { (void)coder.encode(frames); }, options.timing);
+    if (options.time_decode && options.time_encode) m.decode = time_operation([&] { (void)coder.decode(); }, options.timing);
     return m;
 }
 
 Result<CodecMeasurement> measure_codec(ConstImageView input, const CoderPair& coder,
                                        const CodecMeasureOptions& options) {
     return measure_codec(std::span<const ConstImageView>(&input, 1), coder, options);
+}
+
+Result<std::pair<CodecMeasurement, CodecMeasurement>> measure_codec_pair(
+    ConstImageView input, const CoderPair& a, const CodecMeasureOptions& a_options, const CoderPair& b,
+    const CodecMeasureOptions& b_options) {
+    CodecMeasureOptions ao = a_options, bo = b_options;
+    ao.time_encode = bo.time_encode = false;
+    auto ma = measure_codec(input, a, ao);
+    if (!ma) return ma.error();
+    auto mb = measure_codec(input, b, bo);
+    if (!mb) return mb.error();
+    const std::span<const ConstImageView> frames(&input, 1);
+    const std::function<void()> encodes[] = {[&] { (void)a.encode(frames); },
+                                             [&] { (void)b.encode(frames); }};
+    const std::vector<Timing> te = time_interleaved(encodes, a_options.timing);
+    ma->encode = te[0];
+    mb->encode = te[1];
+    if (a_options.time_decode || b_options.time_decode) {
+        std::vector<std::function<void()>> decodes;
+        if (a_options.time_decode) decodes.push_back([&] { (void)a.decode(); });
+        if (b_options.time_decode) decodes.push_back([&] { (void)b.decode(); });
+        const std::vector<Timing> td = time_interleaved(decodes, a_options.timing);
+        std::size_t k = 0;
+        if (a_options.time_decode) ma->decode = td[k++];
+        if (b_options.time_decode) mb->decode = td[k++];
+    }
+    return std::pair{std::move(*ma), std::move(*mb)};
 }
 
 }  // namespace imgtool::bench

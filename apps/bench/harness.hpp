@@ -31,6 +31,12 @@ struct Timing {
 
 // Times `op` (which must do the operation alone, nothing else); a `false` return aborts.
 Timing time_operation(const std::function<void()>& op, const TimingOptions& options = {});
+// Times several operations in alternation (a run of each, in turn, per round), so that a
+// transient slowdown of the machine (another process, a frequency change) falls on all of them
+// alike and their ratio stays steady between invocations; every operation gets at least the
+// runs and the min_seconds of `options`. One Timing per operation, in order.
+std::vector<Timing> time_interleaved(std::span<const std::function<void()>> ops,
+                                     const TimingOptions& options = {});
 
 // Median of a non-empty list of seconds.
 double median(std::vector<double> values);
@@ -118,6 +124,7 @@ struct CodecMeasureOptions {
     // Called once per frame with the input and the decoded frame, before the timed runs, for
     // the caller's own figures (luma PSNR, ΔE00); an error aborts the measurement.
     std::function<Status(std::size_t frame, ConstImageView input, ConstImageView decoded)> inspect;
+    bool time_encode = true;  // false: encode() runs once (measure_codec_pair times both)
 };
 
 // The comparison of one decoded frame with its input (color/core/metrics.hpp error_stats).
@@ -143,5 +150,12 @@ Result<CodecMeasurement> measure_codec(std::span<const ConstImageView> frames, c
                                        const CodecMeasureOptions& options);
 Result<CodecMeasurement> measure_codec(ConstImageView input, const CoderPair& coder,
                                        const CodecMeasureOptions& options);
+// Two coders of the same input (ours and a reference library's): each compared as by
+// measure_codec, then their encodes timed in alternation and their decodes likewise
+// (time_interleaved), so that the ratio of the two is what one run of the bench can trust.
+// `b_options` decides b's inspection and whether its decode is timed; timing comes from `a_options`.
+Result<std::pair<CodecMeasurement, CodecMeasurement>> measure_codec_pair(
+    ConstImageView input, const CoderPair& a, const CodecMeasureOptions& a_options, const CoderPair& b,
+    const CodecMeasureOptions& b_options);
 
 }  // namespace imgtool::bench

@@ -322,7 +322,7 @@ void encode_mcus(ConstImageView img, const std::vector<Component>& comps, int hm
         }
         std::uint64_t nonzero = 0, blocks = 0;
         for (std::size_t c = 0; c < comps.size(); ++c) {
-            for (std::uint64_t m : mask[c]) nonzero += std::uint64_t(__builtin_popcountll(m));
+            nonzero += count_bits(mask[c].data(), mask[c].size());
             blocks += mask[c].size();
         }
         symbols = nonzero > 10 * blocks;

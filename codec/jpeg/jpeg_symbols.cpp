@@ -102,6 +102,27 @@ std::uint64_t zigzag_nonzero_mask_scalar(const std::int16_t* v) {
     return mask;
 }
 
+namespace {
+
+__attribute__((target("popcnt"))) std::uint64_t count_bits_popcnt(const std::uint64_t* m, std::size_t n) {
+    std::uint64_t total = 0;
+    for (std::size_t i = 0; i < n; ++i) total += std::uint64_t(__builtin_popcountll(m[i]));
+    return total;
+}
+
+std::uint64_t count_bits_generic(const std::uint64_t* m, std::size_t n) {
+    std::uint64_t total = 0;
+    for (std::size_t i = 0; i < n; ++i) total += std::uint64_t(__builtin_popcountll(m[i]));
+    return total;
+}
+
+}  // namespace
+
+std::uint64_t count_bits(const std::uint64_t* masks, std::size_t n) {
+    static const bool popcnt = __builtin_cpu_supports("popcnt");
+    return popcnt ? count_bits_popcnt(masks, n) : count_bits_generic(masks, n);
+}
+
 std::uint64_t zigzag_nonzero_mask(const std::int16_t* v) {
     static const bool ssse3 = __builtin_cpu_supports("ssse3");
     return ssse3 ? zigzag_nonzero_mask_ssse3(v) : zigzag_nonzero_mask_scalar(v);

@@ -11,6 +11,7 @@
 #include <random>
 
 #include "codec/jpeg/detail/jpeg_bit_sink.hpp"
+#include "codec/jpeg/detail/jpeg_block_mask.hpp"
 #include "codec/jpeg/detail/jpeg_color.hpp"
 #include "codec/jpeg/jpeg_decoder.hpp"
 #include "codec/jpeg/jpeg_encoder.hpp"
@@ -583,6 +584,24 @@ TEST(JpegSymbolsTest, SimdSymbolsEqualScalar) {
         jpeg::block_symbols_scalar(coef, b);
         for (int i = 0; i < 64; ++i) ASSERT_EQ(a[i], b[i]) << "coefficient " << coef[i];
     }
+}
+
+// The SIMD zigzag nonzero mask equals the scalar one, and count_bits counts what the masks say.
+TEST(JpegSymbolsTest, NonzeroMasksAndTheirCountEqualScalar) {
+    std::mt19937 gen(32);
+    std::vector<std::uint64_t> masks;
+    std::uint64_t expected = 0;
+    for (int trial = 0; trial < 3000; ++trial) {
+        alignas(32) std::int16_t coef[64];
+        const std::uint32_t density = 1 + std::uint32_t(trial % 8);
+        for (auto& c : coef) c = gen() % density == 0 ? static_cast<std::int16_t>(int(gen() % 4095) - 2047) : 0;
+        const std::uint64_t m = jpeg::zigzag_nonzero_mask(coef);
+        ASSERT_EQ(m, jpeg::zigzag_nonzero_mask_scalar(coef));
+        for (int k = 0; k < 64; ++k) expected += coef[k] != 0;
+        masks.push_back(m);
+    }
+    EXPECT_EQ(jpeg::count_bits(masks.data(), masks.size()), expected);
+    EXPECT_EQ(jpeg::count_bits(masks.data(), 0), 0u);
 }
 
 TEST(JpegColorTest, FastRowsEqualScalarRows) {
