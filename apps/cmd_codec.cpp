@@ -117,14 +117,7 @@ Result<nlohmann::json> encode_one(const EncodeArgs& args) {
     if (!img) return img.error();
     if (args.codec == "jpeg") return encode_jpeg(args, *img);
     auto t0 = std::chrono::steady_clock::now();
-    Result<codec::ChainEncoding> enc = make_error(ErrorKind::invalid_argument, "");
-    if (args.codec == "lossless") {
-        enc = codec::encode_lossless(img->view());
-    } else {
-        auto chain = codec::parse_chain(args.codec);
-        if (!chain) return chain.error();
-        enc = codec::encode_chain(img->view(), *chain);
-    }
+    auto enc = codec::encode_named(img->view(), args.codec);
     if (!enc) return Error{enc.error().kind, enc.error().message, args.input, {}};
     const double seconds = seconds_since(t0);
     const codec::ImageShape shape{img->width(), img->height(), img->channels(), img->type()};
@@ -149,7 +142,7 @@ int run_encode(EncodeArgs args, bool jpeg_options_given) {
                      "--restart, --qtables and --quant-table need --codec jpeg (or a .jpg output)\n";
         return kExitUsage;
     }
-    if (plan.batch && args.codec != "jpeg" && args.codec != "lossless") {  // before any input
+    if (plan.batch && args.codec != "jpeg" && !codec::is_lossless_preset(args.codec)) {  // before any input
         if (auto chain = codec::parse_chain(args.codec); !chain) return report(chain.error());
     }
     return run_batch(
@@ -189,8 +182,10 @@ Subcommand encode_command() {
                                   "the outputs' extension (default: jpg for --codec jpeg or --format "
                                   "jpeg, else itc; it chooses the codec like OUT's would)");
                 CLI::Option* codec_opt = sub.add_option("--codec", args->codec,
-                               "Chain of stages joined with '+' (rle, rle-packbits, diff, "
-                               "huffman, deflate) or 'lossless' for the best chain (an .itc "
+                               "Chain of stages joined with '+' (rle, rle-packbits, diff, ctx, "
+                               "huffman, deflate), a preset: 'lossless' (fast: the best diff "
+                               "chain), 'lossless-ctx' (context modelling with rANS, smaller), "
+                               "'lossless-ctx-golomb' (JPEG-LS-like Golomb-Rice codes) (an .itc "
                                "output), or 'jpeg' (the project's own baseline JPEG encoder, a "
                                "JFIF file); default: by OUT's extension (.itc: lossless)");
                 sub.add_option("--format", args->format, "Output format for '-': itc or jpeg")
@@ -200,6 +195,7 @@ Subcommand encode_command() {
                              "Print one JSON object (with --out-dir: an array, one object per input)");
                 set_examples(sub, {"imgtool encode kodim01.png k1.itc",
                                    "imgtool encode kodim01.png k1.itc --codec diff+rle+huffman",
+                                   "imgtool encode kodim01.png k1.itc --codec lossless-ctx",
                                    "imgtool encode frame.png f.itc --codec rle-packbits --json",
                                    "imgtool encode kodim01.png k1.jpg --codec jpeg --quality 85",
                                    "imgtool encode kodim01.png k1.jpg --codec jpeg --subsampling "

@@ -186,14 +186,7 @@ Status save_image(const std::string& path, ConstImageView image, const WriteRequ
         return write_jpeg(path, image, request.jpeg);
     }
     if (*format == kItc) {
-        Result<codec::ChainEncoding> enc = make_error(ErrorKind::invalid_argument, "");
-        if (request.chain == "lossless") {
-            enc = codec::encode_lossless(image);
-        } else {
-            auto chain = codec::parse_chain(request.chain);
-            if (!chain) return with_path(chain.error(), path);
-            enc = codec::encode_chain(image, *chain);
-        }
+        auto enc = codec::encode_named(image, request.chain);
         if (!enc) return with_path(enc.error(), path);
         const codec::ImageShape shape{image.width(), image.height(), image.channels(),
                                       image.type()};

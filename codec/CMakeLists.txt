@@ -9,6 +9,9 @@ add_library(imgtool_codec STATIC
   lossless/chain.cpp
   lossless/container.cpp
   lossless/sequence.cpp
+  lossless/context_planes.cpp
+  lossless/context_coder.cpp
+  entropy/rans.cpp
   jpeg/dct.cpp
   jpeg/dct_avx2.cpp
   jpeg/jpeg_tables.cpp

@@ -114,17 +114,17 @@ Result<Report> run_lossless_codec_bench(const CodecBenchOptions& options) {
 
         for (const std::string& text : options.chains) {
             progress.step(stem + " " + text);
-            std::optional<codec::Chain> chain;
-            if (text != "lossless") {
+            if (!codec::is_lossless_preset(text)) {
                 auto c = codec::parse_chain(text);
                 if (!c) return c.error();
                 if (!codec::check_chain(*c, img->type())) continue;  // e.g. diff on float
-                chain = *c;
+            } else if (text != "lossless" && img->type() == SampleType::float32) {
+                continue;  // the context presets code integer samples only
             }
             // encode = chain encoding + container; decode = parsing, CRC check, chain decoding.
             const CoderPair coder = byte_coder(
                 [&](ConstImageView in) -> Result<Bytes> {
-                    auto enc = chain ? codec::encode_chain(in, *chain) : codec::encode_lossless(in);
+                    auto enc = codec::encode_named(in, text);
                     if (!enc) return enc.error();
                     return codec::write_container(shape, img->color_space(), *enc);
                 },

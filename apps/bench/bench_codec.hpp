@@ -12,7 +12,7 @@ namespace imgtool::bench {
 
 struct CodecBenchOptions {
     std::vector<std::string> inputs;
-    std::vector<std::string> chains = {"lossless",     "diff+huffman", "diff+rle+huffman",
+    std::vector<std::string> chains = {"lossless",     "lossless-ctx", "lossless-ctx-golomb", "diff+huffman", "diff+rle+huffman",
                                        "diff+deflate", "rle",          "rle-packbits",
                                        "huffman",      "deflate"};
     TimingOptions timing;

@@ -260,7 +260,7 @@ Result<CodecSpec> parse_codec_spec(std::string_view text) {
         CodecSpec s;
         s.text = std::string(text);
         s.kind = CodecKind::chain;
-        if (text == "lossless") return s;
+        if (codec::is_lossless_preset(text)) return s;  // the preset's name stays in s.text
         auto chain = codec::parse_chain(text);
         if (chain) {
             s.chain = *chain;

@@ -5,8 +5,9 @@
 //        the project's JPEG encoder (codec/jpeg/jpeg_encoder.hpp): quality Q 1–100 (default 75),
 //        trellis RDO, progressive (spectral selection), optimized Huffman tables, chroma
 //        subsampling (default 4:2:0)                                              → .jpg
-//   lossless
-//        the `lossless` chain preset (codec/lossless/chain.hpp encode_lossless)      → .itc
+//   lossless | lossless-ctx | lossless-ctx-golomb
+//        a lossless preset (codec/lossless/chain.hpp encode_named): the fast chain
+//        choice, or context coding with rANS or with Golomb–Rice codes               → .itc
 //   CHAIN
 //        an explicit chain, stages rle, rle-packbits, diff, huffman, deflate joined with '+'
 //        (`rle`, `diff+huffman`, `diff+rle+huffman`, ...; parse_chain's rules)      → .itc
@@ -59,7 +60,7 @@ namespace imgtool::pipeline {
 
 // The list of the issue ("Pipelines"), run when --codecs is not given.
 inline constexpr const char* kDefaultCodecs =
-    "jpeg:q75,jpeg:q90,jpeg:q75:rdo,jpeg:q75:progressive,lossless,rle,diff+huffman,"
+    "jpeg:q75,jpeg:q90,jpeg:q75:rdo,jpeg:q75:progressive,lossless,lossless-ctx,rle,diff+huffman,"
     "quantize:256:kmeans,quantize:64:median-cut:fs,depth:565,turbojpeg:q75,liq:256";
 
 // The list of `--frames A:B` when --codecs is not given: the sequence codec in its three modes

@@ -107,8 +107,9 @@ Result<Image> decode_depth(std::span<const std::uint8_t> bytes, const codec::Ima
 
 // ---- the other codecs ----
 
-Result<Bytes> encode_itc(ConstImageView input, const std::optional<codec::Chain>& chain) {
-    auto enc = chain ? codec::encode_chain(input, *chain) : codec::encode_lossless(input);
+// A chain, or (no chain) the preset of that name.
+Result<Bytes> encode_itc(ConstImageView input, const std::optional<codec::Chain>& chain, const std::string& preset) {
+    auto enc = chain ? codec::encode_chain(input, *chain) : codec::encode_named(input, preset);
     if (!enc) return enc.error();
     const codec::ImageShape shape{input.width(), input.height(), input.channels(), input.type()};
     return codec::write_container(shape, input.color_space(), *enc);
@@ -167,7 +168,7 @@ CodecRunner make_runner(const CodecSpec& spec, int threads, int channels) {
         }
         case CodecKind::chain: {
             const std::optional<codec::Chain> chain = spec.chain;
-            r.encode = [chain](ConstImageView in) { return encode_itc(in, chain); };
+            r.encode = [chain, preset = spec.text](ConstImageView in) { return encode_itc(in, chain, preset); };
             r.decode = [](std::span<const std::uint8_t> b, const codec::ImageShape&) {
                 return codec::decode_container(b);
             };

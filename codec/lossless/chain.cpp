@@ -1,9 +1,11 @@
 // Encoding and decoding through a chain of stages, and the `lossless` preset.
 #include "codec/lossless/chain.hpp"
 
+#include <algorithm>
 #include <bit>
 #include <cstring>
 
+#include "codec/lossless/context_coder.hpp"
 #include "codec/lossless/deflate.hpp"
 #include "codec/entropy/huffman.hpp"
 #include "codec/lossless/predict.hpp"
@@ -21,6 +23,7 @@ std::string_view to_string(Stage s) {
         case Stage::diff: return "diff";
         case Stage::huffman: return "huffman";
         case Stage::deflate: return "deflate";
+        case Stage::ctx: return "ctx";
     }
     return "?";
 }
@@ -43,7 +46,7 @@ Result<Chain> parse_chain(std::string_view text) {
         std::string_view name = text.substr(start, end - start);
         bool found = false;
         for (Stage s : {Stage::rle, Stage::rle_packbits, Stage::diff, Stage::huffman,
-                        Stage::deflate}) {
+                        Stage::deflate, Stage::ctx}) {
             if (name == to_string(s)) {
                 chain.stages.push_back(s);
                 found = true;
@@ -53,14 +56,15 @@ Result<Chain> parse_chain(std::string_view text) {
             return make_error(ErrorKind::invalid_argument,
                               "unknown codec stage '" + std::string(name) + "' in '" +
                                   std::string(text) +
-                                  "' (stages: rle, rle-packbits, diff, huffman, deflate)");
+                                  "' (stages: rle, rle-packbits, diff, ctx, huffman, deflate)");
         }
         start = end + 1;
     }
     for (std::size_t i = 1; i < chain.stages.size(); ++i) {
-        if (chain.stages[i] == Stage::diff) {
+        if (is_image_stage(chain.stages[i])) {
             return make_error(ErrorKind::invalid_argument,
-                              "'diff' works on the image and must be the first stage");
+                              "'" + std::string(to_string(chain.stages[i])) +
+                                  "' works on the image and must be the first stage");
         }
     }
     if (chain.stages.size() > kMaxChainStages) {
@@ -75,13 +79,18 @@ Status check_chain(const Chain& chain, SampleType type) {
         return make_error(ErrorKind::invalid_argument, "a chain has 1 to 8 stages");
     }
     for (std::size_t i = 0; i < chain.stages.size(); ++i) {
-        if (chain.stages[i] == Stage::diff && i != 0) {
-            return make_error(ErrorKind::invalid_argument, "'diff' must be the first stage");
+        if (is_image_stage(chain.stages[i]) && i != 0) {
+            return make_error(ErrorKind::invalid_argument,
+                              "'" + std::string(to_string(chain.stages[i])) + "' must be the first stage");
         }
     }
     if (chain.stages.front() == Stage::diff && type == SampleType::float32) {
         return make_error(ErrorKind::invalid_argument,
                           "difference coding needs uint8 or uint16 samples, not float");
+    }
+    if (chain.stages.front() == Stage::ctx && type == SampleType::float32) {
+        return make_error(ErrorKind::invalid_argument,
+                          "context coding needs uint8 or uint16 samples, not float");
     }
     return {};
 }
@@ -103,7 +112,8 @@ std::vector<std::uint8_t> encode_stage(Stage s, std::span<const std::uint8_t> in
         case Stage::rle_packbits: return packbits_encode(in, element_bytes);
         case Stage::huffman: return huffman_encode_bytes(in);
         case Stage::deflate: return deflate_encode(in, 9);
-        case Stage::diff: break;
+        case Stage::diff:
+        case Stage::ctx: break;
     }
     return {};
 }
@@ -117,7 +127,9 @@ Result<std::vector<std::uint8_t>> decode_stage(Stage s, std::span<const std::uin
         case Stage::huffman: out = huffman_decode_bytes(in, expected); break;
         case Stage::deflate: out = deflate_decode(in, expected); break;
         case Stage::diff:
-            return make_error(ErrorKind::corrupt_data, "'diff' is not a byte stage");
+        case Stage::ctx:
+            return make_error(ErrorKind::corrupt_data,
+                              "'" + std::string(to_string(s)) + "' is not a byte stage");
     }
     // Decoding to a size the container states: running past it means the container and the
     // stream disagree, a corrupt file rather than one beyond a limit.
@@ -139,7 +151,7 @@ Result<std::vector<std::uint8_t>> decode_stage(Stage s, std::span<const std::uin
 // Elements the first byte stage sees: whole pixels of raw samples (samples when a pixel is
 // wider than RLE's 8-byte elements, i.e. float RGB/RGBA), else bytes.
 std::size_t element_bytes_for(const Chain& chain, std::size_t index, std::size_t pixel_bytes) {
-    if (index != 0 || chain.stages.front() == Stage::diff) return 1;
+    if (index != 0 || is_image_stage(chain.stages.front())) return 1;
     return pixel_bytes <= kRleMaxElementBytes ? pixel_bytes : sizeof(float);
 }
 
@@ -191,6 +203,13 @@ Result<ChainEncoding> encode_chain(ConstImageView image, const Chain& chain) {
         enc.stage_input_bytes.push_back(image.row_bytes() * image.height());
         stream = diff_encode(image, DiffOptions{chain.rct, std::nullopt});
         first_byte_stage = 1;
+    } else if (chain.stages.front() == Stage::ctx) {
+        enc.stage_input_bytes.push_back(image.row_bytes() * image.height());
+        auto coded = ctx_encode(image);
+        if (!coded) return coded.error();
+        stream = std::move(*coded);
+        enc.chain.rct = false;  // ctx chooses and records its own colour transform
+        first_byte_stage = 1;
     } else {
         stream = raw_bytes(image);
     }
@@ -241,10 +260,41 @@ Result<ChainEncoding> encode_lossless(ConstImageView image) {
     return std::move(*best);
 }
 
+namespace {
+
+constexpr std::string_view kPresets[] = {"lossless", "lossless-ctx", "lossless-ctx-golomb"};
+
+}  // namespace
+
+std::span<const std::string_view> lossless_presets() { return kPresets; }
+
+bool is_lossless_preset(std::string_view name) {
+    return std::find(std::begin(kPresets), std::end(kPresets), name) != std::end(kPresets);
+}
+
+Result<ChainEncoding> encode_named(ConstImageView image, std::string_view name) {
+    if (name == "lossless") return encode_lossless(image);
+    if (name == "lossless-ctx" || name == "lossless-ctx-golomb") {
+        if (image.empty()) return make_error(ErrorKind::invalid_argument, "cannot code an empty image");
+        CtxOptions o;
+        o.entropy = name == "lossless-ctx" ? CtxEntropy::ans : CtxEntropy::golomb;
+        auto coded = ctx_encode(image, o);
+        if (!coded) return coded.error();
+        ChainEncoding enc;
+        enc.chain = Chain{{Stage::ctx}, false};
+        enc.stage_input_bytes.push_back(image.row_bytes() * image.height());
+        enc.payload = std::move(*coded);
+        return enc;
+    }
+    auto chain = parse_chain(name);
+    if (!chain) return chain.error();
+    return encode_chain(image, *chain);
+}
+
 Result<ChainEncoding> encode_byte_stream(std::vector<std::uint8_t> stream, const Chain& chain) {
     for (Stage s : chain.stages) {
-        if (s == Stage::diff) {
-            return make_error(ErrorKind::invalid_argument, "a byte stream chain has no diff stage");
+        if (is_image_stage(s)) {
+            return make_error(ErrorKind::invalid_argument, "a byte stream chain has no image stage (diff, ctx)");
         }
     }
     if (chain.stages.empty() || chain.stages.size() > kMaxChainStages) {
@@ -280,8 +330,8 @@ Result<std::vector<std::uint8_t>> decode_byte_stream(const Chain& chain,
     }
     std::vector<std::uint8_t> stream(payload.begin(), payload.end());
     for (std::size_t i = chain.stages.size(); i-- > 0;) {
-        if (chain.stages[i] == Stage::diff) {
-            return make_error(ErrorKind::corrupt_data, "a byte stream chain has no diff stage");
+        if (is_image_stage(chain.stages[i])) {
+            return make_error(ErrorKind::corrupt_data, "a byte stream chain has no image stage (diff, ctx)");
         }
         auto out = decode_stage(chain.stages[i], stream, 1, std::size_t(stage_input_bytes[i]));
         if (!out) return out.error();
@@ -309,8 +359,10 @@ Result<Image> decode_chain(const Chain& chain, std::span<const std::uint64_t> st
         return make_error(ErrorKind::corrupt_data, "stage size table does not match the chain");
     }
     const bool diff = chain.stages.front() == Stage::diff;
-    if (diff && stage_input_bytes[0] != *raw) {
-        return make_error(ErrorKind::corrupt_data, "diff stage size disagrees with the image size");
+    const bool image_stage = is_image_stage(chain.stages.front());
+    if (image_stage && stage_input_bytes[0] != *raw) {
+        return make_error(ErrorKind::corrupt_data,
+                          std::string(to_string(chain.stages.front())) + " stage size disagrees with the image size");
     }
     // Bound every stated size before allocating: no stage expands by more than 2x + 64 KiB.
     const std::uint64_t bound = 2 * std::uint64_t(*raw) + 65536 + std::uint64_t(shape.height);
@@ -323,7 +375,7 @@ Result<Image> decode_chain(const Chain& chain, std::span<const std::uint64_t> st
     }
     std::vector<std::uint8_t> stream(payload.begin(), payload.end());
     const std::size_t pixel_bytes = std::size_t(shape.channels) * sample_bytes(shape.type);
-    const std::size_t first_byte_stage = diff ? 1 : 0;
+    const std::size_t first_byte_stage = image_stage ? 1 : 0;
     for (std::size_t i = chain.stages.size(); i-- > first_byte_stage;) {
         auto out = decode_stage(chain.stages[i], stream, element_bytes_for(chain, i, pixel_bytes),
                                 std::size_t(stage_input_bytes[i]));
@@ -334,6 +386,7 @@ Result<Image> decode_chain(const Chain& chain, std::span<const std::uint64_t> st
         return diff_decode(stream, shape.width, shape.height, shape.channels, shape.type,
                            DiffOptions{chain.rct, std::nullopt}, limits);
     }
+    if (image_stage) return ctx_decode(stream, shape.width, shape.height, shape.channels, shape.type, limits);
     if (stream.size() != *raw) {
         return make_error(ErrorKind::corrupt_data,
                           "decoded " + std::to_string(stream.size()) + " bytes, the image needs " +

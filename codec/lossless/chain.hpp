@@ -21,7 +21,10 @@
 namespace imgtool::codec {
 
 // Stage ids as stored in the container (codec/lossless/FORMAT.md); never renumber.
-enum class Stage : std::uint8_t { rle = 1, rle_packbits = 2, diff = 3, huffman = 4, deflate = 5 };
+enum class Stage : std::uint8_t { rle = 1, rle_packbits = 2, diff = 3, huffman = 4, deflate = 5, ctx = 6 };
+
+// Image stages (they read the image, not a byte stream): diff and ctx, first in a chain only.
+constexpr bool is_image_stage(Stage s) { return s == Stage::diff || s == Stage::ctx; }
 
 inline constexpr std::size_t kMaxChainStages = 8;
 
@@ -35,7 +38,7 @@ struct Chain {
     bool operator==(const Chain&) const = default;
 };
 
-// Parses "stage+stage+..."; `diff` only first, at most kMaxChainStages stages.
+// Parses "stage+stage+..."; an image stage (diff, ctx) only first, at most kMaxChainStages stages.
 Result<Chain> parse_chain(std::string_view text);
 
 // The outcome of encoding: the chain used, the size of the stream each stage consumed (what its
@@ -46,7 +49,7 @@ struct ChainEncoding {
     std::vector<std::uint8_t> payload;
 };
 
-// Whether the chain can code images of this type (diff needs integer samples).
+// Whether the chain can code images of this type (diff and ctx need integer samples).
 Status check_chain(const Chain& chain, SampleType type);
 
 Result<ChainEncoding> encode_chain(ConstImageView image, const Chain& chain);
@@ -54,6 +57,16 @@ Result<ChainEncoding> encode_chain(ConstImageView image, const Chain& chain);
 // The `lossless` preset: diff+huffman, and diff+rle+huffman / diff+deflate where the residuals
 // suggest they can win (see chain.cpp); the smallest payload is kept. Float images: deflate.
 Result<ChainEncoding> encode_lossless(ConstImageView image);
+
+// The named presets, each a way of choosing and running a chain:
+//  - "lossless": encode_lossless above (difference coding, Huffman, chosen candidates; fast);
+//  - "lossless-ctx": the `ctx` stage (codec/lossless/context_coder.hpp) with its rANS coder;
+//  - "lossless-ctx-golomb": the same model with T.87's Golomb–Rice codes (JPEG-LS-like).
+// Every preset's output decodes through decode_chain like any chain.
+std::span<const std::string_view> lossless_presets();
+bool is_lossless_preset(std::string_view name);
+// A preset by name, or else a chain ("diff+huffman"): parse_chain's and encode_chain's errors.
+Result<ChainEncoding> encode_named(ConstImageView image, std::string_view preset_or_chain);
 
 // Byte stages alone on a byte stream (elements of one byte): the chain must not contain diff.
 // Used for streams that are not images, such as temporal residuals of frame sequences.

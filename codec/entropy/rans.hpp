@@ -1,0 +1,125 @@
+// Static (semi-adaptive) rANS: range asymmetric numeral systems with frequency tables measured
+// per stream and transmitted, several interleaved states sharing one 16-bit word stream.
+//
+// J. Duda, "Asymmetric numeral systems: entropy coding combining speed of Huffman coding with
+// compression rate of arithmetic coding", arXiv:1311.2540 (2013), section 3 (rANS); the
+// interleaving of independent states in one stream and the word-wise renormalisation follow
+// F. Giesen, "Interleaved entropy coders", arXiv:1402.3392 (2014).
+//
+// With total M = 2^kRansProbBits and symbol s of frequency f_s and cumulative frequency c_s:
+//     encode:  x' = floor(x / f_s) · M + (x mod f_s) + c_s
+//     decode:  slot = x mod M, s = the symbol with c_s ≤ slot < c_s + f_s,
+//              x = f_s · floor(x / M) + slot − c_s
+// The state lives in [L, L · 2^16) with L = 2^16: before encoding s the encoder moves the low
+// 16 bits of x out while x ≥ (L / M) · 2^16 · f_s (at most once), and the decoder moves one word
+// in whenever x < L. The encoder runs over the symbols backwards, so the decoder reads forward.
+//
+// Stream layout (rans_finish): the final states (u32 little-endian, state 0 first), then the
+// 16-bit words (little-endian) in the order the decoder reads them. A decoder that has decoded
+// exactly the encoded symbols is back at x = L in every state with every word consumed; the
+// decoder checks both (RansDecoder::finish), so a damaged stream is reported, not just decoded
+// to other symbols.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "codec/entropy/bit_io.hpp"
+#include "color/core/error.hpp"
+
+namespace imgtool::codec {
+
+inline constexpr int kRansProbBits = 11;
+inline constexpr std::uint32_t kRansTotal = 1u << kRansProbBits;
+inline constexpr std::uint32_t kRansLow = 1u << 16;
+inline constexpr int kRansMaxStates = 4;
+inline constexpr std::size_t kRansMaxAlphabet = 64;
+
+// Frequencies summing to kRansTotal from counts: every symbol with a nonzero count keeps a
+// nonzero frequency, symbols with count 0 get 0; when no count is nonzero symbol 0 gets
+// everything. Deterministic (ties by symbol index).
+std::vector<std::uint16_t> rans_normalize(std::span<const std::uint64_t> counts);
+
+// The compact form of a frequency table: the number of symbols up to the last used one (6 bits),
+// then per symbol an Elias-gamma code of frequency + 1, with the last symbol's frequency implied
+// by the total when that leaves it ≥ 1. read_rans_frequencies rejects tables whose sum is not
+// kRansTotal or whose alphabet exceeds `alphabet`.
+void write_rans_frequencies(BitWriter& w, std::span<const std::uint16_t> freqs);
+Result<std::vector<std::uint16_t>> read_rans_frequencies(BitReader& r, std::size_t alphabet);
+
+// One static distribution: frequencies and cumulative frequencies for the encoder and a slot
+// table for the decoder (per slot: symbol | (frequency − 1) << 8 | (slot − cum) << 20).
+struct RansTable {
+    std::array<std::uint16_t, kRansMaxAlphabet> freq{}, cum{};
+    std::array<double, kRansMaxAlphabet> inverse{};  // 1 / freq (0 for unused symbols)
+    std::vector<std::uint32_t> slots;  // kRansTotal entries (filled by build_decoder)
+
+    // invalid_argument unless the frequencies sum to kRansTotal (alphabet ≤ kRansMaxAlphabet).
+    static Result<RansTable> from_frequencies(std::span<const std::uint16_t> freqs, bool for_decoding);
+};
+
+class RansEncoder {
+public:
+    explicit RansEncoder(int states) : states_(states) { x_.fill(kRansLow); }
+
+    // Codes symbol s of `table` on state k; call in the reverse of the decoding order.
+    void put(int k, const RansTable& table, unsigned s) {
+        const std::uint32_t f = table.freq[s];
+        std::uint32_t x = x_[std::size_t(k)];
+        if (std::uint64_t{x} >= (std::uint64_t{kRansLow >> kRansProbBits} << 16) * f) {  // 64-bit: f may be M
+            words_.push_back(static_cast<std::uint16_t>(x & 0xFFFF));
+            x >>= 16;
+        }
+        // floor(x / f) by the reciprocal: x < 2^32 and f ≤ 2^11, so x · (1/f) in double is within
+        // 2^-21 of x / f, whose fraction is 0 or lies in [1/f, 1 − 1/f]; adding 2^-20 makes the
+        // truncation exact (and the same on every IEEE-754 machine).
+        const auto q = static_cast<std::uint32_t>(double(x) * table.inverse[s] + 0x1p-20);
+        x_[std::size_t(k)] = (q << kRansProbBits) + (x - q * f) + table.cum[s];
+    }
+
+    // The stream (layout at the top of the file).
+    std::vector<std::uint8_t> finish() const;
+
+private:
+    int states_;
+    std::array<std::uint32_t, kRansMaxStates> x_{};
+    std::vector<std::uint16_t> words_;  // in encoding order, i.e. reversed
+};
+
+class RansDecoder {
+public:
+    // corrupt_data when the stream is too short for its states or a state is out of range.
+    static Result<RansDecoder> open(std::span<const std::uint8_t> stream, int states);
+
+    // The next symbol of state k under `table` (an exhausted stream supplies zero words and is
+    // reported by finish()).
+    unsigned get(int k, const RansTable& table) { return get(k, table.slots.data()); }
+    // The same with the table's slot entries given directly (kRansTotal of them).
+    unsigned get(int k, const std::uint32_t* slots) {
+        std::uint32_t x = x_[std::size_t(k)];
+        const std::uint32_t e = slots[x & (kRansTotal - 1)];
+        x = ((e >> 8 & 0xFFF) + 1) * (x >> kRansProbBits) + (e >> 20);
+        // Renormalisation without a data-dependent branch: the word at min(pos, size) is always
+        // readable (the copy is padded with zeros), and pos only advances when it is taken.
+        const bool take = x < kRansLow;
+        const std::size_t at = pos_ < size_ ? pos_ : size_;
+        const std::uint32_t w = std::uint32_t(data_[at]) | std::uint32_t(data_[at + 1]) << 8;
+        x = take ? (x << 16 | w) : x;
+        pos_ += take ? 2 : 0;
+        x_[std::size_t(k)] = x;
+        return e & 0xFF;
+    }
+
+    // corrupt_data "<what>: ..." unless every word was consumed and every state is back at L.
+    Status finish(const char* what) const;
+
+private:
+    std::vector<std::uint8_t> data_;  // the stream and 8 zero bytes
+    std::size_t size_ = 0, pos_ = 0;
+    int states_ = 1;
+    std::array<std::uint32_t, kRansMaxStates> x_{};
+};
+
+}  // namespace imgtool::codec

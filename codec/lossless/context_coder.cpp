@@ -1,0 +1,490 @@
+// The context coder (context_coder.hpp): colour transform, the shared per-sample loop in regular
+// and run mode, and its two entropy back ends (T.87 Golomb–Rice, static rANS over tokens).
+#include "codec/lossless/context_coder.hpp"
+
+#include <cstdlib>
+#include <cstring>
+#include <algorithm>
+#include <array>
+#include <string>
+
+#include "codec/entropy/bit_io.hpp"
+#include "codec/entropy/rans.hpp"
+#include "codec/lossless/detail/context_model.hpp"
+#include "codec/lossless/detail/context_planes.hpp"
+
+namespace imgtool::codec {
+
+using namespace ctx;
+
+namespace {
+
+constexpr std::uint8_t kVersion = 1;
+constexpr std::size_t kHeaderBytes = 4;
+
+Error stream_error(const std::string& message) {
+    return make_error(ErrorKind::corrupt_data, "ctx: " + message);
+}
+
+// Errval (sign-corrected, reduced to [−RANGE/2, RANGE/2]) → 0, 1, 2, ... for the ANS tokens.
+inline std::uint32_t fold(int e) { return e >= 0 ? std::uint32_t(2 * e) : std::uint32_t(-2 * e - 1); }
+inline int unfold(std::uint32_t v) { return (v & 1u) ? -int((v + 1) >> 1) : int(v >> 1); }
+
+// MSB-first bits without data-dependent branches: put() ORs n ≤ 32 bits into a 64-bit
+// accumulator and stores the whole bytes with one unaligned 8-byte store every time; room is
+// reserved per row (reserve()).
+class RawBitWriter {
+public:
+    void reserve(std::size_t bytes) {
+        if (buf_.size() < pos_ + bytes + 16) buf_.resize(std::max(2 * buf_.size(), pos_ + bytes + 16));
+    }
+    void put(std::uint64_t bits, int n) {
+        acc_ |= (bits << (63 - used_ - n)) << 1;  // two shifts: n = 0 puts nothing
+        used_ += n;
+        detail::store_be64(buf_.data() + pos_, acc_);
+        pos_ += std::size_t(used_ >> 3);
+        acc_ <<= (used_ & ~7);
+        used_ &= 7;
+    }
+    std::vector<std::uint8_t> finish() {
+        reserve(16);
+        if (used_ > 0) {
+            detail::store_be64(buf_.data() + pos_, acc_);
+            ++pos_;
+        }
+        buf_.resize(pos_);
+        pos_ = 0, used_ = 0, acc_ = 0;
+        return std::move(buf_);
+    }
+
+private:
+    std::vector<std::uint8_t> buf_;
+    std::size_t pos_ = 0;
+    std::uint64_t acc_ = 0;
+    int used_ = 0;
+};
+
+// ---- ANS back end -------------------------------------------------------------------------------
+
+struct AnsWriter {
+    int channels;
+    std::vector<std::uint16_t> symbols;  // context << 6 | token, in coding order
+    std::vector<std::uint64_t> counts;   // per context, kTokens each
+    RawBitWriter raw;
+
+    void reserve_row(int samples) { raw.reserve(std::size_t(samples) * 4 + 64); }
+
+    explicit AnsWriter(int c, std::size_t samples) : channels(c), counts((std::size_t(c) * kActivityClasses + 1) * kTokens, 0) {
+        symbols.reserve(samples + samples / 8);
+    }
+    int run_context() const { return channels * kActivityClasses; }
+    void value(int context, std::uint32_t v) {
+        const HybridToken t = hybrid_token(v);
+        symbols.push_back(static_cast<std::uint16_t>(context << 6 | int(t.token)));
+        ++counts[std::size_t(context) * kTokens + t.token];
+        raw.put(t.raw, t.raw_bits);
+    }
+    void residual(int channel, int cls, const ContextStats&, int errval) {
+        value(channel * kActivityClasses + cls, fold(errval));
+    }
+    void run(int length, int) { value(run_context(), std::uint32_t(length)); }
+
+    std::vector<std::uint8_t> finish(std::vector<std::uint8_t> out) {
+        const int contexts = run_context() + 1;
+        std::vector<RansTable> tables;
+        BitWriter head;
+        for (int k = 0; k < contexts; ++k) {
+            const std::vector<std::uint16_t> f =
+                rans_normalize(std::span(counts).subspan(std::size_t(k) * kTokens, kTokens));
+            write_rans_frequencies(head, f);
+            tables.push_back(*RansTable::from_frequencies(f, false));
+        }
+        const std::vector<std::uint8_t> h = head.finish();
+        out.insert(out.end(), h.begin(), h.end());
+        RansEncoder enc(channels);
+        for (std::size_t i = symbols.size(); i-- > 0;) {
+            const int context = symbols[i] >> 6;
+            const int state = context < run_context() ? context / kActivityClasses : 0;
+            enc.put(state, tables[std::size_t(context)], symbols[i] & 63u);
+        }
+        const std::vector<std::uint8_t> stream = enc.finish();
+        for (int b = 0; b < 8; ++b) out.push_back(static_cast<std::uint8_t>(std::uint64_t(stream.size()) >> (8 * b)));
+        out.insert(out.end(), stream.begin(), stream.end());
+        const std::vector<std::uint8_t> r = raw.finish();
+        out.insert(out.end(), r.begin(), r.end());
+        return out;
+    }
+};
+
+struct AnsReader {
+    int channels;
+    std::vector<std::uint32_t> slots;  // per context kRansTotal decoding entries (RansTable::slots)
+    RansDecoder dec;
+    BitReader raw;
+    int max_errval;  // per plane: |Errval| ≤ RANGE / 2; larger values are damage
+    bool bad = false;
+
+    int run_context() const { return channels * kActivityClasses; }
+    [[gnu::always_inline]] std::uint32_t value(int context, int state) {
+        const unsigned token = dec.get(state, slots.data() + std::size_t(context) * kRansTotal);
+        const int nb = hybrid_raw_bits(token);
+        return hybrid_value(token, raw.get(nb));
+    }
+    [[gnu::always_inline]] int residual(int channel, int cls, const ContextStats&) {
+        const std::uint32_t v = value(channel * kActivityClasses + cls, channel);
+        bad |= v > std::uint32_t(2 * max_errval);
+        return unfold(v);
+    }
+    int run(int max) {
+        const std::uint32_t r = value(run_context(), 0);
+        if (r > std::uint32_t(max)) {
+            bad = true;
+            return max;
+        }
+        return int(r);
+    }
+};
+
+// ---- Golomb–Rice back end (T.87 A.5, A.7.1) ----------------------------------------------------
+
+struct GolombParams {
+    int limit = 0, qbpp = 0;
+};
+
+// LIMIT = 2·(bpp + max(8, bpp)) and qbpp = ceil(log2 RANGE) (A.2.1), per plane range.
+GolombParams golomb_params(int range) {
+    int qbpp = 0;
+    while ((1 << qbpp) < range) ++qbpp;
+    const int bpp = std::max(2, qbpp);
+    return {2 * (bpp + std::max(8, bpp)), qbpp};
+}
+
+// MErrval (A.5.2, with the k = 0 remapping of A.5.2's last paragraph).
+inline std::uint32_t map_errval(int e, int k, const ContextStats& s) {
+    if (k == 0 && 2 * s.b <= -s.n) return e >= 0 ? std::uint32_t(2 * e + 1) : std::uint32_t(-2 * (e + 1));
+    return fold(e);
+}
+inline int unmap_errval(std::uint32_t m, int k, const ContextStats& s) {
+    if (k == 0 && 2 * s.b <= -s.n) return (m & 1u) ? int(m >> 1) : -int(m >> 1) - 1;
+    return unfold(m);
+}
+
+struct GolombWriter {
+    std::vector<GolombParams> params;  // per channel
+    RawBitWriter w;
+    int run_index = 0;
+
+    void reserve_row(int samples) { w.reserve(std::size_t(samples) * 8 + 64); }
+
+    void residual(int channel, int, const ContextStats& s, int errval) {
+        const int k = golomb_k(s);
+        const std::uint32_t m = map_errval(errval, k, s);
+        const GolombParams& p = params[std::size_t(channel)];
+        const std::uint32_t q = m >> k;
+        if (q < std::uint32_t(p.limit - p.qbpp - 1)) {
+            w.put(1, int(q) + 1);  // q zeros, then a one
+            w.put(m & ((1u << k) - 1), k);
+        } else {
+            w.put(1, p.limit - p.qbpp);
+            w.put(m - 1, p.qbpp);
+        }
+    }
+    // A.7.1.2; `max` is the number of pixels left in the row (run to the end: length == max).
+    void run(int length, int max) {
+        int left = length;
+        while (left >= (1 << kRunJ[std::size_t(run_index)])) {
+            w.put(1, 1);
+            left -= 1 << kRunJ[std::size_t(run_index)];
+            if (run_index < 31) ++run_index;
+        }
+        if (length == max) {
+            if (left > 0) w.put(1, 1);
+            return;
+        }
+        w.put(0, 1);
+        w.put(std::uint32_t(left), kRunJ[std::size_t(run_index)]);
+        if (run_index > 0) --run_index;
+    }
+};
+
+struct GolombReader {
+    std::vector<GolombParams> params;
+    BitReader r;
+    int run_index = 0;
+    bool bad = false;
+
+    int residual(int channel, int, const ContextStats& s) {
+        const int k = golomb_k(s);
+        const GolombParams& p = params[std::size_t(channel)];
+        const int max_q = p.limit - p.qbpp - 1;
+        int q = 0;
+        while (r.get(1) == 0) {
+            if (++q > max_q) {
+                bad = true;
+                return 0;
+            }
+        }
+        std::uint32_t m;
+        if (q < max_q) {
+            m = (std::uint32_t(q) << k) | (k ? r.get(k) : 0);
+        } else {
+            m = r.get(p.qbpp) + 1;
+        }
+        if (r.overrun()) bad = true;
+        return unmap_errval(m, k, s);
+    }
+    int run(int max) {
+        int length = 0;
+        while (true) {
+            if (r.overrun()) {
+                bad = true;
+                return max;
+            }
+            if (r.get(1) == 1) {
+                const int chunk = 1 << kRunJ[std::size_t(run_index)];
+                if (length + chunk > max) return max;  // the end-of-row mark for a remainder
+                length += chunk;
+                if (run_index < 31) ++run_index;
+                if (length == max) return max;
+            } else {
+                length += int(r.get(kRunJ[std::size_t(run_index)]));
+                if (run_index > 0) --run_index;
+                if (length >= max) bad = true;
+                return std::min(length, max - 1);
+            }
+        }
+    }
+};
+
+// ---- The shared loop ----------------------------------------------------------------------------
+
+// The context index 81·Q1 + 9·Q2 + Q3 as three table lookups (A.3.3–A.3.4 before the sign
+// merge), over gradients clamped to ±1023 (T3 < 1023 for every MAXVAL).
+struct ContextTables {
+    std::array<std::int16_t, 2047> q81{}, q9{}, q1{};
+    explicit ContextTables(int maxval) {
+        const GradientQuantizer quantize(default_thresholds(maxval));
+        for (int d = -1023; d <= 1023; ++d) {
+            const int q = quantize(d);
+            q81[std::size_t(d + 1023)] = static_cast<std::int16_t>(81 * q);
+            q9[std::size_t(d + 1023)] = static_cast<std::int16_t>(9 * q);
+            q1[std::size_t(d + 1023)] = static_cast<std::int16_t>(q);
+        }
+    }
+    static std::size_t at(int d) { return std::size_t(std::clamp(d, -1023, 1023) + 1023); }
+    int operator()(int d1, int d2, int d3) const { return q81[at(d1)] + q9[at(d2)] + q1[at(d3)]; }
+};
+
+// Codes (Decode = false: reads the planes; true: fills them) every sample in raster order,
+// channels interleaved per pixel, in regular and run mode; C channels (1..4). Returns false when
+// the back end reported damage. The channels' dependency chains are independent within a pixel,
+// so the processor overlaps them; the arithmetic is branch-free where the data decides.
+template <bool Decode, int C, class Backend>
+bool code_planes_n(Planes& p, bool run_mode, Backend& be) {
+    const int W = p.width, H = p.height;
+    const ContextTables contexts(p.maxval);
+    static const ActivityClasses activity_class;
+    int lo[C], hi[C], range[C];
+    for (int c = 0; c < C; ++c) {
+        lo[c] = p.lo[std::size_t(c)], hi[c] = p.hi[std::size_t(c)], range[c] = hi[c] - lo[c] + 1;
+    }
+    std::vector<ContextStats> stats(static_cast<std::size_t>(C) * kContexts);
+    for (int c = 0; c < C; ++c) {
+        for (int q = 0; q < kContexts; ++q) stats[std::size_t(c) * kContexts + std::size_t(q)].a = std::max(2, (range[c] + 32) >> 6);
+    }
+    // |Errval| of the previous and the current row per channel (index x + 1; 0 at the borders).
+    const std::size_t stride = std::size_t(W + 2);
+    std::vector<std::int32_t> err_up(static_cast<std::size_t>(C) * stride, 0), err_cur(err_up.size(), 0);
+    std::int32_t* up[C];
+    std::int32_t* cur[C];
+    for (int y = 0; y < H; ++y) {
+        for (int c = 0; c < C; ++c) {
+            up[c] = p.row(c, y - 1);
+            cur[c] = p.row(c, y);
+            cur[c][-1] = up[c][0];       // a = b in the first column
+            up[c][W] = up[c][W - 1];     // d = b in the last column
+        }
+        if constexpr (!Decode) be.reserve_row(W * C);
+        bool force_regular = false;
+        for (int x = 0; x < W;) {
+            if (run_mode && !force_regular) {
+                bool flat = true;
+                for (int c = 0; c < C; ++c) {
+                    const std::int32_t b = up[c][x];
+                    flat = flat && cur[c][x - 1] == b && up[c][x - 1] == b && up[c][x + 1] == b;
+                }
+                if (flat) {
+                    int length;
+                    if constexpr (Decode) {
+                        length = be.run(W - x);
+                    } else {
+                        length = 0;
+                        while (x + length < W) {
+                            bool same = true;
+                            for (int c = 0; c < C; ++c) same = same && cur[c][x + length] == cur[c][x - 1];
+                            if (!same) break;
+                            ++length;
+                        }
+                        be.run(length, W - x);
+                    }
+                    for (int c = 0; c < C; ++c) {
+                        std::int32_t* e = &err_cur[std::size_t(c) * stride + 1];
+                        for (int i = 0; i < length; ++i) {
+                            if constexpr (Decode) cur[c][x + i] = cur[c][x - 1];
+                            e[x + i] = 0;
+                        }
+                    }
+                    x += length;
+                    force_regular = true;  // the pixel that ends the run (if any) differs
+                    continue;
+                }
+            }
+            force_regular = false;
+            for (int c = 0; c < C; ++c) {
+                const int a = cur[c][x - 1], b = up[c][x], cc = up[c][x - 1], d = up[c][x + 1];
+                const int d1 = d - b, d2 = b - cc, d3 = cc - a;
+                const int qs = contexts(d1, d2, d3);
+                const int neg = qs >> 31;              // all ones for a negative context
+                const int q = (qs ^ neg) - neg;
+                ContextStats& s = stats[std::size_t(c) * kContexts + std::size_t(q)];
+                // MED = clamp(a + b − c, min(a, b), max(a, b)), then the bias, then the range.
+                const int mn = std::min(a, b), mx = std::max(a, b);
+                const int pred = std::min(std::max(a + b - cc, mn), mx);
+                const int px = std::min(std::max(pred + ((s.c ^ neg) - neg), lo[c]), hi[c]);
+                const std::int32_t* eu = &err_up[std::size_t(c) * stride + 1];
+                std::int32_t* ec = &err_cur[std::size_t(c) * stride + 1];
+                const int act = std::abs(d1) + std::abs(d2) + std::abs(d3) + 2 * ec[x - 1] + eu[x];
+                const int cls = activity_class(act);
+                int errval;
+                if constexpr (Decode) {
+                    errval = be.residual(c, cls, s);
+                    int v = px + ((errval ^ neg) - neg);
+                    v += v < lo[c] ? range[c] : 0;
+                    v -= v > hi[c] ? range[c] : 0;
+                    if (v < lo[c] || v > hi[c]) return false;  // |Errval| beyond RANGE: damage
+                    cur[c][x] = v;
+                } else {
+                    errval = ((cur[c][x] - px) ^ neg) - neg;
+                    errval += errval < 0 ? range[c] : 0;
+                    errval -= errval >= (range[c] + 1) / 2 ? range[c] : 0;
+                    be.residual(c, cls, s, errval);
+                }
+                update_stats(s, errval);
+                ec[x] = errval < 0 ? -errval : errval;
+            }
+            ++x;
+        }
+        err_up.swap(err_cur);
+        if constexpr (Decode) {
+            if (be.bad) return false;
+        }
+    }
+    return true;
+}
+
+template <bool Decode, class Backend>
+bool code_planes(Planes& p, bool run_mode, Backend& be) {
+    switch (p.channels) {
+        case 1: return code_planes_n<Decode, 1>(p, run_mode, be);
+        case 2: return code_planes_n<Decode, 2>(p, run_mode, be);
+        case 3: return code_planes_n<Decode, 3>(p, run_mode, be);
+        default: return code_planes_n<Decode, 4>(p, run_mode, be);
+    }
+}
+
+int sample_bits(SampleType t) { return t == SampleType::uint16 ? 16 : 8; }
+
+}  // namespace
+
+Result<std::vector<std::uint8_t>> ctx_encode(ConstImageView image, const CtxOptions& options) {
+    if (image.empty()) return make_error(ErrorKind::invalid_argument, "ctx: cannot code an empty image");
+    if (image.type() == SampleType::float32) {
+        return make_error(ErrorKind::invalid_argument, "ctx: context coding needs uint8 or uint16 samples, not float");
+    }
+    if (image.channels() < 1 || image.channels() > 4) {
+        return make_error(ErrorKind::invalid_argument, "ctx: 1 to 4 channels");
+    }
+    CtxTransform transform = CtxTransform::none;
+    if (image.channels() >= 3) transform = options.transform ? *options.transform : choose_transform(image);
+    auto planes = to_planes(image, transform);
+    if (!planes) return planes.error();
+    std::vector<std::uint8_t> out = {kVersion, static_cast<std::uint8_t>(options.entropy),
+                                     static_cast<std::uint8_t>(transform),
+                                     static_cast<std::uint8_t>(options.run_mode ? 1 : 0)};
+    const int C = image.channels();
+    if (options.entropy == CtxEntropy::ans) {
+        AnsWriter w(C, image.pixel_count() * std::size_t(C));
+        code_planes<false>(*planes, options.run_mode, w);
+        return w.finish(std::move(out));
+    }
+    GolombWriter w;
+    for (int c = 0; c < C; ++c) w.params.push_back(golomb_params(planes->hi[std::size_t(c)] - planes->lo[std::size_t(c)] + 1));
+    code_planes<false>(*planes, options.run_mode, w);
+    const std::vector<std::uint8_t> bits = w.w.finish();
+    out.insert(out.end(), bits.begin(), bits.end());
+    return out;
+}
+
+Result<Image> ctx_decode(std::span<const std::uint8_t> data, int width, int height, int channels,
+                         SampleType type, const ImageLimits& limits) {
+    if (type == SampleType::float32 || channels < 1 || channels > 4 || width <= 0 || height <= 0) {
+        return stream_error("unsupported image shape for context coding");
+    }
+    auto bytes = checked_image_bytes(std::uint64_t(width), std::uint64_t(height), channels, type, limits);
+    if (!bytes) return bytes.error();
+    if (data.size() < kHeaderBytes) return stream_error("stream shorter than its 4-byte header");
+    if (data[0] != kVersion) return stream_error("unknown version " + std::to_string(data[0]) + " at byte 0");
+    if (data[1] > 1) return stream_error("unknown entropy coder " + std::to_string(data[1]) + " at byte 1");
+    if (data[2] > 2 || (data[2] != 0 && channels < 3)) {
+        return stream_error("invalid colour transform " + std::to_string(data[2]) + " at byte 2");
+    }
+    if ((data[3] & ~1u) != 0) return stream_error("unknown flags at byte 3");
+    const auto transform = static_cast<CtxTransform>(data[2]);
+    const bool run_mode = (data[3] & 1u) != 0;
+    auto planes = empty_planes(width, height, channels, sample_bits(type), transform);
+    if (!planes) return planes.error();
+    const std::span<const std::uint8_t> body = data.subspan(kHeaderBytes);
+    if (data[1] == std::uint8_t(CtxEntropy::golomb)) {
+        GolombReader r{{}, BitReader(body)};
+        for (int c = 0; c < channels; ++c) {
+            r.params.push_back(golomb_params(planes->hi[std::size_t(c)] - planes->lo[std::size_t(c)] + 1));
+        }
+        if (!code_planes<true>(*planes, run_mode, r) || r.r.overrun()) {
+            return stream_error("Golomb-coded residuals damaged or truncated (stream of " + std::to_string(data.size()) + " bytes)");
+        }
+        if (r.r.byte_position() != body.size()) {
+            return stream_error(std::to_string(body.size() - r.r.byte_position()) + " bytes after the coded samples");
+        }
+    } else {
+        BitReader head(body);
+        const int contexts = channels * kActivityClasses + 1;
+        std::vector<std::uint32_t> slots(std::size_t(contexts) * kRansTotal);
+        for (int k = 0; k < contexts; ++k) {
+            auto f = read_rans_frequencies(head, kTokens);
+            if (!f) return stream_error(f.error().message + " (context " + std::to_string(k) + ")");
+            auto t = RansTable::from_frequencies(*f, true);
+            if (!t) return stream_error(t.error().message);
+            std::copy(t->slots.begin(), t->slots.end(), slots.begin() + std::ptrdiff_t(std::size_t(k) * kRansTotal));
+        }
+        const std::size_t at = head.byte_position();
+        if (at + 8 > body.size()) return stream_error("stream truncated in the rANS length at byte " + std::to_string(kHeaderBytes + at));
+        std::uint64_t n = 0;
+        for (int b = 0; b < 8; ++b) n |= std::uint64_t(body[at + std::size_t(b)]) << (8 * b);
+        if (n > body.size() - at - 8) {
+            return stream_error("rANS stream of " + std::to_string(n) + " bytes exceeds the data at byte " +
+                                std::to_string(kHeaderBytes + at));
+        }
+        auto dec = RansDecoder::open(body.subspan(at + 8, std::size_t(n)), channels);
+        if (!dec) return stream_error(dec.error().message);
+        const std::span<const std::uint8_t> raw = body.subspan(at + 8 + std::size_t(n));
+        int max_errval = 0;
+        for (int c = 0; c < channels; ++c) max_errval = std::max(max_errval, (planes->hi[std::size_t(c)] - planes->lo[std::size_t(c)] + 1) / 2);
+        AnsReader r{channels, std::move(slots), std::move(*dec), BitReader(raw), max_errval};
+        if (!code_planes<true>(*planes, run_mode, r) || r.bad) return stream_error("coded residuals damaged");
+        if (Status st = r.dec.finish("ctx"); !st) return st.error();
+        if (r.raw.overrun() || r.raw.byte_position() != raw.size()) return stream_error("raw bits damaged or truncated");
+    }
+    return from_planes(*planes, transform, type, limits);
+}
+
+}  // namespace imgtool::codec

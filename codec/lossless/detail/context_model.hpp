@@ -1,0 +1,132 @@
+// Internal to the context coder (codec/lossless/context_coder.hpp): the per-sample modelling
+// that encoder and decoder share — gradient quantisation and context index (T.87 A.3), the
+// bias-corrected MED prediction (A.4), the context statistics and their update (A.6), the
+// Golomb parameter (A.5.1), the activity classes and the hybrid-integer tokens of the ANS mode.
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cstdint>
+#include <vector>
+
+namespace imgtool::codec::ctx {
+
+inline constexpr int kContexts = 365;     // (9^3 + 1) / 2 after sign merging (A.3.4)
+inline constexpr int kReset = 64;         // RESET, A.2.1
+inline constexpr int kMinC = -128, kMaxC = 127;
+inline constexpr int kActivityClasses = 16;
+inline constexpr unsigned kTokens = 48;   // hybrid tokens of values < 2^20
+
+// T.87 C.2.4.1.1.1, default thresholds for NEAR = 0 from MAXVAL ≥ 128 (the planes here have
+// MAXVAL 255 or 65535).
+struct Thresholds {
+    int t1, t2, t3;
+};
+inline Thresholds default_thresholds(int maxval) {
+    const int factor = (std::min(maxval, 4095) + 128) >> 8;
+    const int t1 = std::clamp(factor * (3 - 2) + 2, 1, maxval);
+    const int t2 = std::clamp(factor * (7 - 3) + 3, t1, maxval);
+    const int t3 = std::clamp(factor * (21 - 4) + 4, t2, maxval);
+    return {t1, t2, t3};
+}
+
+// |D| → 0..4 (A.3.3: 0 for D = 0, 1 below T1, 2 below T2, 3 below T3, 4 from T3 on), by a
+// table over min(|D|, 1023) (T3 < 1023 for every MAXVAL ≤ 65535).
+struct GradientQuantizer {
+    std::array<std::int8_t, 1024> mag{};
+    explicit GradientQuantizer(Thresholds t) {
+        for (int d = 0; d < 1024; ++d) {
+            mag[std::size_t(d)] = static_cast<std::int8_t>((d > 0) + (d >= t.t1) + (d >= t.t2) + (d >= t.t3));
+        }
+    }
+    int operator()(int d) const {
+        const int m = mag[std::size_t(std::min(d < 0 ? -d : d, 1023))];
+        return d < 0 ? -m : m;
+    }
+};
+
+// The context statistics of one Q (A.2.1 initial values: A = max(2, (RANGE + 32) / 64),
+// B = C = 0, N = 1).
+struct ContextStats {
+    std::int32_t a = 0, b = 0;
+    std::int16_t c = 0, n = 1;
+};
+
+// A.6.1 and A.6.2 after coding Errval (sign-corrected, reduced) in context s.
+[[gnu::always_inline]] inline void update_stats(ContextStats& s, int errval) {
+    s.b += errval;
+    s.a += errval < 0 ? -errval : errval;
+    if (s.n == kReset) {
+        s.a >>= 1;
+        s.b = s.b >= 0 ? s.b >> 1 : -((1 - s.b) >> 1);
+        s.n = static_cast<std::int16_t>(s.n >> 1);
+    }
+    ++s.n;
+    if (s.b <= -s.n) {
+        s.b += s.n;
+        if (s.c > kMinC) --s.c;
+        if (s.b <= -s.n) s.b = -s.n + 1;
+    } else if (s.b > 0) {
+        s.b -= s.n;
+        if (s.c < kMaxC) ++s.c;
+        if (s.b > 0) s.b = 0;
+    }
+}
+
+// A.5.1: the least k with N · 2^k ≥ A.
+inline int golomb_k(const ContextStats& s) {
+    int k = 0;
+    while ((std::int32_t(s.n) << k) < s.a && k < 24) ++k;
+    return k;
+}
+
+// MED (A.4.1).
+inline int med(int a, int b, int c) {
+    const int mx = std::max(a, b), mn = std::min(a, b);
+    if (c >= mx) return mn;
+    if (c <= mn) return mx;
+    return a + b - c;
+}
+
+// Activity → class 0..15: classes of roughly equal width in log scale.
+struct ActivityClasses {
+    std::array<std::uint8_t, 4096> cls{};
+    ActivityClasses() {
+        static constexpr int kUpper[kActivityClasses - 1] = {1, 3, 5, 8, 11, 15, 20, 27, 36, 48, 64, 90, 128, 190, 300};
+        int k = 0;
+        for (int v = 0; v < 4096; ++v) {
+            while (k < kActivityClasses - 1 && v >= kUpper[k]) ++k;
+            cls[std::size_t(v)] = static_cast<std::uint8_t>(k);
+        }
+    }
+    int operator()(int activity) const { return cls[std::size_t(std::min(activity, 4095))]; }
+};
+
+// Hybrid-integer token of v < 2^20: v itself below 16; else exponent e = floor(log2 v) ≥ 4 and
+// the bit below the leading one, token 16 + 2(e − 4) + that bit, and e − 1 raw bits.
+struct HybridToken {
+    unsigned token;
+    int raw_bits;
+    std::uint32_t raw;
+};
+inline HybridToken hybrid_token(std::uint32_t v) {
+    // Branch-free (the choice below 16 is data-dependent): the small case selects its values.
+    const bool big = v >= 16;
+    const int e = std::bit_width(v | 16u) - 1;  // ≥ 4
+    const unsigned m = (v >> (e - 1)) & 1u;
+    return {big ? 16u + 2u * unsigned(e - 4) + m : v, big ? e - 1 : 0, big ? v & ((1u << (e - 1)) - 1) : 0u};
+}
+// The value of a token with its raw bits (raw < 2^raw_bits(token)).
+inline int hybrid_raw_bits(unsigned token) { return token < 16 ? 0 : int(4 + (token - 16) / 2) - 1; }
+inline std::uint32_t hybrid_value(unsigned token, std::uint32_t raw) {
+    if (token < 16) return token;
+    const int e = int(4 + (token - 16) / 2);
+    return (1u << e) | ((token - 16) & 1u) << (e - 1) | raw;
+}
+
+// T.87's run-length order J (A.7.1.1).
+inline constexpr std::array<int, 32> kRunJ = {0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 3,
+                                              4, 4, 5, 5, 6, 6, 7, 7, 8, 9, 10, 11, 12, 13, 14, 15};
+
+}  // namespace imgtool::codec::ctx
