@@ -26,6 +26,7 @@ struct SeqEncodeArgs {
     int keyframe_interval = 8;
     bool lossy = false, open_loop = false, json = false;
     int step = 4;
+    std::string coder = "fast";
 };
 
 struct SeqDecodeArgs {
@@ -64,6 +65,7 @@ int run_seq_encode(const SeqEncodeArgs& args) {
     codec::SequenceOptions o;
     o.keyframe_interval = args.keyframe_interval;
     o.step = args.step;
+    o.coder = args.coder == "ctx" ? codec::SequenceCoder::context : codec::SequenceCoder::fast;
     o.mode = !args.lossy ? codec::TemporalMode::lossless
              : args.open_loop ? codec::TemporalMode::open_loop
                               : codec::TemporalMode::closed_loop;
@@ -141,9 +143,16 @@ Subcommand seq_command() {
                     ->capture_default_str();
                 enc->add_flag("--open-loop", ea->open_loop,
                               "Predict from the original previous frame (errors add up)");
+                enc->add_option("--coder", ea->coder,
+                                "fast: keyframes by the `lossless` preset, deltas by Huffman; ctx: "
+                                "the context coder for keyframes and (lossless) difference frames, "
+                                "each frame spatial or temporal by the smaller size")
+                    ->check(CLI::IsMember({"fast", "ctx"}))
+                    ->capture_default_str();
                 enc->add_flag("--json", ea->json, "Print sizes and per-frame errors as JSON");
                 set_examples(*enc,
                              {"imgtool seq encode data/sequence/*.png -o seq.itc",
+                              "imgtool seq encode data/sequence/*.png -o seq.itc --coder ctx",
                               "imgtool seq encode data/sequence/*.png -o q.itc --lossy --step 8",
                               "imgtool seq encode data/sequence/*.png -o o.itc --lossy --step 8 "
                               "--open-loop --json"});

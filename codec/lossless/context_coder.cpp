@@ -279,8 +279,8 @@ struct ContextTables {
 // channels interleaved per pixel, in regular and run mode; C channels (1..4). Returns false when
 // the back end reported damage. The channels' dependency chains are independent within a pixel,
 // so the processor overlaps them; the arithmetic is branch-free where the data decides.
-template <bool Decode, int C, class Backend>
-bool code_planes_n(Planes& p, bool run_mode, Backend& be) {
+template <bool Decode, int C, bool Temporal, class Backend>
+bool code_planes_n(Planes& p, Planes* ref, bool run_mode, Backend& be) {
     const int W = p.width, H = p.height;
     const ContextTables contexts(p.maxval);
     static const ActivityClasses activity_class;
@@ -295,14 +295,25 @@ bool code_planes_n(Planes& p, bool run_mode, Backend& be) {
     // |Errval| of the previous and the current row per channel (index x + 1; 0 at the borders).
     const std::size_t stride = std::size_t(W + 2);
     std::vector<std::int32_t> err_up(static_cast<std::size_t>(C) * stride, 0), err_cur(err_up.size(), 0);
+    // Temporal: the errors of the spatial and of the temporal prediction alone, as err_up/err_cur.
+    std::vector<std::int32_t> es_up, es_cur, et_up, et_cur;
+    if constexpr (Temporal) es_up = es_cur = et_up = et_cur = err_up;
     std::int32_t* up[C];
     std::int32_t* cur[C];
+    std::int32_t* rup[C];
+    std::int32_t* rcur[C];
     for (int y = 0; y < H; ++y) {
         for (int c = 0; c < C; ++c) {
             up[c] = p.row(c, y - 1);
             cur[c] = p.row(c, y);
             cur[c][-1] = up[c][0];       // a = b in the first column
             up[c][W] = up[c][W - 1];     // d = b in the last column
+            if constexpr (Temporal) {
+                rup[c] = ref->row(c, y - 1);
+                rcur[c] = ref->row(c, y);
+                rcur[c][-1] = rup[c][0];
+                rup[c][W] = rup[c][W - 1];
+            }
         }
         if constexpr (!Decode) be.reserve_row(W * C);
         bool force_regular = false;
@@ -333,6 +344,18 @@ bool code_planes_n(Planes& p, bool run_mode, Backend& be) {
                             if constexpr (Decode) cur[c][x + i] = cur[c][x - 1];
                             e[x + i] = 0;
                         }
+                        if constexpr (Temporal) {
+                            // Spatial prediction is exact in a run; the temporal one's error is
+                            // its distance to the reference's own prediction.
+                            for (int i = 0; i < length; ++i) {
+                                const int xi = x + i;
+                                const int r = rcur[c][xi], ra = rcur[c][xi - 1], rb = rup[c][xi], rc = rup[c][xi - 1];
+                                const int v = cur[c][xi];
+                                es_cur[std::size_t(c) * stride + 1 + std::size_t(xi)] = 0;
+                                et_cur[std::size_t(c) * stride + 1 + std::size_t(xi)] =
+                                    std::abs(v - (r + med(cur[c][xi - 1] - ra, up[c][xi] - rb, up[c][xi - 1] - rc)));
+                            }
+                        }
                     }
                     x += length;
                     force_regular = true;  // the pixel that ends the run (if any) differs
@@ -349,7 +372,24 @@ bool code_planes_n(Planes& p, bool run_mode, Backend& be) {
                 ContextStats& s = stats[std::size_t(c) * kContexts + std::size_t(q)];
                 // MED = clamp(a + b − c, min(a, b), max(a, b)), then the bias, then the range.
                 const int mn = std::min(a, b), mx = std::max(a, b);
-                const int pred = std::min(std::max(a + b - cc, mn), mx);
+                int pred = std::min(std::max(a + b - cc, mn), mx);
+                int pt = 0;
+                std::int32_t* esc = nullptr;
+                std::int32_t* etc = nullptr;
+                if constexpr (Temporal) {
+                    // The temporal prediction: the reference's sample plus MED of the differences
+                    // to the reference (MED on the difference image); the two predictions are
+                    // mixed with weights inverse to their errors at the left, upper and
+                    // upper-left neighbours.
+                    const int r = rcur[c][x], ra = rcur[c][x - 1], rb = rup[c][x], rc = rup[c][x - 1];
+                    pt = r + med(a - ra, b - rb, cc - rc);
+                    const std::size_t o = std::size_t(c) * stride + 1;
+                    esc = &es_cur[o], etc = &et_cur[o];
+                    const std::int32_t* esu = &es_up[o];
+                    const std::int32_t* etu = &et_up[o];
+                    const int es = esc[x - 1] + esu[x] + esu[x - 1] + 1, et = etc[x - 1] + etu[x] + etu[x - 1] + 1;
+                    pred = (pred * et + pt * es + (es + et) / 2) / (es + et);
+                }
                 const int px = std::min(std::max(pred + ((s.c ^ neg) - neg), lo[c]), hi[c]);
                 const std::int32_t* eu = &err_up[std::size_t(c) * stride + 1];
                 std::int32_t* ec = &err_cur[std::size_t(c) * stride + 1];
@@ -371,10 +411,19 @@ bool code_planes_n(Planes& p, bool run_mode, Backend& be) {
                 }
                 update_stats(s, errval);
                 ec[x] = errval < 0 ? -errval : errval;
+                if constexpr (Temporal) {
+                    const int v = cur[c][x];
+                    esc[x] = std::abs(v - std::min(std::max(a + b - cc, mn), mx));
+                    etc[x] = std::abs(v - pt);
+                }
             }
             ++x;
         }
         err_up.swap(err_cur);
+        if constexpr (Temporal) {
+            es_up.swap(es_cur);
+            et_up.swap(et_cur);
+        }
         if constexpr (Decode) {
             if (be.bad) return false;
         }
@@ -382,21 +431,44 @@ bool code_planes_n(Planes& p, bool run_mode, Backend& be) {
     return true;
 }
 
-template <bool Decode, class Backend>
-bool code_planes(Planes& p, bool run_mode, Backend& be) {
+template <bool Decode, bool Temporal, class Backend>
+bool code_planes_t(Planes& p, Planes* ref, bool run_mode, Backend& be) {
     switch (p.channels) {
-        case 1: return code_planes_n<Decode, 1>(p, run_mode, be);
-        case 2: return code_planes_n<Decode, 2>(p, run_mode, be);
-        case 3: return code_planes_n<Decode, 3>(p, run_mode, be);
-        default: return code_planes_n<Decode, 4>(p, run_mode, be);
+        case 1: return code_planes_n<Decode, 1, Temporal>(p, ref, run_mode, be);
+        case 2: return code_planes_n<Decode, 2, Temporal>(p, ref, run_mode, be);
+        case 3: return code_planes_n<Decode, 3, Temporal>(p, ref, run_mode, be);
+        default: return code_planes_n<Decode, 4, Temporal>(p, ref, run_mode, be);
     }
+}
+
+// With a reference (planes of the same shape and transform), the temporal prediction is mixed in.
+template <bool Decode, class Backend>
+bool code_planes(Planes& p, Planes* ref, bool run_mode, Backend& be) {
+    return ref ? code_planes_t<Decode, true>(p, ref, run_mode, be) : code_planes_t<Decode, false>(p, nullptr, run_mode, be);
 }
 
 int sample_bits(SampleType t) { return t == SampleType::uint16 ? 16 : 8; }
 
 }  // namespace
 
-Result<std::vector<std::uint8_t>> ctx_encode(ConstImageView image, const CtxOptions& options) {
+namespace {
+
+// The reference's planes, after checking that it matches the image.
+Result<std::optional<Planes>> reference_planes(ConstImageView reference, int width, int height, int channels,
+                                               SampleType type, CtxTransform transform) {
+    if (reference.empty()) return std::optional<Planes>{};
+    if (reference.width() != width || reference.height() != height || reference.channels() != channels ||
+        reference.type() != type) {
+        return make_error(ErrorKind::size_mismatch, "ctx: the reference frame differs from the image in size, channels or type");
+    }
+    auto p = to_planes(reference, transform);
+    if (!p) return p.error();
+    return std::optional<Planes>(std::move(*p));
+}
+
+}  // namespace
+
+Result<std::vector<std::uint8_t>> ctx_encode(ConstImageView image, const CtxOptions& options, ConstImageView reference) {
     if (image.empty()) return make_error(ErrorKind::invalid_argument, "ctx: cannot code an empty image");
     if (image.type() == SampleType::float32) {
         return make_error(ErrorKind::invalid_argument, "ctx: context coding needs uint8 or uint16 samples, not float");
@@ -408,25 +480,28 @@ Result<std::vector<std::uint8_t>> ctx_encode(ConstImageView image, const CtxOpti
     if (image.channels() >= 3) transform = options.transform ? *options.transform : choose_transform(image);
     auto planes = to_planes(image, transform);
     if (!planes) return planes.error();
+    auto ref = reference_planes(reference, image.width(), image.height(), image.channels(), image.type(), transform);
+    if (!ref) return ref.error();
+    std::optional<Planes>& ref_planes = *ref;
     std::vector<std::uint8_t> out = {kVersion, static_cast<std::uint8_t>(options.entropy),
                                      static_cast<std::uint8_t>(transform),
-                                     static_cast<std::uint8_t>(options.run_mode ? 1 : 0)};
+                                     static_cast<std::uint8_t>((options.run_mode ? 1 : 0) | (ref_planes ? 2 : 0))};
     const int C = image.channels();
     if (options.entropy == CtxEntropy::ans) {
         AnsWriter w(C, image.pixel_count() * std::size_t(C));
-        code_planes<false>(*planes, options.run_mode, w);
+        code_planes<false>(*planes, ref_planes ? &*ref_planes : nullptr, options.run_mode, w);
         return w.finish(std::move(out));
     }
     GolombWriter w;
     for (int c = 0; c < C; ++c) w.params.push_back(golomb_params(planes->hi[std::size_t(c)] - planes->lo[std::size_t(c)] + 1));
-    code_planes<false>(*planes, options.run_mode, w);
+    code_planes<false>(*planes, ref_planes ? &*ref_planes : nullptr, options.run_mode, w);
     const std::vector<std::uint8_t> bits = w.w.finish();
     out.insert(out.end(), bits.begin(), bits.end());
     return out;
 }
 
 Result<Image> ctx_decode(std::span<const std::uint8_t> data, int width, int height, int channels,
-                         SampleType type, const ImageLimits& limits) {
+                         SampleType type, const ImageLimits& limits, ConstImageView reference) {
     if (type == SampleType::float32 || channels < 1 || channels > 4 || width <= 0 || height <= 0) {
         return stream_error("unsupported image shape for context coding");
     }
@@ -438,9 +513,16 @@ Result<Image> ctx_decode(std::span<const std::uint8_t> data, int width, int heig
     if (data[2] > 2 || (data[2] != 0 && channels < 3)) {
         return stream_error("invalid colour transform " + std::to_string(data[2]) + " at byte 2");
     }
-    if ((data[3] & ~1u) != 0) return stream_error("unknown flags at byte 3");
+    if ((data[3] & ~3u) != 0) return stream_error("unknown flags at byte 3");
     const auto transform = static_cast<CtxTransform>(data[2]);
     const bool run_mode = (data[3] & 1u) != 0;
+    if ((data[3] & 2u) != 0 && reference.empty()) {
+        return stream_error("the stream predicts from a reference frame (flags at byte 3), but none was given");
+    }
+    if ((data[3] & 2u) == 0) reference = ConstImageView{};
+    auto ref = reference_planes(reference, width, height, channels, type, transform);
+    if (!ref) return ref.error();
+    std::optional<Planes>& ref_planes = *ref;
     auto planes = empty_planes(width, height, channels, sample_bits(type), transform);
     if (!planes) return planes.error();
     const std::span<const std::uint8_t> body = data.subspan(kHeaderBytes);
@@ -449,7 +531,7 @@ Result<Image> ctx_decode(std::span<const std::uint8_t> data, int width, int heig
         for (int c = 0; c < channels; ++c) {
             r.params.push_back(golomb_params(planes->hi[std::size_t(c)] - planes->lo[std::size_t(c)] + 1));
         }
-        if (!code_planes<true>(*planes, run_mode, r) || r.r.overrun()) {
+        if (!code_planes<true>(*planes, ref_planes ? &*ref_planes : nullptr, run_mode, r) || r.r.overrun()) {
             return stream_error("Golomb-coded residuals damaged or truncated (stream of " + std::to_string(data.size()) + " bytes)");
         }
         if (r.r.byte_position() != body.size()) {
@@ -480,7 +562,7 @@ Result<Image> ctx_decode(std::span<const std::uint8_t> data, int width, int heig
         int max_errval = 0;
         for (int c = 0; c < channels; ++c) max_errval = std::max(max_errval, (planes->hi[std::size_t(c)] - planes->lo[std::size_t(c)] + 1) / 2);
         AnsReader r{channels, std::move(slots), std::move(*dec), BitReader(raw), max_errval};
-        if (!code_planes<true>(*planes, run_mode, r) || r.bad) return stream_error("coded residuals damaged");
+        if (!code_planes<true>(*planes, ref_planes ? &*ref_planes : nullptr, run_mode, r) || r.bad) return stream_error("coded residuals damaged");
         if (Status st = r.dec.finish("ctx"); !st) return st.error();
         if (r.raw.overrun() || r.raw.byte_position() != raw.size()) return stream_error("raw bits damaged or truncated");
     }

@@ -35,11 +35,17 @@
 //     0      u8   version = 1
 //     1      u8   entropy: 0 golomb, 1 ans
 //     2      u8   transform: 0 none, 1 subtract-green, 2 ycocg-r (3 or 4 channels only)
-//     3      u8   flags: bit 0 run mode; other bits 0
+//     3      u8   flags: bit 0 run mode; bit 1 temporal (predicts from a reference frame the
+//                  decoder must be given); other bits 0
 //     golomb: 4.. the bit stream (MSB first), padded with zero bits to a byte
 //     ans:    4.. frequency tables of the C·16 residual contexts and the run context, in that
 //                 order (rans.hpp's compact form, one bit stream, padded to a byte)
 //             then u64 n, then n bytes of rANS stream (C states), then the raw bits (MSB first)
+// Temporal prediction (flag bit 1; frame sequences): with a reference frame R of the same shape,
+// the prediction is the mix (P_s · E_t + P_t · E_s) / (E_s + E_t), rounded, of the spatial MED
+// P_s and the temporal P_t = R(x) + MED(a − R(a), b − R(b), c − R(c)), where E_s and E_t are 1 plus
+// the sum of each one's absolute errors at the left, upper and upper-left neighbours; then the
+// bias correction as above.
 // Planes after the transform, per channel (M = 2^bits − 1): G or Y in [0, M]; R − G, B − G, Co,
 // Cg in [−M, M]; alpha in [0, M]. The planes are coded pixel by pixel, channels interleaved.
 #pragma once
@@ -63,12 +69,15 @@ struct CtxOptions {
     bool run_mode = true;
 };
 
-// The stream above; invalid_argument for float samples, empty images or channels outside 1..4.
-Result<std::vector<std::uint8_t>> ctx_encode(ConstImageView image, const CtxOptions& options = {});
+// The stream above; invalid_argument for float samples, empty images or channels outside 1..4;
+// with a non-empty `reference` (same shape and type, else size_mismatch), temporal prediction.
+Result<std::vector<std::uint8_t>> ctx_encode(ConstImageView image, const CtxOptions& options = {},
+                                             ConstImageView reference = {});
 
 // Inverts ctx_encode for an image of the given shape (corrupt_data with the offset or stage on
 // damage; every byte is treated as hostile; allocation bounded by the shape).
+// A temporal stream needs the encoder's reference (corrupt_data without one).
 Result<Image> ctx_decode(std::span<const std::uint8_t> data, int width, int height, int channels,
-                         SampleType type, const ImageLimits& limits = {});
+                         SampleType type, const ImageLimits& limits = {}, ConstImageView reference = {});
 
 }  // namespace imgtool::codec

@@ -6,6 +6,7 @@
 #include <cstring>
 
 #include "codec/lossless/container.hpp"
+#include "codec/lossless/context_coder.hpp"
 #include "codec/entropy/checksum.hpp"
 
 namespace imgtool::codec {
@@ -51,6 +52,12 @@ ChainEncoding smallest_delta_encoding(const std::vector<std::uint8_t>& residuals
         if (enc && (!best || enc->payload.size() < best->payload.size())) best = std::move(*enc);
     }
     return std::move(*best);
+}
+
+// A packed uint8 view of samples in the sequence's shape.
+ConstImageView view_of(const std::vector<std::uint8_t>& samples, const ImageShape& shape) {
+    return ConstImageView(reinterpret_cast<const std::byte*>(samples.data()), shape.width, shape.height,
+                          shape.channels, SampleType::uint8, std::ptrdiff_t(shape.width) * shape.channels, ColorSpace::unknown);
 }
 
 // Applies a decoded residual stream to `reference` in place, as the decoder does.
@@ -152,14 +159,25 @@ Result<std::vector<std::uint8_t>> encode_sequence(std::span<const ConstImageView
                     residuals[n + k] = std::uint8_t(z >> 8);
                 }
             }
-            delta = smallest_delta_encoding(residuals);
+            if (o.coder == SequenceCoder::context && o.mode == TemporalMode::lossless) {
+                auto coded = ctx_encode(frames[i], CtxOptions{}, view_of(ref, shape));
+                if (!coded) return coded.error();
+                ChainEncoding enc;
+                enc.chain = Chain{{Stage::ctx}, false};
+                enc.stage_input_bytes.push_back(n);
+                enc.payload = std::move(*coded);
+                delta = std::move(enc);
+            } else {
+                delta = smallest_delta_encoding(residuals);
+            }
         }
         // Lossless mode also tries the frame on its own (spatial coding) and keeps it as an
         // extra keyframe when that is smaller (fast motion, scene cuts). The lossy modes keep
         // the schedule, so their drift and bound stay visible.
         std::optional<ChainEncoding> intra;
         if (scheduled_key || o.mode == TemporalMode::lossless) {
-            auto enc = encode_lossless(frames[i]);
+            auto enc = o.coder == SequenceCoder::context ? encode_named(frames[i], "lossless-ctx")
+                                                         : encode_lossless(frames[i]);
             if (!enc) return enc.error();
             if (scheduled_key || enc->payload.size() < delta->payload.size()) intra = std::move(*enc);
         }
@@ -280,6 +298,21 @@ Status decode_record(std::span<const std::uint8_t> bytes, const SequenceInfo& in
     if (flags != 0) return container_error(std::size_t(e.offset), "unknown delta frame flags");
     if (state.size() != n) {
         return container_error(std::size_t(e.offset), "delta frame without a decoded keyframe");
+    }
+    if (!rec->chain.stages.empty() && rec->chain.stages.front() == Stage::ctx) {
+        // A context-coded difference image (lossless mode only).
+        if (info.options.mode != TemporalMode::lossless) {
+            return container_error(std::size_t(e.offset), "a context-coded delta frame in a lossy sequence");
+        }
+        if (rec->chain.stages.size() != 1 || rec->stage_input_bytes[0] != n) {
+            return container_error(std::size_t(e.offset), "a context-coded delta frame has the ctx stage alone");
+        }
+        auto img = ctx_decode(payload, info.shape.width, info.shape.height, info.shape.channels, SampleType::uint8,
+                              limits, view_of(state, info.shape));
+        if (!img) return img.error();
+        const auto* p = reinterpret_cast<const std::uint8_t*>(img->data());
+        std::copy(p, p + n, state.begin());
+        return {};
     }
     const std::size_t stream_bytes = info.options.mode == TemporalMode::lossless ? n : 2 * n;
     auto stream = decode_byte_stream(rec->chain, rec->stage_input_bytes, payload, stream_bytes);

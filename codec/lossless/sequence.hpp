@@ -11,6 +11,11 @@
 //    decoder itself), so every frame's error is bounded by Q/2, whatever the frame count.
 // Keyframes are coded losslessly with the image `lossless` preset in every mode. In lossless mode
 // a frame that codes smaller on its own than as a difference becomes an extra keyframe.
+// With SequenceCoder::context, keyframes use the `lossless-ctx` preset, and a lossless delta
+// frame is the context coder (codec/lossless/context_coder.hpp) in its temporal mode: each
+// sample predicted by mixing the spatial MED with the previous frame's sample plus MED of the
+// differences to it, weighted by how well each did at the neighbours. Per frame, spatial
+// (keyframe) or temporal coding is chosen by the smaller result.
 // The file is the .itc container with kind 1 (codec/lossless/FORMAT.md, "Frame sequences").
 #pragma once
 
@@ -27,10 +32,16 @@ enum class TemporalMode : std::uint8_t { lossless = 0, open_loop = 1, closed_loo
 
 std::string_view to_string(TemporalMode m);
 
+// How frames are coded: `fast` — keyframes by the `lossless` preset, deltas by Huffman (or
+// RLE + Huffman) over residual bytes; `context` — the context coder for both (see above; lossy
+// modes keep their byte-stage deltas).
+enum class SequenceCoder : std::uint8_t { fast = 0, context = 1 };
+
 struct SequenceOptions {
     int keyframe_interval = 8;  // a keyframe at frames 0, N, 2N, ... (1 = every frame)
     TemporalMode mode = TemporalMode::lossless;
     int step = 4;  // quantizer step Q for the lossy modes, 1..255
+    SequenceCoder coder = SequenceCoder::fast;
 };
 
 struct FrameEntry {
