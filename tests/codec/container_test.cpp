@@ -433,9 +433,13 @@ TEST(ContainerHostile, UnknownFlagsAreRefused) {
 
 TEST(ContainerHostile, UnknownStageIdsAreRefused) {
     for (std::size_t i = 0; i < kSmallStages; ++i) {
-        for (std::uint8_t v : {0, 6, 7, 255}) {
+        for (std::uint8_t v : {0, 7, 255}) {
             expect_field_refused(kStageIdsAt + i, v, "stage id " + std::to_string(v));
         }
+        // 6 (ctx) is a known id: the header parses, but the chain or its stream is refused.
+        auto decoded = decode_container(patched(small_container(), kStageIdsAt + i, 6));
+        ASSERT_FALSE(decoded) << "stage id 6 at " << i;
+        EXPECT_EQ(decoded.error().kind, ErrorKind::corrupt_data);
     }
 }
 
