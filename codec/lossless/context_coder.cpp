@@ -6,6 +6,8 @@
 #include <cstring>
 #include <algorithm>
 #include <array>
+#include <bit>
+#include <cmath>
 #include <string>
 
 #include "codec/entropy/bit_io.hpp"
@@ -64,7 +66,49 @@ private:
     int used_ = 0;
 };
 
-// ---- ANS back end -------------------------------------------------------------------------------
+// ---- ANS back end ----
+
+// Bits of a frequency table in write_rans_frequencies' form.
+double table_bits(std::span<const std::uint16_t> f) {
+    std::size_t used = f.size();
+    while (used > 1 && f[used - 1] == 0) --used;
+    double bits = 6;
+    for (std::size_t s = 0; s + 1 < used; ++s) bits += 2 * std::bit_width(std::uint32_t(f[s]) + 1) - 1;
+    return bits;
+}
+
+// Bits of coding `counts` with their normalised frequencies, plus the table.
+double coded_bits(std::span<const std::uint64_t> counts) {
+    const std::vector<std::uint16_t> f = rans_normalize(counts);
+    double bits = table_bits(f);
+    for (std::size_t s = 0; s < counts.size(); ++s) {
+        if (counts[s]) bits += double(counts[s]) * (kRansProbBits - std::log2(double(f[s])));
+    }
+    return bits;
+}
+
+// The grouping of one channel's activity classes into runs of consecutive classes with one table
+// each that minimises coded_bits (dynamic programme over the 16 classes), as a bit mask: bit
+// 15 − k set when a group starts at class k (bit 15 always).
+std::uint32_t group_classes(std::span<const std::uint64_t> counts) {
+    constexpr int K = kActivityClasses;
+    double best[K + 1];
+    int from[K + 1];
+    best[0] = 0;
+    for (int j = 1; j <= K; ++j) {
+        best[j] = 1e300;
+        std::vector<std::uint64_t> sum(kTokens, 0);
+        for (int i = j - 1; i >= 0; --i) {  // group [i, j)
+            for (unsigned t = 0; t < kTokens; ++t) sum[t] += counts[std::size_t(i) * kTokens + t];
+            const double cost = best[i] + coded_bits(sum);
+            if (cost < best[j]) best[j] = cost, from[j] = i;
+        }
+    }
+    std::uint32_t starts = 0;
+    for (int j = K; j > 0; j = from[j]) starts |= 1u << (K - 1 - from[j]);
+    return starts;
+}
+
 
 struct AnsWriter {
     int channels;
@@ -90,12 +134,28 @@ struct AnsWriter {
     void run(int length, int) { value(run_context(), std::uint32_t(length)); }
 
     std::vector<std::uint8_t> finish(std::vector<std::uint8_t> out) {
-        const int contexts = run_context() + 1;
-        std::vector<RansTable> tables;
+        // Per channel, consecutive activity classes share a table where the bits a table costs
+        // exceed what separate statistics save (small images, rarely used classes).
         BitWriter head;
-        for (int k = 0; k < contexts; ++k) {
-            const std::vector<std::uint16_t> f =
-                rans_normalize(std::span(counts).subspan(std::size_t(k) * kTokens, kTokens));
+        std::vector<int> table_of(std::size_t(run_context()) + 1);
+        std::vector<std::vector<std::uint64_t>> merged;
+        for (int c = 0; c < channels; ++c) {
+            const std::uint32_t starts = group_classes(std::span(counts).subspan(
+                std::size_t(c) * kActivityClasses * kTokens, std::size_t(kActivityClasses) * kTokens));
+            head.put(starts, kActivityClasses);
+            for (int k = 0; k < kActivityClasses; ++k) {
+                if (starts >> (kActivityClasses - 1 - k) & 1u) merged.emplace_back(kTokens, 0);
+                table_of[std::size_t(c * kActivityClasses + k)] = int(merged.size()) - 1;
+                for (unsigned t = 0; t < kTokens; ++t) {
+                    merged.back()[t] += counts[(std::size_t(c) * kActivityClasses + std::size_t(k)) * kTokens + t];
+                }
+            }
+        }
+        merged.emplace_back(counts.end() - kTokens, counts.end());  // the run context
+        table_of.back() = int(merged.size()) - 1;
+        std::vector<RansTable> tables;
+        for (const auto& m : merged) {
+            const std::vector<std::uint16_t> f = rans_normalize(m);
             write_rans_frequencies(head, f);
             tables.push_back(*RansTable::from_frequencies(f, false));
         }
@@ -105,7 +165,7 @@ struct AnsWriter {
         for (std::size_t i = symbols.size(); i-- > 0;) {
             const int context = symbols[i] >> 6;
             const int state = context < run_context() ? context / kActivityClasses : 0;
-            enc.put(state, tables[std::size_t(context)], symbols[i] & 63u);
+            enc.put(state, tables[std::size_t(table_of[std::size_t(context)])], symbols[i] & 63u);
         }
         const std::vector<std::uint8_t> stream = enc.finish();
         for (int b = 0; b < 8; ++b) out.push_back(static_cast<std::uint8_t>(std::uint64_t(stream.size()) >> (8 * b)));
@@ -118,7 +178,8 @@ struct AnsWriter {
 
 struct AnsReader {
     int channels;
-    std::vector<std::uint32_t> slots;  // per context kRansTotal decoding entries (RansTable::slots)
+    std::vector<std::uint32_t> slots;  // per table kRansTotal decoding entries (RansTable::slots)
+    std::vector<std::uint32_t> slot_base;  // per context: the offset of its table in `slots`
     RansDecoder dec;
     BitReader raw;
     int max_errval;  // per plane: |Errval| ≤ RANGE / 2; larger values are damage
@@ -126,7 +187,7 @@ struct AnsReader {
 
     int run_context() const { return channels * kActivityClasses; }
     [[gnu::always_inline]] std::uint32_t value(int context, int state) {
-        const unsigned token = dec.get(state, slots.data() + std::size_t(context) * kRansTotal);
+        const unsigned token = dec.get(state, slots.data() + slot_base[std::size_t(context)]);
         const int nb = hybrid_raw_bits(token);
         return hybrid_value(token, raw.get(nb));
     }
@@ -379,7 +440,7 @@ bool code_planes_n(Planes& p, Planes* ref, bool run_mode, Backend& be) {
                 if constexpr (Temporal) {
                     // The temporal prediction: the reference's sample plus MED of the differences
                     // to the reference (MED on the difference image); the two predictions are
-                    // mixed with weights inverse to their errors at the left, upper and
+                    // mixed with weights inverse to their squared errors at the left, upper and
                     // upper-left neighbours.
                     const int r = rcur[c][x], ra = rcur[c][x - 1], rb = rup[c][x], rc = rup[c][x - 1];
                     pt = r + med(a - ra, b - rb, cc - rc);
@@ -388,9 +449,10 @@ bool code_planes_n(Planes& p, Planes* ref, bool run_mode, Backend& be) {
                     const std::int32_t* esu = &es_up[o];
                     const std::int32_t* etu = &et_up[o];
                     const int es = esc[x - 1] + esu[x] + esu[x - 1] + 1, et = etc[x - 1] + etu[x] + etu[x - 1] + 1;
-                    pred = (pred * et + pt * es + (es + et) / 2) / (es + et);
+                    const std::int64_t ws = std::int64_t(et) * et, wt = std::int64_t(es) * es;
+                    pred = int((pred * ws + pt * wt + (ws + wt) / 2) / (ws + wt));
                 }
-                const int px = std::min(std::max(pred + ((s.c ^ neg) - neg), lo[c]), hi[c]);
+                const int px = std::min(std::max(pred + (Temporal ? 0 : (s.c ^ neg) - neg), lo[c]), hi[c]);
                 const std::int32_t* eu = &err_up[std::size_t(c) * stride + 1];
                 std::int32_t* ec = &err_cur[std::size_t(c) * stride + 1];
                 const int act = std::abs(d1) + std::abs(d2) + std::abs(d3) + 2 * ec[x - 1] + eu[x];
@@ -540,10 +602,24 @@ Result<Image> ctx_decode(std::span<const std::uint8_t> data, int width, int heig
     } else {
         BitReader head(body);
         const int contexts = channels * kActivityClasses + 1;
-        std::vector<std::uint32_t> slots(std::size_t(contexts) * kRansTotal);
-        for (int k = 0; k < contexts; ++k) {
+        std::vector<std::uint32_t> slot_base(static_cast<std::size_t>(contexts));
+        int tables = 0;
+        for (int c = 0; c < channels; ++c) {
+            const std::uint32_t starts = head.get(kActivityClasses);
+            if ((starts >> (kActivityClasses - 1) & 1u) == 0) {
+                return stream_error("the first activity class of channel " + std::to_string(c) + " starts no table");
+            }
+            for (int k = 0; k < kActivityClasses; ++k) {
+                tables += int(starts >> (kActivityClasses - 1 - k) & 1u);
+                slot_base[std::size_t(c * kActivityClasses + k)] = std::uint32_t(tables - 1) * kRansTotal;
+            }
+        }
+        slot_base.back() = std::uint32_t(tables) * kRansTotal;
+        ++tables;
+        std::vector<std::uint32_t> slots(std::size_t(tables) * kRansTotal);
+        for (int k = 0; k < tables; ++k) {
             auto f = read_rans_frequencies(head, kTokens);
-            if (!f) return stream_error(f.error().message + " (context " + std::to_string(k) + ")");
+            if (!f) return stream_error(f.error().message + " (table " + std::to_string(k) + ")");
             auto t = RansTable::from_frequencies(*f, true);
             if (!t) return stream_error(t.error().message);
             std::copy(t->slots.begin(), t->slots.end(), slots.begin() + std::ptrdiff_t(std::size_t(k) * kRansTotal));
@@ -561,7 +637,7 @@ Result<Image> ctx_decode(std::span<const std::uint8_t> data, int width, int heig
         const std::span<const std::uint8_t> raw = body.subspan(at + 8 + std::size_t(n));
         int max_errval = 0;
         for (int c = 0; c < channels; ++c) max_errval = std::max(max_errval, (planes->hi[std::size_t(c)] - planes->lo[std::size_t(c)] + 1) / 2);
-        AnsReader r{channels, std::move(slots), std::move(*dec), BitReader(raw), max_errval};
+        AnsReader r{channels, std::move(slots), std::move(slot_base), std::move(*dec), BitReader(raw), max_errval};
         if (!code_planes<true>(*planes, ref_planes ? &*ref_planes : nullptr, run_mode, r) || r.bad) return stream_error("coded residuals damaged");
         if (Status st = r.dec.finish("ctx"); !st) return st.error();
         if (r.raw.overrun() || r.raw.byte_position() != raw.size()) return stream_error("raw bits damaged or truncated");

@@ -26,10 +26,9 @@
 //              bit, the rest raw), in a context of the channel and of the local activity
 //              |d − b| + |b − c| + |c − a| + 2|e_a| + |e_b| (the magnitudes of the left and upper
 //              residuals, after CALIC's error energy: X. Wu, N. Memon, "Context-based, adaptive,
-//              lossless image coding", IEEE Trans. Communications 45(4), 1997), plus, for the
-//              second and later channels, the first channel's residual magnitude at the same
-//              pixel; 16 activity classes per channel; one rANS state per channel, the
-//              frequency tables measured on the image and stored with it.
+//              lossless image coding", IEEE Trans. Communications 45(4), 1997); 16 activity
+//              classes per channel; one rANS state per channel, the frequency tables measured
+//              on the image and stored with it.
 //
 // Stream layout (all multi-byte integers little-endian):
 //     0      u8   version = 1
@@ -38,14 +37,18 @@
 //     3      u8   flags: bit 0 run mode; bit 1 temporal (predicts from a reference frame the
 //                  decoder must be given); other bits 0
 //     golomb: 4.. the bit stream (MSB first), padded with zero bits to a byte
-//     ans:    4.. frequency tables of the C·16 residual contexts and the run context, in that
-//                 order (rans.hpp's compact form, one bit stream, padded to a byte)
+//     ans:    4.. one bit stream, padded to a byte: per channel a 16-bit mask (MSB = activity
+//                 class 0) of the classes that start a new table — consecutive classes share a
+//                 table, the grouping chosen by the encoder to minimise table plus coded bits —
+//                 then the frequency tables of every group in order and the run context's table
+//                 (rans.hpp's compact form)
 //             then u64 n, then n bytes of rANS stream (C states), then the raw bits (MSB first)
 // Temporal prediction (flag bit 1; frame sequences): with a reference frame R of the same shape,
-// the prediction is the mix (P_s · E_t + P_t · E_s) / (E_s + E_t), rounded, of the spatial MED
-// P_s and the temporal P_t = R(x) + MED(a − R(a), b − R(b), c − R(c)), where E_s and E_t are 1 plus
-// the sum of each one's absolute errors at the left, upper and upper-left neighbours; then the
-// bias correction as above.
+// the prediction is the mix (P_s · E_t² + P_t · E_s²) / (E_s² + E_t²), rounded, of the spatial
+// MED P_s and the temporal P_t = R(x) + MED(a − R(a), b − R(b), c − R(c)), where E_s and E_t are
+// 1 plus the sum of each one's absolute errors at the left, upper and upper-left neighbours
+// (weights inverse to the squared local errors); no bias correction is added (the statistics
+// of the gradient contexts would move predictions that are often exact).
 // Planes after the transform, per channel (M = 2^bits − 1): G or Y in [0, M]; R − G, B − G, Co,
 // Cg in [−M, M]; alpha in [0, M]. The planes are coded pixel by pixel, channels interleaved.
 #pragma once
