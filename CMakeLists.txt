@@ -54,6 +54,12 @@ pkg_check_modules(TURBOJPEG IMPORTED_TARGET libturbojpeg)
 # the colour tests and `bench color` compare against; skipped with a message when absent).
 pkg_check_modules(OCIO REQUIRED IMPORTED_TARGET GLOBAL OpenColorIO>=2.1)
 pkg_check_modules(LCMS2 IMPORTED_TARGET GLOBAL lcms2)
+# Reference coders of the lossless benches, all optional (apps/CMakeLists.txt): JPEG-LS (CharLS),
+# lossless WebP, lossless JPEG XL for `bench codec --lossless`; FFV1 (libavcodec) for `bench seq`.
+pkg_check_modules(CHARLS IMPORTED_TARGET GLOBAL charls)
+pkg_check_modules(WEBP IMPORTED_TARGET GLOBAL libwebp)
+pkg_check_modules(JXL IMPORTED_TARGET GLOBAL libjxl)
+pkg_check_modules(AVCODEC IMPORTED_TARGET GLOBAL libavcodec libavutil)
 find_package(PNG REQUIRED)
 find_package(ZLIB REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)

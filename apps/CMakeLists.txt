@@ -68,6 +68,7 @@ add_library(imgtool_bench MODULE
   bench/bench_io.cpp
   bench/bench_codec.cpp
   bench/reference_codecs.cpp
+  bench/reference_lossless.cpp
   bench/bench_seq.cpp
   bench/bench_render.cpp
   bench/embree_reference.cpp
@@ -119,6 +120,28 @@ if(TURBOJPEG_FOUND AND LIBJPEG_FOUND)
   target_link_libraries(imgtool_bench PRIVATE PkgConfig::TURBOJPEG PkgConfig::LIBJPEG)
   target_compile_definitions(imgtool_bench PRIVATE IMGTOOL_HAVE_TURBOJPEG)
 endif()
+
+# The reference lossless coders of `bench codec --lossless` (CharLS, libwebp, libjxl) and FFV1 of
+# `bench seq` (libavcodec), each optional: the files are always built, each library's code only
+# when pkg-config found it (CMakeLists.txt). A static library (position-independent, for the
+# module) so that tests/apps/bench links the same objects and sees the same IMGTOOL_HAVE_*.
+add_library(imgtool_bench_references STATIC
+  bench/reference_lossless.cpp
+  bench/reference_charls.cpp
+  bench/reference_webp.cpp
+  bench/reference_jxl.cpp
+  bench/reference_ffv1.cpp
+)
+set_target_properties(imgtool_bench_references PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(imgtool_bench_references PUBLIC imgtool_color nlohmann_json::nlohmann_json)
+target_include_directories(imgtool_bench_references PUBLIC ${PROJECT_SOURCE_DIR})
+foreach(ref CHARLS WEBP JXL AVCODEC)
+  if(${ref}_FOUND)
+    target_link_libraries(imgtool_bench_references PUBLIC PkgConfig::${ref})
+    target_compile_definitions(imgtool_bench_references PUBLIC IMGTOOL_HAVE_${ref}=1)
+  endif()
+endforeach()
+target_link_libraries(imgtool_bench PRIVATE imgtool_bench_references)
 
 # `bench color` compares with lcms2 when it is installed.
 if(LCMS2_FOUND)

@@ -14,6 +14,7 @@ PACKAGES=(
   libcli11-dev nlohmann-json3-dev
   imagemagick ghostscript libxml2-dev
   libqoi-dev
+  libcharls-dev libwebp-dev libjxl-dev libavcodec-dev
   liblcms2-dev libimagequant-dev
   libturbojpeg0-dev libjpeg-turbo-progs
   libtinyobjloader-dev libembree-dev libtbb-dev povray

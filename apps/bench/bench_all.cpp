@@ -67,6 +67,8 @@ namespace {
 struct Plan {
     const AllOptions& options;
     std::vector<std::string> images;  // DATA/images: the shard's (--quick: its first one)
+    // DATA/synthetic (renders, graphics), likewise; codec-lossless runs it beside the photographs.
+    std::vector<std::string> synthetic;
     std::string data(const std::string& sub) const { return (fs::path(options.data_dir) / sub).string(); }
     // The area's default timing; --quick makes one warm-up run (the timed runs stay >= 5).
     TimingOptions timing(TimingOptions t) const {
@@ -114,6 +116,8 @@ const std::vector<AllArea>& all_areas() {
          [](const Plan& p, std::string&) {
              CodecBenchOptions o;
              o.inputs = p.images;
+             o.inputs.insert(o.inputs.end(), p.synthetic.begin(), p.synthetic.end());
+             if (p.options.quick) o.references = {"png-6", "qoi", "jpeg-ls", "webp", "jxl-e3"};
              o.timing = p.timing(o.timing);
              return run_lossless_codec_bench(o);
          }},
@@ -233,7 +237,7 @@ int run_all(const AllOptions& options) {
     if (ec) return cli::report(make_error(ErrorKind::write_failed, "cannot create the folder: " + ec.message(), out.string()));
 
     // DATA/images, sharded; --quick keeps the shard's first image.
-    Plan plan{options, {}};
+    Plan plan{options, {}, {}};
     const std::string shard_text =
         options.shard.count > 1 ? std::to_string(options.shard.index) + "/" + std::to_string(options.shard.count) : "";
     std::optional<Error> images_error;
@@ -243,6 +247,11 @@ int run_all(const AllOptions& options) {
         images_error = files.error();
     }
     if (options.quick && plan.images.size() > 1) plan.images.resize(1);
+    // DATA/synthetic is optional (a --data folder without it runs the photographs alone).
+    if (std::error_code dir_ec; fs::is_directory(plan.data("synthetic"), dir_ec)) {
+        if (auto files = expand_inputs({plan.data("synthetic")})) plan.synthetic = shard_of(*files, options.shard);
+        if (options.quick && plan.synthetic.size() > 1) plan.synthetic.resize(1);
+    }
 
     const auto areas = selected(options.areas);
     std::vector<AreaResult> results;

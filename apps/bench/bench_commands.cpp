@@ -16,6 +16,7 @@
 #include "apps/bench/bench_seq.hpp"
 #include "apps/bench/bench_sim.hpp"
 #include "apps/bench/bench_startup.hpp"
+#include "apps/bench/inputs.hpp"
 
 namespace imgtool::bench {
 
@@ -50,9 +51,21 @@ Runner codec_setup(CLI::App& sub) {
     auto shard = std::make_shared<std::string>();
     auto* lossless_flag = sub.add_flag("--lossless", *lossless, "Lossless chains (the default)");
     sub.add_flag("--lossy", *lossy, "The JPEG codec against libjpeg-turbo")->excludes(lossless_flag);
-    add_inputs(sub, lossless_o->inputs, *shard);
+    // Optional for --lossless (default: data/images and data/synthetic), required for --lossy.
+    sub.add_option("DIR_OR_FILES", lossless_o->inputs,
+                   "Images, or folders of images (lossless default: data/images data/synthetic)");
+    add_shard_option(sub, *shard);
     sub.add_option("--chains", lossless_o->chains, "Lossless: chains to measure")
         ->delimiter(',')
+        ->capture_default_str();
+    sub.add_option("--references", lossless_o->references,
+                   "Lossless: reference coders (those not built in are left out; none = no reference)")
+        ->delimiter(',')
+        ->check(CLI::IsMember([] {
+            auto names = lossless_reference_names();
+            names.push_back("none");
+            return names;
+        }()))
         ->capture_default_str();
     sub.add_option("--qualities", lossy_o->qualities, "Lossy: JPEG qualities")
         ->delimiter(',')
@@ -63,10 +76,16 @@ Runner codec_setup(CLI::App& sub) {
         ->delimiter(',')
         ->check(CLI::IsMember({"444", "422", "420", "gray"}))
         ->capture_default_str();
-    sub.add_option("--plot", lossy_o->plot, "Lossy: write the rate-distortion plot (bpp vs PSNR) as SVG");
+    sub.add_option("--plot", lossy_o->plot,
+                   "Write a plot as SVG: lossy, the rate-distortion plot (bpp vs PSNR); lossless, bpp vs encode "
+                   "and vs decode MP/s per chain and reference, per kind of input");
     // Every object an option writes into is kept alive by the runner (CLI11 stores references).
     return [lossless_o, lossy_o, lossless, lossy, shard](int runs) -> Result<Report> {
         (void)lossless;  // kept for its flag only: --lossless is the default
+        if (lossless_o->inputs.empty()) {
+            if (*lossy) return make_error(ErrorKind::invalid_argument, "bench codec --lossy: no DIR_OR_FILES given");
+            lossless_o->inputs = default_lossless_inputs();
+        }
         if (Status st = apply_shard(lossless_o->inputs, *shard); !st) return st.error();
         if (*lossy) {
             lossy_o->inputs = lossless_o->inputs;
@@ -78,6 +97,8 @@ Runner codec_setup(CLI::App& sub) {
             return run_lossy_codec_bench(*lossy_o);
         }
         lossless_o->timing.runs = runs;
+        lossless_o->plot = lossy_o->plot;
+        std::erase(lossless_o->references, "none");
         return run_lossless_codec_bench(*lossless_o);
     };
 }
@@ -235,9 +256,10 @@ std::vector<AreaCommand> area_commands() {
          5,
          io_setup},
         {"codec",
-         "Codec chains: bits per pixel and encode/decode MP/s, with libpng (levels 6, 9), QOI and zlib "
-         "in the same run; --lossy: JPEG against libjpeg-turbo (bpp, PSNR, SSIM, MP/s, BD-rate, RD plot)",
-         {"imgtool bench codec --lossless data/images",
+         "Codec chains: bits per pixel and encode/decode MP/s, with libpng (levels 6, 9), QOI, zlib, "
+         "JPEG-LS (CharLS), lossless WebP and JPEG XL in the same run, per image and mean per kind "
+         "(photos, synthetic); --lossy: JPEG against libjpeg-turbo (bpp, PSNR, SSIM, MP/s, BD-rate, RD plot)",
+         {"imgtool bench codec --lossless", "imgtool bench codec --lossless data/images --plot lossless.svg",
           "imgtool bench codec --lossless data/images --chains lossless,diff+huffman --json",
           "imgtool bench codec --lossy data/images --plot rd.svg",
           "imgtool bench codec --lossy data/images/kodim01.png --qualities 75 --subsampling 420 --csv jpeg.csv"},

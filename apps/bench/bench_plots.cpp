@@ -1,6 +1,7 @@
 // The plots of `bench all` (see bench_plots.hpp).
 #include "apps/bench/bench_plots.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <optional>
@@ -156,23 +157,12 @@ std::optional<PlotFile> sim_plot(const Report& report) {
     return PlotFile{"sim.svg", cli::plot_svg(p)};
 }
 
-// lossless.svg: size against encode speed per chain and reference coder.
+// lossless.svg: see lossless_plot_svg.
 std::optional<PlotFile> lossless_plot(const Report& report) {
-    bool has_mean = false;
-    for (const Record& r : report.records()) has_mean = has_mean || r.input == "mean";
-    MeanPoints points;
-    for (const Record& r : report.records()) {
-        if (r.operation != "encode" || (has_mean && r.input != "mean")) continue;
-        points.add(r.measured.name == "imgtool" ? "imgtool chains" : "reference coders", r.variant,
-                   r.measured.value, number(r, "bits_per_pixel"));
-    }
-    if (points.empty()) return std::nullopt;
-    Plot p;
-    p.title = "Lossless coding: size vs encode speed";
-    p.x = {"encode MP/s", true, {}, {}};
-    p.y = {"bits per pixel", false, {}, {}};
-    p.series = points.series(false, true);
-    return PlotFile{"lossless.svg", cli::plot_svg(p)};
+    bool any = false;
+    for (const Record& r : report.records()) any = any || r.operation == "encode";
+    if (!any) return std::nullopt;
+    return PlotFile{"lossless.svg", lossless_plot_svg(report)};
 }
 
 }  // namespace
@@ -190,6 +180,75 @@ std::vector<PlotFile> summary_plots(const std::vector<AreaResult>& areas) {
             if (auto f = s.plot(*r)) files.push_back(std::move(*f));
     }
     return files;
+}
+
+std::string lossless_plot_svg(const Report& report) {
+    // Which rows: per-kind means when present, else the overall means, else every image.
+    bool kind_means = false, mean = false;
+    std::vector<std::string> kinds;  // the panel rows, in first-seen order
+    for (const Record& r : report.records()) {
+        if (r.input.rfind("mean ", 0) == 0) {
+            kind_means = true;
+            if (std::find(kinds.begin(), kinds.end(), r.input) == kinds.end()) kinds.push_back(r.input);
+        }
+        mean = mean || r.input == "mean";
+    }
+    if (!kind_means) kinds = {mean ? "mean" : ""};
+    const char* const kOurs = "imgtool chains and presets";
+    const char* const kTheirs = "reference coders";
+    auto panel = [&](const std::string& op, const std::string& rows) {
+        MeanPoints points;
+        for (const Record& r : report.records()) {
+            if (r.operation != op || (!rows.empty() && r.input != rows)) continue;
+            points.add(r.measured.name == "imgtool" ? kOurs : kTheirs, r.variant, r.measured.value,
+                       number(r, "bits_per_pixel"));
+        }
+        std::vector<PlotSeries> series = points.series(false, true, {kOurs, kTheirs});
+        // A preset codes exactly as the chain it picked (`lossless` = `diff+huffman` on a photo):
+        // one marker labelled with both names instead of two labels printed over each other.
+        for (PlotSeries& s : series) {
+            std::vector<PlotPoint> merged;
+            for (const PlotPoint& p : s.points) {
+                auto same = std::find_if(merged.begin(), merged.end(), [&](const PlotPoint& q) {
+                    return std::abs(q.y - p.y) < 0.0005 && std::abs(std::log(q.x / p.x)) < 0.15;
+                });
+                if (same == merged.end()) {
+                    merged.push_back(p);
+                } else {
+                    same->label += " = " + p.label;
+                }
+            }
+            s.points = std::move(merged);
+        }
+        const std::string kind = rows == "mean photo"       ? "photographs"
+                                 : rows == "mean synthetic" ? "synthetic images"
+                                 : rows.rfind("mean ", 0) == 0 ? rows.substr(5)
+                                 : rows == "mean"           ? "all images"
+                                                            : "per image";
+        Plot p;
+        p.title = "Lossless, " + kind + ": size vs " + op + " speed (one thread)";
+        p.x = {op + " speed (MP/s, megapixels per second)", true, {}, {}};
+        // Linear from 0 (a log axis pads to whole decades here, 1-100, and wastes the panel).
+        p.y = {rows.empty() ? "bits per pixel" : "bits per pixel (mean over the images)", false, 0.0, {}};
+        p.series = std::move(series);
+        p.width = 800;
+        p.height = 500;
+        return p;
+    };
+    // Panels: one row per kind of input, encode left and decode right.
+    const int panel_w = 800, panel_h = 500;
+    const int total_w = 2 * panel_w, total_h = panel_h * int(kinds.size());
+    std::ostringstream s;
+    s << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << total_w << "\" height=\"" << total_h
+      << "\" viewBox=\"0 0 " << total_w << " " << total_h << "\">\n";
+    for (std::size_t row = 0; row < kinds.size(); ++row) {
+        for (int col = 0; col < 2; ++col) {
+            s << "<g transform=\"translate(" << col * panel_w << "," << int(row) * panel_h << ")\">\n"
+              << cli::plot_svg(panel(col == 0 ? "encode" : "decode", kinds[row])) << "</g>\n";
+        }
+    }
+    s << "</svg>\n";
+    return s.str();
 }
 
 }  // namespace imgtool::bench

@@ -8,8 +8,10 @@
 //                 dithering (else the first dither measured), mean over the images
 //   sim.svg       sim: max position error of the mass on a spring vs step dt per integrator
 //                 (log-log; the slope is the integrator's order)
-//   lossless.svg  codec-lossless: bits per pixel vs encode MP/s per chain and reference coder
-//                 (the "mean" rows: mean bpp, all megapixels over all seconds)
+//   lossless.svg  codec-lossless: bits per pixel vs encode MP/s and, in a second panel beside
+//                 it, vs decode MP/s (log scale), one point per chain/preset and reference
+//                 coder, one row of panels per kind of input (the "mean photo" and "mean
+//                 synthetic" rows: mean bpp, all megapixels over all seconds)
 // A plot whose area did not run (or gave no points) is left out.
 #pragma once
 
@@ -26,5 +28,13 @@ struct PlotFile {
 };
 
 std::vector<PlotFile> summary_plots(const std::vector<AreaResult>& areas);
+
+// lossless.svg from the records of `imgtool bench codec --lossless` (also its --plot FILE): bits
+// per pixel against encode MP/s (left) and decode MP/s (right, both log scale), one row of two
+// panels per kind of input ("mean photo", "mean synthetic" rows), each with the series
+// "imgtool chains and presets" and "reference coders", markers labelled by chain or reference
+// (a preset and the chain it picked share one marker). A report without per-kind mean rows
+// plots its "mean" rows, one without any mean rows its per-image rows.
+std::string lossless_plot_svg(const Report& report);
 
 }  // namespace imgtool::bench

@@ -1,12 +1,17 @@
 // The sequence bench: one record per mode and operation, with the per-frame errors as extras.
 // Each mode is a coder run through measure_codec (harness.hpp) on all frames: encode =
 // encode_sequence of every frame, decode = decode_sequence of the container; the errors are
-// those of each decoded frame against its original.
+// those of each decoded frame against its original. The reference row is FFV1 (libavcodec,
+// reference_ffv1.hpp) on the same frames, its decode checked exact; it is left out when
+// libavcodec was not found or the frames are not 8-bit grey; it is also the reference (and
+// ratio) of the lossless mode's rows.
 #include "apps/bench/bench_seq.hpp"
 
 #include <memory>
+#include <optional>
 
 #include "apps/bench/inputs.hpp"
+#include "apps/bench/reference_ffv1.hpp"
 #include "apps/cli.hpp"
 #include "codec/lossless/sequence.hpp"
 #include "color/core/image_io.hpp"
@@ -52,7 +57,31 @@ Result<Report> run_seq_bench(const SeqBenchOptions& options) {
     for (const Image& f : frames) views.push_back(f.view());
     const double mp = double(frames[0].width()) * frames[0].height() * double(frames.size()) / 1e6;
     Report report;
-    cli::Progress progress("bench seq", 3);
+    const bool ffv1 = ffv1_available() && frames[0].channels() == 1 && frames[0].type() == SampleType::uint8;
+    cli::Progress progress("bench seq", ffv1 ? 4 : 3);
+    // FFV1 first: its figures are also the reference (and ratio) of the lossless mode's rows.
+    std::optional<CodecMeasurement> ffv1_m;
+    if (ffv1) {
+        progress.step("ffv1");
+        auto m = measure_codec(views, ffv1_coder(options.keyframe_interval), {options.timing, true, false, {}});
+        if (!m) return make_error(m.error().kind, "reference ffv1: " + m.error().message);
+        if (!m->exact) return make_error(ErrorKind::corrupt_data, "reference ffv1 did not decode the frames exactly");
+        for (auto [op, t] : {std::pair{"encode", m->encode}, std::pair{"decode", *m->decode}}) {
+            Record r;
+            r.area = "seq";
+            r.input = std::to_string(frames.size()) + " frames";
+            r.operation = op;
+            r.variant = "ffv1";
+            r.measured = {"libavcodec", "MP/s", mp / t.median_s, t};
+            r.extra = {{"bits_per_pixel", m->bits_per_pixel},
+                       {"bytes", m->bytes},
+                       {"step", 0},
+                       {"keyframe_interval", options.keyframe_interval},
+                       {"max_abs_error", m->max_abs_error}};
+            report.add(std::move(r));
+        }
+        ffv1_m = std::move(*m);
+    }
     for (codec::TemporalMode mode : {codec::TemporalMode::lossless,
                                      codec::TemporalMode::open_loop,
                                      codec::TemporalMode::closed_loop}) {
@@ -77,6 +106,11 @@ Result<Report> run_seq_bench(const SeqBenchOptions& options) {
                        {"keyframe_interval", options.keyframe_interval},
                        {"max_abs_error", m->max_abs_error},
                        {"max_abs_error_per_frame", errors}};
+            if (mode == codec::TemporalMode::lossless && ffv1_m) {
+                const Timing& ref = std::string(op) == "encode" ? ffv1_m->encode : *ffv1_m->decode;
+                r.reference = Measurement{"ffv1", "MP/s", mp / ref.median_s, ref};
+                r.extra["reference_bits_per_pixel"] = ffv1_m->bits_per_pixel;
+            }
             report.add(std::move(r));
         }
     }

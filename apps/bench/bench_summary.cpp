@@ -47,7 +47,8 @@ struct Rule {
     std::vector<Figure> figures;
 };
 
-bool aggregate(const Record& r) { return r.input == "mean" || r.input == "target"; }
+// "mean", and the per-kind means of the lossless bench ("mean photo", "mean synthetic").
+bool aggregate(const Record& r) { return r.input.rfind("mean", 0) == 0 || r.input == "target"; }
 
 std::string word(const std::string& s, int n) {  // the n-th space-separated word, or ""
     std::istringstream in(s);
@@ -111,8 +112,14 @@ const std::vector<Rule>& rules() {
          },
          {extra("bits/pixel", "bits_per_pixel"), extra("PSNR dB", "psnr_rgb"), extra("SSIM", "ssim"),
           extra("reference bits/pixel", "reference_bits_per_pixel"), extra("reference PSNR dB", "reference_psnr_rgb")}},
-        {"seq", [](const Record& r) { return "sequence " + r.variant + " " + r.operation + " (" + r.input + ")"; },
-         {extra("bits/pixel", "bits_per_pixel"), extra("max error", "max_abs_error")}},
+        // The FFV1 rows are the reference of the lossless mode's rows, not a capability.
+        {"seq",
+         [](const Record& r) -> std::string {
+             if (r.measured.name != "imgtool") return "";
+             return "sequence " + r.variant + " " + r.operation + " (" + r.input + ")";
+         },
+         {extra("bits/pixel", "bits_per_pixel"), extra("max error", "max_abs_error"),
+          extra("reference bits/pixel", "reference_bits_per_pixel")}},
         {"quantize",
          [](const Record& r) -> std::string {
              if (aggregate(r) || r.measured.name != "imgtool") return "";

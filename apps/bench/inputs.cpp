@@ -35,4 +35,21 @@ Result<std::vector<std::string>> expand_inputs(const std::vector<std::string>& a
     return files;
 }
 
+std::vector<std::string> default_lossless_inputs(const std::string& data_dir) {
+    namespace fs = std::filesystem;
+    std::vector<std::string> all, existing;
+    for (const char* sub : {"images", "synthetic"}) {
+        const std::string dir = (fs::path(data_dir) / sub).string();
+        all.push_back(dir);
+        std::error_code ec;
+        if (fs::is_directory(dir, ec)) existing.push_back(dir);
+    }
+    return existing.empty() ? all : existing;
+}
+
+std::string input_kind(const std::string& file) {
+    namespace fs = std::filesystem;
+    return fs::path(file).parent_path().filename() == "synthetic" ? "synthetic" : "photo";
+}
+
 }  // namespace imgtool::bench

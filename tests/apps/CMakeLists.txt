@@ -8,6 +8,7 @@ imgtool_add_test(cli_test
   cli_compare_test.cpp
   cli_bench_demo_test.cpp
   cli_bench_all_test.cpp
+  cli_bench_lossless_test.cpp
   cli_codec_test.cpp
   cli_seq_test.cpp
   cli_color_test.cpp
@@ -25,6 +26,15 @@ target_compile_definitions(cli_test PRIVATE
   IMGTOOL_BINARY="$<TARGET_FILE:imgtool>"
   IMGTOOL_EXPECTED_VERSION="${PROJECT_VERSION}")
 add_dependencies(cli_test imgtool)
+# Which reference coders the bench module was built with (CMakeLists.txt's pkg-config checks).
+foreach(ref CHARLS WEBP JXL AVCODEC)
+  if(${ref}_FOUND)
+    target_compile_definitions(cli_test PRIVATE IMGTOOL_HAVE_${ref}=1)
+  endif()
+endforeach()
+
+# The bench module's reference coders in-process.
+add_subdirectory(bench)
 
 # `imgtool demo NAME` (the rasterizer's annotated demos) end to end, and the label font of
 # apps/label_font.cpp in-process; the demo's SVG is parsed back by libxml2.

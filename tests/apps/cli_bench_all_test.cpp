@@ -72,12 +72,16 @@ TEST_F(BenchAll, QuickSimAndSeqWriteCsvsSummaryAndPlot) {
     auto r = imgtool({"bench", "all", "--quick", "--areas", "sim,seq", "--out", out, "--data", repo_path("data")});
     ASSERT_EQ(r.exit_code, 0) << r;
     // One CSV per area: a header and one row per record (sim: 3 integrators x 5 steps; seq: 3
-    // modes x encode/decode).
+    // modes, and FFV1 when built with libavcodec, x encode/decode).
     const auto sim = lines_of(read_bytes(out + "/sim.csv"));
     ASSERT_EQ(sim.size(), 16u) << read_bytes(out + "/sim.csv");
     EXPECT_THAT(sim[0], HasSubstr("spring_err_m"));
     const auto seq = lines_of(read_bytes(out + "/seq.csv"));
+#if IMGTOOL_HAVE_AVCODEC
+    ASSERT_EQ(seq.size(), 9u) << read_bytes(out + "/seq.csv");
+#else
     ASSERT_EQ(seq.size(), 7u) << read_bytes(out + "/seq.csv");
+#endif
     EXPECT_THAT(seq[0], HasSubstr("max_abs_error"));
 
     // summary.md: one table row per capability, the run line, the areas' times.
@@ -192,7 +196,7 @@ TEST_F(BenchAll, ShardOfATwoImageCodecBenchGivesOneImagesRecords) {
         std::set<std::string> inputs;
         for (const std::string& line : r.out_lines()) {
             const auto j = nlohmann::json::parse(line);
-            if (j.value("input", "") != "mean") inputs.insert(j.value("input", ""));
+            if (j.value("input", "").rfind("mean", 0) != 0) inputs.insert(j.value("input", ""));  // "mean", "mean photo"
         }
         EXPECT_EQ(inputs, std::set<std::string>{path(shard == 0 ? "images/a.png" : "images/b.png")}) << r;
     }
