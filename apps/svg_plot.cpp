@@ -143,6 +143,31 @@ std::string plot_svg(const Plot& plot) {
       << "<text x=\"18\" y=\"" << (T + H - B) / 2 << "\" text-anchor=\"middle\" transform=\"rotate(-90 18 "
       << (T + H - B) / 2 << ")\">" << xml_escape(plot.y.title) << (plot.y.log ? " (log scale)" : "")
       << "</text>\n";
+    // Point labels are placed greedily: beside the marker above right, else below right, above
+    // left, below left, or further out, the first spot whose box (about 6 px per character at
+    // 10 px) overlaps no label placed before and no marker; else above right anyway.
+    struct Box {
+        double x0, y0, x1, y1;
+        bool overlaps(const Box& o) const { return x0 < o.x1 && o.x0 < x1 && y0 < o.y1 && o.y0 < y1; }
+    };
+    std::vector<Box> taken;
+    for (const PlotSeries& series : plot.series)
+        for (const PlotPoint& p : series.points)
+            if (usable(p.x, plot.x.log) && usable(p.y, plot.y.log))
+                taken.push_back({X(p.x) - 4, Y(p.y) - 4, X(p.x) + 4, Y(p.y) + 4});
+    auto place_label = [&](double cx, double cy, const std::string& label) {
+        const double w = 6.0 * double(label.size()), h = 10;
+        const double spots[][2] = {{5, -5}, {5, 13}, {-5 - w, -5}, {-5 - w, 13}, {5, -16}, {5, 24}, {-5 - w, -16}, {-5 - w, 24}};
+        for (const auto& d : spots) {
+            const Box b{cx + d[0], cy + d[1] - h + 1, cx + d[0] + w, cy + d[1] + 1};
+            if (b.x0 < L || b.x1 > W - R || b.y0 < T || b.y1 > H - B) continue;
+            if (std::none_of(taken.begin(), taken.end(), [&](const Box& o) { return o.overlaps(b); })) {
+                taken.push_back(b);
+                return std::pair{cx + d[0], cy + d[1]};
+            }
+        }
+        return std::pair{cx + 5, cy - 5};
+    };
     for (std::size_t i = 0; i < plot.series.size(); ++i) {
         const PlotSeries& series = plot.series[i];
         const char* col = kColors[i % std::size(kColors)];
@@ -171,9 +196,11 @@ std::string plot_svg(const Plot& plot) {
                     s << "<path d=\"M" << cx << " " << cy - 4 << "L" << cx + 4 << " " << cy << "L" << cx
                       << " " << cy + 4 << "L" << cx - 4 << " " << cy << "Z\" fill=\"" << col << "\"/>";
             }
-            if (!p.label.empty())
-                s << "<text x=\"" << cx + 5 << "\" y=\"" << cy - 5 << "\" font-size=\"10\" fill=\"" << col
-                  << "\">" << xml_escape(p.label) << "</text>";
+            if (!p.label.empty()) {
+                const auto [lx, ly] = place_label(cx, cy, p.label);
+                s << "<text x=\"" << lx << "\" y=\"" << ly << "\" font-size=\"10\" fill=\"" << col << "\">"
+                  << xml_escape(p.label) << "</text>";
+            }
             s << "\n";
         }
         const double ly = T + 12 + 18 * double(i);

@@ -205,12 +205,13 @@ std::string lossless_plot_svg(const Report& report) {
         }
         std::vector<PlotSeries> series = points.series(false, true, {kOurs, kTheirs});
         // A preset codes exactly as the chain it picked (`lossless` = `diff+huffman` on a photo):
-        // one marker labelled with both names instead of two labels printed over each other.
+        // one marker labelled with both names instead of two labels printed over each other
+        // (same bpp, speeds within a factor 1.4, i.e. the noise of a shared machine).
         for (PlotSeries& s : series) {
             std::vector<PlotPoint> merged;
             for (const PlotPoint& p : s.points) {
                 auto same = std::find_if(merged.begin(), merged.end(), [&](const PlotPoint& q) {
-                    return std::abs(q.y - p.y) < 0.0005 && std::abs(std::log(q.x / p.x)) < 0.15;
+                    return std::abs(q.y - p.y) < 0.0005 && std::abs(std::log(q.x / p.x)) < 0.35;
                 });
                 if (same == merged.end()) {
                     merged.push_back(p);
