@@ -18,6 +18,8 @@ CoderPair charls_coder(ConstImageView image, CharlsInterleave interleave) {
     auto encode = [interleave](ConstImageView in) -> Result<Bytes> {
         if (in.type() != SampleType::uint8 || (in.channels() != 1 && in.channels() != 3))
             return make_error(ErrorKind::invalid_argument, "CharLS reference: 8-bit grey or RGB only");
+        if (in.width() < 1 || in.height() < 1 || in.width() > 65535 || in.height() > 65535)
+            return make_error(ErrorKind::invalid_argument, "CharLS reference: JPEG-LS takes 1 to 65535 pixels a side");
         try {
             charls::jpegls_encoder encoder;
             encoder.frame_info({std::uint32_t(in.width()), std::uint32_t(in.height()), 8, in.channels()})

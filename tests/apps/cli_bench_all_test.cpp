@@ -204,5 +204,27 @@ TEST_F(BenchAll, ShardOfATwoImageCodecBenchGivesOneImagesRecords) {
     EXPECT_EQ(bad.exit_code, 2) << bad;
 }
 
+// The lossless bench's --plot (also bench all's lossless.svg): well-formed, one row of an encode
+// and a decode panel per kind of input.
+TEST_F(BenchAll, LosslessPlotIsWellFormedWithTwoPanelsPerKind) {
+    fs::create_directories(path("images"));
+    fs::create_directories(path("synthetic"));
+    write_test_png(path("images/a.png"), 40, 24, 3);
+    write_test_png(path("synthetic/b.png"), 32, 16, 3);
+    auto r = imgtool({"bench", "codec", "--lossless", path("images"), path("synthetic"), "--chains", "lossless,rle",
+                      "--references", "png-6,qoi", "--plot", path("lossless.svg")});
+    ASSERT_EQ(r.exit_code, 0) << r;
+    const std::string svg = read_bytes(path("lossless.svg"));
+    EXPECT_EQ(xml_problem(svg), "") << svg.substr(0, 400);
+    std::size_t panels = 0;
+    for (std::size_t p = 0; (p = svg.find("<g transform=\"translate(", p)) != std::string::npos; ++p) ++panels;
+    EXPECT_EQ(panels, 4u) << "encode and decode, photographs and synthetic images";
+    EXPECT_THAT(svg, HasSubstr("Lossless, photographs: size vs decode speed"));
+    EXPECT_THAT(svg, HasSubstr("Lossless, synthetic images: size vs encode speed"));
+    EXPECT_THAT(svg, HasSubstr("(log scale)"));
+    EXPECT_THAT(svg, HasSubstr(">qoi<"));
+    EXPECT_THAT(leftover_temporaries(scratch()), IsEmpty());
+}
+
 }  // namespace
 }  // namespace imgtool::clitest
