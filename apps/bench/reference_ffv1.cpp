@@ -6,8 +6,11 @@
 //   coder "range_def"        the range coder with the default state-transition table. (In
 //                            FFmpeg 5.1 coder=1 is the deprecated alias "ac" of "range_tab", a
 //                            table tuned per stream in a first pass; the default table is
-//                            "range_def", -2.) The range coder is FFV1's better coder; Golomb-Rice
-//                            (coder 0) is the fast one.
+//                            "range_def", -2.) Measured once on data/sequence (2026-12-22, the
+//                            same run otherwise): range_def 2.867 bpp, range_tab (coder=1) 2.821,
+//                            Golomb-Rice (coder 0) 2.849 and 1.4x / 1.7x faster to encode /
+//                            decode; the
+//                            row keeps the default table the issue asked for.
 //   context 1                the large context model (more contexts per plane): smaller output on
 //                            photographs and renders, as the ffv1 documentation recommends for
 //                            archival.
