@@ -72,12 +72,16 @@ TEST_F(BenchAll, QuickSimAndSeqWriteCsvsSummaryAndPlot) {
     auto r = imgtool({"bench", "all", "--quick", "--areas", "sim,seq", "--out", out, "--data", repo_path("data")});
     ASSERT_EQ(r.exit_code, 0) << r;
     // One CSV per area: a header and one row per record (sim: 3 integrators x 5 steps; seq: 3
-    // modes x encode/decode).
+    // modes, and FFV1 when built with libavcodec, x encode/decode).
     const auto sim = lines_of(read_bytes(out + "/sim.csv"));
     ASSERT_EQ(sim.size(), 16u) << read_bytes(out + "/sim.csv");
     EXPECT_THAT(sim[0], HasSubstr("spring_err_m"));
     const auto seq = lines_of(read_bytes(out + "/seq.csv"));
+#if IMGTOOL_HAVE_AVCODEC
+    ASSERT_EQ(seq.size(), 9u) << read_bytes(out + "/seq.csv");
+#else
     ASSERT_EQ(seq.size(), 7u) << read_bytes(out + "/seq.csv");
+#endif
     EXPECT_THAT(seq[0], HasSubstr("max_abs_error"));
 
     // summary.md: one table row per capability, the run line, the areas' times.
@@ -192,12 +196,34 @@ TEST_F(BenchAll, ShardOfATwoImageCodecBenchGivesOneImagesRecords) {
         std::set<std::string> inputs;
         for (const std::string& line : r.out_lines()) {
             const auto j = nlohmann::json::parse(line);
-            if (j.value("input", "") != "mean") inputs.insert(j.value("input", ""));
+            if (j.value("input", "").rfind("mean", 0) != 0) inputs.insert(j.value("input", ""));  // "mean", "mean photo"
         }
         EXPECT_EQ(inputs, std::set<std::string>{path(shard == 0 ? "images/a.png" : "images/b.png")}) << r;
     }
     auto bad = imgtool({"bench", "codec", path("images"), "--shard", "1/1"});
     EXPECT_EQ(bad.exit_code, 2) << bad;
+}
+
+// The lossless bench's --plot (also bench all's lossless.svg): well-formed, one row of an encode
+// and a decode panel per kind of input.
+TEST_F(BenchAll, LosslessPlotIsWellFormedWithTwoPanelsPerKind) {
+    fs::create_directories(path("images"));
+    fs::create_directories(path("synthetic"));
+    write_test_png(path("images/a.png"), 40, 24, 3);
+    write_test_png(path("synthetic/b.png"), 32, 16, 3);
+    auto r = imgtool({"bench", "codec", "--lossless", path("images"), path("synthetic"), "--chains", "lossless,rle",
+                      "--references", "png-6,qoi", "--plot", path("lossless.svg")});
+    ASSERT_EQ(r.exit_code, 0) << r;
+    const std::string svg = read_bytes(path("lossless.svg"));
+    EXPECT_EQ(xml_problem(svg), "") << svg.substr(0, 400);
+    std::size_t panels = 0;
+    for (std::size_t p = 0; (p = svg.find("<g transform=\"translate(", p)) != std::string::npos; ++p) ++panels;
+    EXPECT_EQ(panels, 4u) << "encode and decode, photographs and synthetic images";
+    EXPECT_THAT(svg, HasSubstr("Lossless, photographs: size vs decode speed"));
+    EXPECT_THAT(svg, HasSubstr("Lossless, synthetic images: size vs encode speed"));
+    EXPECT_THAT(svg, HasSubstr("(log scale)"));
+    EXPECT_THAT(svg, HasSubstr(">qoi<"));
+    EXPECT_THAT(leftover_temporaries(scratch()), IsEmpty());
 }
 
 }  // namespace
