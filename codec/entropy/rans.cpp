@@ -114,6 +114,11 @@ Result<RansTable> RansTable::from_frequencies(std::span<const std::uint16_t> fre
     }
     if (c != kRansTotal) return make_error(ErrorKind::invalid_argument, "rans: frequencies do not sum to the total");
     if (for_decoding) {
+        t.symbol_of_slot.resize(kRansTotal);
+        for (std::size_t s = 0; s < freqs.size(); ++s) {
+            t.freq_cum[s] = std::uint32_t(freqs[s]) | std::uint32_t(t.cum[s]) << 16;
+            std::fill_n(t.symbol_of_slot.begin() + t.cum[s], freqs[s], static_cast<std::uint8_t>(s));
+        }
         t.slots.resize(kRansTotal);
         for (std::size_t s = 0; s < freqs.size(); ++s) {
             for (std::uint32_t k = 0; k < freqs[s]; ++k) {
@@ -151,7 +156,7 @@ Result<RansDecoder> RansDecoder::open(std::span<const std::uint8_t> stream, int 
         std::uint32_t x = 0;
         for (int b = 0; b < 4; ++b) x |= std::uint32_t(stream[std::size_t(4 * k + b)]) << (8 * b);
         if (x < kRansLow) return make_error(ErrorKind::corrupt_data, "rans: state out of range");
-        d.x_[std::size_t(k)] = x;
+        d.x_[std::size_t(k)] = x;  // widened
     }
     d.pos_ = 4 * std::size_t(states);
     return d;

@@ -54,7 +54,11 @@ Result<std::vector<std::uint16_t>> read_rans_frequencies(BitReader& r, std::size
 struct RansTable {
     std::array<std::uint16_t, kRansMaxAlphabet> freq{}, cum{};
     std::array<double, kRansMaxAlphabet> inverse{};  // 1 / freq (0 for unused symbols)
-    std::vector<std::uint32_t> slots;  // kRansTotal entries (filled by build_decoder)
+    std::vector<std::uint32_t> slots;  // kRansTotal entries (filled for decoding)
+    // The compact decoding form (filled for decoding): the symbol of every slot, one byte each,
+    // and per symbol frequency | cumulative frequency << 16; a quarter of `slots`' cache lines.
+    std::vector<std::uint8_t> symbol_of_slot;
+    std::array<std::uint32_t, kRansMaxAlphabet> freq_cum{};
 
     // invalid_argument unless the frequencies sum to kRansTotal (alphabet ≤ kRansMaxAlphabet).
     static Result<RansTable> from_frequencies(std::span<const std::uint16_t> freqs, bool for_decoding);
@@ -98,7 +102,7 @@ public:
     unsigned get(int k, const RansTable& table) { return get(k, table.slots.data()); }
     // The same with the table's slot entries given directly (kRansTotal of them).
     unsigned get(int k, const std::uint32_t* slots) {
-        std::uint32_t x = x_[std::size_t(k)];
+        auto x = static_cast<std::uint32_t>(x_[std::size_t(k)]);
         const std::uint32_t e = slots[x & (kRansTotal - 1)];
         x = ((e >> 8 & 0xFFF) + 1) * (x >> kRansProbBits) + (e >> 20);
         // Renormalisation without a data-dependent branch: the word at min(pos, size) is always
@@ -112,6 +116,22 @@ public:
         return e & 0xFF;
     }
 
+    // The same with the compact form (RansTable::symbol_of_slot, freq_cum).
+    unsigned get(int k, const std::uint8_t* symbol_of_slot, const std::uint32_t* freq_cum) {
+        auto x = static_cast<std::uint32_t>(x_[std::size_t(k)]);
+        const std::uint32_t slot = x & (kRansTotal - 1);
+        const unsigned s = symbol_of_slot[slot];
+        const std::uint32_t e = freq_cum[s];
+        x = (e & 0xFFFF) * (x >> kRansProbBits) + slot - (e >> 16);
+        const bool take = x < kRansLow;
+        const std::size_t at = pos_ < size_ ? pos_ : size_;
+        const std::uint32_t w = std::uint32_t(data_[at]) | std::uint32_t(data_[at + 1]) << 8;
+        x = take ? (x << 16 | w) : x;
+        pos_ += take ? 2 : 0;
+        x_[std::size_t(k)] = x;
+        return s;
+    }
+
     // corrupt_data "<what>: ..." unless every word was consumed and every state is back at L.
     Status finish(const char* what) const;
 
@@ -119,7 +139,9 @@ private:
     std::vector<std::uint8_t> data_;  // the stream and 8 zero bytes
     std::size_t size_ = 0, pos_ = 0;
     int states_ = 1;
-    std::array<std::uint32_t, kRansMaxStates> x_{};
+    // 64-bit storage (the values stay below 2^32): a uint32 array may alias the int32 samples a
+    // caller stores between symbols, which would force a reload and store of every state.
+    std::array<std::uint64_t, kRansMaxStates> x_{};
 };
 
 }  // namespace imgtool::codec

@@ -66,6 +66,40 @@ private:
     int used_ = 0;
 };
 
+// MSB-first bits from a buffer padded with 8 zero bytes, for the decoder's hot loop: every
+// member is 64-bit (no int member that the int32 sample stores could alias) and refilling is
+// inline and branch-light; reading past the end yields zeros, and overrun() tells.
+class PaddedBitReader {
+public:
+    explicit PaddedBitReader(std::span<const std::uint8_t> data) : size_(data.size()) {
+        data_.assign(data.begin(), data.end());
+        data_.resize(data.size() + 8, 0);
+    }
+    // n ≤ 24 bits.
+    std::uint32_t get(std::int64_t n) {
+        if (avail_ < n) {
+            const std::size_t at = pos_ < size_ ? pos_ : size_;
+            buf_ |= detail::load_be64(data_.data() + at) >> avail_;
+            const std::uint64_t took = std::uint64_t(63 - avail_) >> 3;
+            pos_ += took;
+            avail_ += std::int64_t(took) * 8;
+        }
+        const auto v = static_cast<std::uint32_t>((buf_ >> 1) >> (63 - n));
+        buf_ <<= n;
+        avail_ -= n;
+        return v;
+    }
+    std::uint64_t bits_consumed() const { return pos_ * 8 - std::uint64_t(avail_); }
+    bool overrun() const { return bits_consumed() > size_ * 8; }
+    // Whole bytes used (a partly used byte counts).
+    std::uint64_t bytes_used() const { return (bits_consumed() + 7) / 8; }
+
+private:
+    std::vector<std::uint8_t> data_;
+    std::uint64_t size_ = 0, pos_ = 0, buf_ = 0;
+    std::int64_t avail_ = 0;
+};
+
 // ---- ANS back end ----
 
 // Bits of a frequency table in write_rans_frequencies' form.
@@ -178,16 +212,18 @@ struct AnsWriter {
 
 struct AnsReader {
     int channels;
-    std::vector<std::uint32_t> slots;  // per table kRansTotal decoding entries (RansTable::slots)
-    std::vector<std::uint32_t> slot_base;  // per context: the offset of its table in `slots`
+    std::vector<std::uint8_t> symbols;     // per table kRansTotal slot symbols (RansTable::symbol_of_slot)
+    std::vector<std::uint32_t> freq_cum;   // per table kRansMaxAlphabet entries (RansTable::freq_cum)
+    std::vector<std::uint32_t> table_of;   // per context: its table
     RansDecoder dec;
-    BitReader raw;
+    PaddedBitReader raw;
     int max_errval;  // per plane: |Errval| ≤ RANGE / 2; larger values are damage
     bool bad = false;
 
     int run_context() const { return channels * kActivityClasses; }
     [[gnu::always_inline]] std::uint32_t value(int context, int state) {
-        const unsigned token = dec.get(state, slots.data() + slot_base[std::size_t(context)]);
+        const std::size_t t = table_of[std::size_t(context)];
+        const unsigned token = dec.get(state, symbols.data() + t * kRansTotal, freq_cum.data() + t * kRansMaxAlphabet);
         const int nb = hybrid_raw_bits(token);
         return hybrid_value(token, raw.get(nb));
     }
@@ -602,7 +638,7 @@ Result<Image> ctx_decode(std::span<const std::uint8_t> data, int width, int heig
     } else {
         BitReader head(body);
         const int contexts = channels * kActivityClasses + 1;
-        std::vector<std::uint32_t> slot_base(static_cast<std::size_t>(contexts));
+        std::vector<std::uint32_t> table_of(static_cast<std::size_t>(contexts));
         int tables = 0;
         for (int c = 0; c < channels; ++c) {
             const std::uint32_t starts = head.get(kActivityClasses);
@@ -611,18 +647,20 @@ Result<Image> ctx_decode(std::span<const std::uint8_t> data, int width, int heig
             }
             for (int k = 0; k < kActivityClasses; ++k) {
                 tables += int(starts >> (kActivityClasses - 1 - k) & 1u);
-                slot_base[std::size_t(c * kActivityClasses + k)] = std::uint32_t(tables - 1) * kRansTotal;
+                table_of[std::size_t(c * kActivityClasses + k)] = std::uint32_t(tables - 1);
             }
         }
-        slot_base.back() = std::uint32_t(tables) * kRansTotal;
+        table_of.back() = std::uint32_t(tables);
         ++tables;
-        std::vector<std::uint32_t> slots(std::size_t(tables) * kRansTotal);
+        std::vector<std::uint8_t> symbols(std::size_t(tables) * kRansTotal);
+        std::vector<std::uint32_t> freq_cum(std::size_t(tables) * kRansMaxAlphabet);
         for (int k = 0; k < tables; ++k) {
             auto f = read_rans_frequencies(head, kTokens);
             if (!f) return stream_error(f.error().message + " (table " + std::to_string(k) + ")");
             auto t = RansTable::from_frequencies(*f, true);
             if (!t) return stream_error(t.error().message);
-            std::copy(t->slots.begin(), t->slots.end(), slots.begin() + std::ptrdiff_t(std::size_t(k) * kRansTotal));
+            std::copy(t->symbol_of_slot.begin(), t->symbol_of_slot.end(), symbols.begin() + std::ptrdiff_t(std::size_t(k) * kRansTotal));
+            std::copy(t->freq_cum.begin(), t->freq_cum.end(), freq_cum.begin() + std::ptrdiff_t(std::size_t(k) * kRansMaxAlphabet));
         }
         const std::size_t at = head.byte_position();
         if (at + 8 > body.size()) return stream_error("stream truncated in the rANS length at byte " + std::to_string(kHeaderBytes + at));
@@ -637,10 +675,10 @@ Result<Image> ctx_decode(std::span<const std::uint8_t> data, int width, int heig
         const std::span<const std::uint8_t> raw = body.subspan(at + 8 + std::size_t(n));
         int max_errval = 0;
         for (int c = 0; c < channels; ++c) max_errval = std::max(max_errval, (planes->hi[std::size_t(c)] - planes->lo[std::size_t(c)] + 1) / 2);
-        AnsReader r{channels, std::move(slots), std::move(slot_base), std::move(*dec), BitReader(raw), max_errval};
+        AnsReader r{channels, std::move(symbols), std::move(freq_cum), std::move(table_of), std::move(*dec), PaddedBitReader(raw), max_errval};
         if (!code_planes<true>(*planes, ref_planes ? &*ref_planes : nullptr, run_mode, r) || r.bad) return stream_error("coded residuals damaged");
         if (Status st = r.dec.finish("ctx"); !st) return st.error();
-        if (r.raw.overrun() || r.raw.byte_position() != raw.size()) return stream_error("raw bits damaged or truncated");
+        if (r.raw.overrun() || r.raw.bytes_used() != raw.size()) return stream_error("raw bits damaged or truncated");
     }
     return from_planes(*planes, transform, type, limits);
 }

@@ -57,21 +57,25 @@ struct ContextStats {
 [[gnu::always_inline]] inline void update_stats(ContextStats& s, int errval) {
     s.b += errval;
     s.a += errval < 0 ? -errval : errval;
-    if (s.n == kReset) {
+    if (s.n == kReset) [[unlikely]] {
         s.a >>= 1;
         s.b = s.b >= 0 ? s.b >> 1 : -((1 - s.b) >> 1);
         s.n = static_cast<std::int16_t>(s.n >> 1);
     }
-    ++s.n;
-    if (s.b <= -s.n) {
-        s.b += s.n;
-        if (s.c > kMinC) --s.c;
-        if (s.b <= -s.n) s.b = -s.n + 1;
-    } else if (s.b > 0) {
-        s.b -= s.n;
-        if (s.c < kMaxC) ++s.c;
-        if (s.b > 0) s.b = 0;
-    }
+    const int n = ++s.n;
+    // A.6.2 without data-dependent branches (the data decides them about half the time):
+    // low when B ≤ −N: B += N, C −= 1 (not below MIN_C), B = max(B, −N + 1);
+    // high when B > 0: B −= N, C += 1 (not above MAX_C), B = min(B, 0).
+    int b = s.b, c = s.c;
+    const int low = -int(b <= -n), high = -int(b > 0);
+    b += n & low;
+    b = low ? std::max(b, 1 - n) : b;
+    c -= 1 & low & -int(c > kMinC);
+    b -= n & high;
+    b = high ? std::min(b, 0) : b;
+    c += 1 & high & -int(c < kMaxC);
+    s.b = b;
+    s.c = static_cast<std::int16_t>(c);
 }
 
 // A.5.1: the least k with N · 2^k ≥ A.
