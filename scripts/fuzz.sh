@@ -24,7 +24,7 @@ if ! [[ "$seconds" =~ ^[1-9][0-9]*$ ]]; then
   echo "usage: scripts/fuzz.sh [SECONDS_PER_TARGET]   (a positive integer, default 60)" >&2
   exit 2
 fi
-targets=(container sequence huffman rle diff deflate jpeg scene image_io pnm_png)
+targets=(container sequence huffman rle diff ctx deflate jpeg scene image_io pnm_png)
 if [ $# -gt 1 ]; then
   shift
   targets=("$@")

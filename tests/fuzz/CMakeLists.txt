@@ -9,7 +9,7 @@
 # With -DIMGTOOL_FUZZ=ON (clang only; the `fuzz` preset, scripts/fuzz.sh): also the real fuzzers
 # fuzz_<target>, linked with -fsanitize=fuzzer; the whole project is then compiled with coverage
 # instrumentation, ASan and UBSan (-fsanitize=fuzzer-no-link,address,undefined).
-set(IMGTOOL_FUZZ_TARGETS container sequence huffman rle diff deflate jpeg scene image_io pnm_png)
+set(IMGTOOL_FUZZ_TARGETS container sequence huffman rle diff ctx deflate jpeg scene image_io pnm_png)
 
 option(IMGTOOL_FUZZ "Build the libFuzzer targets fuzz_<target> (needs clang)" OFF)
 if(IMGTOOL_FUZZ)

@@ -2,10 +2,11 @@
 // so the fuzzers start from the formats' interesting paths instead of random bytes.
 //
 // Usage: make_corpus OUTDIR   (the repository's corpus: make_corpus tests/fuzz/corpus)
-// Writes OUTDIR/<target>/<seed> for the targets container, huffman, rle, diff, deflate, jpeg
+// Writes OUTDIR/<target>/<seed> for the targets container, huffman, rle, diff, ctx, deflate, jpeg
 // and image_io, each seed in its harness's input layout (selector bytes first, see fuzz_*.cpp).
 // Everything is deterministic (fixed pseudo-random generator), so rerunning rewrites the same
 // bytes; existing files of other names are left alone. The whole corpus stays well below 200 KB.
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
@@ -16,6 +17,7 @@
 
 #include "codec/lossless/chain.hpp"
 #include "codec/lossless/container.hpp"
+#include "codec/lossless/context_coder.hpp"
 #include "codec/lossless/deflate.hpp"
 #include "codec/entropy/huffman.hpp"
 #include "codec/jpeg/jpeg_encoder.hpp"
@@ -230,6 +232,65 @@ void diff_seeds() {
     }
 }
 
+// The reference frame fuzz_ctx.cpp passes for temporal streams (the same formula).
+Image ctx_reference(int w, int h, int c, SampleType type) {
+    auto made = Image::create(w, h, c, type);
+    Image img = std::move(*made);
+    const int maxv = type == SampleType::uint16 ? 65535 : 255;
+    for (int y = 0; y < h; ++y) {
+        for (int x = 0; x < w; ++x) {
+            for (int k = 0; k < c; ++k) {
+                const int v = (x * 37 + y * 11 + k * 50) % (maxv + 1);
+                const std::size_t i = std::size_t(x) * std::size_t(c) + std::size_t(k);
+                if (type == SampleType::uint16) {
+                    img.row_as<std::uint16_t>(y)[i] = std::uint16_t(v * 257 % 65536);
+                } else {
+                    img.row_as<std::uint8_t>(y)[i] = std::uint8_t(v);
+                }
+            }
+        }
+    }
+    return img;
+}
+
+void ctx_seeds() {
+    struct Case {
+        int w, h, c;
+        SampleType type;
+        CtxEntropy entropy;
+        bool run, temporal;
+    };
+    const Case cases[] = {
+        {8, 8, 3, SampleType::uint8, CtxEntropy::ans, true, false},
+        {8, 8, 3, SampleType::uint8, CtxEntropy::golomb, true, false},
+        {5, 9, 1, SampleType::uint8, CtxEntropy::ans, false, false},
+        {6, 4, 4, SampleType::uint16, CtxEntropy::ans, true, false},
+        {3, 3, 2, SampleType::uint16, CtxEntropy::golomb, true, false},
+        {16, 2, 3, SampleType::uint8, CtxEntropy::ans, true, true},
+        {1, 1, 1, SampleType::uint8, CtxEntropy::golomb, false, false},
+        {12, 7, 1, SampleType::uint8, CtxEntropy::golomb, true, true},
+        {64, 1, 3, SampleType::uint8, CtxEntropy::ans, true, false},
+    };
+    std::uint32_t seed = 300;
+    for (const Case& c : cases) {
+        const Image img = picture(c.w, c.h, c.c, c.type, ColorSpace::unknown, seed++);
+        CtxOptions o;
+        o.entropy = c.entropy;
+        o.run_mode = c.run;
+        const Image ref = ctx_reference(c.w, c.h, c.c, c.type);
+        auto enc = ctx_encode(img.view(), o, c.temporal ? ref.view() : ConstImageView{});
+        if (!enc) die("ctx seed: " + enc.error().message);
+        const std::uint8_t flags = std::uint8_t((c.c - 1) | (c.type == SampleType::uint16 ? 4 : 0) | (c.temporal ? 8 : 0));
+        const std::string name = std::to_string(c.w) + "x" + std::to_string(c.h) + "x" + std::to_string(c.c) + "-" +
+                                 std::string(to_string(c.type)) + (c.entropy == CtxEntropy::ans ? "-ans" : "-golomb") +
+                                 (c.run ? "-run" : "") + (c.temporal ? "-temporal" : "");
+        Bytes seed_bytes(3 + enc->size());
+        seed_bytes[0] = std::uint8_t(c.w), seed_bytes[1] = std::uint8_t(c.h), seed_bytes[2] = flags;
+        std::copy(enc->begin(), enc->end(), seed_bytes.begin() + 3);
+        put("ctx", name, seed_bytes);
+    }
+}
+
 void deflate_seeds() {
     auto seed = [](const std::string& name, const Bytes& data, int level) {
         const std::size_t n = data.size();
@@ -374,6 +435,7 @@ int main(int argc, char** argv) {
     huffman_seeds();
     rle_seeds();
     diff_seeds();
+    ctx_seeds();
     deflate_seeds();
     jpeg_seeds();
     image_io_seeds();
