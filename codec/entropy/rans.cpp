@@ -142,14 +142,16 @@ std::vector<std::uint8_t> RansEncoder::finish() const {
     return out;
 }
 
-Result<RansDecoder> RansDecoder::open(std::span<const std::uint8_t> stream, int states) {
+Result<RansDecoder> RansDecoder::open(std::span<const std::uint8_t> stream, int states,
+                                     std::vector<std::uint8_t>& storage) {
     if (states < 1 || states > kRansMaxStates) return make_error(ErrorKind::corrupt_data, "rans: bad state count");
     if (stream.size() < 4 * std::size_t(states)) {
         return make_error(ErrorKind::corrupt_data, "rans: stream shorter than its states");
     }
     RansDecoder d;
-    d.data_.assign(stream.begin(), stream.end());
-    d.data_.resize(stream.size() + 8, 0);
+    storage.assign(stream.begin(), stream.end());
+    storage.resize(stream.size() + 8, 0);
+    d.data_ = storage.data();
     d.size_ = stream.size();
     d.states_ = states;
     for (int k = 0; k < states; ++k) {

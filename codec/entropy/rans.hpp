@@ -95,7 +95,11 @@ private:
 class RansDecoder {
 public:
     // corrupt_data when the stream is too short for its states or a state is out of range.
-    static Result<RansDecoder> open(std::span<const std::uint8_t> stream, int states);
+    // The decoder reads a copy of the stream in `storage` (the stream and 8 zero bytes), which
+    // the caller keeps alive; the decoder itself is a few pointers and integers, trivially
+    // copyable, so that a decoding loop can keep a local copy in registers.
+    static Result<RansDecoder> open(std::span<const std::uint8_t> stream, int states,
+                                    std::vector<std::uint8_t>& storage);
 
     // The next symbol of state k under `table` (an exhausted stream supplies zero words and is
     // reported by finish()).
@@ -136,7 +140,7 @@ public:
     Status finish(const char* what) const;
 
 private:
-    std::vector<std::uint8_t> data_;  // the stream and 8 zero bytes
+    const std::uint8_t* data_ = nullptr;  // the stream and 8 zero bytes (the caller's storage)
     std::size_t size_ = 0, pos_ = 0;
     int states_ = 1;
     // 64-bit storage (the values stay below 2^32): a uint32 array may alias the int32 samples a

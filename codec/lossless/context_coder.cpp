@@ -6,6 +6,7 @@
 #include <cstring>
 #include <algorithm>
 #include <array>
+#include <type_traits>
 #include <bit>
 #include <cmath>
 #include <string>
@@ -71,15 +72,18 @@ private:
 // inline and branch-light; reading past the end yields zeros, and overrun() tells.
 class PaddedBitReader {
 public:
-    explicit PaddedBitReader(std::span<const std::uint8_t> data) : size_(data.size()) {
-        data_.assign(data.begin(), data.end());
-        data_.resize(data.size() + 8, 0);
+    PaddedBitReader() = default;
+    // Reads a copy of `data` in `storage`, which the caller keeps alive (trivially copyable).
+    PaddedBitReader(std::span<const std::uint8_t> data, std::vector<std::uint8_t>& storage) : size_(data.size()) {
+        storage.assign(data.begin(), data.end());
+        storage.resize(data.size() + 8, 0);
+        data_ = storage.data();
     }
     // n ≤ 24 bits.
     std::uint32_t get(std::int64_t n) {
         if (avail_ < n) {
             const std::size_t at = pos_ < size_ ? pos_ : size_;
-            buf_ |= detail::load_be64(data_.data() + at) >> avail_;
+            buf_ |= detail::load_be64(data_ + at) >> avail_;
             const std::uint64_t took = std::uint64_t(63 - avail_) >> 3;
             pos_ += took;
             avail_ += std::int64_t(took) * 8;
@@ -95,7 +99,7 @@ public:
     std::uint64_t bytes_used() const { return (bits_consumed() + 7) / 8; }
 
 private:
-    std::vector<std::uint8_t> data_;
+    const std::uint8_t* data_ = nullptr;
     std::uint64_t size_ = 0, pos_ = 0, buf_ = 0;
     std::int64_t avail_ = 0;
 };
@@ -210,20 +214,23 @@ struct AnsWriter {
     }
 };
 
+// Trivially copyable (pointers into storage that ctx_decode keeps, and integers): the decoding
+// loop works on a local copy, whose members the compiler keeps in registers.
 struct AnsReader {
     int channels;
-    std::vector<std::uint8_t> symbols;     // per table kRansTotal slot symbols (RansTable::symbol_of_slot)
-    std::vector<std::uint32_t> freq_cum;   // per table kRansMaxAlphabet entries (RansTable::freq_cum)
-    std::vector<std::uint32_t> table_of;   // per context: its table
+    const std::uint8_t* symbols;     // per table kRansTotal slot symbols (RansTable::symbol_of_slot)
+    const std::uint32_t* freq_cum;   // per table kRansMaxAlphabet entries (RansTable::freq_cum)
+    const std::uint32_t* table_of;   // per context: its table
     RansDecoder dec;
     PaddedBitReader raw;
-    int max_errval;  // per plane: |Errval| ≤ RANGE / 2; larger values are damage
+    std::int64_t max_errval;  // per plane: |Errval| ≤ RANGE / 2; larger values are damage
     bool bad = false;
 
+    static constexpr bool kLocalCopy = true;
     int run_context() const { return channels * kActivityClasses; }
     [[gnu::always_inline]] std::uint32_t value(int context, int state) {
-        const std::size_t t = table_of[std::size_t(context)];
-        const unsigned token = dec.get(state, symbols.data() + t * kRansTotal, freq_cum.data() + t * kRansMaxAlphabet);
+        const std::size_t t = table_of[context];
+        const unsigned token = dec.get(state, symbols + t * kRansTotal, freq_cum + t * kRansMaxAlphabet);
         const int nb = hybrid_raw_bits(token);
         return hybrid_value(token, raw.get(nb));
     }
@@ -377,7 +384,24 @@ struct ContextTables {
 // the back end reported damage. The channels' dependency chains are independent within a pixel,
 // so the processor overlaps them; the arithmetic is branch-free where the data decides.
 template <bool Decode, int C, bool Temporal, class Backend>
+bool code_planes_loop(Planes& p, Planes* ref, bool run_mode, Backend& be);
+
+// Back ends that are trivially copyable (kLocalCopy) run on a local copy, copied back after.
+template <bool Decode, int C, bool Temporal, class Backend>
 bool code_planes_n(Planes& p, Planes* ref, bool run_mode, Backend& be) {
+    if constexpr (requires { Backend::kLocalCopy; }) {
+        static_assert(std::is_trivially_copyable_v<Backend>);
+        Backend local = be;
+        const bool ok = code_planes_loop<Decode, C, Temporal>(p, ref, run_mode, local);
+        be = local;
+        return ok;
+    } else {
+        return code_planes_loop<Decode, C, Temporal>(p, ref, run_mode, be);
+    }
+}
+
+template <bool Decode, int C, bool Temporal, class Backend>
+bool code_planes_loop(Planes& p, Planes* ref, bool run_mode, Backend& be) {
     const int W = p.width, H = p.height;
     const ContextTables contexts(p.maxval);
     static const ActivityClasses activity_class;
@@ -670,12 +694,13 @@ Result<Image> ctx_decode(std::span<const std::uint8_t> data, int width, int heig
             return stream_error("rANS stream of " + std::to_string(n) + " bytes exceeds the data at byte " +
                                 std::to_string(kHeaderBytes + at));
         }
-        auto dec = RansDecoder::open(body.subspan(at + 8, std::size_t(n)), channels);
+        std::vector<std::uint8_t> rans_storage, raw_storage;
+        auto dec = RansDecoder::open(body.subspan(at + 8, std::size_t(n)), channels, rans_storage);
         if (!dec) return stream_error(dec.error().message);
         const std::span<const std::uint8_t> raw = body.subspan(at + 8 + std::size_t(n));
         int max_errval = 0;
         for (int c = 0; c < channels; ++c) max_errval = std::max(max_errval, (planes->hi[std::size_t(c)] - planes->lo[std::size_t(c)] + 1) / 2);
-        AnsReader r{channels, std::move(symbols), std::move(freq_cum), std::move(table_of), std::move(*dec), PaddedBitReader(raw), max_errval};
+        AnsReader r{channels, symbols.data(), freq_cum.data(), table_of.data(), *dec, PaddedBitReader(raw, raw_storage), max_errval};
         if (!code_planes<true>(*planes, ref_planes ? &*ref_planes : nullptr, run_mode, r) || r.bad) return stream_error("coded residuals damaged");
         if (Status st = r.dec.finish("ctx"); !st) return st.error();
         if (r.raw.overrun() || r.raw.bytes_used() != raw.size()) return stream_error("raw bits damaged or truncated");

@@ -295,7 +295,8 @@ TEST(RansTest, InterleavedStatesRoundTripAndDamageIsReported) {
     RansEncoder enc(3);
     for (std::size_t i = symbols.size(); i-- > 0;) enc.put(int(i % 3), i % 3 == 2 ? t2e : t1e, symbols[i]);
     const auto stream = enc.finish();
-    auto dec = RansDecoder::open(stream, 3);
+    std::vector<std::uint8_t> storage, storage2, storage3;
+    auto dec = RansDecoder::open(stream, 3, storage);
     ASSERT_TRUE(dec);
     for (std::size_t i = 0; i < symbols.size(); ++i) {
         ASSERT_EQ(dec->get(int(i % 3), i % 3 == 2 ? t2d : t1d), symbols[i]) << i;
@@ -303,11 +304,11 @@ TEST(RansTest, InterleavedStatesRoundTripAndDamageIsReported) {
     EXPECT_TRUE(dec->finish("test"));
 
     auto short_stream = std::vector<std::uint8_t>(stream.begin(), stream.end() - 2);
-    auto d2 = RansDecoder::open(short_stream, 3);
+    auto d2 = RansDecoder::open(short_stream, 3, storage2);
     ASSERT_TRUE(d2);
     for (std::size_t i = 0; i < symbols.size(); ++i) (void)d2->get(int(i % 3), i % 3 == 2 ? t2d : t1d);
     EXPECT_FALSE(d2->finish("test"));
-    EXPECT_FALSE(RansDecoder::open(std::vector<std::uint8_t>(5, 0), 3));
+    EXPECT_FALSE(RansDecoder::open(std::vector<std::uint8_t>(5, 0), 3, storage3));
 }
 
 }  // namespace
