@@ -58,7 +58,7 @@ Result<Report> run_seq_bench(const SeqBenchOptions& options) {
     const double mp = double(frames[0].width()) * frames[0].height() * double(frames.size()) / 1e6;
     Report report;
     const bool ffv1 = ffv1_available() && frames[0].channels() == 1 && frames[0].type() == SampleType::uint8;
-    cli::Progress progress("bench seq", ffv1 ? 4 : 3);
+    cli::Progress progress("bench seq", ffv1 ? 6 : 5);
     // FFV1 first: its figures are also the reference (and ratio) of the lossless mode's rows.
     std::optional<CodecMeasurement> ffv1_m;
     if (ffv1) {
@@ -82,14 +82,29 @@ Result<Report> run_seq_bench(const SeqBenchOptions& options) {
         }
         ffv1_m = std::move(*m);
     }
-    for (codec::TemporalMode mode : {codec::TemporalMode::lossless,
-                                     codec::TemporalMode::open_loop,
-                                     codec::TemporalMode::closed_loop}) {
-        progress.step(std::string(codec::to_string(mode)));
+    // The modes, and the context coder in lossless mode: with temporal prediction, and with
+    // every frame a keyframe (spatial only) for comparison.
+    struct Variant {
+        codec::TemporalMode mode;
+        codec::SequenceCoder coder;
+        bool spatial_only;
+        std::string name;
+    };
+    const Variant variants[] = {
+        {codec::TemporalMode::lossless, codec::SequenceCoder::fast, false, "lossless"},
+        {codec::TemporalMode::lossless, codec::SequenceCoder::context, false, "lossless ctx"},
+        {codec::TemporalMode::lossless, codec::SequenceCoder::context, true, "lossless ctx spatial-only"},
+        {codec::TemporalMode::open_loop, codec::SequenceCoder::fast, false, "open-loop"},
+        {codec::TemporalMode::closed_loop, codec::SequenceCoder::fast, false, "closed-loop"},
+    };
+    for (const Variant& v : variants) {
+        const codec::TemporalMode mode = v.mode;
+        progress.step(v.name);
         codec::SequenceOptions o;
         o.mode = mode;
+        o.coder = v.coder;
         o.step = options.step;
-        o.keyframe_interval = options.keyframe_interval;
+        o.keyframe_interval = v.spatial_only ? 1 : options.keyframe_interval;
         auto m = measure_codec(views, sequence_coder(o), {options.timing, true, false, {}});
         if (!m) return m.error();
         nlohmann::json errors = nlohmann::json::array();
@@ -99,11 +114,12 @@ Result<Report> run_seq_bench(const SeqBenchOptions& options) {
             r.area = "seq";
             r.input = std::to_string(frames.size()) + " frames";
             r.operation = op;
-            r.variant = std::string(codec::to_string(mode));
+            r.variant = v.name;
             r.measured = {"imgtool", "MP/s", mp / t.median_s, t};
             r.extra = {{"bits_per_pixel", m->bits_per_pixel},
                        {"step", mode == codec::TemporalMode::lossless ? 0 : options.step},
-                       {"keyframe_interval", options.keyframe_interval},
+                       {"keyframe_interval", o.keyframe_interval},
+                       {"coder", v.coder == codec::SequenceCoder::context ? "ctx" : "fast"},
                        {"max_abs_error", m->max_abs_error},
                        {"max_abs_error_per_frame", errors}};
             if (mode == codec::TemporalMode::lossless && ffv1_m) {
