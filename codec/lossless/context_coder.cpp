@@ -126,8 +126,8 @@ double coded_bits(std::span<const std::uint64_t> counts) {
 }
 
 // The grouping of one channel's activity classes into runs of consecutive classes with one table
-// each that minimises coded_bits (dynamic programme over the 16 classes), as a bit mask: bit
-// 15 − k set when a group starts at class k (bit 15 always).
+// each that minimises coded_bits (dynamic programme over the classes), as a bit mask: bit
+// kActivityClasses − 1 − k set when a group starts at class k (the top bit always).
 std::uint32_t group_classes(std::span<const std::uint64_t> counts) {
     constexpr int K = kActivityClasses;
     double best[K + 1];
@@ -515,7 +515,7 @@ bool code_planes_loop(Planes& p, Planes* ref, bool run_mode, Backend& be) {
                 const int px = std::min(std::max(pred + (Temporal ? 0 : (s.c ^ neg) - neg), lo[c]), hi[c]);
                 const std::int32_t* eu = &err_up[std::size_t(c) * stride + 1];
                 std::int32_t* ec = &err_cur[std::size_t(c) * stride + 1];
-                const int act = std::abs(d1) + std::abs(d2) + std::abs(d3) + 2 * ec[x - 1] + eu[x];
+                const int act = std::abs(d1) + std::abs(d2) + std::abs(d3) + 2 * ec[x - 1] + eu[x] + ((eu[x - 1] + eu[x + 1]) >> 1);
                 const int cls = activity_class(act);
                 int errval;
                 if constexpr (Decode) {

@@ -24,10 +24,10 @@
 //      ans:    static rANS (codec/entropy/rans.hpp) over a hybrid-integer token of the mapped
 //              residual (values below 16 as themselves, above as exponent and first mantissa
 //              bit, the rest raw), in a context of the channel and of the local activity
-//              |d − b| + |b − c| + |c − a| + 2|e_a| + |e_b| (the magnitudes of the left and upper
-//              residuals, after CALIC's error energy: X. Wu, N. Memon, "Context-based, adaptive,
-//              lossless image coding", IEEE Trans. Communications 45(4), 1997); 16 activity
-//              classes per channel; one rANS state per channel, the frequency tables measured
+//              |d − b| + |b − c| + |c − a| + 2|e_a| + |e_b| + (|e_c| + |e_d|) / 2 (the magnitudes of
+//              the neighbours' residuals, after CALIC's error energy: X. Wu, N. Memon,
+//              "Context-based, adaptive, lossless image coding", IEEE Trans. Communications
+//              45(4), 1997); 24 activity classes per channel; one rANS state per channel, the frequency tables measured
 //              on the image and stored with it.
 //
 // Stream layout (all multi-byte integers little-endian):
@@ -37,7 +37,7 @@
 //     3      u8   flags: bit 0 run mode; bit 1 temporal (predicts from a reference frame the
 //                  decoder must be given); other bits 0
 //     golomb: 4.. the bit stream (MSB first), padded with zero bits to a byte
-//     ans:    4.. one bit stream, padded to a byte: per channel a 16-bit mask (MSB = activity
+//     ans:    4.. one bit stream, padded to a byte: per channel a 24-bit mask (MSB = activity
 //                 class 0) of the classes that start a new table — consecutive classes share a
 //                 table, the grouping chosen by the encoder to minimise table plus coded bits —
 //                 then the frequency tables of every group in order and the run context's table

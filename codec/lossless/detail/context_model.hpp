@@ -15,7 +15,7 @@ namespace imgtool::codec::ctx {
 inline constexpr int kContexts = 365;     // (9^3 + 1) / 2 after sign merging (A.3.4)
 inline constexpr int kReset = 64;         // RESET, A.2.1
 inline constexpr int kMinC = -128, kMaxC = 127;
-inline constexpr int kActivityClasses = 16;
+inline constexpr int kActivityClasses = 24;
 inline constexpr unsigned kTokens = 48;   // hybrid tokens of values < 2^20
 
 // T.87 C.2.4.1.1.1, default thresholds for NEAR = 0 from MAXVAL ≥ 128 (the planes here have
@@ -97,7 +97,7 @@ inline int med(int a, int b, int c) {
 struct ActivityClasses {
     std::array<std::uint8_t, 4096> cls{};
     ActivityClasses() {
-        static constexpr int kUpper[kActivityClasses - 1] = {1, 3, 5, 8, 11, 15, 20, 27, 36, 48, 64, 90, 128, 190, 300};
+        static constexpr int kUpper[kActivityClasses - 1] = {1, 2, 3, 4, 6, 8, 10, 12, 15, 18, 22, 26, 31, 37, 44, 53, 64, 78, 96, 120, 155, 210, 300};
         int k = 0;
         for (int v = 0; v < 4096; ++v) {
             while (k < kActivityClasses - 1 && v >= kUpper[k]) ++k;
