@@ -138,12 +138,14 @@ Result<std::vector<std::uint8_t>> encode_sequence(std::span<const ConstImageView
 
     // `decoded` is what the decoder will hold after each frame; `previous` the original frame.
     std::vector<std::uint8_t> decoded, previous;
+    const bool context_lossless = o.coder == SequenceCoder::context && o.mode == TemporalMode::lossless;
     for (std::size_t i = 0; i < frames.size(); ++i) {
         const bool scheduled_key = i % std::size_t(o.keyframe_interval) == 0;
         std::vector<std::uint8_t> current = samples_of(frames[i]);
         const std::size_t record_at = out.size();
         std::optional<ChainEncoding> delta;
         std::vector<std::uint8_t> residuals;
+        bool skip_intra = false;
         if (!scheduled_key) {
             // Closed loop predicts from the decoder's state, open loop from the original.
             const std::vector<std::uint8_t>& ref =
@@ -159,14 +161,31 @@ Result<std::vector<std::uint8_t>> encode_sequence(std::span<const ConstImageView
                     residuals[n + k] = std::uint8_t(z >> 8);
                 }
             }
-            if (o.coder == SequenceCoder::context && o.mode == TemporalMode::lossless) {
-                auto coded = ctx_encode(frames[i], CtxOptions{}, view_of(ref, shape));
-                if (!coded) return coded.error();
-                ChainEncoding enc;
-                enc.chain = Chain{{Stage::ctx}, false};
-                enc.stage_input_bytes.push_back(n);
-                enc.payload = std::move(*coded);
-                delta = std::move(enc);
+            if (context_lossless) {
+                // Spatial or temporal by their cost on a band of rows from the middle of the
+                // frame (an eighth of it); only the winner is coded whole. Frames of fewer
+                // than 64 rows are coded both ways.
+                bool temporal = true, both = shape.height < 64;
+                if (!both) {
+                    const int rows = shape.height / 8, y0 = shape.height / 2 - rows / 2;
+                    const ConstImageView band = *frames[i].region(0, y0, shape.width, rows);
+                    const ConstImageView ref_band = *view_of(ref, shape).region(0, y0, shape.width, rows);
+                    auto t = ctx_encode(band, CtxOptions{}, ref_band);
+                    auto sp = ctx_encode(band, CtxOptions{});
+                    if (!t) return t.error();
+                    if (!sp) return sp.error();
+                    temporal = t->size() < sp->size();
+                }
+                if (temporal || both) {
+                    auto coded = ctx_encode(frames[i], CtxOptions{}, view_of(ref, shape));
+                    if (!coded) return coded.error();
+                    ChainEncoding enc;
+                    enc.chain = Chain{{Stage::ctx}, false};
+                    enc.stage_input_bytes.push_back(n);
+                    enc.payload = std::move(*coded);
+                    delta = std::move(enc);
+                }
+                skip_intra = temporal && !both;
             } else {
                 delta = smallest_delta_encoding(residuals);
             }
@@ -175,11 +194,11 @@ Result<std::vector<std::uint8_t>> encode_sequence(std::span<const ConstImageView
         // extra keyframe when that is smaller (fast motion, scene cuts). The lossy modes keep
         // the schedule, so their drift and bound stay visible.
         std::optional<ChainEncoding> intra;
-        if (scheduled_key || o.mode == TemporalMode::lossless) {
+        if ((scheduled_key || o.mode == TemporalMode::lossless) && !skip_intra) {
             auto enc = o.coder == SequenceCoder::context ? encode_named(frames[i], "lossless-ctx")
                                                          : encode_lossless(frames[i]);
             if (!enc) return enc.error();
-            if (scheduled_key || enc->payload.size() < delta->payload.size()) intra = std::move(*enc);
+            if (scheduled_key || !delta || enc->payload.size() < delta->payload.size()) intra = std::move(*enc);
         }
         const bool key = intra.has_value();
         if (key) {

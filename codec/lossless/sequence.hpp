@@ -15,7 +15,8 @@
 // frame is the context coder (codec/lossless/context_coder.hpp) in its temporal mode: each
 // sample predicted by mixing the spatial MED with the previous frame's sample plus MED of the
 // differences to it, weighted by how well each did at the neighbours. Per frame, spatial
-// (keyframe) or temporal coding is chosen by the smaller result.
+// (keyframe) or temporal coding is chosen by their sizes on a band of an eighth of the rows
+// (both coded whole for frames under 64 rows), and only the winner is coded whole.
 // The file is the .itc container with kind 1 (codec/lossless/FORMAT.md, "Frame sequences").
 #pragma once
 
