@@ -72,15 +72,16 @@ TEST_F(BenchAll, QuickSimAndSeqWriteCsvsSummaryAndPlot) {
     auto r = imgtool({"bench", "all", "--quick", "--areas", "sim,seq", "--out", out, "--data", repo_path("data")});
     ASSERT_EQ(r.exit_code, 0) << r;
     // One CSV per area: a header and one row per record (sim: 3 integrators x 5 steps; seq: 3
-    // modes, and FFV1 when built with libavcodec, x encode/decode).
+    // modes and the context coder's two lossless rows, and FFV1 when built with libavcodec, x
+    // encode/decode).
     const auto sim = lines_of(read_bytes(out + "/sim.csv"));
     ASSERT_EQ(sim.size(), 16u) << read_bytes(out + "/sim.csv");
     EXPECT_THAT(sim[0], HasSubstr("spring_err_m"));
     const auto seq = lines_of(read_bytes(out + "/seq.csv"));
 #if IMGTOOL_HAVE_AVCODEC
-    ASSERT_EQ(seq.size(), 9u) << read_bytes(out + "/seq.csv");
+    ASSERT_EQ(seq.size(), 13u) << read_bytes(out + "/seq.csv");
 #else
-    ASSERT_EQ(seq.size(), 7u) << read_bytes(out + "/seq.csv");
+    ASSERT_EQ(seq.size(), 11u) << read_bytes(out + "/seq.csv");
 #endif
     EXPECT_THAT(seq[0], HasSubstr("max_abs_error"));
 
@@ -100,7 +101,7 @@ TEST_F(BenchAll, QuickSimAndSeqWriteCsvsSummaryAndPlot) {
     EXPECT_THAT(summary, HasSubstr("| sim | RK4 at dt=0.01 | "));
     EXPECT_THAT(summary, HasSubstr("| sim | explicit Euler at dt=0.1 | "));
     const auto seq_rows = summary_rows(summary, "seq");
-    EXPECT_EQ(seq_rows.size(), 6u) << "3 modes x encode/decode\n" << summary;
+    EXPECT_EQ(seq_rows.size(), 10u) << "5 variants (3 modes, 2 context-coder rows) x encode/decode\n" << summary;
     for (const std::string& row : seq_rows) EXPECT_THAT(row, HasSubstr(" MP/s |")) << row;
 
     // sim.svg: a well-formed SVG with a polyline per integrator and log axes; no plot of an area

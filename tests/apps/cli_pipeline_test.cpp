@@ -109,7 +109,8 @@ class PipelineCli : public CliTest {
     }
 
     static bool is_lossless(const std::string& codec) {
-        return codec == "lossless" || codec == "rle" || codec == "diff+huffman" || codec == "png";
+        return codec == "lossless" || codec == "lossless-ctx" || codec == "rle" || codec == "diff+huffman" ||
+               codec == "png";
     }
 
     // Every row present in order; lossless rows exact, lossy rows finite and plausible.
@@ -261,6 +262,7 @@ TEST_F(PipelineCli, DefaultCodecsAndDefaultOutputFolder) {
                                                "jpeg:q75:rdo",
                                                "jpeg:q75:progressive",
                                                "lossless",
+                                               "lossless-ctx",
                                                "rle",
                                                "diff+huffman",
                                                "quantize:256:kmeans",
