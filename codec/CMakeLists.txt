@@ -2,6 +2,7 @@
 add_library(imgtool_codec STATIC
   entropy/bit_io.cpp
   entropy/huffman.cpp
+  entropy/huffman4.cpp
   entropy/checksum.cpp
   lossless/rle.cpp
   lossless/predict.cpp

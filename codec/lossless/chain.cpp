@@ -6,6 +6,7 @@
 
 #include "codec/lossless/deflate.hpp"
 #include "codec/entropy/huffman.hpp"
+#include "codec/entropy/huffman4.hpp"
 #include "codec/lossless/predict.hpp"
 #include "codec/lossless/rle.hpp"
 
@@ -21,6 +22,7 @@ std::string_view to_string(Stage s) {
         case Stage::diff: return "diff";
         case Stage::huffman: return "huffman";
         case Stage::deflate: return "deflate";
+        case Stage::huffman4: return "huffman4";
     }
     return "?";
 }
@@ -43,7 +45,7 @@ Result<Chain> parse_chain(std::string_view text) {
         std::string_view name = text.substr(start, end - start);
         bool found = false;
         for (Stage s : {Stage::rle, Stage::rle_packbits, Stage::diff, Stage::huffman,
-                        Stage::deflate}) {
+                        Stage::deflate, Stage::huffman4}) {
             if (name == to_string(s)) {
                 chain.stages.push_back(s);
                 found = true;
@@ -53,7 +55,7 @@ Result<Chain> parse_chain(std::string_view text) {
             return make_error(ErrorKind::invalid_argument,
                               "unknown codec stage '" + std::string(name) + "' in '" +
                                   std::string(text) +
-                                  "' (stages: rle, rle-packbits, diff, huffman, deflate)");
+                                  "' (stages: rle, rle-packbits, diff, huffman, huffman4, deflate)");
         }
         start = end + 1;
     }
@@ -103,6 +105,7 @@ std::vector<std::uint8_t> encode_stage(Stage s, std::span<const std::uint8_t> in
         case Stage::rle_packbits: return packbits_encode(in, element_bytes);
         case Stage::huffman: return huffman_encode_bytes(in);
         case Stage::deflate: return deflate_encode(in, 9);
+        case Stage::huffman4: return huffman4_encode_bytes(in);
         case Stage::diff: break;
     }
     return {};
@@ -116,6 +119,7 @@ Result<std::vector<std::uint8_t>> decode_stage(Stage s, std::span<const std::uin
         case Stage::rle_packbits: out = packbits_decode_exact(in, element_bytes, expected); break;
         case Stage::huffman: out = huffman_decode_bytes(in, expected); break;
         case Stage::deflate: out = deflate_decode(in, expected); break;
+        case Stage::huffman4: out = huffman4_decode_bytes(in, expected); break;
         case Stage::diff:
             return make_error(ErrorKind::corrupt_data, "'diff' is not a byte stage");
     }
@@ -202,6 +206,33 @@ Result<ChainEncoding> encode_chain(ConstImageView image, const Chain& chain) {
     return enc;
 }
 
+namespace {
+
+// zlib level of the preset's deflate candidate. On a 1920x2400 screenshot (README, "Fast
+// lossless preset") level 9 coded the residuals to 0.41 bits/pixel at 10 MP/s (whole preset),
+// level 6 to 0.46 at 23 MP/s, level 1 to 0.86 at 41 MP/s; PNG level 6 wrote 1.18 at 32 MP/s.
+constexpr int kPresetDeflateLevel = 1;
+
+// Block lengths for huffman4 over diff_encode's layout: the row predictor ids go with the first
+// plane, and every residual plane (W·H bytes) gets its own blocks of at most 4 MiB, so that one
+// code never mixes the statistics of two planes.
+std::vector<std::size_t> plane_blocks(ConstImageView image) {
+    const std::size_t plane = std::size_t(image.width()) * std::size_t(image.height());
+    const std::size_t planes = std::size_t(image.channels()) * sample_bytes(image.type());
+    const std::size_t pieces = (plane + (std::size_t{4} << 20) - 1) / (std::size_t{4} << 20);
+    std::vector<std::size_t> blocks;
+    for (std::size_t k = 0; k < planes; ++k) {
+        for (std::size_t i = 0; i < pieces; ++i) {
+            std::size_t b = plane * (i + 1) / pieces - plane * i / pieces;
+            if (k == 0 && i == 0) b += std::size_t(image.height());
+            blocks.push_back(b);
+        }
+    }
+    return blocks;
+}
+
+}  // namespace
+
 Result<ChainEncoding> encode_lossless(ConstImageView image) {
     if (image.empty()) return make_error(ErrorKind::invalid_argument, "cannot code an empty image");
     if (image.type() == SampleType::float32) {
@@ -209,34 +240,43 @@ Result<ChainEncoding> encode_lossless(ConstImageView image) {
     }
     // The residuals are computed once and shared by every candidate; a candidate is tried only
     // when the residuals suggest it can win, so photographs cost one Huffman pass:
-    //  - diff+huffman always;
-    //  - diff+rle+huffman when at least 20 % of the residual bytes are in all-zero aligned
+    //  - diff+huffman4 always, its blocks aligned with the residual planes (fast to decode);
+    //  - diff+huffman as well when the residuals are small (< 256 KiB), where huffman4's
+    //    per-plane headers and stream sizes weigh;
+    //  - diff+rle+huffman4 when at least 20 % of the residual bytes are in all-zero aligned
     //    8-byte words, i.e. long zero runs (flat areas, renderings, screenshots), which a
     //    per-byte Huffman code cannot shrink below 1 bit per byte;
-    //  - diff+deflate when Huffman already reaches below 2 bits per residual byte (synthetic
-    //    content, where LZ77 matches of repeated patterns pay off).
+    //  - diff+deflate, at zlib level kPresetDeflateLevel (the decoder does not care which),
+    //    when the best so far is below 2 bits per residual byte (synthetic content, where
+    //    LZ77 matches of repeated patterns pay off).
     const std::vector<std::uint8_t> residuals = diff_encode(image, DiffOptions{true, std::nullopt});
     const std::uint64_t raw = image.row_bytes() * image.height();
     std::optional<ChainEncoding> best;
-    auto consider = [&](std::vector<Stage> byte_stages) {
-        Chain chain{{Stage::diff}, true};
-        chain.stages.insert(chain.stages.end(), byte_stages.begin(), byte_stages.end());
+    auto keep = [&](std::vector<Stage> stages, std::vector<std::uint64_t> sizes,
+                    std::vector<std::uint8_t> payload) {
+        if (best && payload.size() >= best->payload.size()) return;
         ChainEncoding enc;
-        enc.chain = chain;
-        enc.stage_input_bytes.push_back(raw);
-        // The first byte stage reads the shared residuals in place; the rest follow.
-        enc.stage_input_bytes.push_back(residuals.size());
-        std::vector<std::uint8_t> stream = encode_stage(chain.stages[1], residuals, 1);
-        if (!apply_byte_stages(chain, 2, image.pixel_bytes(), stream, enc.stage_input_bytes)) {
-            return;  // cannot happen for these stages; the candidate is skipped
-        }
-        enc.payload = std::move(stream);
-        if (!best || enc.payload.size() < best->payload.size()) best = std::move(enc);
+        enc.chain = Chain{std::move(stages), true};
+        enc.stage_input_bytes = std::move(sizes);
+        enc.payload = std::move(payload);
+        best = std::move(enc);
     };
-    consider({Stage::huffman});
-    if (zero_word_fraction(residuals) >= 0.20) consider({Stage::rle, Stage::huffman});
+    const std::vector<std::size_t> blocks = plane_blocks(image);
+    keep({Stage::diff, Stage::huffman4}, {raw, residuals.size()},
+         huffman4_encode_bytes(residuals, blocks));
+    if (residuals.size() < (std::size_t{256} << 10)) {
+        keep({Stage::diff, Stage::huffman}, {raw, residuals.size()},
+             huffman_encode_bytes(residuals));
+    }
+    if (zero_word_fraction(residuals) >= 0.20) {
+        std::vector<std::uint8_t> runs = rle_escape_encode(residuals, 1);
+        const std::uint64_t runs_bytes = runs.size();
+        keep({Stage::diff, Stage::rle, Stage::huffman4}, {raw, residuals.size(), runs_bytes},
+             huffman4_encode_bytes(runs));
+    }
     if (8.0 * double(best->payload.size()) < 2.0 * double(residuals.size())) {
-        consider({Stage::deflate});
+        keep({Stage::diff, Stage::deflate}, {raw, residuals.size()},
+             deflate_encode(residuals, kPresetDeflateLevel));
     }
     return std::move(*best);
 }

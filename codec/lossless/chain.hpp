@@ -6,7 +6,8 @@
 // turns it into planar residual bytes; without it the stages see the raw interleaved samples
 // (rows top to bottom, uint16/float little-endian). Every further stage maps a byte stream to a
 // byte stream: `rle` (escape-symbol RLE), `rle-packbits` (PackBits), `huffman` (canonical
-// Huffman), `deflate` (zlib, the reference). An RLE stage applied directly to raw samples runs
+// Huffman), `huffman4` (the same with four interleaved streams per block and 12-bit codes, for
+// fast decoding), `deflate` (zlib, the reference). An RLE stage applied directly to raw samples runs
 // on whole pixels; anywhere else on bytes.
 #pragma once
 
@@ -21,7 +22,15 @@
 namespace imgtool::codec {
 
 // Stage ids as stored in the container (codec/lossless/FORMAT.md); never renumber.
-enum class Stage : std::uint8_t { rle = 1, rle_packbits = 2, diff = 3, huffman = 4, deflate = 5 };
+enum class Stage : std::uint8_t {
+    rle = 1,
+    rle_packbits = 2,
+    diff = 3,
+    huffman = 4,
+    deflate = 5,
+    // 6 is reserved for the `ctx` stage.
+    huffman4 = 7,  // four-stream 12-bit Huffman (codec/entropy/huffman4.hpp)
+};
 
 inline constexpr std::size_t kMaxChainStages = 8;
 

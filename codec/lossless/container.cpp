@@ -129,7 +129,8 @@ Result<StageRecord> read_stage_record(ByteReader& r, std::size_t end) {
     }
     auto ids = r.bytes(n);
     for (std::size_t i = 0; i < ids.size(); ++i) {
-        if (ids[i] < 1 || ids[i] > 5) {
+        const bool known = (ids[i] >= 1 && ids[i] <= 5) || ids[i] == std::uint8_t(Stage::huffman4);
+        if (!known) {
             return container_error(n_at + 1 + i, "unknown stage id " + std::to_string(ids[i]));
         }
         rec.chain.stages.push_back(Stage(ids[i]));

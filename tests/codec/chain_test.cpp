@@ -224,13 +224,19 @@ TEST_P(ChainRoundTrip, GeneratedImagesAreBitExact) {
                         continue;
                     }
                     if (!is_preset) continue;
-                    // The preset never does worse than diff+huffman (it always tries it).
+                    // The preset codes with huffman4 (12-bit codes, four streams: fast decoding),
+                    // which can cost a little against diff+huffman's 15-bit codes on noise; below
+                    // 256 KiB of residuals it tries diff+huffman as well and is never larger.
                     if (type == SampleType::float32) {
                         EXPECT_EQ(enc.chain.to_string(), "deflate") << what;
                     } else {
                         auto dh = encode_chain(img.view(), chain_from("diff+huffman"));
                         ASSERT_TRUE(dh) << what;
-                        EXPECT_LE(enc.payload.size(), dh->payload.size())
+                        const std::size_t allowed =
+                            img.size_bytes() + std::size_t(img.height()) < (std::size_t{256} << 10)
+                                ? dh->payload.size()
+                                : dh->payload.size() + dh->payload.size() / 100;
+                        EXPECT_LE(enc.payload.size(), allowed)
                             << what << ": preset chose " << enc.chain.to_string();
                         EXPECT_TRUE(starts_with_diff(enc.chain)) << what;
                     }

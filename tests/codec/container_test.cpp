@@ -432,8 +432,9 @@ TEST(ContainerHostile, UnknownFlagsAreRefused) {
 }
 
 TEST(ContainerHostile, UnknownStageIdsAreRefused) {
+    // 7 (huffman4) is a known stage since issue 17; 6 is reserved for ctx.
     for (std::size_t i = 0; i < kSmallStages; ++i) {
-        for (std::uint8_t v : {0, 6, 7, 255}) {
+        for (std::uint8_t v : {0, 6, 8, 255}) {
             expect_field_refused(kStageIdsAt + i, v, "stage id " + std::to_string(v));
         }
     }

@@ -1,0 +1,364 @@
+// The `huffman4` stage: 12-bit-limited canonical Huffman codes (package-merge, huffman.hpp),
+// four byte-aligned streams per block decoded in one interleaved loop through a single-level
+// table of one or two symbols per entry. Format and decoding rules: codec/entropy/huffman4.hpp.
+#include "codec/entropy/huffman4.hpp"
+
+#include <algorithm>
+#include <array>
+#include <cstring>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "codec/entropy/bit_io.hpp"
+#include "codec/entropy/huffman.hpp"
+
+namespace imgtool::codec {
+
+namespace {
+
+constexpr int kBits = kHuffman4MaxCodeLength;
+constexpr std::size_t kTableSize = std::size_t{1} << kBits;
+constexpr int kStreams = 4;
+
+// Quarter k of a block of m symbols: [k·m/4, (k+1)·m/4).
+constexpr std::size_t quarter_start(std::size_t m, int k) { return std::size_t(k) * m / kStreams; }
+
+void put_u32le(std::uint8_t* p, std::uint32_t v) {
+    for (int i = 0; i < 4; ++i) p[i] = std::uint8_t(v >> (8 * i));
+}
+std::uint32_t get_u32le(const std::uint8_t* p) {
+    return std::uint32_t(p[0]) | std::uint32_t(p[1]) << 8 | std::uint32_t(p[2]) << 16 |
+           std::uint32_t(p[3]) << 24;
+}
+
+// MSB-first writer into a buffer with at least 8 bytes of slack after the last whole byte it
+// will write. The pending bits are the low `used` bits of acc (bits above are stale and shifted
+// out on store); used < 8 between groups, and a group adds at most 48 bits.
+struct GroupWriter {
+    std::uint8_t* p;
+    std::uint8_t* begin;
+    std::uint64_t acc = 0;
+    int used = 0;
+
+    void put(std::uint64_t bits, int count) {
+        acc = (acc << count) | bits;
+        used += count;
+        detail::store_be64(p, acc << (64 - used));  // count >= 1, so used >= 1
+        p += used >> 3;
+        used &= 7;
+    }
+    std::size_t finish() {
+        if (used > 0) {
+            detail::store_be64(p, acc << (64 - used));
+            ++p;
+            used = 0;
+        }
+        return std::size_t(p - begin);
+    }
+};
+
+// Codes of symbols [i, end) into w, four per put (4 · 12 = 48 bits).
+void put_codes(GroupWriter& w, const std::uint32_t* t, const std::uint8_t* s, std::size_t i,
+               std::size_t end) {
+    for (; i + 4 <= end; i += 4) {
+        const std::uint32_t a = t[s[i]], b = t[s[i + 1]], c = t[s[i + 2]], d = t[s[i + 3]];
+        const int lb = int(b & 0xFF), lc = int(c & 0xFF), ld = int(d & 0xFF);
+        const std::uint64_t bits = (std::uint64_t{a >> 8} << (lb + lc + ld)) |
+                                   (std::uint64_t{b >> 8} << (lc + ld)) |
+                                   (std::uint64_t{c >> 8} << ld) | (d >> 8);
+        w.put(bits, int(a & 0xFF) + lb + lc + ld);
+    }
+    for (; i < end; ++i) w.put(t[s[i]] >> 8, int(t[s[i]] & 0xFF));
+}
+
+void encode_block(std::vector<std::uint8_t>& out, std::span<const std::uint8_t> block,
+                  std::array<std::vector<std::uint8_t>, kStreams>& scratch) {
+    std::array<std::array<std::uint32_t, 256>, 4> part{};
+    const std::size_t m = block.size();
+    const std::uint8_t* s = block.data();
+    const std::size_t m4 = m / 4 * 4;
+    for (std::size_t i = 0; i < m4; i += 4) {
+        ++part[0][s[i]];
+        ++part[1][s[i + 1]];
+        ++part[2][s[i + 2]];
+        ++part[3][s[i + 3]];
+    }
+    for (std::size_t i = m4; i < m; ++i) ++part[0][s[i]];
+    std::array<std::uint64_t, 256> freq{};
+    for (std::size_t v = 0; v < 256; ++v) {
+        freq[v] = std::uint64_t{part[0][v]} + part[1][v] + part[2][v] + part[3][v];
+    }
+    const std::vector<std::uint8_t> lengths = huffman_code_lengths(freq, kBits);
+    BitWriter header;
+    write_code_lengths(header, lengths);
+    const std::vector<std::uint8_t> head = header.finish();
+    out.insert(out.end(), head.begin(), head.end());
+    std::size_t used = 0;
+    for (std::uint8_t len : lengths) used += len != 0;
+    if (used <= 1) return;
+
+    const std::vector<std::uint32_t> codes = canonical_codes(lengths);
+    std::array<std::uint32_t, 256> t{};
+    for (std::size_t v = 0; v < 256; ++v) t[v] = codes[v] << 8 | lengths[v];
+
+    std::array<GroupWriter, kStreams> w{};
+    std::array<std::size_t, kStreams + 1> start{};
+    for (int k = 0; k <= kStreams; ++k) start[k] = quarter_start(m, k);
+    for (int k = 0; k < kStreams; ++k) {
+        const std::size_t bound = (start[k + 1] - start[k]) * kBits / 8 + 16;
+        if (scratch[k].size() < bound) scratch[k].resize(bound);
+        w[k].p = w[k].begin = scratch[k].data();
+    }
+    // The four quarters advance together (independent writers, so their chains overlap).
+    const std::size_t common = (start[1] - start[0]) / 4 * 4;
+    for (std::size_t j = 0; j < common; j += 4) {
+        for (int k = 0; k < kStreams; ++k) put_codes(w[k], t.data(), s, start[k] + j, start[k] + j + 4);
+    }
+    std::array<std::size_t, kStreams> size{};
+    for (int k = 0; k < kStreams; ++k) {
+        put_codes(w[k], t.data(), s, start[k] + common, start[k + 1]);
+        size[k] = w[k].finish();
+    }
+    const std::size_t at = out.size();
+    out.resize(at + 4 * kStreams);
+    for (int k = 0; k < kStreams; ++k) put_u32le(out.data() + at + 4 * k, std::uint32_t(size[k]));
+    for (int k = 0; k < kStreams; ++k) {
+        out.insert(out.end(), scratch[k].data(), scratch[k].data() + size[k]);
+    }
+}
+
+[[gnu::cold]] Error corrupt(std::string message, std::size_t at) {
+    Error e = make_error(ErrorKind::corrupt_data,
+                         "huffman4: " + std::move(message) + " at byte " + std::to_string(at));
+    e.offset = at;
+    return e;
+}
+
+// Decoding tables of one complete code with lengths 1..12. single[i]: symbol | length << 8 of
+// the code the 12 bits i start with. pair[i]: s0 | s1 << 8 | bits << 16 | count << 24, two
+// symbols when both codes fit in the 12 bits, else one (s1 = 0).
+struct Tables {
+    std::array<std::uint16_t, kTableSize> single;
+    std::array<std::uint32_t, kTableSize> pair;
+};
+
+void build_tables(std::span<const std::uint8_t> lengths, Tables& tb) {
+    const std::vector<std::uint32_t> codes = canonical_codes(lengths);
+    for (std::size_t v = 0; v < lengths.size(); ++v) {
+        const int len = lengths[v];
+        if (len == 0) continue;
+        const std::size_t first = std::size_t{codes[v]} << (kBits - len);
+        std::fill_n(tb.single.begin() + std::ptrdiff_t(first), std::size_t{1} << (kBits - len),
+                    std::uint16_t(v | std::size_t(len) << 8));
+    }
+    for (std::size_t i = 0; i < kTableSize; ++i) {
+        const std::uint32_t e0 = tb.single[i], l0 = e0 >> 8;
+        const std::uint32_t e1 = tb.single[(i << l0) & (kTableSize - 1)], l1 = e1 >> 8;
+        if (l0 + l1 <= std::uint32_t(kBits)) {
+            tb.pair[i] = (e0 & 0xFF) | (e1 & 0xFF) << 8 | (l0 + l1) << 16 | 2u << 24;
+        } else {
+            tb.pair[i] = (e0 & 0xFF) | l0 << 16 | 1u << 24;
+        }
+    }
+}
+
+// One stream's decoding state over its part of the input.
+struct Lane {
+    BitReader r;
+    std::uint8_t* out;
+    std::uint8_t* end;
+};
+
+// Four pair lookups (≤ 48 bits, ≤ 8 symbols) after one refill; needs end - out >= 8. A pair
+// entry is stored as two bytes even when it holds one symbol; the next store overwrites it.
+inline void decode_group(Lane& l, const std::uint32_t* pair) {
+    l.r.refill();
+    for (int g = 0; g < 4; ++g) {
+        const std::uint32_t e = pair[l.r.peek_fast(kBits)];
+        std::memcpy(l.out, &e, 2);
+        l.out += e >> 24;
+        l.r.skip_fast(int((e >> 16) & 0xFF));
+    }
+}
+
+}  // namespace
+
+namespace {
+
+void put_varint(std::vector<std::uint8_t>& out, std::uint64_t n) {
+    do {
+        const std::uint64_t byte = n & 0x7F;
+        n >>= 7;
+        out.push_back(std::uint8_t(byte | (n != 0 ? 0x80 : 0)));
+    } while (n != 0);
+}
+
+// LEB128 at encoded[pos]; nullopt when truncated or beyond 64 bits.
+std::optional<std::uint64_t> get_varint(std::span<const std::uint8_t> encoded, std::size_t& pos) {
+    std::uint64_t v = 0;
+    for (int k = 0;; ++k) {
+        if (pos >= encoded.size()) return std::nullopt;
+        const std::uint8_t byte = encoded[pos++];
+        if (k == 9 && byte > 1) return std::nullopt;
+        v |= std::uint64_t{byte & 0x7Fu} << (7 * k);
+        if ((byte & 0x80) == 0) return v;
+    }
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> huffman4_encode_bytes(std::span<const std::uint8_t> data,
+                                                std::span<const std::size_t> block_bytes) {
+    std::vector<std::size_t> blocks;
+    std::size_t covered = 0;
+    for (std::size_t b : block_bytes) {
+        const std::size_t take = std::min({b, kHuffman4MaxBlockSize, data.size() - covered});
+        if (take == 0) continue;
+        blocks.push_back(take);
+        covered += take;
+    }
+    for (; covered < data.size(); covered += blocks.back()) {
+        blocks.push_back(std::min(kHuffmanBlockSize, data.size() - covered));
+    }
+    std::vector<std::uint8_t> out;
+    out.reserve(data.size() + data.size() / 2 + 64 + 4 * blocks.size());
+    put_varint(out, data.size());
+    put_varint(out, blocks.size());
+    for (std::size_t b : blocks) put_varint(out, b);
+    std::array<std::vector<std::uint8_t>, kStreams> scratch;
+    std::size_t off = 0;
+    for (std::size_t b : blocks) {
+        encode_block(out, data.subspan(off, b), scratch);
+        off += b;
+    }
+    return out;
+}
+
+Result<std::vector<std::uint8_t>> huffman4_decode_bytes(std::span<const std::uint8_t> encoded,
+                                                        std::size_t max_output_bytes) {
+    std::size_t pos = 0;
+    const std::optional<std::uint64_t> declared = get_varint(encoded, pos);
+    if (!declared) return corrupt("bad length varint", 0);
+    if (*declared > max_output_bytes) {
+        return make_error(ErrorKind::limit_exceeded,
+                          "huffman4: declared length " + std::to_string(*declared) +
+                              " bytes exceeds the limit of " + std::to_string(max_output_bytes));
+    }
+    const std::size_t total = std::size_t(*declared);
+    const std::size_t count_at = pos;
+    const std::optional<std::uint64_t> count = get_varint(encoded, pos);
+    // Every block length takes at least one byte: a count beyond the input is corrupt, and the
+    // table below is never larger than the input.
+    if (!count || *count > encoded.size() - pos || (*count == 0) != (total == 0)) {
+        return corrupt("bad block count", count_at);
+    }
+    std::vector<std::size_t> blocks(static_cast<std::size_t>(*count));
+    std::size_t sum = 0;
+    for (std::size_t& b : blocks) {
+        const std::size_t at = pos;
+        const std::optional<std::uint64_t> v = get_varint(encoded, pos);
+        if (!v || *v == 0 || *v > kHuffman4MaxBlockSize || *v > total - sum) {
+            return corrupt("bad block length", at);
+        }
+        b = std::size_t(*v);
+        sum += b;
+    }
+    if (sum != total) return corrupt("block lengths do not add up to the length", count_at);
+    std::vector<std::uint8_t> out;
+    out.reserve(std::min(total, 8 * encoded.size() + kHuffmanBlockSize));
+    auto tables = std::make_unique<Tables>();
+    std::size_t off = 0;
+    for (const std::size_t m : blocks) {
+        const std::size_t this_off = off;
+        off += m;
+        BitReader hr(encoded.subspan(pos));
+        Result<std::vector<std::uint8_t>> lengths = read_code_lengths(hr, 256);
+        if (!lengths) return corrupt(lengths.error().message, pos);
+        hr.align();
+        const std::size_t block_at = pos;
+        pos += hr.byte_position();
+        std::size_t used = 0;
+        int only = -1;
+        for (std::size_t v = 0; v < 256; ++v) {
+            if ((*lengths)[v] > kBits) {
+                return corrupt("code length " + std::to_string((*lengths)[v]) +
+                                   " above 12 for byte value " + std::to_string(v),
+                               block_at);
+            }
+            if ((*lengths)[v] != 0) {
+                ++used;
+                only = int(v);
+            }
+        }
+        if (Status st = check_code_lengths(*lengths); !st) {
+            return corrupt(st.error().message, block_at);
+        }
+        if (used == 0) return corrupt("empty code for a non-empty block", block_at);
+        out.resize(this_off + m);
+        std::uint8_t* dst = out.data() + this_off;
+        if (used == 1) {
+            std::fill_n(dst, m, std::uint8_t(only));
+            continue;
+        }
+        if (encoded.size() - pos < 4 * kStreams) return corrupt("truncated stream sizes", pos);
+        std::array<std::size_t, kStreams> size{};
+        std::size_t streams_bytes = 0;
+        for (int k = 0; k < kStreams; ++k) {
+            size[k] = get_u32le(encoded.data() + pos + 4 * k);
+            streams_bytes += size[k];  // four 32-bit sizes: no overflow in 64 bits
+        }
+        pos += 4 * kStreams;
+        if (streams_bytes > encoded.size() - pos) {
+            return corrupt("stream sizes (" + std::to_string(streams_bytes) +
+                               " bytes) beyond the end of the input",
+                           pos - 4 * kStreams);
+        }
+        build_tables(*lengths, *tables);
+        const std::uint32_t* pair = tables->pair.data();
+        std::array<std::size_t, kStreams> stream_at{};
+        std::array<Lane, kStreams> lane = {
+            Lane{BitReader({}), nullptr, nullptr}, Lane{BitReader({}), nullptr, nullptr},
+            Lane{BitReader({}), nullptr, nullptr}, Lane{BitReader({}), nullptr, nullptr}};
+        for (int k = 0; k < kStreams; ++k) {
+            stream_at[k] = pos;
+            lane[k] = Lane{BitReader(encoded.subspan(pos, size[k])), dst + quarter_start(m, k),
+                           dst + quarter_start(m, k + 1)};
+            pos += size[k];
+        }
+        // All four lanes while each has room for a group, then each lane alone.
+        for (;;) {
+            bool room = true;
+            for (const Lane& l : lane) room &= l.end - l.out >= 8;
+            if (!room) break;
+            decode_group(lane[0], pair);
+            decode_group(lane[1], pair);
+            decode_group(lane[2], pair);
+            decode_group(lane[3], pair);
+        }
+        for (int k = 0; k < kStreams; ++k) {
+            Lane& l = lane[k];
+            while (l.end - l.out >= 8) decode_group(l, pair);
+            while (l.out < l.end) {
+                const std::uint16_t e = tables->single[l.r.peek(kBits)];
+                *l.out++ = std::uint8_t(e);
+                l.r.skip(e >> 8);
+            }
+            if (l.r.overrun()) return corrupt("stream " + std::to_string(k) + " truncated", stream_at[k]);
+            l.r.align();
+            if (l.r.byte_position() != size[k]) {
+                return corrupt("stream " + std::to_string(k) + " ends " +
+                                   std::to_string(size[k] - l.r.byte_position()) +
+                                   " bytes before its stated size",
+                               stream_at[k] + l.r.byte_position());
+            }
+        }
+    }
+    if (pos != encoded.size()) {
+        return corrupt(std::to_string(encoded.size() - pos) + " bytes after the end of the stream",
+                       pos);
+    }
+    return out;
+}
+
+}  // namespace imgtool::codec
