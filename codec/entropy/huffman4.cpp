@@ -58,18 +58,33 @@ struct GroupWriter {
     }
 };
 
-// Codes of symbols [i, end) into w, four per put (4 · 12 = 48 bits).
-void put_codes(GroupWriter& w, const std::uint32_t* t, const std::uint8_t* s, std::size_t i,
-               std::size_t end) {
+// Codes of symbols [i, end) into a buffer at p (with the slack GroupWriter needs), four per
+// store (4 · 12 = 48 bits); returns the bytes written. The writer lives in locals so that its
+// state stays in registers.
+std::size_t put_codes(std::uint8_t* begin, const std::uint32_t* t, const std::uint8_t* s,
+                      std::size_t i, std::size_t end) {
+    GroupWriter w{begin, begin};
+    std::uint8_t* p = begin;
+    std::uint64_t acc = 0;
+    int used = 0;
     for (; i + 4 <= end; i += 4) {
         const std::uint32_t a = t[s[i]], b = t[s[i + 1]], c = t[s[i + 2]], d = t[s[i + 3]];
         const int lb = int(b & 0xFF), lc = int(c & 0xFF), ld = int(d & 0xFF);
         const std::uint64_t bits = (std::uint64_t{a >> 8} << (lb + lc + ld)) |
                                    (std::uint64_t{b >> 8} << (lc + ld)) |
                                    (std::uint64_t{c >> 8} << ld) | (d >> 8);
-        w.put(bits, int(a & 0xFF) + lb + lc + ld);
+        const int count = int(a & 0xFF) + lb + lc + ld;
+        acc = (acc << count) | bits;
+        used += count;
+        detail::store_be64(p, acc << (64 - used));  // count >= 4, so used >= 1
+        p += used >> 3;
+        used &= 7;
     }
+    w.p = p;
+    w.acc = acc;
+    w.used = used;
     for (; i < end; ++i) w.put(t[s[i]] >> 8, int(t[s[i]] & 0xFF));
+    return w.finish();
 }
 
 void encode_block(std::vector<std::uint8_t>& out, std::span<const std::uint8_t> block,
@@ -102,23 +117,12 @@ void encode_block(std::vector<std::uint8_t>& out, std::span<const std::uint8_t> 
     std::array<std::uint32_t, 256> t{};
     for (std::size_t v = 0; v < 256; ++v) t[v] = codes[v] << 8 | lengths[v];
 
-    std::array<GroupWriter, kStreams> w{};
-    std::array<std::size_t, kStreams + 1> start{};
-    for (int k = 0; k <= kStreams; ++k) start[k] = quarter_start(m, k);
-    for (int k = 0; k < kStreams; ++k) {
-        const std::size_t bound = (start[k + 1] - start[k]) * kBits / 8 + 16;
-        if (scratch[k].size() < bound) scratch[k].resize(bound);
-        w[k].p = w[k].begin = scratch[k].data();
-    }
-    // The four quarters advance together (independent writers, so their chains overlap).
-    const std::size_t common = (start[1] - start[0]) / 4 * 4;
-    for (std::size_t j = 0; j < common; j += 4) {
-        for (int k = 0; k < kStreams; ++k) put_codes(w[k], t.data(), s, start[k] + j, start[k] + j + 4);
-    }
     std::array<std::size_t, kStreams> size{};
     for (int k = 0; k < kStreams; ++k) {
-        put_codes(w[k], t.data(), s, start[k] + common, start[k + 1]);
-        size[k] = w[k].finish();
+        const std::size_t first = quarter_start(m, k), last = quarter_start(m, k + 1);
+        const std::size_t bound = (last - first) * kBits / 8 + 16;
+        if (scratch[k].size() < bound) scratch[k].resize(bound);
+        size[k] = put_codes(scratch[k].data(), t.data(), s, first, last);
     }
     const std::size_t at = out.size();
     out.resize(at + 4 * kStreams);

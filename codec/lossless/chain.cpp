@@ -249,7 +249,8 @@ Result<ChainEncoding> encode_lossless(ConstImageView image) {
     //  - diff+deflate, at zlib level kPresetDeflateLevel (the decoder does not care which),
     //    when the best so far is below 2 bits per residual byte (synthetic content, where
     //    LZ77 matches of repeated patterns pay off).
-    const std::vector<std::uint8_t> residuals = diff_encode(image, DiffOptions{true, std::nullopt});
+    const std::vector<std::uint8_t> residuals =
+        diff_encode(image, DiffOptions{true, std::nullopt, /*sampled_choice=*/true});
     const std::uint64_t raw = image.row_bytes() * image.height();
     std::optional<ChainEncoding> best;
     auto keep = [&](std::vector<Stage> stages, std::vector<std::uint64_t> sizes,

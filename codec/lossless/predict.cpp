@@ -22,6 +22,12 @@ namespace {
 template <class T>
 constexpr int kBits = int(sizeof(T)) * 8;
 
+// DiffOptions::sampled_choice: rows wider than kSampleMinWidth choose their predictor from runs
+// of kSampleRun columns every kSampleStride columns (a quarter of the row).
+constexpr int kSampleMinWidth = 64;
+constexpr int kSampleRun = 32;
+constexpr int kSampleStride = 128;
+
 // Residuals of row `cur` under predictor P (zigzagged) into out; returns their sum. The sum is
 // kept in 32 bits over blocks of 2^15 samples (at most 2^15 · 65535 < 2^31), so the loop
 // vectorizes with 32-bit lanes.
@@ -45,6 +51,32 @@ std::uint64_t residual_row(const T* __restrict cur, const T* __restrict prev, T*
         cost += block;
     }
     return cost;
+}
+
+// Sum of the zigzag residuals of cur[x0, x1) under predictor P (1 <= x0 <= x1, x1 - x0 <= 2^15:
+// the 32-bit sum cannot overflow), without storing them.
+template <class T, Predictor P>
+std::uint32_t residual_cost(const T* __restrict cur, const T* __restrict prev, int x0, int x1) {
+    constexpr int bits = kBits<T>;
+    std::uint32_t sum = 0;
+    for (int x = x0; x < x1; ++x) {
+        const int pred = predictor_value(P, cur[x - 1], prev[x], prev[x - 1]);
+        sum += zigzag(std::uint32_t(T(cur[x] - pred)), bits);
+    }
+    return sum;
+}
+
+template <class T>
+std::uint32_t residual_cost(Predictor p, const T* cur, const T* prev, int x0, int x1) {
+    switch (p) {
+        case Predictor::none: return residual_cost<T, Predictor::none>(cur, prev, x0, x1);
+        case Predictor::left: return residual_cost<T, Predictor::left>(cur, prev, x0, x1);
+        case Predictor::up: return residual_cost<T, Predictor::up>(cur, prev, x0, x1);
+        case Predictor::average: return residual_cost<T, Predictor::average>(cur, prev, x0, x1);
+        case Predictor::paeth: return residual_cost<T, Predictor::paeth>(cur, prev, x0, x1);
+        case Predictor::med: return residual_cost<T, Predictor::med>(cur, prev, x0, x1);
+    }
+    return 0;
 }
 
 template <class T>
@@ -223,9 +255,46 @@ void encode_impl(ConstImageView image, const DiffOptions& options, std::uint8_t*
 
     std::uint8_t* const ids = out;
     std::uint8_t* const planes = out + h;
+    const bool sampled = options.sampled_choice && !options.fixed && w > kSampleMinWidth;
     for (int y = 0; y < h; ++y) {
         load_row<T>(image.row_as<T>(y), w, channels, rct, cur);
         int best = 0;
+        if (sampled) {
+            // Costs on the sample: columns [s, s + kSampleRun) for s = 0, kSampleStride, ...
+            // (column 0 excluded: it has no left neighbour).
+            std::uint64_t best_cost = UINT64_MAX;
+            for (int i = 0; i < kPredictorCount; ++i) {
+                std::uint64_t cost = 0;
+                for (int k = 0; k < channels; ++k) {
+                    for (int x0 = 0; x0 < w; x0 += kSampleStride) {
+                        cost += residual_cost<T>(Predictor(i), cur + k * n, prev + k * n,
+                                                 std::max(x0, 1), std::min(x0 + kSampleRun, w));
+                    }
+                }
+                if (cost < best_cost) {
+                    best = i;
+                    best_cost = cost;
+                }
+            }
+            const Predictor p = Predictor(best);
+            ids[y] = std::uint8_t(p);
+            for (int k = 0; k < channels; ++k) {
+                if constexpr (sizeof(T) == 1) {
+                    residual_row<T>(p, cur + k * n, prev + k * n, planes + k * plane + y * n, w);
+                } else {
+                    T* r = scratch.data();
+                    residual_row<T>(p, cur + k * n, prev + k * n, r, w);
+                    std::uint8_t* hi = planes + 2 * k * plane + y * n;
+                    std::uint8_t* lo = hi + plane;
+                    for (std::size_t x = 0; x < n; ++x) {
+                        hi[x] = std::uint8_t(r[x] >> 8);
+                        lo[x] = std::uint8_t(r[x]);
+                    }
+                }
+            }
+            std::swap(cur, prev);
+            continue;
+        }
         std::uint64_t best_cost = UINT64_MAX;
         for (int i = 0; i < candidates; ++i) {
             const Predictor p = options.fixed ? *options.fixed : Predictor(i);
@@ -257,6 +326,7 @@ void encode_impl(ConstImageView image, const DiffOptions& options, std::uint8_t*
         std::swap(cur, prev);
     }
 }
+
 
 template <class T>
 void decode_impl(std::span<const std::uint8_t> data, bool rct, ImageView image) {

@@ -36,7 +36,9 @@
 //
 // Predictor choice per row (DiffOptions::fixed unset): every predictor is tried on the whole
 // row (all channels); the one with the smallest sum of zigzag residuals wins, ties to the
-// smaller id. With `fixed`, every row uses that predictor.
+// smaller id. With `fixed`, every row uses that predictor. With `sampled_choice` (rows wider than
+// 64 pixels), the sums are taken over columns [s, s + 32) for s = 0, 128, 256, ... only
+// (column 0 excluded), which the `lossless` preset uses for speed.
 //
 // ---------------------------------------------------------------------------------------------
 // Serialized layout of diff_encode, for an image of W × H pixels, C channels, bytes per sample
@@ -77,6 +79,10 @@ std::optional<Predictor> parse_predictor(std::string_view name);
 struct DiffOptions {
     bool rct = true;                  // apply the RCT to 3- and 4-channel images
     std::optional<Predictor> fixed;   // one predictor for every row; unset: chosen per row
+    // Choose each row's predictor from a sample of the row (runs of 32 columns every 128) rather
+    // than the whole row, when the row is wider than 64 pixels: about a quarter of the trial
+    // work. The layout is the same; only which predictor wins may differ.
+    bool sampled_choice = false;
 };
 
 // H + W·H·C·S, the exact size of diff_encode's output; invalid_argument for negative sizes,
