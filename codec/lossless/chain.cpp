@@ -214,12 +214,16 @@ namespace {
 constexpr int kPresetDeflateLevel = 1;
 
 // Block lengths for huffman4 over diff_encode's layout: the row predictor ids go with the first
-// plane, and every residual plane (W·H bytes) gets its own blocks of at most 4 MiB, so that one
-// code never mixes the statistics of two planes.
+// block, and every residual plane (W·H bytes) is cut into equal blocks of at most
+// kPresetBlockBytes, so that a code never mixes two planes and follows the statistics down the
+// image. On the Kodak photographs, one block per plane gave 10.585 bits/pixel, halves 10.522,
+// 64 KiB blocks 10.43 (smaller blocks save less and cost the decoder a table build each).
+constexpr std::size_t kPresetBlockBytes = std::size_t{64} << 10;
+
 std::vector<std::size_t> plane_blocks(ConstImageView image) {
     const std::size_t plane = std::size_t(image.width()) * std::size_t(image.height());
     const std::size_t planes = std::size_t(image.channels()) * sample_bytes(image.type());
-    const std::size_t pieces = (plane + (std::size_t{4} << 20) - 1) / (std::size_t{4} << 20);
+    const std::size_t pieces = (plane + kPresetBlockBytes - 1) / kPresetBlockBytes;
     std::vector<std::size_t> blocks;
     for (std::size_t k = 0; k < planes; ++k) {
         for (std::size_t i = 0; i < pieces; ++i) {
