@@ -13,6 +13,10 @@
 #include <cstring>
 #include <string>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "color/core/checked_math.hpp"
 
 namespace imgtool::codec {
@@ -355,6 +359,124 @@ void decode_impl(std::span<const std::uint8_t> data, bool rct, ImageView image) 
     }
 }
 
+#if defined(__SSE2__)
+// ---------------------------------------------------------------------------------------------
+// SSE2 decoding of uint8 images with 3 or 4 channels (SSE2 is part of x86-64, so no runtime
+// detection is needed; other targets use the scalar loops). A pixel's channels are the four
+// 16-bit lanes of one register, so the serial chain through the left neighbour costs one chain
+// of single-cycle vector operations per pixel instead of one scalar chain per channel with
+// branch-free min/max sequences. The values are exactly the scalar ones: every lane computes
+// predictor_value on 0..255 inputs (no 16-bit overflow) and the sum is masked to 8 bits.
+// ---------------------------------------------------------------------------------------------
+
+inline __m128i sse2_abs16(__m128i v) { return _mm_max_epi16(v, _mm_sub_epi16(_mm_setzero_si128(), v)); }
+// x where mask is 0, y where it is all ones.
+inline __m128i sse2_select(__m128i mask, __m128i x, __m128i y) {
+    return _mm_xor_si128(x, _mm_and_si128(_mm_xor_si128(x, y), mask));
+}
+
+template <Predictor P>
+inline __m128i sse2_predict(__m128i a, __m128i b, __m128i c) {
+    if constexpr (P == Predictor::none) {
+        return _mm_setzero_si128();
+    } else if constexpr (P == Predictor::left) {
+        return a;
+    } else if constexpr (P == Predictor::up) {
+        return b;
+    } else if constexpr (P == Predictor::average) {
+        return _mm_srli_epi16(_mm_add_epi16(a, b), 1);
+    } else if constexpr (P == Predictor::paeth) {
+        const __m128i pa = sse2_abs16(_mm_sub_epi16(b, c));
+        const __m128i pb = sse2_abs16(_mm_sub_epi16(a, c));
+        const __m128i pc = sse2_abs16(_mm_sub_epi16(_mm_add_epi16(a, b), _mm_add_epi16(c, c)));
+        const __m128i bc = sse2_select(_mm_cmpgt_epi16(pb, pc), b, c);  // pb <= pc ? b : c
+        const __m128i not_a = _mm_or_si128(_mm_cmpgt_epi16(pa, pb), _mm_cmpgt_epi16(pa, pc));
+        return sse2_select(not_a, a, bc);
+    } else {
+        const __m128i lo = _mm_min_epi16(a, b), hi = _mm_max_epi16(a, b);
+        return _mm_min_epi16(_mm_max_epi16(_mm_sub_epi16(_mm_add_epi16(a, b), c), lo), hi);
+    }
+}
+
+// One row: z[k] are the row's zigzag residual bytes of channel k, prev and cur the previous and
+// current rows (after the RCT) as four 16-bit lanes per pixel, dst the interleaved output row.
+// Fetching the residuals, undoing the zigzag and the RCT and storing happen in the same loop,
+// off the serial chain through `a`.
+template <Predictor P, int C>
+void sse2_reconstruct_row(const std::uint8_t* const* z, const std::int16_t* prev,
+                          std::int16_t* cur, std::uint8_t* dst, std::size_t n, bool rct) {
+    const __m128i mask = _mm_set1_epi16(0xFF);
+    const __m128i one = _mm_set1_epi16(1);
+    const __m128i zero = _mm_setzero_si128();
+    // Inverse RCT on lanes (C0, C1, C2, C3) = (G, R', B', A): (R, G, B, A) =
+    // (C1 + G − 128, G, C2 + G − 128, A); without the RCT, the lanes as they are.
+    const __m128i green_lanes = rct ? _mm_setr_epi16(-1, 0, -1, 0, 0, 0, 0, 0) : zero;
+    const __m128i offset = rct ? _mm_setr_epi16(-128, 0, -128, 0, 0, 0, 0, 0) : zero;
+    __m128i a = zero, c = zero;
+    const std::size_t last = n - 1;
+    for (std::size_t x = 0; x < n; ++x) {
+        std::uint32_t packed = std::uint32_t(z[0][x]) | std::uint32_t(z[1][x]) << 8 |
+                               std::uint32_t(z[2][x]) << 16;
+        if constexpr (C == 4) packed |= std::uint32_t(z[3][x]) << 24;
+        const __m128i zz = _mm_unpacklo_epi8(_mm_cvtsi32_si128(int(packed)), zero);
+        const __m128i r =
+            _mm_xor_si128(_mm_srli_epi16(zz, 1), _mm_sub_epi16(zero, _mm_and_si128(zz, one)));
+        const __m128i b = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(prev + 4 * x));
+        a = _mm_and_si128(_mm_add_epi16(sse2_predict<P>(a, b, c), r), mask);
+        _mm_storel_epi64(reinterpret_cast<__m128i*>(cur + 4 * x), a);
+        c = b;
+        // (C0, C1, C2, C3) → (C1, C0, C2, C3), plus G on lanes 0 and 2, minus the offset.
+        const __m128i swapped = _mm_shufflelo_epi16(a, _MM_SHUFFLE(3, 2, 0, 1));
+        const __m128i green = _mm_and_si128(_mm_shufflelo_epi16(a, 0), green_lanes);
+        const __m128i v = rct ? _mm_add_epi16(_mm_add_epi16(swapped, green), offset) : a;
+        const __m128i bytes = _mm_packus_epi16(_mm_and_si128(v, mask), zero);
+        const std::uint32_t px = std::uint32_t(_mm_cvtsi128_si32(bytes));
+        if (C == 4 || x != last) {
+            std::memcpy(dst + C * x, &px, 4);  // for C = 3 the fourth byte is the next pixel's
+        } else {
+            std::memcpy(dst + C * x, &px, 3);
+        }
+    }
+}
+
+template <int C>
+void sse2_reconstruct_row(Predictor p, const std::uint8_t* const* z, const std::int16_t* prev,
+                          std::int16_t* cur, std::uint8_t* dst, std::size_t n, bool rct) {
+    switch (p) {
+        case Predictor::none:
+            return sse2_reconstruct_row<Predictor::none, C>(z, prev, cur, dst, n, rct);
+        case Predictor::left:
+            return sse2_reconstruct_row<Predictor::left, C>(z, prev, cur, dst, n, rct);
+        case Predictor::up: return sse2_reconstruct_row<Predictor::up, C>(z, prev, cur, dst, n, rct);
+        case Predictor::average:
+            return sse2_reconstruct_row<Predictor::average, C>(z, prev, cur, dst, n, rct);
+        case Predictor::paeth:
+            return sse2_reconstruct_row<Predictor::paeth, C>(z, prev, cur, dst, n, rct);
+        case Predictor::med:
+            return sse2_reconstruct_row<Predictor::med, C>(z, prev, cur, dst, n, rct);
+    }
+}
+
+template <int C>
+void sse2_decode_rows(std::span<const std::uint8_t> data, bool rct, ImageView image) {
+    const int w = image.width(), h = image.height();
+    const std::size_t n = std::size_t(w);
+    const std::size_t plane = n * std::size_t(h);
+    std::vector<std::int16_t> rows(2 * 4 * n, 0);  // current and previous (zero) rows
+    std::int16_t* cur = rows.data();
+    std::int16_t* prev = cur + 4 * n;
+    const std::uint8_t* const ids = data.data();
+    const std::uint8_t* const planes = data.data() + h;
+    for (int y = 0; y < h; ++y) {
+        const std::uint8_t* z[4] = {};
+        for (int k = 0; k < C; ++k) z[k] = planes + k * plane + y * n;
+        sse2_reconstruct_row<C>(Predictor(ids[y]), z, prev, cur, image.row_as<std::uint8_t>(y),
+                                n, rct);
+        std::swap(cur, prev);
+    }
+}
+#endif  // __SSE2__
+
 [[gnu::cold]] Error corrupt_at(std::size_t at, std::string message) {
     Error e = make_error(ErrorKind::corrupt_data, std::move(message));
     e.offset = at;
@@ -451,6 +573,13 @@ Result<Image> diff_decode(std::span<const std::uint8_t> data, int width, int hei
     if (!image) return image.error();
     const bool rct = options.rct && channels >= 3;
     if (type == SampleType::uint8) {
+#if defined(__SSE2__)
+        if (channels >= 3 && !options.scalar_decode) {
+            if (channels == 3) sse2_decode_rows<3>(data, rct, image->view());
+            else sse2_decode_rows<4>(data, rct, image->view());
+            return image;
+        }
+#endif
         decode_impl<std::uint8_t>(data, rct, image->view());
     } else {
         decode_impl<std::uint16_t>(data, rct, image->view());

@@ -83,6 +83,9 @@ struct DiffOptions {
     // than the whole row, when the row is wider than 64 pixels: about a quarter of the trial
     // work. The layout is the same; only which predictor wins may differ.
     bool sampled_choice = false;
+    // diff_decode: use the portable scalar loops even where SSE2 ones exist (uint8 images with
+    // 3 or 4 channels on x86-64), so that tests can compare the two.
+    bool scalar_decode = false;
 };
 
 // H + W·H·C·S, the exact size of diff_encode's output; invalid_argument for negative sizes,
