@@ -167,23 +167,26 @@ void build_tables(std::span<const std::uint8_t> lengths, Tables& tb) {
     }
 }
 
-// One stream's decoding state over its part of the input.
-struct Lane {
-    BitReader r;
-    std::uint8_t* out;
-    std::uint8_t* end;
-};
-
-// Four pair lookups (≤ 48 bits, ≤ 8 symbols) after one refill; needs end - out >= 8. A pair
-// entry is stored as two bytes even when it holds one symbol; the next store overwrites it.
-inline void decode_group(Lane& l, const std::uint32_t* pair) {
-    l.r.refill();
+// The fast loop's state of one stream: p = next byte to load, bit = bits of *p already consumed
+// (0..7), out = next output byte. A group loads 8 bytes at p (the caller makes sure they lie
+// inside the encoded input) and makes four pair lookups (≤ 48 bits, ≤ 8 symbols; the caller
+// makes sure 8 output bytes are free). A pair entry is stored as two bytes even when it holds
+// one symbol; the next store overwrites the second. The state stays in registers because each
+// of the four lanes is a separate set of locals.
+inline void decode_group(const std::uint32_t* pair, const std::uint8_t*& p, unsigned& bit,
+                         std::uint8_t*& out) {
+    std::uint64_t buf = detail::load_be64(p) << bit;
+    unsigned used = bit;
     for (int g = 0; g < 4; ++g) {
-        const std::uint32_t e = pair[l.r.peek_fast(kBits)];
-        std::memcpy(l.out, &e, 2);
-        l.out += e >> 24;
-        l.r.skip_fast(int((e >> 16) & 0xFF));
+        const std::uint32_t e = pair[buf >> (64 - kBits)];
+        std::memcpy(out, &e, 2);
+        out += e >> 24;
+        const unsigned len = (e >> 16) & 0xFF;
+        buf <<= len;
+        used += len;
     }
+    p += used >> 3;
+    bit = used & 7;
 }
 
 }  // namespace
@@ -321,40 +324,67 @@ Result<std::vector<std::uint8_t>> huffman4_decode_bytes(std::span<const std::uin
         build_tables(*lengths, *tables);
         const std::uint32_t* pair = tables->pair.data();
         std::array<std::size_t, kStreams> stream_at{};
-        std::array<Lane, kStreams> lane = {
-            Lane{BitReader({}), nullptr, nullptr}, Lane{BitReader({}), nullptr, nullptr},
-            Lane{BitReader({}), nullptr, nullptr}, Lane{BitReader({}), nullptr, nullptr}};
+        std::array<const std::uint8_t*, kStreams> p{};
+        std::array<unsigned, kStreams> bit{};
+        std::array<std::uint8_t*, kStreams> o{}, o_end{};
         for (int k = 0; k < kStreams; ++k) {
             stream_at[k] = pos;
-            lane[k] = Lane{BitReader(encoded.subspan(pos, size[k])), dst + quarter_start(m, k),
-                           dst + quarter_start(m, k + 1)};
+            p[k] = encoded.data() + pos;
+            o[k] = dst + quarter_start(m, k);
+            o_end[k] = dst + quarter_start(m, k + 1);
             pos += size[k];
         }
-        // All four lanes while each has room for a group, then each lane alone.
-        for (;;) {
-            bool room = true;
-            for (const Lane& l : lane) room &= l.end - l.out >= 8;
-            if (!room) break;
-            decode_group(lane[0], pair);
-            decode_group(lane[1], pair);
-            decode_group(lane[2], pair);
-            decode_group(lane[3], pair);
+        // The four lanes together while each has 8 output bytes free and 8 input bytes to load
+        // (a lane may read into the next stream: what it decodes from there is refused below,
+        // as consuming past its own end), then each lane alone.
+        {
+            const std::uint8_t* const load_end = encoded.data() + encoded.size() - 8;
+            const std::uint8_t *p0 = p[0], *p1 = p[1], *p2 = p[2], *p3 = p[3];
+            unsigned b0 = 0, b1 = 0, b2 = 0, b3 = 0;
+            std::uint8_t *o0 = o[0], *o1 = o[1], *o2 = o[2], *o3 = o[3];
+            if (encoded.size() >= 8) {
+                while (o_end[0] - o0 >= 8 && o_end[1] - o1 >= 8 && o_end[2] - o2 >= 8 &&
+                       o_end[3] - o3 >= 8 && p0 <= load_end && p1 <= load_end &&
+                       p2 <= load_end && p3 <= load_end) {
+                    decode_group(pair, p0, b0, o0);
+                    decode_group(pair, p1, b1, o1);
+                    decode_group(pair, p2, b2, o2);
+                    decode_group(pair, p3, b3, o3);
+                }
+            }
+            p = {p0, p1, p2, p3};
+            bit = {b0, b1, b2, b3};
+            o = {o0, o1, o2, o3};
         }
         for (int k = 0; k < kStreams; ++k) {
-            Lane& l = lane[k];
-            while (l.end - l.out >= 8) decode_group(l, pair);
-            while (l.out < l.end) {
-                const std::uint16_t e = tables->single[l.r.peek(kBits)];
-                *l.out++ = std::uint8_t(e);
-                l.r.skip(e >> 8);
+            const std::uint8_t* const begin = encoded.data() + stream_at[k];
+            const std::uint8_t* const load_end = encoded.data() + encoded.size() - 8;
+            while (o_end[k] - o[k] >= 8 && encoded.size() >= 8 && p[k] <= load_end &&
+                   std::size_t(p[k] - begin) < size[k]) {
+                decode_group(pair, p[k], bit[k], o[k]);
             }
-            if (l.r.overrun()) return corrupt("stream " + std::to_string(k) + " truncated", stream_at[k]);
-            l.r.align();
-            if (l.r.byte_position() != size[k]) {
+            const std::size_t consumed = std::size_t(p[k] - begin) * 8 + bit[k];
+            if (consumed > size[k] * 8) {
+                return corrupt("stream " + std::to_string(k) + " truncated", stream_at[k]);
+            }
+            // The rest through a checked reader that starts at the lane's byte.
+            const std::size_t skipped = std::size_t(p[k] - begin);
+            BitReader r(encoded.subspan(stream_at[k] + skipped, size[k] - skipped));
+            r.skip(int(bit[k]));
+            for (std::uint8_t* q = o[k]; q < o_end[k]; ++q) {
+                const std::uint16_t e = tables->single[r.peek(kBits)];
+                *q = std::uint8_t(e);
+                r.skip(e >> 8);
+            }
+            if (r.overrun()) {
+                return corrupt("stream " + std::to_string(k) + " truncated", stream_at[k]);
+            }
+            r.align();
+            const std::size_t end = skipped + r.byte_position();
+            if (end != size[k]) {
                 return corrupt("stream " + std::to_string(k) + " ends " +
-                                   std::to_string(size[k] - l.r.byte_position()) +
-                                   " bytes before its stated size",
-                               stream_at[k] + l.r.byte_position());
+                                   std::to_string(size[k] - end) + " bytes before its stated size",
+                               stream_at[k] + end);
             }
         }
     }

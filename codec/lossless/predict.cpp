@@ -387,14 +387,15 @@ inline __m128i sse2_predict(__m128i a, __m128i b, __m128i c) {
         return _mm_srli_epi16(_mm_add_epi16(a, b), 1);
     } else if constexpr (P == Predictor::paeth) {
         const __m128i pa = sse2_abs16(_mm_sub_epi16(b, c));
+        // Terms without `a` first, so that the chain through `a` is as short as it can be.
         const __m128i pb = sse2_abs16(_mm_sub_epi16(a, c));
-        const __m128i pc = sse2_abs16(_mm_sub_epi16(_mm_add_epi16(a, b), _mm_add_epi16(c, c)));
+        const __m128i pc = sse2_abs16(_mm_add_epi16(a, _mm_sub_epi16(b, _mm_add_epi16(c, c))));
         const __m128i bc = sse2_select(_mm_cmpgt_epi16(pb, pc), b, c);  // pb <= pc ? b : c
         const __m128i not_a = _mm_or_si128(_mm_cmpgt_epi16(pa, pb), _mm_cmpgt_epi16(pa, pc));
         return sse2_select(not_a, a, bc);
     } else {
         const __m128i lo = _mm_min_epi16(a, b), hi = _mm_max_epi16(a, b);
-        return _mm_min_epi16(_mm_max_epi16(_mm_sub_epi16(_mm_add_epi16(a, b), c), lo), hi);
+        return _mm_min_epi16(_mm_max_epi16(_mm_add_epi16(a, _mm_sub_epi16(b, c)), lo), hi);
     }
 }
 
