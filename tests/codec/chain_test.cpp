@@ -123,7 +123,8 @@ ImageShape shape_of(ConstImageView v) { return {v.width(), v.height(), v.channel
 constexpr const char* kChains[] = {
     "rle",          "rle-packbits",     "huffman",          "deflate",
     "diff",         "diff+huffman",     "diff+rle+huffman", "diff+rle-packbits+huffman",
-    "diff+deflate", "rle+huffman",      "huffman+deflate",  "lossless"};
+    "diff+deflate", "rle+huffman",      "huffman+deflate",  "diff+huffman4",
+    "huffman4",     "diff+rle+huffman4", "lossless"};
 
 Chain chain_from(const std::string& text) {
     auto c = parse_chain(text);
@@ -427,7 +428,8 @@ TEST(ChainParse, ValidChainsParseAndPrintBack) {
     for (const char* text :
          {"rle", "rle-packbits", "huffman", "deflate", "diff", "diff+huffman", "diff+rle+huffman",
           "diff+rle-packbits+huffman", "diff+deflate", "rle+huffman", "huffman+deflate",
-          "huffman+huffman", "rle+rle-packbits+deflate+huffman",
+          "huffman+huffman", "rle+rle-packbits+deflate+huffman", "diff+huffman4",
+          "rle+huffman4",
           "diff+rle+rle+rle+rle+rle+rle+huffman"}) {
         auto c = parse_chain(text);
         ASSERT_TRUE(c) << text << ": " << c.error().describe();

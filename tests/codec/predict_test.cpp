@@ -479,5 +479,104 @@ TEST(DiffErrors, AnyBytesOfTheRightSizeDecodeWithoutCrashing) {
     }
 }
 
+// ---- the fast preset's options: SSE2 decoding and the sampled predictor choice ----------------
+
+// The SSE2 decoder (uint8, 3 or 4 channels, on x86-64) and the scalar loops decode every
+// predictor, RCT setting and shape to the same pixels; where SSE2 is absent both are scalar.
+TEST(DiffSimd, Sse2DecoderEqualsScalar) {
+    const std::pair<int, int> sizes[] = {{1, 1}, {1, 9}, {9, 1}, {2, 3}, {129, 5}, {300, 4}};
+    for (int ch : {3, 4}) {
+        for (auto [w, h] : sizes) {
+            const Image images[] = {constant(w, h, ch, SampleType::uint8),
+                                    noise(w, h, ch, SampleType::uint8, 5),
+                                    gradient(w, h, ch, SampleType::uint8),
+                                    bowl(w, h, ch, SampleType::uint8)};
+            for (const Image& img : images) {
+                for (DiffOptions o : all_options()) {
+                    SCOPED_TRACE(std::to_string(w) + "x" + std::to_string(h) + "x" +
+                                 std::to_string(ch) + (o.rct ? " rct" : "") +
+                                 (o.fixed ? " " + std::string(to_string(*o.fixed)) : " auto"));
+                    const Bytes enc = diff_encode(img.view(), o);
+                    o.scalar_decode = false;
+                    auto fast = diff_decode(enc, w, h, ch, SampleType::uint8, o);
+                    o.scalar_decode = true;
+                    auto scalar = diff_decode(enc, w, h, ch, SampleType::uint8, o);
+                    ASSERT_TRUE(fast && scalar);
+                    EXPECT_TRUE(same_pixels(fast->view(), scalar->view()));
+                    EXPECT_TRUE(same_pixels(fast->view(), img.view()));
+                }
+            }
+        }
+    }
+}
+
+// Every predictor wins some rows of a striped image, so the SSE2 loop runs each one.
+TEST(DiffSimd, MixedPredictorsPerRowEqualScalar) {
+    const int w = 97, h = 60;
+    const Image img = make_image(w, h, 3, SampleType::uint8, [](int x, int y, int k) {
+        switch (y % 4) {
+            case 0: return std::uint32_t(x * 7 + k);             // horizontal ramp: left
+            case 1: return std::uint32_t(y * 5 + k * 3);          // flat rows: up / left
+            case 2: return std::uint32_t((x * x + y * 3) / 5 + k);  // curved: paeth / med
+            default: return std::uint32_t((x * 2654435761u) >> (k + 3));  // noise
+        }
+    });
+    const Bytes enc = diff_encode(img.view(), DiffOptions{});
+    std::array<int, kPredictorCount> used{};
+    for (int y = 0; y < h; ++y) ++used[enc[std::size_t(y)]];
+    EXPECT_GE(std::count_if(used.begin(), used.end(), [](int n) { return n > 0; }), 3);
+    DiffOptions scalar;
+    scalar.scalar_decode = true;
+    auto a = diff_decode(enc, w, h, 3, SampleType::uint8, DiffOptions{});
+    auto b = diff_decode(enc, w, h, 3, SampleType::uint8, scalar);
+    ASSERT_TRUE(a && b);
+    EXPECT_TRUE(same_pixels(a->view(), img.view()));
+    EXPECT_TRUE(same_pixels(b->view(), img.view()));
+}
+
+// sampled_choice: rows up to 64 pixels wide choose exactly as before; wider rows round-trip
+// with valid ids, and the residual planes are those of the chosen predictors.
+TEST(DiffChoice, SampledChoiceOnNarrowRowsIsTheExactChoice) {
+    for (SampleType t : kTypes) {
+        for (int ch = 1; ch <= 4; ++ch) {
+            for (int w : {1, 7, 64}) {
+                const Image img = bowl(w, 9, ch, t);
+                DiffOptions sampled;
+                sampled.sampled_choice = true;
+                EXPECT_EQ(diff_encode(img.view(), sampled), diff_encode(img.view(), DiffOptions{}));
+            }
+        }
+    }
+}
+
+TEST(DiffChoice, SampledChoiceRoundTripsOnWideRows) {
+    for (SampleType t : kTypes) {
+        for (int ch = 1; ch <= 4; ++ch) {
+            for (int w : {65, 129, 300}) {
+                DiffOptions sampled;
+                sampled.sampled_choice = true;
+                expect_round_trip(noise(w, 5, ch, t, 3).view(), sampled, "sampled noise");
+                expect_round_trip(bowl(w, 5, ch, t).view(), sampled, "sampled bowl");
+                // Each row's residuals are the fixed predictor's for the id it chose.
+                const Image img = bowl(w, 5, ch, t);
+                const Bytes enc = diff_encode(img.view(), sampled);
+                for (int y = 0; y < 5; ++y) {
+                    const Bytes fixed =
+                        diff_encode(img.view(), DiffOptions{true, Predictor(enc[std::size_t(y)])});
+                    const std::size_t plane = std::size_t(w) * 5;
+                    const std::size_t s = t == SampleType::uint8 ? 1 : 2;
+                    for (std::size_t p = 0; p < std::size_t(ch) * s; ++p) {
+                        const std::size_t at = 5 + p * plane + std::size_t(y) * std::size_t(w);
+                        EXPECT_TRUE(std::equal(enc.begin() + std::ptrdiff_t(at),
+                                               enc.begin() + std::ptrdiff_t(at + std::size_t(w)),
+                                               fixed.begin() + std::ptrdiff_t(at)))
+                            << "row " << y << " plane " << p;
+                    }
+                }
+            }
+        }
+    }
+}
+
 }  // namespace
 }  // namespace imgtool::codec
