@@ -18,6 +18,7 @@
 #include "codec/lossless/container.hpp"
 #include "codec/lossless/deflate.hpp"
 #include "codec/entropy/huffman.hpp"
+#include "codec/entropy/huffman4.hpp"
 #include "codec/jpeg/jpeg_encoder.hpp"
 #include "codec/lossless/predict.hpp"
 #include "codec/lossless/rle.hpp"
@@ -137,6 +138,10 @@ void container_seeds() {
         {"rgb8-lossless.itc", 24, 16, 3, SampleType::uint8, ColorSpace::srgb, nullptr, true},
         {"gray8-1x1-diff-huffman.itc", 1, 1, 1, SampleType::uint8, ColorSpace::unknown,
          "diff+huffman", true},
+        {"rgb8-diff-huffman4.itc", 13, 9, 3, SampleType::uint8, ColorSpace::srgb, "diff+huffman4",
+         true},
+        {"rgba16-diff-rle-huffman4.itc", 7, 5, 4, SampleType::uint16, ColorSpace::unknown,
+         "diff+rle+huffman4", true},
     };
     std::uint32_t seed = 1;
     for (const Case& c : cases) {
@@ -180,6 +185,19 @@ void huffman_seeds() {
     // Residuals of a picture, as in the diff+huffman chain.
     const Image img = picture(16, 16, 3, SampleType::uint8, ColorSpace::srgb, 11);
     put("huffman", "residuals", huffman_encode_bytes(diff_encode(img.view(), DiffOptions{})));
+    // huffman4 streams (the same target decodes them): default blocks, chosen block lengths,
+    // a single-value block next to coded ones, and residual planes as the preset codes them.
+    put("huffman", "h4-empty", huffman4_encode_bytes({}));
+    put("huffman", "h4-skewed-3000", huffman4_encode_bytes(skewed));
+    const std::size_t blocks[] = {100, 1000, 1900};
+    put("huffman", "h4-three-blocks", huffman4_encode_bytes(skewed, blocks));
+    Bytes mixed(400, 9);
+    mixed.insert(mixed.end(), all.begin(), all.end());
+    const std::size_t mixed_blocks[] = {400};
+    put("huffman", "h4-single-and-coded", huffman4_encode_bytes(mixed, mixed_blocks));
+    const Bytes residuals = diff_encode(img.view(), DiffOptions{});
+    const std::size_t planes[] = {16 + 256, 256, 256};
+    put("huffman", "h4-residual-planes", huffman4_encode_bytes(residuals, planes));
 }
 
 void rle_seeds() {
