@@ -208,10 +208,12 @@ Result<ChainEncoding> encode_chain(ConstImageView image, const Chain& chain) {
 
 namespace {
 
-// zlib level of the preset's deflate candidate. On a 1920x2400 screenshot (README, "Fast
-// lossless preset") level 9 coded the residuals to 0.41 bits/pixel at 10 MP/s (whole preset),
-// level 6 to 0.46 at 23 MP/s, level 1 to 0.86 at 41 MP/s; PNG level 6 wrote 1.18 at 32 MP/s.
-constexpr int kPresetDeflateLevel = 1;
+// zlib level of the preset's deflate candidate. On a 1920x2400 screenshot (README, "The fast
+// lossless preset") the whole preset coded to 0.41 bits/pixel at 10 MP/s with level 9, 0.46 at
+// 23 MP/s with level 6 (before the faster residuals), and, with the sampled predictor choice,
+// 0.88 at 65 MP/s with level 1, 0.82 at 61 with level 2, 0.65 at 33..62 (noisy) with level 3;
+// PNG level 6 wrote 1.18 at 32 MP/s. Level 2 keeps a margin above 30 MP/s.
+constexpr int kPresetDeflateLevel = 2;
 
 // Block lengths for huffman4 over diff_encode's layout: the row predictor ids go with the first
 // block, and every residual plane (W·H bytes) is cut into equal blocks of at most
