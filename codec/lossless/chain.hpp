@@ -60,8 +60,11 @@ Status check_chain(const Chain& chain, SampleType type);
 
 Result<ChainEncoding> encode_chain(ConstImageView image, const Chain& chain);
 
-// The `lossless` preset: diff+huffman, and diff+rle+huffman / diff+deflate where the residuals
-// suggest they can win (see chain.cpp); the smallest payload is kept. Float images: deflate.
+// The `lossless` preset, made for speed (README, "The fast lossless preset"): the predictor of
+// each row chosen from a sample of the row (DiffOptions::sampled_choice), then diff+huffman4
+// with blocks of at most 64 KiB inside each residual plane; diff+huffman as well for residuals
+// below 256 KiB, diff+rle+huffman4 / diff+deflate (zlib level 2) where the residuals suggest
+// they can win (see chain.cpp); the smallest payload is kept. Deterministic. Float: deflate.
 Result<ChainEncoding> encode_lossless(ConstImageView image);
 
 // Byte stages alone on a byte stream (elements of one byte): the chain must not contain diff.

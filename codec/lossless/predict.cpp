@@ -399,62 +399,170 @@ inline __m128i sse2_predict(__m128i a, __m128i b, __m128i c) {
     }
 }
 
-// One row: z[k] are the row's zigzag residual bytes of channel k, prev and cur the previous and
-// current rows (after the RCT) as four 16-bit lanes per pixel, dst the interleaved output row.
-// Fetching the residuals, undoing the zigzag and the RCT and storing happen in the same loop,
-// off the serial chain through `a`.
-template <Predictor P, int C>
-void sse2_reconstruct_row(const std::uint8_t* const* z, const std::int16_t* prev,
-                          std::int16_t* cur, std::uint8_t* dst, std::size_t n, bool rct) {
-    const __m128i mask = _mm_set1_epi16(0xFF);
-    const __m128i one = _mm_set1_epi16(1);
+// A row in three passes: the residual planes transposed to four 16-bit lanes per pixel (and
+// unzigzagged) 16 pixels at a time; the serial prediction loop, which then only loads, predicts,
+// adds and stores; and the inverse RCT with the interleaved store, 4 pixels at a time. The middle
+// loop is the only serial one, and the vector passes keep their work off its chain.
+
+// res[4x + k] = unzigzag(z[k][x]) (lanes k >= C are 0).
+template <int C>
+void sse2_gather_residuals(const std::uint8_t* const* z, std::int16_t* res, std::size_t n) {
     const __m128i zero = _mm_setzero_si128();
-    // Inverse RCT on lanes (C0, C1, C2, C3) = (G, R', B', A): (R, G, B, A) =
-    // (C1 + G − 128, G, C2 + G − 128, A); without the RCT, the lanes as they are.
-    const __m128i green_lanes = rct ? _mm_setr_epi16(-1, 0, -1, 0, 0, 0, 0, 0) : zero;
-    const __m128i offset = rct ? _mm_setr_epi16(-128, 0, -128, 0, 0, 0, 0, 0) : zero;
-    __m128i a = zero, c = zero;
-    const std::size_t last = n - 1;
-    for (std::size_t x = 0; x < n; ++x) {
-        std::uint32_t packed = std::uint32_t(z[0][x]) | std::uint32_t(z[1][x]) << 8 |
-                               std::uint32_t(z[2][x]) << 16;
-        if constexpr (C == 4) packed |= std::uint32_t(z[3][x]) << 24;
-        const __m128i zz = _mm_unpacklo_epi8(_mm_cvtsi32_si128(int(packed)), zero);
-        const __m128i r =
-            _mm_xor_si128(_mm_srli_epi16(zz, 1), _mm_sub_epi16(zero, _mm_and_si128(zz, one)));
-        const __m128i b = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(prev + 4 * x));
-        a = _mm_and_si128(_mm_add_epi16(sse2_predict<P>(a, b, c), r), mask);
-        _mm_storel_epi64(reinterpret_cast<__m128i*>(cur + 4 * x), a);
-        c = b;
-        // (C0, C1, C2, C3) → (C1, C0, C2, C3), plus G on lanes 0 and 2, minus the offset.
-        const __m128i swapped = _mm_shufflelo_epi16(a, _MM_SHUFFLE(3, 2, 0, 1));
-        const __m128i green = _mm_and_si128(_mm_shufflelo_epi16(a, 0), green_lanes);
-        const __m128i v = rct ? _mm_add_epi16(_mm_add_epi16(swapped, green), offset) : a;
-        const __m128i bytes = _mm_packus_epi16(_mm_and_si128(v, mask), zero);
-        const std::uint32_t px = std::uint32_t(_mm_cvtsi128_si32(bytes));
-        if (C == 4 || x != last) {
-            std::memcpy(dst + C * x, &px, 4);  // for C = 3 the fourth byte is the next pixel's
-        } else {
-            std::memcpy(dst + C * x, &px, 3);
+    const __m128i low7 = _mm_set1_epi8(0x7F);
+    const __m128i one = _mm_set1_epi8(1);
+    auto unzigzag16 = [&](const std::uint8_t* p) {
+        const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p));
+        const __m128i half = _mm_and_si128(_mm_srli_epi16(v, 1), low7);
+        return _mm_xor_si128(half, _mm_cmpeq_epi8(_mm_and_si128(v, one), one));
+    };
+    std::size_t x = 0;
+    for (; x + 16 <= n; x += 16) {
+        const __m128i u0 = unzigzag16(z[0] + x), u1 = unzigzag16(z[1] + x),
+                      u2 = unzigzag16(z[2] + x);
+        const __m128i u3 = C == 4 ? unzigzag16(z[3] + x) : zero;
+        const __m128i lo01 = _mm_unpacklo_epi8(u0, u1), hi01 = _mm_unpackhi_epi8(u0, u1);
+        const __m128i lo23 = _mm_unpacklo_epi8(u2, u3), hi23 = _mm_unpackhi_epi8(u2, u3);
+        const __m128i px[4] = {_mm_unpacklo_epi16(lo01, lo23), _mm_unpackhi_epi16(lo01, lo23),
+                               _mm_unpacklo_epi16(hi01, hi23), _mm_unpackhi_epi16(hi01, hi23)};
+        auto* out = reinterpret_cast<__m128i*>(res + 4 * x);
+        for (int i = 0; i < 4; ++i) {
+            _mm_storeu_si128(out + 2 * i, _mm_unpacklo_epi8(px[i], zero));
+            _mm_storeu_si128(out + 2 * i + 1, _mm_unpackhi_epi8(px[i], zero));
+        }
+    }
+    for (; x < n; ++x) {
+        for (int k = 0; k < 4; ++k) {
+            res[4 * x + k] = k < C ? std::int16_t(unzigzag(z[k][x], 8)) : std::int16_t(0);
         }
     }
 }
 
-template <int C>
-void sse2_reconstruct_row(Predictor p, const std::uint8_t* const* z, const std::int16_t* prev,
-                          std::int16_t* cur, std::uint8_t* dst, std::size_t n, bool rct) {
+template <Predictor P>
+void sse2_reconstruct_row(const std::int16_t* res, const std::int16_t* prev, std::int16_t* cur,
+                          std::size_t n) {
+    const __m128i mask = _mm_set1_epi16(0xFF);
+    __m128i a = _mm_setzero_si128(), c = _mm_setzero_si128();
+    for (std::size_t x = 0; x < n; ++x) {
+        const __m128i b = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(prev + 4 * x));
+        const __m128i r = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(res + 4 * x));
+        a = _mm_and_si128(_mm_add_epi16(sse2_predict<P>(a, b, c), r), mask);
+        _mm_storel_epi64(reinterpret_cast<__m128i*>(cur + 4 * x), a);
+        c = b;
+    }
+}
+
+void sse2_reconstruct_row(Predictor p, const std::int16_t* res, const std::int16_t* prev,
+                          std::int16_t* cur, std::size_t n) {
     switch (p) {
+        case Predictor::none: return sse2_reconstruct_row<Predictor::none>(res, prev, cur, n);
+        case Predictor::left: return sse2_reconstruct_row<Predictor::left>(res, prev, cur, n);
+        case Predictor::up: return sse2_reconstruct_row<Predictor::up>(res, prev, cur, n);
+        case Predictor::average: return sse2_reconstruct_row<Predictor::average>(res, prev, cur, n);
+        case Predictor::paeth: return sse2_reconstruct_row<Predictor::paeth>(res, prev, cur, n);
+        case Predictor::med: return sse2_reconstruct_row<Predictor::med>(res, prev, cur, n);
+    }
+}
+
+// Two rows at once: row y+1 needs of row y only the pixels above and above-left (no predictor
+// looks up-right), so pixel x of row y+1 follows pixel x of row y in the same iteration, and the
+// two serial chains overlap: two pixels per chain latency instead of one.
+template <Predictor P0, Predictor P1>
+void sse2_reconstruct_pair(const std::int16_t* res0, const std::int16_t* res1,
+                           const std::int16_t* prev, std::int16_t* cur0, std::int16_t* cur1,
+                           std::size_t n) {
+    const __m128i mask = _mm_set1_epi16(0xFF);
+    __m128i a0 = _mm_setzero_si128(), c0 = _mm_setzero_si128(), a1 = _mm_setzero_si128();
+    for (std::size_t x = 0; x < n; ++x) {
+        const __m128i b0 = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(prev + 4 * x));
+        const __m128i r0 = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(res0 + 4 * x));
+        const __m128i r1 = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(res1 + 4 * x));
+        const __m128i up_left = a0;  // row y at x − 1 (zero at x = 0)
+        a0 = _mm_and_si128(_mm_add_epi16(sse2_predict<P0>(a0, b0, c0), r0), mask);
+        _mm_storel_epi64(reinterpret_cast<__m128i*>(cur0 + 4 * x), a0);
+        c0 = b0;
+        a1 = _mm_and_si128(_mm_add_epi16(sse2_predict<P1>(a1, a0, up_left), r1), mask);
+        _mm_storel_epi64(reinterpret_cast<__m128i*>(cur1 + 4 * x), a1);
+    }
+}
+
+template <Predictor P0>
+void sse2_reconstruct_pair(Predictor p1, const std::int16_t* res0, const std::int16_t* res1,
+                           const std::int16_t* prev, std::int16_t* cur0, std::int16_t* cur1,
+                           std::size_t n) {
+    switch (p1) {
         case Predictor::none:
-            return sse2_reconstruct_row<Predictor::none, C>(z, prev, cur, dst, n, rct);
+            return sse2_reconstruct_pair<P0, Predictor::none>(res0, res1, prev, cur0, cur1, n);
         case Predictor::left:
-            return sse2_reconstruct_row<Predictor::left, C>(z, prev, cur, dst, n, rct);
-        case Predictor::up: return sse2_reconstruct_row<Predictor::up, C>(z, prev, cur, dst, n, rct);
+            return sse2_reconstruct_pair<P0, Predictor::left>(res0, res1, prev, cur0, cur1, n);
+        case Predictor::up:
+            return sse2_reconstruct_pair<P0, Predictor::up>(res0, res1, prev, cur0, cur1, n);
         case Predictor::average:
-            return sse2_reconstruct_row<Predictor::average, C>(z, prev, cur, dst, n, rct);
+            return sse2_reconstruct_pair<P0, Predictor::average>(res0, res1, prev, cur0, cur1, n);
         case Predictor::paeth:
-            return sse2_reconstruct_row<Predictor::paeth, C>(z, prev, cur, dst, n, rct);
+            return sse2_reconstruct_pair<P0, Predictor::paeth>(res0, res1, prev, cur0, cur1, n);
         case Predictor::med:
-            return sse2_reconstruct_row<Predictor::med, C>(z, prev, cur, dst, n, rct);
+            return sse2_reconstruct_pair<P0, Predictor::med>(res0, res1, prev, cur0, cur1, n);
+    }
+}
+
+void sse2_reconstruct_pair(Predictor p0, Predictor p1, const std::int16_t* res0,
+                           const std::int16_t* res1, const std::int16_t* prev, std::int16_t* cur0,
+                           std::int16_t* cur1, std::size_t n) {
+    switch (p0) {
+        case Predictor::none:
+            return sse2_reconstruct_pair<Predictor::none>(p1, res0, res1, prev, cur0, cur1, n);
+        case Predictor::left:
+            return sse2_reconstruct_pair<Predictor::left>(p1, res0, res1, prev, cur0, cur1, n);
+        case Predictor::up:
+            return sse2_reconstruct_pair<Predictor::up>(p1, res0, res1, prev, cur0, cur1, n);
+        case Predictor::average:
+            return sse2_reconstruct_pair<Predictor::average>(p1, res0, res1, prev, cur0, cur1, n);
+        case Predictor::paeth:
+            return sse2_reconstruct_pair<Predictor::paeth>(p1, res0, res1, prev, cur0, cur1, n);
+        case Predictor::med:
+            return sse2_reconstruct_pair<Predictor::med>(p1, res0, res1, prev, cur0, cur1, n);
+    }
+}
+
+// cur (lanes C0..C3 after the RCT) → interleaved dst: (R, G, B, A) = (C1 + G − 128, G,
+// C2 + G − 128, C3) with the RCT, the lanes as they are without.
+template <int C>
+void sse2_store_row(const std::int16_t* cur, std::uint8_t* dst, std::size_t n, bool rct) {
+    const __m128i mask = _mm_set1_epi16(0xFF);
+    const __m128i zero = _mm_setzero_si128();
+    const __m128i green_lanes = rct ? _mm_setr_epi16(-1, 0, -1, 0, -1, 0, -1, 0) : zero;
+    const __m128i offset = rct ? _mm_setr_epi16(-128, 0, -128, 0, -128, 0, -128, 0) : zero;
+    auto rgb = [&](__m128i v) {  // two pixels
+        if (!rct) return v;
+        const __m128i swapped = _mm_shufflehi_epi16(_mm_shufflelo_epi16(v, _MM_SHUFFLE(3, 2, 0, 1)),
+                                                    _MM_SHUFFLE(3, 2, 0, 1));
+        const __m128i green = _mm_and_si128(_mm_shufflehi_epi16(_mm_shufflelo_epi16(v, 0), 0),
+                                            green_lanes);
+        return _mm_add_epi16(_mm_add_epi16(swapped, green), offset);
+    };
+    std::size_t x = 0;
+    // For C = 3 each pixel is stored as 4 bytes, the fourth overwritten by the next pixel, so the
+    // vector loop stops while a pixel is still to come.
+    for (; x + 4 < n || (C == 4 && x + 4 <= n); x += 4) {
+        const __m128i v0 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(cur + 4 * x));
+        const __m128i v1 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(cur + 4 * x + 8));
+        const __m128i bytes = _mm_packus_epi16(_mm_and_si128(rgb(v0), mask),
+                                               _mm_and_si128(rgb(v1), mask));
+        if constexpr (C == 4) {
+            _mm_storeu_si128(reinterpret_cast<__m128i*>(dst + 4 * x), bytes);
+        } else {
+            std::uint32_t px[4];
+            std::memcpy(px, &bytes, 16);
+            for (int i = 0; i < 4; ++i) std::memcpy(dst + 3 * (x + std::size_t(i)), &px[i], 4);
+        }
+    }
+    for (; x < n; ++x) {
+        const std::uint32_t c0 = std::uint32_t(cur[4 * x]), c1 = std::uint32_t(cur[4 * x + 1]),
+                            c2 = std::uint32_t(cur[4 * x + 2]);
+        dst[x * C + 0] = std::uint8_t(rct ? c1 + c0 - 128 : c0);
+        dst[x * C + 1] = std::uint8_t(rct ? c0 : c1);
+        dst[x * C + 2] = std::uint8_t(rct ? c2 + c0 - 128 : c2);
+        if constexpr (C == 4) dst[x * C + 3] = std::uint8_t(cur[4 * x + 3]);
     }
 }
 
@@ -463,17 +571,34 @@ void sse2_decode_rows(std::span<const std::uint8_t> data, bool rct, ImageView im
     const int w = image.width(), h = image.height();
     const std::size_t n = std::size_t(w);
     const std::size_t plane = n * std::size_t(h);
-    std::vector<std::int16_t> rows(2 * 4 * n, 0);  // current and previous (zero) rows
-    std::int16_t* cur = rows.data();
-    std::int16_t* prev = cur + 4 * n;
+    // Two residual rows, two current rows and the previous row (zero above row 0).
+    std::vector<std::int16_t> rows(5 * 4 * n, 0);
+    std::int16_t* res0 = rows.data();
+    std::int16_t* res1 = res0 + 4 * n;
+    std::int16_t* cur0 = res1 + 4 * n;
+    std::int16_t* cur1 = cur0 + 4 * n;
+    std::int16_t* prev = cur1 + 4 * n;
     const std::uint8_t* const ids = data.data();
     const std::uint8_t* const planes = data.data() + h;
-    for (int y = 0; y < h; ++y) {
+    auto gather = [&](int y, std::int16_t* res) {
         const std::uint8_t* z[4] = {};
-        for (int k = 0; k < C; ++k) z[k] = planes + k * plane + y * n;
-        sse2_reconstruct_row<C>(Predictor(ids[y]), z, prev, cur, image.row_as<std::uint8_t>(y),
-                                n, rct);
-        std::swap(cur, prev);
+        for (int k = 0; k < C; ++k) z[k] = planes + k * plane + std::size_t(y) * n;
+        sse2_gather_residuals<C>(z, res, n);
+    };
+    int y = 0;
+    for (; y + 1 < h; y += 2) {
+        gather(y, res0);
+        gather(y + 1, res1);
+        sse2_reconstruct_pair(Predictor(ids[y]), Predictor(ids[y + 1]), res0, res1, prev, cur0,
+                              cur1, n);
+        sse2_store_row<C>(cur0, image.row_as<std::uint8_t>(y), n, rct);
+        sse2_store_row<C>(cur1, image.row_as<std::uint8_t>(y + 1), n, rct);
+        std::swap(cur1, prev);
+    }
+    if (y < h) {
+        gather(y, res0);
+        sse2_reconstruct_row(Predictor(ids[y]), res0, prev, cur0, n);
+        sse2_store_row<C>(cur0, image.row_as<std::uint8_t>(y), n, rct);
     }
 }
 #endif  // __SSE2__

@@ -512,7 +512,7 @@ TEST(DiffSimd, Sse2DecoderEqualsScalar) {
 
 // Every predictor wins some rows of a striped image, so the SSE2 loop runs each one.
 TEST(DiffSimd, MixedPredictorsPerRowEqualScalar) {
-    const int w = 97, h = 60;
+    const int w = 97, h = 61;
     const Image img = make_image(w, h, 3, SampleType::uint8, [](int x, int y, int k) {
         switch (y % 4) {
             case 0: return std::uint32_t(x * 7 + k);             // horizontal ramp: left
@@ -532,6 +532,34 @@ TEST(DiffSimd, MixedPredictorsPerRowEqualScalar) {
     ASSERT_TRUE(a && b);
     EXPECT_TRUE(same_pixels(a->view(), img.view()));
     EXPECT_TRUE(same_pixels(b->view(), img.view()));
+}
+
+// Any bytes with valid ids are a diff stream: random residuals under every pair of predictors
+// for two consecutive rows (the SSE2 decoder reconstructs rows in pairs), odd and even heights.
+TEST(DiffSimd, EveryPredictorPairOnRandomResidualsEqualsScalar) {
+    std::mt19937 rng(23);
+    for (int ch : {3, 4}) {
+        for (int h : {2, 3, 7}) {
+            const int w = 37;
+            for (int p0 = 0; p0 < kPredictorCount; ++p0) {
+                for (int p1 = 0; p1 < kPredictorCount; ++p1) {
+                    Bytes enc(std::size_t(h) + std::size_t(w) * std::size_t(h) * std::size_t(ch));
+                    for (auto& b : enc) b = std::uint8_t(rng());
+                    for (int y = 0; y < h; ++y) enc[std::size_t(y)] = std::uint8_t(y % 2 ? p1 : p0);
+                    for (bool rct : {true, false}) {
+                        DiffOptions fast{rct, std::nullopt}, scalar{rct, std::nullopt};
+                        scalar.scalar_decode = true;
+                        auto a = diff_decode(enc, w, h, ch, SampleType::uint8, fast);
+                        auto b = diff_decode(enc, w, h, ch, SampleType::uint8, scalar);
+                        ASSERT_TRUE(a && b);
+                        EXPECT_TRUE(same_pixels(a->view(), b->view()))
+                            << to_string(Predictor(p0)) << "/" << to_string(Predictor(p1))
+                            << " h=" << h << " ch=" << ch << (rct ? " rct" : "");
+                    }
+                }
+            }
+        }
+    }
 }
 
 // sampled_choice: rows up to 64 pixels wide choose exactly as before; wider rows round-trip
