@@ -190,7 +190,8 @@ Subcommand encode_command() {
                                   "jpeg, else itc; it chooses the codec like OUT's would)");
                 CLI::Option* codec_opt = sub.add_option("--codec", args->codec,
                                "Chain of stages joined with '+' (rle, rle-packbits, diff, "
-                               "huffman, deflate) or 'lossless' for the best chain (an .itc "
+                               "huffman, huffman4, deflate) or 'lossless' for the fast preset "
+                               "(an .itc "
                                "output), or 'jpeg' (the project's own baseline JPEG encoder, a "
                                "JFIF file); default: by OUT's extension (.itc: lossless)");
                 sub.add_option("--format", args->format, "Output format for '-': itc or jpeg")

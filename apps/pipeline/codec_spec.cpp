@@ -207,7 +207,7 @@ std::string codec_syntax() {
            "(75), .jpg\n"
            "  lossless                                  the lossless chain preset, .itc\n"
            "  CHAIN                                     stages rle, rle-packbits, diff, huffman, "
-           "deflate\n"
+           "deflate, huffman4\n"
            "                                            joined with '+' (diff first), e.g. "
            "diff+huffman, .itc\n"
            "  png[:LEVEL]                               libpng, zlib level 0-9 (6), .png\n"
