@@ -338,7 +338,9 @@ Result<std::vector<std::uint8_t>> huffman4_decode_bytes(std::span<const std::uin
         // (a lane may read into the next stream: what it decodes from there is refused below,
         // as consuming past its own end), then each lane alone.
         {
-            const std::uint8_t* const load_end = encoded.data() + encoded.size() - 8;
+            // Last byte a group may load from (no pointer is formed below the input's start).
+            const std::uint8_t* const load_end =
+                encoded.data() + (encoded.size() >= 8 ? encoded.size() - 8 : 0);
             const std::uint8_t *p0 = p[0], *p1 = p[1], *p2 = p[2], *p3 = p[3];
             unsigned b0 = 0, b1 = 0, b2 = 0, b3 = 0;
             std::uint8_t *o0 = o[0], *o1 = o[1], *o2 = o[2], *o3 = o[3];
@@ -358,7 +360,8 @@ Result<std::vector<std::uint8_t>> huffman4_decode_bytes(std::span<const std::uin
         }
         for (int k = 0; k < kStreams; ++k) {
             const std::uint8_t* const begin = encoded.data() + stream_at[k];
-            const std::uint8_t* const load_end = encoded.data() + encoded.size() - 8;
+            const std::uint8_t* const load_end =
+                encoded.data() + (encoded.size() >= 8 ? encoded.size() - 8 : 0);
             while (o_end[k] - o[k] >= 8 && encoded.size() >= 8 && p[k] <= load_end &&
                    std::size_t(p[k] - begin) < size[k]) {
                 decode_group(pair, p[k], bit[k], o[k]);
