@@ -183,8 +183,8 @@ Subcommand encode_command() {
                                   "jpeg, else itc; it chooses the codec like OUT's would)");
                 CLI::Option* codec_opt = sub.add_option("--codec", args->codec,
                                "Chain of stages joined with '+' (rle, rle-packbits, diff, ctx, "
-                               "huffman, deflate), a preset: 'lossless' (fast: the best diff "
-                               "chain), 'lossless-ctx' (context modelling with rANS, smaller), "
+                               "huffman, huffman4, deflate), a preset: 'lossless' (fast: the best "
+                               "diff chain), 'lossless-ctx' (context modelling with rANS, smaller), "
                                "'lossless-ctx-golomb' (JPEG-LS-like Golomb-Rice codes) (an .itc "
                                "output), or 'jpeg' (the project's own baseline JPEG encoder, a "
                                "JFIF file); default: by OUT's extension (.itc: lossless)");

@@ -6,7 +6,8 @@
 // turns it into planar residual bytes; without it the stages see the raw interleaved samples
 // (rows top to bottom, uint16/float little-endian). Every further stage maps a byte stream to a
 // byte stream: `rle` (escape-symbol RLE), `rle-packbits` (PackBits), `huffman` (canonical
-// Huffman), `deflate` (zlib, the reference). An RLE stage applied directly to raw samples runs
+// Huffman), `huffman4` (the same with four interleaved streams per block and 12-bit codes, for
+// fast decoding), `deflate` (zlib, the reference). An RLE stage applied directly to raw samples runs
 // on whole pixels; anywhere else on bytes.
 #pragma once
 
@@ -21,7 +22,15 @@
 namespace imgtool::codec {
 
 // Stage ids as stored in the container (codec/lossless/FORMAT.md); never renumber.
-enum class Stage : std::uint8_t { rle = 1, rle_packbits = 2, diff = 3, huffman = 4, deflate = 5, ctx = 6 };
+enum class Stage : std::uint8_t {
+    rle = 1,
+    rle_packbits = 2,
+    diff = 3,
+    huffman = 4,
+    deflate = 5,
+    ctx = 6,       // context-modelled coding of the image (codec/lossless/context_coder.hpp)
+    huffman4 = 7,  // four-stream 12-bit Huffman (codec/entropy/huffman4.hpp)
+};
 
 // Image stages (they read the image, not a byte stream): diff and ctx, first in a chain only.
 constexpr bool is_image_stage(Stage s) { return s == Stage::diff || s == Stage::ctx; }
@@ -54,8 +63,11 @@ Status check_chain(const Chain& chain, SampleType type);
 
 Result<ChainEncoding> encode_chain(ConstImageView image, const Chain& chain);
 
-// The `lossless` preset: diff+huffman, and diff+rle+huffman / diff+deflate where the residuals
-// suggest they can win (see chain.cpp); the smallest payload is kept. Float images: deflate.
+// The `lossless` preset, made for speed (README, "The fast lossless preset"): the predictor of
+// each row chosen from a sample of the row (DiffOptions::sampled_choice), then diff+huffman4
+// with blocks of at most 64 KiB inside each residual plane; diff+huffman as well for residuals
+// below 256 KiB, diff+rle+huffman4 / diff+deflate (zlib level 2) where the residuals suggest
+// they can win (see chain.cpp); the smallest payload is kept. Deterministic. Float: deflate.
 Result<ChainEncoding> encode_lossless(ConstImageView image);
 
 // The named presets, each a way of choosing and running a chain:

@@ -13,6 +13,10 @@
 #include <cstring>
 #include <string>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "color/core/checked_math.hpp"
 
 namespace imgtool::codec {
@@ -21,6 +25,12 @@ namespace {
 
 template <class T>
 constexpr int kBits = int(sizeof(T)) * 8;
+
+// DiffOptions::sampled_choice: rows wider than kSampleMinWidth choose their predictor from runs
+// of kSampleRun columns every kSampleStride columns (a quarter of the row).
+constexpr int kSampleMinWidth = 64;
+constexpr int kSampleRun = 32;
+constexpr int kSampleStride = 128;
 
 // Residuals of row `cur` under predictor P (zigzagged) into out; returns their sum. The sum is
 // kept in 32 bits over blocks of 2^15 samples (at most 2^15 · 65535 < 2^31), so the loop
@@ -45,6 +55,32 @@ std::uint64_t residual_row(const T* __restrict cur, const T* __restrict prev, T*
         cost += block;
     }
     return cost;
+}
+
+// Sum of the zigzag residuals of cur[x0, x1) under predictor P (1 <= x0 <= x1, x1 - x0 <= 2^15:
+// the 32-bit sum cannot overflow), without storing them.
+template <class T, Predictor P>
+std::uint32_t residual_cost(const T* __restrict cur, const T* __restrict prev, int x0, int x1) {
+    constexpr int bits = kBits<T>;
+    std::uint32_t sum = 0;
+    for (int x = x0; x < x1; ++x) {
+        const int pred = predictor_value(P, cur[x - 1], prev[x], prev[x - 1]);
+        sum += zigzag(std::uint32_t(T(cur[x] - pred)), bits);
+    }
+    return sum;
+}
+
+template <class T>
+std::uint32_t residual_cost(Predictor p, const T* cur, const T* prev, int x0, int x1) {
+    switch (p) {
+        case Predictor::none: return residual_cost<T, Predictor::none>(cur, prev, x0, x1);
+        case Predictor::left: return residual_cost<T, Predictor::left>(cur, prev, x0, x1);
+        case Predictor::up: return residual_cost<T, Predictor::up>(cur, prev, x0, x1);
+        case Predictor::average: return residual_cost<T, Predictor::average>(cur, prev, x0, x1);
+        case Predictor::paeth: return residual_cost<T, Predictor::paeth>(cur, prev, x0, x1);
+        case Predictor::med: return residual_cost<T, Predictor::med>(cur, prev, x0, x1);
+    }
+    return 0;
 }
 
 template <class T>
@@ -223,9 +259,46 @@ void encode_impl(ConstImageView image, const DiffOptions& options, std::uint8_t*
 
     std::uint8_t* const ids = out;
     std::uint8_t* const planes = out + h;
+    const bool sampled = options.sampled_choice && !options.fixed && w > kSampleMinWidth;
     for (int y = 0; y < h; ++y) {
         load_row<T>(image.row_as<T>(y), w, channels, rct, cur);
         int best = 0;
+        if (sampled) {
+            // Costs on the sample: columns [s, s + kSampleRun) for s = 0, kSampleStride, ...
+            // (column 0 excluded: it has no left neighbour).
+            std::uint64_t best_cost = UINT64_MAX;
+            for (int i = 0; i < kPredictorCount; ++i) {
+                std::uint64_t cost = 0;
+                for (int k = 0; k < channels; ++k) {
+                    for (int x0 = 0; x0 < w; x0 += kSampleStride) {
+                        cost += residual_cost<T>(Predictor(i), cur + k * n, prev + k * n,
+                                                 std::max(x0, 1), std::min(x0 + kSampleRun, w));
+                    }
+                }
+                if (cost < best_cost) {
+                    best = i;
+                    best_cost = cost;
+                }
+            }
+            const Predictor p = Predictor(best);
+            ids[y] = std::uint8_t(p);
+            for (int k = 0; k < channels; ++k) {
+                if constexpr (sizeof(T) == 1) {
+                    residual_row<T>(p, cur + k * n, prev + k * n, planes + k * plane + y * n, w);
+                } else {
+                    T* r = scratch.data();
+                    residual_row<T>(p, cur + k * n, prev + k * n, r, w);
+                    std::uint8_t* hi = planes + 2 * k * plane + y * n;
+                    std::uint8_t* lo = hi + plane;
+                    for (std::size_t x = 0; x < n; ++x) {
+                        hi[x] = std::uint8_t(r[x] >> 8);
+                        lo[x] = std::uint8_t(r[x]);
+                    }
+                }
+            }
+            std::swap(cur, prev);
+            continue;
+        }
         std::uint64_t best_cost = UINT64_MAX;
         for (int i = 0; i < candidates; ++i) {
             const Predictor p = options.fixed ? *options.fixed : Predictor(i);
@@ -258,6 +331,7 @@ void encode_impl(ConstImageView image, const DiffOptions& options, std::uint8_t*
     }
 }
 
+
 template <class T>
 void decode_impl(std::span<const std::uint8_t> data, bool rct, ImageView image) {
     const int w = image.width(), h = image.height(), channels = image.channels();
@@ -284,6 +358,250 @@ void decode_impl(std::span<const std::uint8_t> data, bool rct, ImageView image) 
         std::swap(cur, prev);
     }
 }
+
+#if defined(__SSE2__)
+// ---------------------------------------------------------------------------------------------
+// SSE2 decoding of uint8 images with 3 or 4 channels (SSE2 is part of x86-64, so no runtime
+// detection is needed; other targets use the scalar loops). A pixel's channels are the four
+// 16-bit lanes of one register, so the serial chain through the left neighbour costs one chain
+// of single-cycle vector operations per pixel instead of one scalar chain per channel with
+// branch-free min/max sequences. The values are exactly the scalar ones: every lane computes
+// predictor_value on 0..255 inputs (no 16-bit overflow) and the sum is masked to 8 bits.
+// ---------------------------------------------------------------------------------------------
+
+inline __m128i sse2_abs16(__m128i v) { return _mm_max_epi16(v, _mm_sub_epi16(_mm_setzero_si128(), v)); }
+// x where mask is 0, y where it is all ones.
+inline __m128i sse2_select(__m128i mask, __m128i x, __m128i y) {
+    return _mm_xor_si128(x, _mm_and_si128(_mm_xor_si128(x, y), mask));
+}
+
+template <Predictor P>
+inline __m128i sse2_predict(__m128i a, __m128i b, __m128i c) {
+    if constexpr (P == Predictor::none) {
+        return _mm_setzero_si128();
+    } else if constexpr (P == Predictor::left) {
+        return a;
+    } else if constexpr (P == Predictor::up) {
+        return b;
+    } else if constexpr (P == Predictor::average) {
+        return _mm_srli_epi16(_mm_add_epi16(a, b), 1);
+    } else if constexpr (P == Predictor::paeth) {
+        const __m128i pa = sse2_abs16(_mm_sub_epi16(b, c));
+        // Terms without `a` first, so that the chain through `a` is as short as it can be.
+        const __m128i pb = sse2_abs16(_mm_sub_epi16(a, c));
+        const __m128i pc = sse2_abs16(_mm_add_epi16(a, _mm_sub_epi16(b, _mm_add_epi16(c, c))));
+        const __m128i bc = sse2_select(_mm_cmpgt_epi16(pb, pc), b, c);  // pb <= pc ? b : c
+        const __m128i not_a = _mm_or_si128(_mm_cmpgt_epi16(pa, pb), _mm_cmpgt_epi16(pa, pc));
+        return sse2_select(not_a, a, bc);
+    } else {
+        const __m128i lo = _mm_min_epi16(a, b), hi = _mm_max_epi16(a, b);
+        return _mm_min_epi16(_mm_max_epi16(_mm_add_epi16(a, _mm_sub_epi16(b, c)), lo), hi);
+    }
+}
+
+// A row in three passes: the residual planes transposed to four 16-bit lanes per pixel (and
+// unzigzagged) 16 pixels at a time; the serial prediction loop, which then only loads, predicts,
+// adds and stores; and the inverse RCT with the interleaved store, 4 pixels at a time. The middle
+// loop is the only serial one, and the vector passes keep their work off its chain.
+
+// res[4x + k] = unzigzag(z[k][x]) (lanes k >= C are 0).
+template <int C>
+void sse2_gather_residuals(const std::uint8_t* const* z, std::int16_t* res, std::size_t n) {
+    const __m128i zero = _mm_setzero_si128();
+    const __m128i low7 = _mm_set1_epi8(0x7F);
+    const __m128i one = _mm_set1_epi8(1);
+    auto unzigzag16 = [&](const std::uint8_t* p) {
+        const __m128i v = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p));
+        const __m128i half = _mm_and_si128(_mm_srli_epi16(v, 1), low7);
+        return _mm_xor_si128(half, _mm_cmpeq_epi8(_mm_and_si128(v, one), one));
+    };
+    std::size_t x = 0;
+    for (; x + 16 <= n; x += 16) {
+        const __m128i u0 = unzigzag16(z[0] + x), u1 = unzigzag16(z[1] + x),
+                      u2 = unzigzag16(z[2] + x);
+        const __m128i u3 = C == 4 ? unzigzag16(z[3] + x) : zero;
+        const __m128i lo01 = _mm_unpacklo_epi8(u0, u1), hi01 = _mm_unpackhi_epi8(u0, u1);
+        const __m128i lo23 = _mm_unpacklo_epi8(u2, u3), hi23 = _mm_unpackhi_epi8(u2, u3);
+        const __m128i px[4] = {_mm_unpacklo_epi16(lo01, lo23), _mm_unpackhi_epi16(lo01, lo23),
+                               _mm_unpacklo_epi16(hi01, hi23), _mm_unpackhi_epi16(hi01, hi23)};
+        auto* out = reinterpret_cast<__m128i*>(res + 4 * x);
+        for (int i = 0; i < 4; ++i) {
+            _mm_storeu_si128(out + 2 * i, _mm_unpacklo_epi8(px[i], zero));
+            _mm_storeu_si128(out + 2 * i + 1, _mm_unpackhi_epi8(px[i], zero));
+        }
+    }
+    for (; x < n; ++x) {
+        for (int k = 0; k < 4; ++k) {
+            res[4 * x + k] = k < C ? std::int16_t(unzigzag(z[k][x], 8)) : std::int16_t(0);
+        }
+    }
+}
+
+template <Predictor P>
+void sse2_reconstruct_row(const std::int16_t* res, const std::int16_t* prev, std::int16_t* cur,
+                          std::size_t n) {
+    const __m128i mask = _mm_set1_epi16(0xFF);
+    __m128i a = _mm_setzero_si128(), c = _mm_setzero_si128();
+    for (std::size_t x = 0; x < n; ++x) {
+        const __m128i b = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(prev + 4 * x));
+        const __m128i r = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(res + 4 * x));
+        a = _mm_and_si128(_mm_add_epi16(sse2_predict<P>(a, b, c), r), mask);
+        _mm_storel_epi64(reinterpret_cast<__m128i*>(cur + 4 * x), a);
+        c = b;
+    }
+}
+
+void sse2_reconstruct_row(Predictor p, const std::int16_t* res, const std::int16_t* prev,
+                          std::int16_t* cur, std::size_t n) {
+    switch (p) {
+        case Predictor::none: return sse2_reconstruct_row<Predictor::none>(res, prev, cur, n);
+        case Predictor::left: return sse2_reconstruct_row<Predictor::left>(res, prev, cur, n);
+        case Predictor::up: return sse2_reconstruct_row<Predictor::up>(res, prev, cur, n);
+        case Predictor::average: return sse2_reconstruct_row<Predictor::average>(res, prev, cur, n);
+        case Predictor::paeth: return sse2_reconstruct_row<Predictor::paeth>(res, prev, cur, n);
+        case Predictor::med: return sse2_reconstruct_row<Predictor::med>(res, prev, cur, n);
+    }
+}
+
+// Two rows at once: row y+1 needs of row y only the pixels above and above-left (no predictor
+// looks up-right), so pixel x of row y+1 follows pixel x of row y in the same iteration, and the
+// two serial chains overlap: two pixels per chain latency instead of one.
+template <Predictor P0, Predictor P1>
+void sse2_reconstruct_pair(const std::int16_t* res0, const std::int16_t* res1,
+                           const std::int16_t* prev, std::int16_t* cur0, std::int16_t* cur1,
+                           std::size_t n) {
+    const __m128i mask = _mm_set1_epi16(0xFF);
+    __m128i a0 = _mm_setzero_si128(), c0 = _mm_setzero_si128(), a1 = _mm_setzero_si128();
+    for (std::size_t x = 0; x < n; ++x) {
+        const __m128i b0 = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(prev + 4 * x));
+        const __m128i r0 = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(res0 + 4 * x));
+        const __m128i r1 = _mm_loadl_epi64(reinterpret_cast<const __m128i*>(res1 + 4 * x));
+        const __m128i up_left = a0;  // row y at x − 1 (zero at x = 0)
+        a0 = _mm_and_si128(_mm_add_epi16(sse2_predict<P0>(a0, b0, c0), r0), mask);
+        _mm_storel_epi64(reinterpret_cast<__m128i*>(cur0 + 4 * x), a0);
+        c0 = b0;
+        a1 = _mm_and_si128(_mm_add_epi16(sse2_predict<P1>(a1, a0, up_left), r1), mask);
+        _mm_storel_epi64(reinterpret_cast<__m128i*>(cur1 + 4 * x), a1);
+    }
+}
+
+template <Predictor P0>
+void sse2_reconstruct_pair(Predictor p1, const std::int16_t* res0, const std::int16_t* res1,
+                           const std::int16_t* prev, std::int16_t* cur0, std::int16_t* cur1,
+                           std::size_t n) {
+    switch (p1) {
+        case Predictor::none:
+            return sse2_reconstruct_pair<P0, Predictor::none>(res0, res1, prev, cur0, cur1, n);
+        case Predictor::left:
+            return sse2_reconstruct_pair<P0, Predictor::left>(res0, res1, prev, cur0, cur1, n);
+        case Predictor::up:
+            return sse2_reconstruct_pair<P0, Predictor::up>(res0, res1, prev, cur0, cur1, n);
+        case Predictor::average:
+            return sse2_reconstruct_pair<P0, Predictor::average>(res0, res1, prev, cur0, cur1, n);
+        case Predictor::paeth:
+            return sse2_reconstruct_pair<P0, Predictor::paeth>(res0, res1, prev, cur0, cur1, n);
+        case Predictor::med:
+            return sse2_reconstruct_pair<P0, Predictor::med>(res0, res1, prev, cur0, cur1, n);
+    }
+}
+
+void sse2_reconstruct_pair(Predictor p0, Predictor p1, const std::int16_t* res0,
+                           const std::int16_t* res1, const std::int16_t* prev, std::int16_t* cur0,
+                           std::int16_t* cur1, std::size_t n) {
+    switch (p0) {
+        case Predictor::none:
+            return sse2_reconstruct_pair<Predictor::none>(p1, res0, res1, prev, cur0, cur1, n);
+        case Predictor::left:
+            return sse2_reconstruct_pair<Predictor::left>(p1, res0, res1, prev, cur0, cur1, n);
+        case Predictor::up:
+            return sse2_reconstruct_pair<Predictor::up>(p1, res0, res1, prev, cur0, cur1, n);
+        case Predictor::average:
+            return sse2_reconstruct_pair<Predictor::average>(p1, res0, res1, prev, cur0, cur1, n);
+        case Predictor::paeth:
+            return sse2_reconstruct_pair<Predictor::paeth>(p1, res0, res1, prev, cur0, cur1, n);
+        case Predictor::med:
+            return sse2_reconstruct_pair<Predictor::med>(p1, res0, res1, prev, cur0, cur1, n);
+    }
+}
+
+// cur (lanes C0..C3 after the RCT) → interleaved dst: (R, G, B, A) = (C1 + G − 128, G,
+// C2 + G − 128, C3) with the RCT, the lanes as they are without.
+template <int C>
+void sse2_store_row(const std::int16_t* cur, std::uint8_t* dst, std::size_t n, bool rct) {
+    const __m128i mask = _mm_set1_epi16(0xFF);
+    const __m128i zero = _mm_setzero_si128();
+    const __m128i green_lanes = rct ? _mm_setr_epi16(-1, 0, -1, 0, -1, 0, -1, 0) : zero;
+    const __m128i offset = rct ? _mm_setr_epi16(-128, 0, -128, 0, -128, 0, -128, 0) : zero;
+    auto rgb = [&](__m128i v) {  // two pixels
+        if (!rct) return v;
+        const __m128i swapped = _mm_shufflehi_epi16(_mm_shufflelo_epi16(v, _MM_SHUFFLE(3, 2, 0, 1)),
+                                                    _MM_SHUFFLE(3, 2, 0, 1));
+        const __m128i green = _mm_and_si128(_mm_shufflehi_epi16(_mm_shufflelo_epi16(v, 0), 0),
+                                            green_lanes);
+        return _mm_add_epi16(_mm_add_epi16(swapped, green), offset);
+    };
+    std::size_t x = 0;
+    // For C = 3 each pixel is stored as 4 bytes, the fourth overwritten by the next pixel, so the
+    // vector loop stops while a pixel is still to come.
+    for (; x + 4 < n || (C == 4 && x + 4 <= n); x += 4) {
+        const __m128i v0 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(cur + 4 * x));
+        const __m128i v1 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(cur + 4 * x + 8));
+        const __m128i bytes = _mm_packus_epi16(_mm_and_si128(rgb(v0), mask),
+                                               _mm_and_si128(rgb(v1), mask));
+        if constexpr (C == 4) {
+            _mm_storeu_si128(reinterpret_cast<__m128i*>(dst + 4 * x), bytes);
+        } else {
+            std::uint32_t px[4];
+            std::memcpy(px, &bytes, 16);
+            for (int i = 0; i < 4; ++i) std::memcpy(dst + 3 * (x + std::size_t(i)), &px[i], 4);
+        }
+    }
+    for (; x < n; ++x) {
+        const std::uint32_t c0 = std::uint32_t(cur[4 * x]), c1 = std::uint32_t(cur[4 * x + 1]),
+                            c2 = std::uint32_t(cur[4 * x + 2]);
+        dst[x * C + 0] = std::uint8_t(rct ? c1 + c0 - 128 : c0);
+        dst[x * C + 1] = std::uint8_t(rct ? c0 : c1);
+        dst[x * C + 2] = std::uint8_t(rct ? c2 + c0 - 128 : c2);
+        if constexpr (C == 4) dst[x * C + 3] = std::uint8_t(cur[4 * x + 3]);
+    }
+}
+
+template <int C>
+void sse2_decode_rows(std::span<const std::uint8_t> data, bool rct, ImageView image) {
+    const int w = image.width(), h = image.height();
+    const std::size_t n = std::size_t(w);
+    const std::size_t plane = n * std::size_t(h);
+    // Two residual rows, two current rows and the previous row (zero above row 0).
+    std::vector<std::int16_t> rows(5 * 4 * n, 0);
+    std::int16_t* res0 = rows.data();
+    std::int16_t* res1 = res0 + 4 * n;
+    std::int16_t* cur0 = res1 + 4 * n;
+    std::int16_t* cur1 = cur0 + 4 * n;
+    std::int16_t* prev = cur1 + 4 * n;
+    const std::uint8_t* const ids = data.data();
+    const std::uint8_t* const planes = data.data() + h;
+    auto gather = [&](int y, std::int16_t* res) {
+        const std::uint8_t* z[4] = {};
+        for (int k = 0; k < C; ++k) z[k] = planes + k * plane + std::size_t(y) * n;
+        sse2_gather_residuals<C>(z, res, n);
+    };
+    int y = 0;
+    for (; y + 1 < h; y += 2) {
+        gather(y, res0);
+        gather(y + 1, res1);
+        sse2_reconstruct_pair(Predictor(ids[y]), Predictor(ids[y + 1]), res0, res1, prev, cur0,
+                              cur1, n);
+        sse2_store_row<C>(cur0, image.row_as<std::uint8_t>(y), n, rct);
+        sse2_store_row<C>(cur1, image.row_as<std::uint8_t>(y + 1), n, rct);
+        std::swap(cur1, prev);
+    }
+    if (y < h) {
+        gather(y, res0);
+        sse2_reconstruct_row(Predictor(ids[y]), res0, prev, cur0, n);
+        sse2_store_row<C>(cur0, image.row_as<std::uint8_t>(y), n, rct);
+    }
+}
+#endif  // __SSE2__
 
 [[gnu::cold]] Error corrupt_at(std::size_t at, std::string message) {
     Error e = make_error(ErrorKind::corrupt_data, std::move(message));
@@ -381,6 +699,13 @@ Result<Image> diff_decode(std::span<const std::uint8_t> data, int width, int hei
     if (!image) return image.error();
     const bool rct = options.rct && channels >= 3;
     if (type == SampleType::uint8) {
+#if defined(__SSE2__)
+        if (channels >= 3 && !options.scalar_decode) {
+            if (channels == 3) sse2_decode_rows<3>(data, rct, image->view());
+            else sse2_decode_rows<4>(data, rct, image->view());
+            return image;
+        }
+#endif
         decode_impl<std::uint8_t>(data, rct, image->view());
     } else {
         decode_impl<std::uint16_t>(data, rct, image->view());

@@ -123,7 +123,8 @@ ImageShape shape_of(ConstImageView v) { return {v.width(), v.height(), v.channel
 constexpr const char* kChains[] = {
     "rle",          "rle-packbits",     "huffman",          "deflate",
     "diff",         "diff+huffman",     "diff+rle+huffman", "diff+rle-packbits+huffman",
-    "diff+deflate", "rle+huffman",      "huffman+deflate",  "lossless"};
+    "diff+deflate", "rle+huffman",      "huffman+deflate",  "diff+huffman4",
+    "huffman4",     "diff+rle+huffman4", "lossless"};
 
 Chain chain_from(const std::string& text) {
     auto c = parse_chain(text);
@@ -224,13 +225,19 @@ TEST_P(ChainRoundTrip, GeneratedImagesAreBitExact) {
                         continue;
                     }
                     if (!is_preset) continue;
-                    // The preset never does worse than diff+huffman (it always tries it).
+                    // The preset codes with huffman4 (12-bit codes, four streams: fast decoding),
+                    // which can cost a little against diff+huffman's 15-bit codes on noise; below
+                    // 256 KiB of residuals it tries diff+huffman as well and is never larger.
                     if (type == SampleType::float32) {
                         EXPECT_EQ(enc.chain.to_string(), "deflate") << what;
                     } else {
                         auto dh = encode_chain(img.view(), chain_from("diff+huffman"));
                         ASSERT_TRUE(dh) << what;
-                        EXPECT_LE(enc.payload.size(), dh->payload.size())
+                        const std::size_t allowed =
+                            img.size_bytes() + std::size_t(img.height()) < (std::size_t{256} << 10)
+                                ? dh->payload.size()
+                                : dh->payload.size() + dh->payload.size() / 100;
+                        EXPECT_LE(enc.payload.size(), allowed)
                             << what << ": preset chose " << enc.chain.to_string();
                         EXPECT_TRUE(starts_with_diff(enc.chain)) << what;
                     }
@@ -421,7 +428,8 @@ TEST(ChainParse, ValidChainsParseAndPrintBack) {
     for (const char* text :
          {"rle", "rle-packbits", "huffman", "deflate", "diff", "diff+huffman", "diff+rle+huffman",
           "diff+rle-packbits+huffman", "diff+deflate", "rle+huffman", "huffman+deflate",
-          "huffman+huffman", "rle+rle-packbits+deflate+huffman",
+          "huffman+huffman", "rle+rle-packbits+deflate+huffman", "diff+huffman4",
+          "rle+huffman4",
           "diff+rle+rle+rle+rle+rle+rle+huffman"}) {
         auto c = parse_chain(text);
         ASSERT_TRUE(c) << text << ": " << c.error().describe();
