@@ -16,6 +16,7 @@
 #include "codec/lossless/container.hpp"
 #include "codec/lossless/context_coder.hpp"
 #include "color/core/image.hpp"
+#include "color/core/file_io.hpp"
 #include "color/core/image_io.hpp"
 
 namespace imgtool::codec {
@@ -309,6 +310,40 @@ TEST(RansTest, InterleavedStatesRoundTripAndDamageIsReported) {
     for (std::size_t i = 0; i < symbols.size(); ++i) (void)d2->get(int(i % 3), i % 3 == 2 ? t2d : t1d);
     EXPECT_FALSE(d2->finish("test"));
     EXPECT_FALSE(RansDecoder::open(std::vector<std::uint8_t>(5, 0), 3, storage3));
+}
+
+}  // namespace
+}  // namespace imgtool::codec
+
+namespace imgtool::codec {
+namespace {
+
+// Old files still decode: the container seeds in tests/fuzz/corpus/container were written by
+// earlier versions of the encoders (before the ctx and huffman4 stages; they are kept, not
+// regenerated) and each is a valid file; every one decodes, and coding its pixels again with its
+// own chain gives the same pixels back.
+TEST(ContextCoderTest, FilesOfEarlierVersionsStillDecode) {
+    const std::string dir = std::string(IMGTOOL_SOURCE_DIR) + "/tests/fuzz/corpus/container/";
+    int decoded = 0;
+    for (const char* name : {"gray16-huffman-rle.itc", "gray8-1x1-diff-huffman.itc", "gray8-diff-rle-huffman.itc",
+                             "grayalpha8-rle.itc", "rgb16-diff-deflate-norct.itc", "rgb8-diff-huffman.itc",
+                             "rgb8-lossless.itc", "rgb8-packbits-huffman.itc", "rgba16-diff-packbits.itc",
+                             "rgba8-diff.itc", "rgbf-deflate.itc"}) {
+        auto bytes = read_file_bytes(dir + name);
+        ASSERT_TRUE(bytes) << name << ": " << bytes.error().describe();
+        auto info = read_container_info(*bytes);
+        ASSERT_TRUE(info) << name << ": " << info.error().describe();
+        auto img = decode_container(*bytes);
+        ASSERT_TRUE(img) << name << ": " << img.error().describe();
+        auto again = encode_chain(img->view(), info->chain);
+        ASSERT_TRUE(again) << name;
+        const auto file = write_container(info->shape, info->color_space, *again);
+        auto back = decode_container(file);
+        ASSERT_TRUE(back) << name;
+        EXPECT_TRUE(same_pixels(back->view(), img->view())) << name;
+        ++decoded;
+    }
+    EXPECT_EQ(decoded, 11);
 }
 
 }  // namespace
