@@ -379,6 +379,13 @@ struct ContextTables {
     int operator()(int d1, int d2, int d3) const { return q81[at(d1)] + q9[at(d2)] + q1[at(d3)]; }
 };
 
+// Q of one gradient (A.3.3) without a branch or a table: the sign times the thresholds reached.
+inline int quantize_gradient(int d, const Thresholds& t) {
+    const int m = std::abs(d);
+    const int q = int(m > 0) + int(m >= t.t1) + int(m >= t.t2) + int(m >= t.t3);
+    return d < 0 ? -q : q;
+}
+
 // Codes (Decode = false: reads the planes; true: fills them) every sample in raster order,
 // channels interleaved per pixel, in regular and run mode; C channels (1..4). Returns false when
 // the back end reported damage. The channels' dependency chains are independent within a pixel,
@@ -419,6 +426,9 @@ bool code_planes_loop(Planes& p, Planes* ref, bool run_mode, Backend& be) {
     // Temporal: the errors of the spatial and of the temporal prediction alone, as err_up/err_cur.
     std::vector<std::int32_t> es_up, es_cur, et_up, et_cur;
     if constexpr (Temporal) es_up = es_cur = et_up = et_cur = err_up;
+    std::vector<std::int32_t> qpart(static_cast<std::size_t>(C) * std::size_t(W)), apart(qpart.size());
+    std::vector<std::uint8_t> flat_up(static_cast<std::size_t>(W));
+    const Thresholds th = default_thresholds(p.maxval);
     std::int32_t* up[C];
     std::int32_t* cur[C];
     std::int32_t* rup[C];
@@ -437,9 +447,27 @@ bool code_planes_loop(Planes& p, Planes* ref, bool run_mode, Backend& be) {
             }
         }
         if constexpr (!Decode) be.reserve_row(W * C);
+        // The terms of every sample that depend on the row above only — the partial context
+        // 81·Q1 + 9·Q2, the partial activity |d − b| + |b − c| + |e_b| + (|e_c| + |e_d|)/2, and
+        // whether the row above is flat around x in every channel — in branch-free loops
+        // (vectorised by the compiler) ahead of the serial pass.
+        std::fill(flat_up.begin(), flat_up.end(), std::uint8_t{1});
+        for (int c = 0; c < C; ++c) {
+            const std::int32_t* u = up[c];
+            const std::int32_t* eu = &err_up[std::size_t(c) * stride + 1];
+            std::int32_t* qp = &qpart[std::size_t(c) * std::size_t(W)];
+            std::int32_t* ap = &apart[std::size_t(c) * std::size_t(W)];
+            for (int x = 0; x < W; ++x) {
+                const int b = u[x], cc = u[x - 1], d = u[x + 1];
+                const int d1 = d - b, d2 = b - cc;
+                qp[x] = 81 * quantize_gradient(d1, th) + 9 * quantize_gradient(d2, th);
+                ap[x] = std::abs(d1) + std::abs(d2) + eu[x] + ((eu[x - 1] + eu[x + 1]) >> 1);
+                flat_up[std::size_t(x)] &= std::uint8_t(d1 == 0 && d2 == 0);
+            }
+        }
         bool force_regular = false;
         for (int x = 0; x < W;) {
-            if (run_mode && !force_regular) {
+            if (run_mode && !force_regular && flat_up[std::size_t(x)]) {
                 bool flat = true;
                 for (int c = 0; c < C; ++c) {
                     const std::int32_t b = up[c][x];
@@ -485,9 +513,9 @@ bool code_planes_loop(Planes& p, Planes* ref, bool run_mode, Backend& be) {
             }
             force_regular = false;
             for (int c = 0; c < C; ++c) {
-                const int a = cur[c][x - 1], b = up[c][x], cc = up[c][x - 1], d = up[c][x + 1];
-                const int d1 = d - b, d2 = b - cc, d3 = cc - a;
-                const int qs = contexts(d1, d2, d3);
+                const int a = cur[c][x - 1], b = up[c][x], cc = up[c][x - 1];
+                const int d3 = cc - a;
+                const int qs = qpart[std::size_t(c) * std::size_t(W) + std::size_t(x)] + contexts.q1[ContextTables::at(d3)];
                 const int neg = qs >> 31;              // all ones for a negative context
                 const int q = (qs ^ neg) - neg;
                 ContextStats& s = stats[std::size_t(c) * kContexts + std::size_t(q)];
@@ -513,9 +541,8 @@ bool code_planes_loop(Planes& p, Planes* ref, bool run_mode, Backend& be) {
                     pred = int((pred * ws + pt * wt + (ws + wt) / 2) / (ws + wt));
                 }
                 const int px = std::min(std::max(pred + (Temporal ? 0 : (s.c ^ neg) - neg), lo[c]), hi[c]);
-                const std::int32_t* eu = &err_up[std::size_t(c) * stride + 1];
                 std::int32_t* ec = &err_cur[std::size_t(c) * stride + 1];
-                const int act = std::abs(d1) + std::abs(d2) + std::abs(d3) + 2 * ec[x - 1] + eu[x] + ((eu[x - 1] + eu[x + 1]) >> 1);
+                const int act = apart[std::size_t(c) * std::size_t(W) + std::size_t(x)] + std::abs(d3) + 2 * ec[x - 1];
                 const int cls = activity_class(act);
                 int errval;
                 if constexpr (Decode) {
