@@ -78,12 +78,7 @@ Timing time_operation(const std::function<void()>& op, const TimingOptions& opti
         total += s;
         if (seconds.size() >= 1000) break;
     }
-    Timing t;
-    t.runs = int(seconds.size());
-    t.median_s = median(seconds);
-    t.min_s = *std::min_element(seconds.begin(), seconds.end());
-    t.max_s = *std::max_element(seconds.begin(), seconds.end());
-    return t;
+    return summarise(seconds);
 }
 
 std::optional<double> Record::ratio() const {

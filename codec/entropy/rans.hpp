@@ -108,15 +108,7 @@ public:
     unsigned get(int k, const std::uint32_t* slots) {
         auto x = static_cast<std::uint32_t>(x_[std::size_t(k)]);
         const std::uint32_t e = slots[x & (kRansTotal - 1)];
-        x = ((e >> 8 & 0xFFF) + 1) * (x >> kRansProbBits) + (e >> 20);
-        // Renormalisation without a data-dependent branch: the word at min(pos, size) is always
-        // readable (the copy is padded with zeros), and pos only advances when it is taken.
-        const bool take = x < kRansLow;
-        const std::size_t at = pos_ < size_ ? pos_ : size_;
-        const std::uint32_t w = std::uint32_t(data_[at]) | std::uint32_t(data_[at + 1]) << 8;
-        x = take ? (x << 16 | w) : x;
-        pos_ += take ? 2 : 0;
-        x_[std::size_t(k)] = x;
+        x_[std::size_t(k)] = renormalize(((e >> 8 & 0xFFF) + 1) * (x >> kRansProbBits) + (e >> 20));
         return e & 0xFF;
     }
 
@@ -126,13 +118,7 @@ public:
         const std::uint32_t slot = x & (kRansTotal - 1);
         const unsigned s = symbol_of_slot[slot];
         const std::uint32_t e = freq_cum[s];
-        x = (e & 0xFFFF) * (x >> kRansProbBits) + slot - (e >> 16);
-        const bool take = x < kRansLow;
-        const std::size_t at = pos_ < size_ ? pos_ : size_;
-        const std::uint32_t w = std::uint32_t(data_[at]) | std::uint32_t(data_[at + 1]) << 8;
-        x = take ? (x << 16 | w) : x;
-        pos_ += take ? 2 : 0;
-        x_[std::size_t(k)] = x;
+        x_[std::size_t(k)] = renormalize((e & 0xFFFF) * (x >> kRansProbBits) + slot - (e >> 16));
         return s;
     }
 
@@ -140,6 +126,16 @@ public:
     Status finish(const char* what) const;
 
 private:
+    // Renormalisation without a data-dependent branch: the word at min(pos, size) is always
+    // readable (the copy is padded with zeros), and pos only advances when it is taken.
+    std::uint32_t renormalize(std::uint32_t x) {
+        const bool take = x < kRansLow;
+        const std::size_t at = pos_ < size_ ? pos_ : size_;
+        const std::uint32_t w = std::uint32_t(data_[at]) | std::uint32_t(data_[at + 1]) << 8;
+        pos_ += take ? 2 : 0;
+        return take ? (x << 16 | w) : x;
+    }
+
     const std::uint8_t* data_ = nullptr;  // the stream and 8 zero bytes (the caller's storage)
     std::size_t size_ = 0, pos_ = 0;
     int states_ = 1;

@@ -3,7 +3,7 @@
 //
 // Input: byte 0 → width = b0 mod 65 (0..64), byte 1 → height = b1 mod 65, byte 2 → bits 0..1
 // channels − 1 (1..4), bit 2 uint16 (else uint8), bit 3 temporal: a reference frame (a fixed
-// pattern of the same shape) is passed to the decoder; the rest is the ctx stream.
+// pattern of the same shape, ctx_reference.hpp) is passed to the decoder; the rest is the ctx stream.
 // Limits: ImageLimits{1 << 22}.
 // Invariants of a successful decode: the image has the requested shape and type; coding it
 // again with the stream's own options (entropy coder, transform, run mode, reference) and
@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "codec/lossless/context_coder.hpp"
+#include "ctx_reference.hpp"
 #include "fuzz_check.hpp"
 
 namespace {
@@ -22,26 +23,6 @@ using namespace imgtool;
 using namespace imgtool::codec;
 
 const ImageLimits kLimits{std::uint64_t{1} << 22};
-
-Image reference_frame(int w, int h, int c, SampleType type) {
-    auto made = Image::create(w, h, c, type, ColorSpace::unknown, kLimits);
-    Image img = std::move(*made);
-    const int maxv = type == SampleType::uint16 ? 65535 : 255;
-    for (int y = 0; y < h; ++y) {
-        for (int x = 0; x < w; ++x) {
-            for (int k = 0; k < c; ++k) {
-                const int v = (x * 37 + y * 11 + k * 50) % (maxv + 1);
-                const std::size_t i = (std::size_t(x) * std::size_t(c) + std::size_t(k));
-                if (type == SampleType::uint16) {
-                    img.row_as<std::uint16_t>(y)[i] = std::uint16_t(v * 257 % 65536);
-                } else {
-                    img.row_as<std::uint8_t>(y)[i] = std::uint8_t(v);
-                }
-            }
-        }
-    }
-    return img;
-}
 
 }  // namespace
 
@@ -53,7 +34,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const bool temporal = (data[2] & 8) != 0;
     const std::span<const std::uint8_t> stream(data + 3, size - 3);
     Image ref;
-    if (temporal && w > 0 && h > 0) ref = reference_frame(w, h, c, type);
+    if (temporal && w > 0 && h > 0) ref = ctx_fuzz_reference(w, h, c, type);
     auto img = ctx_decode(stream, w, h, c, type, kLimits, ref.empty() ? ConstImageView{} : ref.view());
     if (!img) return 0;
     fuzz_check_decoded_image(*img, kLimits.max_pixels);

@@ -24,6 +24,7 @@
 #include "codec/jpeg/jpeg_encoder.hpp"
 #include "codec/lossless/predict.hpp"
 #include "codec/lossless/rle.hpp"
+#include "ctx_reference.hpp"
 #include "color/core/image_io.hpp"
 
 namespace {
@@ -250,27 +251,6 @@ void diff_seeds() {
     }
 }
 
-// The reference frame fuzz_ctx.cpp passes for temporal streams (the same formula).
-Image ctx_reference(int w, int h, int c, SampleType type) {
-    auto made = Image::create(w, h, c, type);
-    Image img = std::move(*made);
-    const int maxv = type == SampleType::uint16 ? 65535 : 255;
-    for (int y = 0; y < h; ++y) {
-        for (int x = 0; x < w; ++x) {
-            for (int k = 0; k < c; ++k) {
-                const int v = (x * 37 + y * 11 + k * 50) % (maxv + 1);
-                const std::size_t i = std::size_t(x) * std::size_t(c) + std::size_t(k);
-                if (type == SampleType::uint16) {
-                    img.row_as<std::uint16_t>(y)[i] = std::uint16_t(v * 257 % 65536);
-                } else {
-                    img.row_as<std::uint8_t>(y)[i] = std::uint8_t(v);
-                }
-            }
-        }
-    }
-    return img;
-}
-
 void ctx_seeds() {
     struct Case {
         int w, h, c;
@@ -295,7 +275,7 @@ void ctx_seeds() {
         CtxOptions o;
         o.entropy = c.entropy;
         o.run_mode = c.run;
-        const Image ref = ctx_reference(c.w, c.h, c.c, c.type);
+        const Image ref = ctx_fuzz_reference(c.w, c.h, c.c, c.type);
         auto enc = ctx_encode(img.view(), o, c.temporal ? ref.view() : ConstImageView{});
         if (!enc) die("ctx seed: " + enc.error().message);
         const std::uint8_t flags = std::uint8_t((c.c - 1) | (c.type == SampleType::uint16 ? 4 : 0) | (c.temporal ? 8 : 0));
