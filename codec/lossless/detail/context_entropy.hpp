@@ -1,0 +1,352 @@
+// Internal to the context coder (codec/lossless/context_coder.hpp): its two entropy back ends
+// and their bit I/O — static rANS over hybrid tokens in activity contexts (AnsWriter collects the
+// symbols and counts, then writes the tables and the stream; AnsReader decodes), and T.87's
+// Golomb–Rice codes with the J-table run codes (A.5, A.7.1). Both sides offer residual() and
+// run() to the shared per-sample loop in context_coder.cpp.
+#pragma once
+
+#include <algorithm>
+#include <bit>
+#include <cmath>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "codec/entropy/bit_io.hpp"
+#include "codec/entropy/rans.hpp"
+#include "codec/lossless/detail/context_model.hpp"
+
+namespace imgtool::codec::ctx {
+
+// Errval (sign-corrected, reduced to [−RANGE/2, RANGE/2]) → 0, 1, 2, ... for the ANS tokens.
+inline std::uint32_t fold(int e) { return e >= 0 ? std::uint32_t(2 * e) : std::uint32_t(-2 * e - 1); }
+inline int unfold(std::uint32_t v) { return (v & 1u) ? -int((v + 1) >> 1) : int(v >> 1); }
+
+// MSB-first bits without data-dependent branches: put() ORs n ≤ 32 bits into a 64-bit
+// accumulator and stores the whole bytes with one unaligned 8-byte store every time; room is
+// reserved per row (reserve()).
+class RawBitWriter {
+public:
+    void reserve(std::size_t bytes) {
+        if (buf_.size() < pos_ + bytes + 16) buf_.resize(std::max(2 * buf_.size(), pos_ + bytes + 16));
+    }
+    void put(std::uint64_t bits, int n) {
+        acc_ |= (bits << (63 - used_ - n)) << 1;  // two shifts: n = 0 puts nothing
+        used_ += n;
+        detail::store_be64(buf_.data() + pos_, acc_);
+        pos_ += std::size_t(used_ >> 3);
+        acc_ <<= (used_ & ~7);
+        used_ &= 7;
+    }
+    std::vector<std::uint8_t> finish() {
+        reserve(16);
+        if (used_ > 0) {
+            detail::store_be64(buf_.data() + pos_, acc_);
+            ++pos_;
+        }
+        buf_.resize(pos_);
+        pos_ = 0, used_ = 0, acc_ = 0;
+        return std::move(buf_);
+    }
+
+private:
+    std::vector<std::uint8_t> buf_;
+    std::size_t pos_ = 0;
+    std::uint64_t acc_ = 0;
+    int used_ = 0;
+};
+
+// MSB-first bits from a buffer padded with 8 zero bytes, for the decoder's hot loop: every
+// member is 64-bit (no int member that the int32 sample stores could alias) and refilling is
+// inline and branch-light; reading past the end yields zeros, and overrun() tells.
+class PaddedBitReader {
+public:
+    PaddedBitReader() = default;
+    // Reads a copy of `data` in `storage`, which the caller keeps alive (trivially copyable).
+    PaddedBitReader(std::span<const std::uint8_t> data, std::vector<std::uint8_t>& storage) : size_(data.size()) {
+        storage.assign(data.begin(), data.end());
+        storage.resize(data.size() + 8, 0);
+        data_ = storage.data();
+    }
+    // n ≤ 24 bits.
+    std::uint32_t get(std::int64_t n) {
+        if (avail_ < n) {
+            const std::size_t at = pos_ < size_ ? pos_ : size_;
+            buf_ |= detail::load_be64(data_ + at) >> avail_;
+            const std::uint64_t took = std::uint64_t(63 - avail_) >> 3;
+            pos_ += took;
+            avail_ += std::int64_t(took) * 8;
+        }
+        const auto v = static_cast<std::uint32_t>((buf_ >> 1) >> (63 - n));
+        buf_ <<= n;
+        avail_ -= n;
+        return v;
+    }
+    std::uint64_t bits_consumed() const { return pos_ * 8 - std::uint64_t(avail_); }
+    bool overrun() const { return bits_consumed() > size_ * 8; }
+    // Whole bytes used (a partly used byte counts).
+    std::uint64_t bytes_used() const { return (bits_consumed() + 7) / 8; }
+
+private:
+    const std::uint8_t* data_ = nullptr;
+    std::uint64_t size_ = 0, pos_ = 0, buf_ = 0;
+    std::int64_t avail_ = 0;
+};
+
+// ---- ANS back end ----
+
+// Bits of a frequency table in write_rans_frequencies' form.
+inline double table_bits(std::span<const std::uint16_t> f) {
+    std::size_t used = f.size();
+    while (used > 1 && f[used - 1] == 0) --used;
+    double bits = 6;
+    for (std::size_t s = 0; s + 1 < used; ++s) bits += 2 * std::bit_width(std::uint32_t(f[s]) + 1) - 1;
+    return bits;
+}
+
+// Bits of coding `counts` with their normalised frequencies, plus the table.
+inline double coded_bits(std::span<const std::uint64_t> counts) {
+    const std::vector<std::uint16_t> f = rans_normalize(counts);
+    double bits = table_bits(f);
+    for (std::size_t s = 0; s < counts.size(); ++s) {
+        if (counts[s]) bits += double(counts[s]) * (kRansProbBits - std::log2(double(f[s])));
+    }
+    return bits;
+}
+
+// The grouping of one channel's activity classes into runs of consecutive classes with one table
+// each that minimises coded_bits (dynamic programme over the classes), as a bit mask: bit
+// kActivityClasses − 1 − k set when a group starts at class k (the top bit always).
+inline std::uint32_t group_classes(std::span<const std::uint64_t> counts) {
+    constexpr int K = kActivityClasses;
+    double best[K + 1];
+    int from[K + 1];
+    best[0] = 0;
+    for (int j = 1; j <= K; ++j) {
+        best[j] = 1e300;
+        std::vector<std::uint64_t> sum(kTokens, 0);
+        for (int i = j - 1; i >= 0; --i) {  // group [i, j)
+            for (unsigned t = 0; t < kTokens; ++t) sum[t] += counts[std::size_t(i) * kTokens + t];
+            const double cost = best[i] + coded_bits(sum);
+            if (cost < best[j]) best[j] = cost, from[j] = i;
+        }
+    }
+    std::uint32_t starts = 0;
+    for (int j = K; j > 0; j = from[j]) starts |= 1u << (K - 1 - from[j]);
+    return starts;
+}
+
+
+struct AnsWriter {
+    int channels;
+    std::vector<std::uint16_t> symbols;  // context << 6 | token, in coding order
+    std::vector<std::uint64_t> counts;   // per context, kTokens each
+    RawBitWriter raw;
+
+    void reserve_row(int samples) { raw.reserve(std::size_t(samples) * 4 + 64); }
+
+    explicit AnsWriter(int c, std::size_t samples) : channels(c), counts((std::size_t(c) * kActivityClasses + 1) * kTokens, 0) {
+        symbols.reserve(samples + samples / 8);
+    }
+    int run_context() const { return channels * kActivityClasses; }
+    void value(int context, std::uint32_t v) {
+        const HybridToken t = hybrid_token(v);
+        symbols.push_back(static_cast<std::uint16_t>(context << 6 | int(t.token)));
+        ++counts[std::size_t(context) * kTokens + t.token];
+        raw.put(t.raw, t.raw_bits);
+    }
+    void residual(int channel, int cls, const ContextStats&, int errval) {
+        value(channel * kActivityClasses + cls, fold(errval));
+    }
+    void run(int length, int) { value(run_context(), std::uint32_t(length)); }
+
+    std::vector<std::uint8_t> finish(std::vector<std::uint8_t> out) {
+        // Per channel, consecutive activity classes share a table where the bits a table costs
+        // exceed what separate statistics save (small images, rarely used classes).
+        BitWriter head;
+        std::vector<int> table_of(std::size_t(run_context()) + 1);
+        std::vector<std::vector<std::uint64_t>> merged;
+        for (int c = 0; c < channels; ++c) {
+            const std::uint32_t starts = group_classes(std::span(counts).subspan(
+                std::size_t(c) * kActivityClasses * kTokens, std::size_t(kActivityClasses) * kTokens));
+            head.put(starts, kActivityClasses);
+            for (int k = 0; k < kActivityClasses; ++k) {
+                if (starts >> (kActivityClasses - 1 - k) & 1u) merged.emplace_back(kTokens, 0);
+                table_of[std::size_t(c * kActivityClasses + k)] = int(merged.size()) - 1;
+                for (unsigned t = 0; t < kTokens; ++t) {
+                    merged.back()[t] += counts[(std::size_t(c) * kActivityClasses + std::size_t(k)) * kTokens + t];
+                }
+            }
+        }
+        merged.emplace_back(counts.end() - kTokens, counts.end());  // the run context
+        table_of.back() = int(merged.size()) - 1;
+        std::vector<RansTable> tables;
+        for (const auto& m : merged) {
+            const std::vector<std::uint16_t> f = rans_normalize(m);
+            write_rans_frequencies(head, f);
+            tables.push_back(*RansTable::from_frequencies(f, false));
+        }
+        const std::vector<std::uint8_t> h = head.finish();
+        out.insert(out.end(), h.begin(), h.end());
+        RansEncoder enc(channels);
+        for (std::size_t i = symbols.size(); i-- > 0;) {
+            const int context = symbols[i] >> 6;
+            const int state = context < run_context() ? context / kActivityClasses : 0;
+            enc.put(state, tables[std::size_t(table_of[std::size_t(context)])], symbols[i] & 63u);
+        }
+        const std::vector<std::uint8_t> stream = enc.finish();
+        for (int b = 0; b < 8; ++b) out.push_back(static_cast<std::uint8_t>(std::uint64_t(stream.size()) >> (8 * b)));
+        out.insert(out.end(), stream.begin(), stream.end());
+        const std::vector<std::uint8_t> r = raw.finish();
+        out.insert(out.end(), r.begin(), r.end());
+        return out;
+    }
+};
+
+// Trivially copyable (pointers into storage that ctx_decode keeps, and integers): the decoding
+// loop works on a local copy, whose members the compiler keeps in registers.
+struct AnsReader {
+    int channels;
+    const std::uint8_t* symbols;     // per table kRansTotal slot symbols (RansTable::symbol_of_slot)
+    const std::uint32_t* freq_cum;   // per table kRansMaxAlphabet entries (RansTable::freq_cum)
+    const std::uint32_t* table_of;   // per context: its table
+    RansDecoder dec;
+    PaddedBitReader raw;
+    std::int64_t max_errval;  // per plane: |Errval| ≤ RANGE / 2; larger values are damage
+    bool bad = false;
+
+    static constexpr bool kLocalCopy = true;
+    int run_context() const { return channels * kActivityClasses; }
+    [[gnu::always_inline]] std::uint32_t value(int context, int state) {
+        const std::size_t t = table_of[context];
+        const unsigned token = dec.get(state, symbols + t * kRansTotal, freq_cum + t * kRansMaxAlphabet);
+        const int nb = hybrid_raw_bits(token);
+        return hybrid_value(token, raw.get(nb));
+    }
+    [[gnu::always_inline]] int residual(int channel, int cls, const ContextStats&) {
+        const std::uint32_t v = value(channel * kActivityClasses + cls, channel);
+        bad |= v > std::uint32_t(2 * max_errval);
+        return unfold(v);
+    }
+    int run(int max) {
+        const std::uint32_t r = value(run_context(), 0);
+        if (r > std::uint32_t(max)) {
+            bad = true;
+            return max;
+        }
+        return int(r);
+    }
+};
+
+// ---- Golomb–Rice back end (T.87 A.5, A.7.1) ----------------------------------------------------
+
+struct GolombParams {
+    int limit = 0, qbpp = 0;
+};
+
+// LIMIT = 2·(bpp + max(8, bpp)) and qbpp = ceil(log2 RANGE) (A.2.1), per plane range.
+inline GolombParams golomb_params(int range) {
+    int qbpp = 0;
+    while ((1 << qbpp) < range) ++qbpp;
+    const int bpp = std::max(2, qbpp);
+    return {2 * (bpp + std::max(8, bpp)), qbpp};
+}
+
+// MErrval (A.5.2, with the k = 0 remapping of A.5.2's last paragraph).
+inline std::uint32_t map_errval(int e, int k, const ContextStats& s) {
+    if (k == 0 && 2 * s.b <= -s.n) return e >= 0 ? std::uint32_t(2 * e + 1) : std::uint32_t(-2 * (e + 1));
+    return fold(e);
+}
+inline int unmap_errval(std::uint32_t m, int k, const ContextStats& s) {
+    if (k == 0 && 2 * s.b <= -s.n) return (m & 1u) ? int(m >> 1) : -int(m >> 1) - 1;
+    return unfold(m);
+}
+
+struct GolombWriter {
+    std::vector<GolombParams> params;  // per channel
+    RawBitWriter w;
+    int run_index = 0;
+
+    void reserve_row(int samples) { w.reserve(std::size_t(samples) * 8 + 64); }
+
+    void residual(int channel, int, const ContextStats& s, int errval) {
+        const int k = golomb_k(s);
+        const std::uint32_t m = map_errval(errval, k, s);
+        const GolombParams& p = params[std::size_t(channel)];
+        const std::uint32_t q = m >> k;
+        if (q < std::uint32_t(p.limit - p.qbpp - 1)) {
+            w.put(1, int(q) + 1);  // q zeros, then a one
+            w.put(m & ((1u << k) - 1), k);
+        } else {
+            w.put(1, p.limit - p.qbpp);
+            w.put(m - 1, p.qbpp);
+        }
+    }
+    // A.7.1.2; `max` is the number of pixels left in the row (run to the end: length == max).
+    void run(int length, int max) {
+        int left = length;
+        while (left >= (1 << kRunJ[std::size_t(run_index)])) {
+            w.put(1, 1);
+            left -= 1 << kRunJ[std::size_t(run_index)];
+            if (run_index < 31) ++run_index;
+        }
+        if (length == max) {
+            if (left > 0) w.put(1, 1);
+            return;
+        }
+        w.put(0, 1);
+        w.put(std::uint32_t(left), kRunJ[std::size_t(run_index)]);
+        if (run_index > 0) --run_index;
+    }
+};
+
+struct GolombReader {
+    std::vector<GolombParams> params;
+    BitReader r;
+    int run_index = 0;
+    bool bad = false;
+
+    int residual(int channel, int, const ContextStats& s) {
+        const int k = golomb_k(s);
+        const GolombParams& p = params[std::size_t(channel)];
+        const int max_q = p.limit - p.qbpp - 1;
+        int q = 0;
+        while (r.get(1) == 0) {
+            if (++q > max_q) {
+                bad = true;
+                return 0;
+            }
+        }
+        std::uint32_t m;
+        if (q < max_q) {
+            m = (std::uint32_t(q) << k) | (k ? r.get(k) : 0);
+        } else {
+            m = r.get(p.qbpp) + 1;
+        }
+        if (r.overrun()) bad = true;
+        return unmap_errval(m, k, s);
+    }
+    int run(int max) {
+        int length = 0;
+        while (true) {
+            if (r.overrun()) {
+                bad = true;
+                return max;
+            }
+            if (r.get(1) == 1) {
+                const int chunk = 1 << kRunJ[std::size_t(run_index)];
+                if (length + chunk > max) return max;  // the end-of-row mark for a remainder
+                length += chunk;
+                if (run_index < 31) ++run_index;
+                if (length == max) return max;
+            } else {
+                length += int(r.get(kRunJ[std::size_t(run_index)]));
+                if (run_index > 0) --run_index;
+                if (length >= max) bad = true;
+                return std::min(length, max - 1);
+            }
+        }
+    }
+};
+
+}  // namespace imgtool::codec::ctx
