@@ -144,7 +144,8 @@ void container_seeds() {
         {"rgb8-diff-huffman4.itc", 13, 9, 3, SampleType::uint8, ColorSpace::srgb, "diff+huffman4",
          true},
         {"rgba16-diff-rle-huffman4.itc", 7, 5, 4, SampleType::uint16, ColorSpace::unknown,
-         "diff+rle+huffman4", true},
+         "diff+rle+huffman4", true},        {"rgb8-ctx.itc", 12, 10, 3, SampleType::uint8, ColorSpace::srgb, "ctx", false},
+        {"gray16-ctx-deflate.itc", 9, 7, 1, SampleType::uint16, ColorSpace::unknown, "ctx+deflate", false},
     };
     std::uint32_t seed = 1;
     for (const Case& c : cases) {
