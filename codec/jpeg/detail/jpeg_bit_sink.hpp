@@ -39,9 +39,32 @@ void block_symbols_scalar(const std::int16_t* coef, std::uint16_t* sym);
 
 class BitSink {
 public:
+    // The bytes go to a buffer the thread keeps from one sink to the next (the first sink of a
+    // thread at a time takes it; a second one alive at once gets its own): a fresh buffer per
+    // encode grew by doubling, zero-filling and page-faulting its way to the output's size, some
+    // 5 % of a q95 encode. A kept buffer above 64 MiB is released when its sink ends.
+    BitSink() {
+        Scratch& s = scratch();
+        if (!s.in_use) {
+            s.in_use = true;
+            buf_ = &s.bytes;
+            shared_ = true;
+        } else {
+            buf_ = &own_;
+        }
+    }
+    ~BitSink() {
+        if (!shared_) return;
+        Scratch& s = scratch();
+        s.in_use = false;
+        if (s.bytes.size() > (std::size_t{64} << 20)) std::vector<std::uint8_t>().swap(s.bytes);
+    }
+    BitSink(const BitSink&) = delete;
+    BitSink& operator=(const BitSink&) = delete;
+
     // Room for one more block's codes.
     void reserve_block() {
-        if (buf_.size() < pos_ + 512) buf_.resize(std::max<std::size_t>(2 * buf_.size(), pos_ + 4096));
+        if (buf_->size() < pos_ + 512) buf_->resize(std::max<std::size_t>(2 * buf_->size(), pos_ + 4096));
     }
 
     // n ≤ 32 bits (bits < 2^n), then the whole pending bytes out: an unconditional 8-byte store
@@ -49,7 +72,7 @@ public:
     void put(std::uint64_t bits, int n) {
         acc_ |= (bits << (63 - used_ - n)) << 1;  // two shifts: n = 0 puts nothing
         used_ += n;
-        detail::store_be64(buf_.data() + pos_, acc_);
+        detail::store_be64(buf_->data() + pos_, acc_);
         pos_ += std::size_t(used_ >> 3);
         acc_ <<= (used_ & ~7);
         used_ &= 7;
@@ -66,7 +89,7 @@ public:
     void block(const std::int16_t* zz, std::uint64_t nonzero, int& pred, const PackedCodes& dc,
                const PackedCodes& ac, const std::uint16_t* sym = nullptr) {
         reserve_block();
-        std::uint8_t* out = buf_.data() + pos_;
+        std::uint8_t* out = buf_->data() + pos_;
         std::uint64_t acc = acc_;
         int used = used_;
         // add: OR n ≤ 27 bits in (at most 7 + 2·27 = 61 pending between flushes); flush: the
@@ -128,7 +151,7 @@ public:
             add(ac.entry[0] >> 8, int(ac.entry[0] & 0xFF));
             flush();
         }
-        pos_ = std::size_t(out - buf_.data());
+        pos_ = std::size_t(out - buf_->data());
         acc_ = acc;
         used_ = used;
     }
@@ -137,16 +160,27 @@ public:
     // after every 0xFF (B.1.1.5); the sink is empty afterwards.
     void finish(std::vector<std::uint8_t>& out) {
         const int pad = (8 - used_ % 8) % 8;
-        if (buf_.size() < pos_ + 16) buf_.resize(pos_ + 16);
+        if (buf_->size() < pos_ + 16) buf_->resize(pos_ + 16);
         put((1u << pad) - 1, pad);
-        append_stuffed(buf_.data(), pos_, out);
+        append_stuffed(buf_->data(), pos_, out);
         pos_ = 0;
         acc_ = 0;
         used_ = 0;
     }
 
 private:
-    std::vector<std::uint8_t> buf_;
+    struct Scratch {
+        std::vector<std::uint8_t> bytes;
+        bool in_use = false;
+    };
+    static Scratch& scratch() {
+        thread_local Scratch s;
+        return s;
+    }
+
+    std::vector<std::uint8_t>* buf_ = nullptr;  // the thread's scratch or own_
+    std::vector<std::uint8_t> own_;
+    bool shared_ = false;
     std::size_t pos_ = 0;
     std::uint64_t acc_ = 0;  // pending bits, left-aligned (bit 63 first)
     int used_ = 0;
