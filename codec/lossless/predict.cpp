@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <type_traits>
 #include <string>
 
 #if defined(__SSE2__)
@@ -70,30 +71,41 @@ std::uint32_t residual_cost(const T* __restrict cur, const T* __restrict prev, i
     return sum;
 }
 
+// A row of 16-bit residuals into its high-byte plane row `hi` and the low-byte plane row a
+// plane further on.
+template <class T>
+void split_planes(const T* r, std::size_t n, std::uint8_t* hi, std::size_t plane) {
+    std::uint8_t* lo = hi + plane;
+    for (std::size_t x = 0; x < n; ++x) {
+        hi[x] = std::uint8_t(r[x] >> 8);
+        lo[x] = std::uint8_t(r[x]);
+    }
+}
+
+// Calls f(std::integral_constant<Predictor, P>{}) for the runtime predictor p: the per-row loops
+// are instantiated per predictor, and this is their one dispatch.
+template <class F>
+decltype(auto) with_predictor(Predictor p, F&& f) {
+    using P = Predictor;
+    switch (p) {
+        case P::none: return f(std::integral_constant<P, P::none>{});
+        case P::left: return f(std::integral_constant<P, P::left>{});
+        case P::up: return f(std::integral_constant<P, P::up>{});
+        case P::average: return f(std::integral_constant<P, P::average>{});
+        case P::paeth: return f(std::integral_constant<P, P::paeth>{});
+        case P::med: break;
+    }
+    return f(std::integral_constant<P, P::med>{});
+}
+
 template <class T>
 std::uint32_t residual_cost(Predictor p, const T* cur, const T* prev, int x0, int x1) {
-    switch (p) {
-        case Predictor::none: return residual_cost<T, Predictor::none>(cur, prev, x0, x1);
-        case Predictor::left: return residual_cost<T, Predictor::left>(cur, prev, x0, x1);
-        case Predictor::up: return residual_cost<T, Predictor::up>(cur, prev, x0, x1);
-        case Predictor::average: return residual_cost<T, Predictor::average>(cur, prev, x0, x1);
-        case Predictor::paeth: return residual_cost<T, Predictor::paeth>(cur, prev, x0, x1);
-        case Predictor::med: return residual_cost<T, Predictor::med>(cur, prev, x0, x1);
-    }
-    return 0;
+    return with_predictor(p, [&](auto k) { return residual_cost<T, decltype(k)::value>(cur, prev, x0, x1); });
 }
 
 template <class T>
 std::uint64_t residual_row(Predictor p, const T* cur, const T* prev, T* out, int w) {
-    switch (p) {
-        case Predictor::none: return residual_row<T, Predictor::none>(cur, prev, out, w);
-        case Predictor::left: return residual_row<T, Predictor::left>(cur, prev, out, w);
-        case Predictor::up: return residual_row<T, Predictor::up>(cur, prev, out, w);
-        case Predictor::average: return residual_row<T, Predictor::average>(cur, prev, out, w);
-        case Predictor::paeth: return residual_row<T, Predictor::paeth>(cur, prev, out, w);
-        case Predictor::med: return residual_row<T, Predictor::med>(cur, prev, out, w);
-    }
-    return 0;
+    return with_predictor(p, [&](auto k) { return residual_row<T, decltype(k)::value>(cur, prev, out, w); });
 }
 
 // Reconstructs the C planar rows cur[k·n + x] from their residuals under predictor P, given the
@@ -148,18 +160,7 @@ void reconstruct_row(const std::uint8_t* const* hi, const std::uint8_t* const* l
 template <class T, int C>
 void reconstruct_row(Predictor p, const std::uint8_t* const* hi, const std::uint8_t* const* lo,
                      const T* prev, T* cur, std::size_t n) {
-    switch (p) {
-        case Predictor::none:
-            return reconstruct_row<T, Predictor::none, C>(hi, lo, prev, cur, n);
-        case Predictor::left:
-            return reconstruct_row<T, Predictor::left, C>(hi, lo, prev, cur, n);
-        case Predictor::up: return reconstruct_row<T, Predictor::up, C>(hi, lo, prev, cur, n);
-        case Predictor::average:
-            return reconstruct_row<T, Predictor::average, C>(hi, lo, prev, cur, n);
-        case Predictor::paeth:
-            return reconstruct_row<T, Predictor::paeth, C>(hi, lo, prev, cur, n);
-        case Predictor::med: return reconstruct_row<T, Predictor::med, C>(hi, lo, prev, cur, n);
-    }
+    with_predictor(p, [&](auto k) { reconstruct_row<T, decltype(k)::value, C>(hi, lo, prev, cur, n); });
 }
 
 template <class T>
@@ -288,12 +289,7 @@ void encode_impl(ConstImageView image, const DiffOptions& options, std::uint8_t*
                 } else {
                     T* r = scratch.data();
                     residual_row<T>(p, cur + k * n, prev + k * n, r, w);
-                    std::uint8_t* hi = planes + 2 * k * plane + y * n;
-                    std::uint8_t* lo = hi + plane;
-                    for (std::size_t x = 0; x < n; ++x) {
-                        hi[x] = std::uint8_t(r[x] >> 8);
-                        lo[x] = std::uint8_t(r[x]);
-                    }
+                    split_planes(r, n, planes + 2 * k * plane + y * n, plane);
                 }
             }
             std::swap(cur, prev);
@@ -319,12 +315,7 @@ void encode_impl(ConstImageView image, const DiffOptions& options, std::uint8_t*
             if constexpr (sizeof(T) == 1) {
                 if (n != 0) std::memcpy(planes + k * plane + y * n, r, n);
             } else {
-                std::uint8_t* hi = planes + 2 * k * plane + y * n;
-                std::uint8_t* lo = hi + plane;
-                for (std::size_t x = 0; x < n; ++x) {
-                    hi[x] = std::uint8_t(r[x] >> 8);
-                    lo[x] = std::uint8_t(r[x]);
-                }
+                split_planes(r, n, planes + 2 * k * plane + y * n, plane);
             }
         }
         std::swap(cur, prev);
@@ -453,14 +444,7 @@ void sse2_reconstruct_row(const std::int16_t* res, const std::int16_t* prev, std
 
 void sse2_reconstruct_row(Predictor p, const std::int16_t* res, const std::int16_t* prev,
                           std::int16_t* cur, std::size_t n) {
-    switch (p) {
-        case Predictor::none: return sse2_reconstruct_row<Predictor::none>(res, prev, cur, n);
-        case Predictor::left: return sse2_reconstruct_row<Predictor::left>(res, prev, cur, n);
-        case Predictor::up: return sse2_reconstruct_row<Predictor::up>(res, prev, cur, n);
-        case Predictor::average: return sse2_reconstruct_row<Predictor::average>(res, prev, cur, n);
-        case Predictor::paeth: return sse2_reconstruct_row<Predictor::paeth>(res, prev, cur, n);
-        case Predictor::med: return sse2_reconstruct_row<Predictor::med>(res, prev, cur, n);
-    }
+    with_predictor(p, [&](auto k) { sse2_reconstruct_row<decltype(k)::value>(res, prev, cur, n); });
 }
 
 // Two rows at once: row y+1 needs of row y only the pixels above and above-left (no predictor
