@@ -28,10 +28,7 @@ const ImageLimits kLimits{std::uint64_t{1} << 22};
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     if (size < 3) return 0;
-    const int w = data[0] % 65, h = data[1] % 65;
-    const int c = (data[2] & 3) + 1;
-    const SampleType type = (data[2] & 4) ? SampleType::uint16 : SampleType::uint8;
-    const bool temporal = (data[2] & 8) != 0;
+    const auto [w, h, c, type, temporal] = fuzz_image_shape(data);
     const std::span<const std::uint8_t> stream(data + 3, size - 3);
     Image ref;
     if (temporal && w > 0 && h > 0) ref = ctx_fuzz_reference(w, h, c, type);

@@ -60,10 +60,7 @@ void decode_and_check(std::span<const std::uint8_t> data, int w, int h, int c, S
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     if (size < 3) return 0;
-    const int w = data[0] % 65, h = data[1] % 65;
-    const int c = (data[2] & 3) + 1;
-    const SampleType type = (data[2] & 4) ? SampleType::uint16 : SampleType::uint8;
-    const bool rct = (data[2] & 8) != 0;
+    const auto [w, h, c, type, rct] = fuzz_image_shape(data);
     const std::span<const std::uint8_t> rest(data + 3, size - 3);
 
     decode_and_check(rest, w, h, c, type, rct);
