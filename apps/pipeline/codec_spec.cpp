@@ -332,8 +332,10 @@ std::string CodecSpec::description() const {
                    (jpeg.optimize ? ", optimized tables" : "");
         }
         case CodecKind::chain:
-            return chain ? "lossless chain " + chain->to_string() + " (.itc)"
-                         : "lossless preset (smallest of its chains, .itc)";
+            if (chain) return "lossless chain " + chain->to_string() + " (.itc)";
+            if (text == "lossless-ctx") return "lossless preset: context modelling, rANS (.itc)";
+            if (text == "lossless-ctx-golomb") return "lossless preset: context modelling, Golomb-Rice (.itc)";
+            return "lossless preset (the smallest of its diff chains, .itc)";
         case CodecKind::png:
             return "libpng, zlib level " + std::to_string(png_level);
         case CodecKind::quantize:
