@@ -469,43 +469,14 @@ void sse2_reconstruct_pair(const std::int16_t* res0, const std::int16_t* res1,
     }
 }
 
-template <Predictor P0>
-void sse2_reconstruct_pair(Predictor p1, const std::int16_t* res0, const std::int16_t* res1,
-                           const std::int16_t* prev, std::int16_t* cur0, std::int16_t* cur1,
-                           std::size_t n) {
-    switch (p1) {
-        case Predictor::none:
-            return sse2_reconstruct_pair<P0, Predictor::none>(res0, res1, prev, cur0, cur1, n);
-        case Predictor::left:
-            return sse2_reconstruct_pair<P0, Predictor::left>(res0, res1, prev, cur0, cur1, n);
-        case Predictor::up:
-            return sse2_reconstruct_pair<P0, Predictor::up>(res0, res1, prev, cur0, cur1, n);
-        case Predictor::average:
-            return sse2_reconstruct_pair<P0, Predictor::average>(res0, res1, prev, cur0, cur1, n);
-        case Predictor::paeth:
-            return sse2_reconstruct_pair<P0, Predictor::paeth>(res0, res1, prev, cur0, cur1, n);
-        case Predictor::med:
-            return sse2_reconstruct_pair<P0, Predictor::med>(res0, res1, prev, cur0, cur1, n);
-    }
-}
-
 void sse2_reconstruct_pair(Predictor p0, Predictor p1, const std::int16_t* res0,
                            const std::int16_t* res1, const std::int16_t* prev, std::int16_t* cur0,
                            std::int16_t* cur1, std::size_t n) {
-    switch (p0) {
-        case Predictor::none:
-            return sse2_reconstruct_pair<Predictor::none>(p1, res0, res1, prev, cur0, cur1, n);
-        case Predictor::left:
-            return sse2_reconstruct_pair<Predictor::left>(p1, res0, res1, prev, cur0, cur1, n);
-        case Predictor::up:
-            return sse2_reconstruct_pair<Predictor::up>(p1, res0, res1, prev, cur0, cur1, n);
-        case Predictor::average:
-            return sse2_reconstruct_pair<Predictor::average>(p1, res0, res1, prev, cur0, cur1, n);
-        case Predictor::paeth:
-            return sse2_reconstruct_pair<Predictor::paeth>(p1, res0, res1, prev, cur0, cur1, n);
-        case Predictor::med:
-            return sse2_reconstruct_pair<Predictor::med>(p1, res0, res1, prev, cur0, cur1, n);
-    }
+    with_predictor(p0, [&](auto k0) {
+        with_predictor(p1, [&](auto k1) {
+            sse2_reconstruct_pair<decltype(k0)::value, decltype(k1)::value>(res0, res1, prev, cur0, cur1, n);
+        });
+    });
 }
 
 // cur (lanes C0..C3 after the RCT) → interleaved dst: (R, G, B, A) = (C1 + G − 128, G,
