@@ -346,24 +346,51 @@ void idct_islow_u8(const std::int16_t coef[64], const std::uint16_t quant[64], s
     }
 }
 
-void idct_islow_u8_row(const std::int16_t* coef, const std::uint16_t quant[64], std::uint8_t* out,
-                       std::ptrdiff_t stride, int blocks) {
+namespace {
+
+// The row loop of idct_islow_u8_row; with Clear, each block is left all zero after its transform
+// (a DC-only block needs only its first coefficient cleared), while it is still in L1.
+template <bool Clear>
+void idct_row_impl(std::int16_t* coef, const std::uint16_t quant[64], std::uint8_t* out,
+                   std::ptrdiff_t stride, int blocks) {
     const bool avx2 = dct_has_avx2();
+    // Sixteen 16-byte stores per block, inline (a memset call per block costs more).
+    auto clear = [](std::int16_t* c, int n) {
+        if constexpr (Clear) {
+            auto* p = reinterpret_cast<__m128i*>(c);
+            for (int i = 0; i < 8 * n; ++i) _mm_storeu_si128(p + i, _mm_setzero_si128());
+        }
+    };
     for (int b = 0; b < blocks;) {
-        const std::int16_t* c = coef + 64 * std::size_t(b);
+        std::int16_t* c = coef + 64 * std::size_t(b);
         if (dc_only(c)) {
             idct_dc_only(c, quant, out + 8 * b, stride);
+            if constexpr (Clear) c[0] = 0;
             ++b;
             continue;
         }
         if (avx2 && b + 1 < blocks && !dc_only(c + 64) &&
             detail::idct_islow_u8_pair_avx2(c, c + 64, quant, out + 8 * b, stride)) {
+            clear(c, 2);
             b += 2;
             continue;
         }
         idct_full(c, quant, out + 8 * b, stride);
+        clear(c, 1);
         ++b;
     }
+}
+
+}  // namespace
+
+void idct_islow_u8_row(const std::int16_t* coef, const std::uint16_t quant[64], std::uint8_t* out,
+                       std::ptrdiff_t stride, int blocks) {
+    idct_row_impl<false>(const_cast<std::int16_t*>(coef), quant, out, stride, blocks);
+}
+
+void idct_islow_u8_row_clear(std::int16_t* coef, const std::uint16_t quant[64], std::uint8_t* out,
+                             std::ptrdiff_t stride, int blocks) {
+    idct_row_impl<true>(coef, quant, out, stride, blocks);
 }
 
 void idct_islow_u8_scalar(const std::int16_t coef[64], const std::uint16_t quant[64],

@@ -35,6 +35,10 @@ void idct_islow_u8(const std::int16_t coef[64], const std::uint16_t quant[64], s
 // results).
 void idct_islow_u8_row(const std::int16_t* coef, const std::uint16_t quant[64], std::uint8_t* out,
                        std::ptrdiff_t stride, int blocks);
+// The same, leaving the blocks all zero afterwards (the streaming decoder's row of blocks is
+// then ready for the next MCU row without a separate fill pass).
+void idct_islow_u8_row_clear(std::int16_t* coef, const std::uint16_t quant[64], std::uint8_t* out,
+                             std::ptrdiff_t stride, int blocks);
 
 // Quantization divisors for fdct_quantize: d = 8·Q (the FDCT output is 8× the coefficient),
 // |q| = (|v| + d/2) / d computed as ((|v| + d/2) · m) >> 32 with m = ceil(2^32 / d), which is

@@ -162,56 +162,91 @@ __attribute__((target("avx2"))) void rgb_to_ycbcr_avx2(const std::uint8_t* rgb, 
     rgb_to_ycbcr_body(rgb + 3 * i, width - i, y + i, cb + i, cr + i);
 }
 
-// 16 pixels at a time in 16-bit lanes, exact: each 17-bit constant is split into a multiple of
-// 2^16 (added as a whole multiple of the input, which commutes with the >> 16) and a 16-bit rest
-// that _mm256_madd_epi16 multiplies together with the rounding term:
-//   R − Y = (91881·v + 2^15) >> 16  = v  + ((26345·v + 16384·2) >> 16)
+// 16-bit lanes, exact. R and B have one product each: (k·v + 2^15) >> 16 is the high half of
+// the product plus the top bit of its low half, _mm256_mulhi_epi16 + (_mm256_mullo_epi16 >> 15),
+// with each 17-bit constant split into a multiple of 2^16 (added as a whole multiple of the input,
+// which commutes with the >> 16) and a 16-bit rest. G has two products, summed by
+// _mm256_madd_epi16 together with the rounding term:
+//   R − Y = (91881·v + 2^15) >> 16  = v  + ((26345·v + 2^15) >> 16)
 //   G − Y = (−22554·u − 46802·v + 2^15) >> 16 = −v + ((−22554·u + 18734·v + 2^15) >> 16)
-//   B − Y = (116130·u + 2^15) >> 16 = 2u + ((−14942·u + 16384·2) >> 16)
+//   B − Y = (116130·u + 2^15) >> 16 = 2u + ((−14942·u + 2^15) >> 16)
 // (91881 = 2^16 + 26345, −46802 = −2^16 + 18734, 116130 = 2·2^16 − 14942), then saturating packs
 // clamp to 0..255 and byte shuffles interleave R, G, B.
+IMGTOOL_AVX2_INLINE __m256i avx2_round_mulhi(__m256i a, __m256i k) {
+    return _mm256_add_epi16(_mm256_mulhi_epi16(a, k), _mm256_srli_epi16(_mm256_mullo_epi16(a, k), 15));
+}
+
+// R, G, B of 16 pixels in 16-bit lanes (unclamped).
+IMGTOOL_AVX2_INLINE void ycc_to_rgb16(const std::uint8_t* y, const std::uint8_t* cb, const std::uint8_t* cr,
+                                      __m256i& r, __m256i& g, __m256i& b) {
+    const __m256i c128 = _mm256_set1_epi16(128);
+    const __m256i kr = _mm256_set1_epi16(26345), kb = _mm256_set1_epi16(-14942);
+    const __m256i kg = _mm256_set1_epi32(int(std::uint32_t(18734) << 16 | std::uint16_t(-22554)));
+    const __m256i half = _mm256_set1_epi32(1 << 15);
+    const __m256i l = _mm256_cvtepu8_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(y)));
+    const __m256i u = _mm256_sub_epi16(
+        _mm256_cvtepu8_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(cb))), c128);
+    const __m256i v = _mm256_sub_epi16(
+        _mm256_cvtepu8_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(cr))), c128);
+    r = _mm256_add_epi16(_mm256_add_epi16(l, v), avx2_round_mulhi(v, kr));
+    g = _mm256_add_epi16(_mm256_sub_epi16(l, v), avx2_madd16(u, v, kg, half));
+    b = _mm256_add_epi16(_mm256_add_epi16(l, _mm256_add_epi16(u, u)), avx2_round_mulhi(u, kb));
+}
+
+// pshufb masks: output byte j of the 48 takes channel j % 3 of pixel j / 3 (the same in both lanes).
+alignas(32) const std::int8_t kRgbInterleave[9][32] = {
+    {0, -1, -1, 1, -1, -1, 2, -1, -1, 3, -1, -1, 4, -1, -1, 5, 0, -1, -1, 1, -1, -1, 2, -1, -1, 3, -1, -1, 4, -1, -1, 5},
+    {-1, 0, -1, -1, 1, -1, -1, 2, -1, -1, 3, -1, -1, 4, -1, -1, -1, 0, -1, -1, 1, -1, -1, 2, -1, -1, 3, -1, -1, 4, -1, -1},
+    {-1, -1, 0, -1, -1, 1, -1, -1, 2, -1, -1, 3, -1, -1, 4, -1, -1, -1, 0, -1, -1, 1, -1, -1, 2, -1, -1, 3, -1, -1, 4, -1},
+    {-1, -1, 6, -1, -1, 7, -1, -1, 8, -1, -1, 9, -1, -1, 10, -1, -1, -1, 6, -1, -1, 7, -1, -1, 8, -1, -1, 9, -1, -1, 10, -1},
+    {5, -1, -1, 6, -1, -1, 7, -1, -1, 8, -1, -1, 9, -1, -1, 10, 5, -1, -1, 6, -1, -1, 7, -1, -1, 8, -1, -1, 9, -1, -1, 10},
+    {-1, 5, -1, -1, 6, -1, -1, 7, -1, -1, 8, -1, -1, 9, -1, -1, -1, 5, -1, -1, 6, -1, -1, 7, -1, -1, 8, -1, -1, 9, -1, -1},
+    {-1, 11, -1, -1, 12, -1, -1, 13, -1, -1, 14, -1, -1, 15, -1, -1, -1, 11, -1, -1, 12, -1, -1, 13, -1, -1, 14, -1, -1, 15, -1, -1},
+    {-1, -1, 11, -1, -1, 12, -1, -1, 13, -1, -1, 14, -1, -1, 15, -1, -1, -1, 11, -1, -1, 12, -1, -1, 13, -1, -1, 14, -1, -1, 15, -1},
+    {10, -1, -1, 11, -1, -1, 12, -1, -1, 13, -1, -1, 14, -1, -1, 15, 10, -1, -1, 11, -1, -1, 12, -1, -1, 13, -1, -1, 14, -1, -1, 15},
+};
+
+// Bytes 16·(m/3) .. 16·(m/3) + 15 of the interleaved 48 of each lane's 16 pixels.
+IMGTOOL_AVX2_INLINE __m256i rgb_interleave(__m256i r8, __m256i g8, __m256i b8, int m) {
+    const auto* mask = reinterpret_cast<const __m256i*>(kRgbInterleave[m]);
+    return _mm256_or_si256(_mm256_or_si256(_mm256_shuffle_epi8(r8, _mm256_load_si256(mask)),
+                                           _mm256_shuffle_epi8(g8, _mm256_load_si256(mask + 1))),
+                           _mm256_shuffle_epi8(b8, _mm256_load_si256(mask + 2)));
+}
+
 __attribute__((target("avx2"))) void ycbcr_to_rgb_avx2(const std::uint8_t* y, const std::uint8_t* cb,
                                                        const std::uint8_t* cr, int width,
                                                        std::uint8_t* rgb) {
-    const __m256i c128 = _mm256_set1_epi16(128), two = _mm256_set1_epi16(2);
-    const __m256i kr = _mm256_set1_epi32(int(16384u << 16 | 26345u));
-    const __m256i kg = _mm256_set1_epi32(int(std::uint32_t(18734) << 16 | std::uint16_t(-22554)));
-    const __m256i kb = _mm256_set1_epi32(int(16384u << 16 | std::uint16_t(-14942)));
-    const __m256i half = _mm256_set1_epi32(1 << 15);
-    // pshufb masks: output byte j of the 48 takes channel j % 3 of pixel j / 3.
-    alignas(16) static const std::int8_t kMask[9][16] = {
-        {0, -1, -1, 1, -1, -1, 2, -1, -1, 3, -1, -1, 4, -1, -1, 5},
-        {-1, 0, -1, -1, 1, -1, -1, 2, -1, -1, 3, -1, -1, 4, -1, -1},
-        {-1, -1, 0, -1, -1, 1, -1, -1, 2, -1, -1, 3, -1, -1, 4, -1},
-        {-1, -1, 6, -1, -1, 7, -1, -1, 8, -1, -1, 9, -1, -1, 10, -1},
-        {5, -1, -1, 6, -1, -1, 7, -1, -1, 8, -1, -1, 9, -1, -1, 10},
-        {-1, 5, -1, -1, 6, -1, -1, 7, -1, -1, 8, -1, -1, 9, -1, -1},
-        {-1, 11, -1, -1, 12, -1, -1, 13, -1, -1, 14, -1, -1, 15, -1, -1},
-        {-1, -1, 11, -1, -1, 12, -1, -1, 13, -1, -1, 14, -1, -1, 15, -1},
-        {10, -1, -1, 11, -1, -1, 12, -1, -1, 13, -1, -1, 14, -1, -1, 15},
-    };
-    auto mask = [&](int i) { return _mm_load_si128(reinterpret_cast<const __m128i*>(kMask[i])); };
-    const __m256i zero = _mm256_setzero_si256();
     int i = 0;
+    // 32 pixels: two halves of 16 converted, packed to bytes (packus interleaves the halves by
+    // 8-byte groups; vpermq 0xD8 puts pixels 0..15 in the low lane, 16..31 in the high lane), each
+    // lane interleaved into 48 bytes, and the six 16-byte pieces stored in order as three 32-byte
+    // stores.
+    for (; i + 32 <= width; i += 32) {
+        __m256i r0, g0, b0, r1, g1, b1;
+        ycc_to_rgb16(y + i, cb + i, cr + i, r0, g0, b0);
+        ycc_to_rgb16(y + i + 16, cb + i + 16, cr + i + 16, r1, g1, b1);
+        const __m256i r8 = _mm256_permute4x64_epi64(_mm256_packus_epi16(r0, r1), 0xD8);
+        const __m256i g8 = _mm256_permute4x64_epi64(_mm256_packus_epi16(g0, g1), 0xD8);
+        const __m256i b8 = _mm256_permute4x64_epi64(_mm256_packus_epi16(b0, b1), 0xD8);
+        const __m256i o0 = rgb_interleave(r8, g8, b8, 0);  // bytes 0..15 | 48..63
+        const __m256i o1 = rgb_interleave(r8, g8, b8, 3);  // bytes 16..31 | 64..79
+        const __m256i o2 = rgb_interleave(r8, g8, b8, 6);  // bytes 32..47 | 80..95
+        auto* out = reinterpret_cast<__m256i*>(rgb + 3 * i);
+        _mm256_storeu_si256(out, _mm256_permute2x128_si256(o0, o1, 0x20));
+        _mm256_storeu_si256(out + 1, _mm256_permute2x128_si256(o2, o0, 0x30));
+        _mm256_storeu_si256(out + 2, _mm256_permute2x128_si256(o1, o2, 0x31));
+    }
     for (; i + 16 <= width; i += 16) {
-        const __m256i l = _mm256_cvtepu8_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(y + i)));
-        const __m256i u = _mm256_sub_epi16(
-            _mm256_cvtepu8_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(cb + i))), c128);
-        const __m256i v = _mm256_sub_epi16(
-            _mm256_cvtepu8_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(cr + i))), c128);
-        const __m256i r = _mm256_add_epi16(_mm256_add_epi16(l, v), avx2_madd16(v, two, kr, zero));
-        const __m256i g = _mm256_add_epi16(_mm256_sub_epi16(l, v), avx2_madd16(u, v, kg, half));
-        const __m256i b = _mm256_add_epi16(_mm256_add_epi16(l, _mm256_add_epi16(u, u)), avx2_madd16(u, two, kb, zero));
-        const __m128i r8 = avx2_to_u8(r), g8 = avx2_to_u8(g), b8 = avx2_to_u8(b);
-        const __m128i o0 = _mm_or_si128(_mm_or_si128(_mm_shuffle_epi8(r8, mask(0)), _mm_shuffle_epi8(g8, mask(1))),
-                                        _mm_shuffle_epi8(b8, mask(2)));
-        const __m128i o1 = _mm_or_si128(_mm_or_si128(_mm_shuffle_epi8(r8, mask(3)), _mm_shuffle_epi8(g8, mask(4))),
-                                        _mm_shuffle_epi8(b8, mask(5)));
-        const __m128i o2 = _mm_or_si128(_mm_or_si128(_mm_shuffle_epi8(r8, mask(6)), _mm_shuffle_epi8(g8, mask(7))),
-                                        _mm_shuffle_epi8(b8, mask(8)));
-        _mm_storeu_si128(reinterpret_cast<__m128i*>(rgb + 3 * i), o0);
-        _mm_storeu_si128(reinterpret_cast<__m128i*>(rgb + 3 * i + 16), o1);
-        _mm_storeu_si128(reinterpret_cast<__m128i*>(rgb + 3 * i + 32), o2);
+        __m256i r, g, b;
+        ycc_to_rgb16(y + i, cb + i, cr + i, r, g, b);
+        const __m256i r8 = _mm256_broadcastsi128_si256(avx2_to_u8(r));
+        const __m256i g8 = _mm256_broadcastsi128_si256(avx2_to_u8(g));
+        const __m256i b8 = _mm256_broadcastsi128_si256(avx2_to_u8(b));
+        auto* out = reinterpret_cast<__m128i*>(rgb + 3 * i);
+        _mm_storeu_si128(out, _mm256_castsi256_si128(rgb_interleave(r8, g8, b8, 0)));
+        _mm_storeu_si128(out + 1, _mm256_castsi256_si128(rgb_interleave(r8, g8, b8, 3)));
+        _mm_storeu_si128(out + 2, _mm256_castsi256_si128(rgb_interleave(r8, g8, b8, 6)));
     }
     ycbcr_to_rgb_body(y + i, cb + i, cr + i, width - i, rgb + 3 * i);
 }

@@ -343,15 +343,15 @@ Status JpegDecoder::State::stream_scan(const Scan& scan, std::size_t base, Image
         times->*slot += std::chrono::duration<double>(now - last).count();
         last = now;
     };
+    // The entropy decoder writes only nonzero coefficients: the rows start all zero, and the
+    // IDCT clears each block after its transform (an earlier decode may have stopped mid-row).
+    for (std::size_t c = 0; c < f.comps.size(); ++c) std::fill(rows[c].begin(), rows[c].end(), std::int16_t{0});
     for (int r = 0; r < f.mcuy; ++r) {
-        for (std::size_t c = 0; c < f.comps.size(); ++c) {
-            std::fill(rows[c].begin(), rows[c].end(), std::int16_t{0});
-            by_frame[c].row0 = r * f.comps[c].v;
-        }
+        for (std::size_t c = 0; c < f.comps.size(); ++c) by_frame[c].row0 = r * f.comps[c].v;
         for (std::size_t i = 0; i < scan.comps.size(); ++i) by_scan[i].row0 = by_frame[std::size_t(scan.comps[i].index)].row0;
         if (Status st = cursor.decode(r * per_row, (r + 1) * per_row, by_scan); !st) return st;
         mark(&JpegDecodeStageTimes::entropy_s);
-        stage.idct_row(r, by_frame);
+        stage.idct_row(r, by_frame, true);
         mark(&JpegDecodeStageTimes::idct_s);
         if (r > 0) stage.emit_row(r - 1);
         mark(&JpegDecodeStageTimes::output_s);

@@ -28,14 +28,18 @@ RowOutput::RowOutput(const Frame& frame, std::span<const std::uint16_t* const> q
     if (color == ColorTransform::ycck) rgb_.resize(std::size_t(frame.width) * 3);
 }
 
-void RowOutput::idct_row(int r, std::span<const BlockTarget> blocks) {
+void RowOutput::idct_row(int r, std::span<const BlockTarget> blocks, bool clear) {
     for (std::size_t c = 0; c < frame_.comps.size(); ++c) {
         const FrameComponent& k = frame_.comps[c];
         const Strip& s = strips_[c];
         for (int v = 0; v < k.v; ++v) {
             const int by = r * k.v + v;
             std::uint8_t* dst = const_cast<std::uint8_t*>(plane_row(int(c), by * 8));
-            idct_islow_u8_row(blocks[c].at(0, by), quant_[c], dst, std::ptrdiff_t(s.stride), k.bw);
+            if (clear) {
+                idct_islow_u8_row_clear(blocks[c].at(0, by), quant_[c], dst, std::ptrdiff_t(s.stride), k.bw);
+            } else {
+                idct_islow_u8_row(blocks[c].at(0, by), quant_[c], dst, std::ptrdiff_t(s.stride), k.bw);
+            }
         }
     }
 }

@@ -606,7 +606,7 @@ TEST(JpegSymbolsTest, NonzeroMasksAndTheirCountEqualScalar) {
 
 TEST(JpegColorTest, FastRowsEqualScalarRows) {
     std::mt19937 gen(4);
-    for (int width : {1, 2, 3, 7, 31, 64, 1000, 2049}) {
+    for (int width : {1, 2, 3, 7, 16, 31, 48, 50, 64, 1000, 2049}) {
         std::vector<std::uint8_t> rgb(std::size_t(width) * 3), y(width), cb(width), cr(width),
             y2(width), cb2(width), cr2(width), out(rgb.size()), out2(rgb.size());
         for (auto& v : rgb) v = static_cast<std::uint8_t>(gen());

@@ -35,7 +35,8 @@ public:
               JpegUpsampling mode, Image& out);
 
     // IDCT of MCU row r: blocks[i] holds frame component i's block rows r·v .. r·v + v − 1.
-    void idct_row(int r, std::span<const BlockTarget> blocks);
+    // With `clear` the blocks are left all zero.
+    void idct_row(int r, std::span<const BlockTarget> blocks, bool clear = false);
     // Writes the image rows of MCU row r. Needs idct_row of r and of its neighbours r − 1 and
     // r + 1 (where they exist) done since the strip was last reused.
     void emit_row(int r);
