@@ -95,7 +95,6 @@ IMGTOOL_AVX2_INLINE __m256i avx2_unpack16(__m256i a, __m256i b) {
 // Y, Cb, Cr of 8 of the 16 pixels (the low or high half of each 128-bit lane) in 32-bit lanes.
 template <bool Hi>
 IMGTOOL_AVX2_INLINE void avx2_ycc_half(__m256i r, __m256i g, __m256i b, __m256i out[3]) {
-    const __m256i zero = _mm256_setzero_si256();
     // 38470 = 2·19235 split over the (R, G) and (G, B) pairs; 2^15·B and 2^15·R as shifts.
     const __m256i k_y_rg = _mm256_set1_epi32(int(19235u << 16 | 19595u));
     const __m256i k_y_gb = _mm256_set1_epi32(int(7471u << 16 | 19235u));
@@ -103,11 +102,15 @@ IMGTOOL_AVX2_INLINE void avx2_ycc_half(__m256i r, __m256i g, __m256i b, __m256i 
     const __m256i k_cr_gb = _mm256_set1_epi32(int(std::uint32_t(std::uint16_t(-5329)) << 16 | std::uint16_t(-27439)));
     const __m256i y_bias = _mm256_set1_epi32(1 << 15);
     const __m256i c_bias = _mm256_set1_epi32((128 << 16) + (1 << 15) - 1);
+    // 2^15·B and 2^15·R as 2·(16384·B) from the (G, B) pair and 2·(16384·R) from the (R, G)
+    // pair: a multiply (ports 0/1) instead of one more unpack (the shuffle port).
+    const __m256i k_b = _mm256_set1_epi32(int(16384u << 16)), k_r = _mm256_set1_epi32(16384);
     const __m256i rg = avx2_unpack16<Hi>(r, g), gb = avx2_unpack16<Hi>(g, b);
-    const __m256i r32 = avx2_unpack16<Hi>(r, zero), b32 = avx2_unpack16<Hi>(b, zero);
     const __m256i yy = _mm256_add_epi32(_mm256_add_epi32(_mm256_madd_epi16(rg, k_y_rg), _mm256_madd_epi16(gb, k_y_gb)), y_bias);
-    const __m256i cbv = _mm256_add_epi32(_mm256_madd_epi16(rg, k_cb_rg), _mm256_add_epi32(_mm256_slli_epi32(b32, 15), c_bias));
-    const __m256i crv = _mm256_add_epi32(_mm256_madd_epi16(gb, k_cr_gb), _mm256_add_epi32(_mm256_slli_epi32(r32, 15), c_bias));
+    const __m256i b15 = _mm256_slli_epi32(_mm256_madd_epi16(gb, k_b), 1);
+    const __m256i r15 = _mm256_slli_epi32(_mm256_madd_epi16(rg, k_r), 1);
+    const __m256i cbv = _mm256_add_epi32(_mm256_madd_epi16(rg, k_cb_rg), _mm256_add_epi32(b15, c_bias));
+    const __m256i crv = _mm256_add_epi32(_mm256_madd_epi16(gb, k_cr_gb), _mm256_add_epi32(r15, c_bias));
     out[0] = _mm256_srai_epi32(yy, 16);
     out[1] = _mm256_srai_epi32(cbv, 16);
     out[2] = _mm256_srai_epi32(crv, 16);
@@ -142,6 +145,41 @@ __attribute__((target("avx2"))) void rgb_to_ycbcr_avx2(const std::uint8_t* rgb, 
                                                        std::uint8_t* cr) {
     auto mask = [&](int c, int j) { return _mm_load_si128(reinterpret_cast<const __m128i*>(kDeinterleave.m[c][j])); };
     int i = 0;
+    // 32 pixels: register j holds 16-byte chunk j of pixels 0..15 in its low lane and of pixels
+    // 16..31 in its high lane, so the in-lane shuffles gather each channel with pixels 0..15 |
+    // 16..31; the zero extension by unpacking puts pixels 0..7 | 16..23 and 8..15 | 24..31 in
+    // 16-bit lanes, and the saturating packs restore the order.
+    for (; i + 32 <= width; i += 32) {
+        const std::uint8_t* p = rgb + 3 * i;
+        __m256i in[3];
+        for (int j = 0; j < 3; ++j) {
+            in[j] = _mm256_inserti128_si256(
+                _mm256_castsi128_si256(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p + 16 * j))),
+                _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + 48 + 16 * j)), 1);
+        }
+        __m256i lo16[3], hi16[3];
+        const __m256i zero = _mm256_setzero_si256();
+        for (int c = 0; c < 3; ++c) {
+            const __m256i m0 = _mm256_broadcastsi128_si256(mask(c, 0));
+            const __m256i m1 = _mm256_broadcastsi128_si256(mask(c, 1));
+            const __m256i m2 = _mm256_broadcastsi128_si256(mask(c, 2));
+            const __m256i ch = _mm256_or_si256(_mm256_or_si256(_mm256_shuffle_epi8(in[0], m0), _mm256_shuffle_epi8(in[1], m1)),
+                                               _mm256_shuffle_epi8(in[2], m2));
+            lo16[c] = _mm256_unpacklo_epi8(ch, zero);
+            hi16[c] = _mm256_unpackhi_epi8(ch, zero);
+        }
+        __m256i a[3], b[3], out16[2][3];
+        avx2_ycc_half<false>(lo16[0], lo16[1], lo16[2], a);
+        avx2_ycc_half<true>(lo16[0], lo16[1], lo16[2], b);
+        for (int c = 0; c < 3; ++c) out16[0][c] = _mm256_packs_epi32(a[c], b[c]);
+        avx2_ycc_half<false>(hi16[0], hi16[1], hi16[2], a);
+        avx2_ycc_half<true>(hi16[0], hi16[1], hi16[2], b);
+        for (int c = 0; c < 3; ++c) out16[1][c] = _mm256_packs_epi32(a[c], b[c]);
+        std::uint8_t* dst[3] = {y + i, cb + i, cr + i};
+        for (int c = 0; c < 3; ++c) {
+            _mm256_storeu_si256(reinterpret_cast<__m256i*>(dst[c]), _mm256_packus_epi16(out16[0][c], out16[1][c]));
+        }
+    }
     for (; i + 16 <= width; i += 16) {
         const __m128i in0 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(rgb + 3 * i));
         const __m128i in1 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(rgb + 3 * i + 16));
