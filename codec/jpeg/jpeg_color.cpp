@@ -432,10 +432,35 @@ namespace {
     }
 }
 
+// 3·near + far of 16 columns from column i, in 16-bit lanes.
+IMGTOOL_AVX2_INLINE __m256i h2v2_colsum(const std::uint8_t* near, const std::uint8_t* far, int i) {
+    const __m256i n = _mm256_cvtepu8_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(near + i)));
+    const __m256i f = _mm256_cvtepu8_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(far + i)));
+    return _mm256_add_epi16(_mm256_add_epi16(n, _mm256_slli_epi16(n, 1)), f);
+}
+
+// 16 input columns at a time: the column sums at i − 1, i and i + 1 from three unaligned loads;
+// even output (3·s[i] + s[i−1] + 8) >> 4 and odd output (3·s[i] + s[i+1] + 7) >> 4 (at most
+// 4080 + 8, 12 bits) combine into one 16-bit lane, even | odd << 8, which is the two output
+// bytes in memory order.
 __attribute__((target("avx2"))) void h2v2_interior_avx2(const std::uint8_t* near,
                                                         const std::uint8_t* far, int width,
                                                         std::uint8_t* out) {
-    h2v2_interior(near, far, width, out);
+    const __m256i c8 = _mm256_set1_epi16(8), c7 = _mm256_set1_epi16(7);
+    int i = 1;
+    for (; i + 16 <= width - 1; i += 16) {
+        const __m256i l = h2v2_colsum(near, far, i - 1), c = h2v2_colsum(near, far, i),
+                      r = h2v2_colsum(near, far, i + 1);
+        const __m256i c3 = _mm256_add_epi16(c, _mm256_slli_epi16(c, 1));
+        const __m256i even = _mm256_srli_epi16(_mm256_add_epi16(_mm256_add_epi16(c3, l), c8), 4);
+        const __m256i odd = _mm256_srli_epi16(_mm256_add_epi16(_mm256_add_epi16(c3, r), c7), 4);
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + 2 * i), _mm256_or_si256(even, _mm256_slli_epi16(odd, 8)));
+    }
+    for (; i < width - 1; ++i) {
+        const int l = near[i - 1] * 3 + far[i - 1], c = near[i] * 3 + far[i], r = near[i + 1] * 3 + far[i + 1];
+        out[2 * i] = static_cast<std::uint8_t>((c * 3 + l + 8) >> 4);
+        out[2 * i + 1] = static_cast<std::uint8_t>((c * 3 + r + 7) >> 4);
+    }
 }
 
 }  // namespace

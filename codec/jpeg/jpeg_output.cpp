@@ -44,12 +44,23 @@ void RowOutput::idct_row(int r, std::span<const BlockTarget> blocks, bool clear)
     }
 }
 
-const std::uint8_t* RowOutput::full_row(int c, int y) {
+RowOutput::RowCursor RowOutput::cursor(int c, int y) const {
+    const FrameComponent& k = frame_.comps[std::size_t(c)];
+    RowCursor at;
+    at.fy = frame_.vmax / k.v;
+    at.sy = y / at.fy;
+    at.phase = y % at.fy;
+    at.ring_rows = 3 * 8 * k.v;
+    at.ring = at.sy % at.ring_rows;
+    return at;
+}
+
+const std::uint8_t* RowOutput::full_row(int c, const RowCursor& at) {
     const FrameComponent& k = frame_.comps[std::size_t(c)];
     Strip& s = strips_[std::size_t(c)];
-    const int fx = frame_.hmax / k.h, fy = frame_.vmax / k.v;
-    const int sy = y / fy;
-    const std::uint8_t* row = plane_row(c, sy);
+    const int fx = frame_.hmax / k.h, fy = at.fy;
+    const int sy = at.sy;
+    const std::uint8_t* row = ring_row(c, at.ring);
     if (fx == 1 && fy == 1) return row;
     std::uint8_t* out = s.up.data();
     const bool fancy = mode_ == JpegUpsampling::fancy;
@@ -58,9 +69,12 @@ const std::uint8_t* RowOutput::full_row(int c, int y) {
     } else if (fancy && fy == 2 && (fx == 1 || fx == 2)) {
         // Vertical neighbour: the row above for the upper output row, below for the lower one,
         // the edge row repeated at the top and bottom (libjpeg's context rows).
-        const bool lower = (y & 1) != 0;
+        const bool lower = at.phase != 0;
         const int far_y = lower ? std::min(sy + 1, k.height - 1) : std::max(sy - 1, 0);
-        const std::uint8_t* far = plane_row(c, far_y);
+        const int far_ring = far_y == sy ? at.ring
+                             : far_y > sy ? (at.ring + 1 == at.ring_rows ? 0 : at.ring + 1)
+                                          : (at.ring == 0 ? at.ring_rows - 1 : at.ring - 1);
+        const std::uint8_t* far = ring_row(c, far_ring);
         if (fx == 2) {
             upsample_h2v2_fancy(row, far, k.width, out);
         } else {
@@ -89,10 +103,16 @@ void cmyk_to_rgb_row(const std::uint8_t* cmyk, int width, std::uint8_t* rgb) {
 void RowOutput::emit_row(int r) {
     const int y0 = first_row(r), y1 = std::min(frame_.height, y0 + 8 * frame_.vmax);
     const int w = frame_.width;
+    const int nc = int(frame_.comps.size());
+    RowCursor at[4];
+    for (int c = 0; c < nc; ++c) at[c] = cursor(c, y0);
     for (int y = y0; y < y1; ++y) {
         std::uint8_t* dst = out_.row_as<std::uint8_t>(y);
         const std::uint8_t* p[4] = {};
-        for (std::size_t c = 0; c < frame_.comps.size(); ++c) p[c] = full_row(int(c), y);
+        for (int c = 0; c < nc; ++c) {
+            p[c] = full_row(c, at[c]);
+            at[c].advance();
+        }
         switch (color_) {
             case ColorTransform::grey: std::memcpy(dst, p[0], std::size_t(w)); break;
             case ColorTransform::ycbcr: ycbcr_to_rgb_row(p[0], p[1], p[2], w, dst); break;

@@ -680,7 +680,9 @@ TEST(JpegColorTest, RgbToYcbcrIsExactForEveryTriple) {
 // input samples, libjpeg's biases 8 and 7, edge columns repeated.
 TEST(JpegColorTest, FancyUpsamplingFollowsTheTriangleFilter) {
     std::mt19937 gen(8);
-    for (int width : {2, 3, 5, 40, 1025, 1500}) {
+    std::vector<int> widths{1025, 1500};
+    for (int w = 2; w <= 70; ++w) widths.push_back(w);  // the AVX2 interior's 16 columns and tails
+    for (int width : widths) {
         std::vector<std::uint8_t> near(width + 1), far(width + 1), out(2 * width);
         for (auto& v : near) v = static_cast<std::uint8_t>(gen());
         for (auto& v : far) v = static_cast<std::uint8_t>(gen());

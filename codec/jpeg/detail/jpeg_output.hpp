@@ -51,9 +51,27 @@ private:
         return s.data.data() + (std::size_t((sy / rows) % 3) * std::size_t(rows) +
                                 std::size_t(sy % rows)) * s.stride;
     }
-    // Component c's row at full resolution for image row y (a pointer into the strip or into
-    // the component's scratch row).
-    const std::uint8_t* full_row(int c, int y);
+    // Where component c's sample row for the current image row lies: sample row sy, ring row
+    // `ring` of the 3·8·v rows of the strips, `phase` = image row mod fy. Advanced row by row
+    // (no division per row).
+    struct RowCursor {
+        int fy = 1, phase = 0, sy = 0, ring = 0, ring_rows = 0;
+        void advance() {
+            if (++phase == fy) {
+                phase = 0;
+                ++sy;
+                if (++ring == ring_rows) ring = 0;
+            }
+        }
+    };
+    RowCursor cursor(int c, int y) const;
+    const std::uint8_t* ring_row(int c, int ring) const {
+        const Strip& s = strips_[std::size_t(c)];
+        return s.data.data() + std::size_t(ring) * s.stride;
+    }
+    // Component c's row at full resolution for the image row of the cursor (a pointer into the
+    // strip or into the component's scratch row).
+    const std::uint8_t* full_row(int c, const RowCursor& at);
 
     struct Strip {
         std::vector<std::uint8_t> data;  // 3 MCU rows of bw·8 samples
