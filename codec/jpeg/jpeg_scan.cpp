@@ -133,75 +133,8 @@ Status ScanCursor::start_segment(std::size_t segment) {
     return Status::success();
 }
 
-Status ScanCursor::decode(long first, long last, std::span<const BlockTarget> targets) {
-    last = std::min(last, total_);
-    bool fresh = false;
-    if (first != next_) {
-        const long interval = restart_ > 0 ? first / restart_ : 0;
-        if (restart_ > 0 ? first % restart_ != 0 : first != 0) return error("scan cursor misuse");
-        if (Status st = start_segment(std::size_t(interval)); !st) return st;
-        fresh = true;
-    }
-    const bool single = scan_.comps.size() == 1;
-    // The MCU position advanced without a division per MCU; the next restart boundary likewise.
-    int mx = int(first % mcus_x_), my = int(first / mcus_x_);
-    long boundary = restart_ > 0 ? (first / restart_ + 1) * restart_ : -1;
-    if (restart_ > 0 && first > 0 && first % restart_ == 0 && !fresh) boundary = first;
-    struct Geometry {
-        int h, v;
-    };
-    Geometry geo[4];
-    for (std::size_t ci = 0; ci < scan_.comps.size(); ++ci) {
-        const FrameComponent& k = frame_.comps[std::size_t(scan_.comps[ci].index)];
-        geo[ci] = {k.h, k.v};
-    }
-    const bool seq = !frame_.progressive;
-    for (long m = first; m < last; ++m) {
-        if (m == boundary) {
-            if (reader_.overrun()) return error("entropy-coded data truncated");
-            if (Status st = start_segment(segment_ + 1); !st) return st;
-            boundary += restart_;
-        }
-        if (single) {
-            std::int16_t* blk = targets[0].at(mx, my);
-            if (!(seq ? sequential(0, blk) : block(0, blk))) return error("invalid Huffman code or coefficient");
-        } else {
-            for (std::size_t ci = 0; ci < scan_.comps.size(); ++ci) {
-                const Geometry g = geo[ci];
-                for (int v = 0; v < g.v; ++v) {
-                    std::int16_t* blk = targets[ci].at(mx * g.h, my * g.v + v);
-                    for (int h = 0; h < g.h; ++h, blk += 64) {
-                        if (!(seq ? sequential(int(ci), blk) : block(int(ci), blk))) {
-                            return error("invalid Huffman code or coefficient");
-                        }
-                    }
-                }
-            }
-        }
-        if (reader_.overrun()) return error("entropy-coded data truncated");
-        if (++mx == mcus_x_) mx = 0, ++my;
-    }
-    next_ = last;
-    return Status::success();
-}
-
-bool ScanCursor::block(int ci, std::int16_t* blk) {
-    if (!frame_.progressive) return sequential(ci, blk);
-    if (scan_.ss == 0) return scan_.ah == 0 ? dc_first(ci, blk) : dc_refine(blk);
-    return scan_.ah == 0 ? ac_first(ci, blk) : ac_refine(ci, blk);
-}
-
-// F.2.2.1 DC difference.
-bool ScanCursor::dc_diff(int ci, int& diff) {
-    BitReader& r = reader_;
-    const int s = dc_[ci]->decode(r);
-    if (s < 0 || s > 15) return false;
-    diff = s ? extend(r.get(s), s) : 0;
-    return true;
-}
-
 // F.2.2: DC difference, then AC run/size symbols up to EOB.
-bool ScanCursor::sequential(int ci, std::int16_t* blk) {
+[[gnu::always_inline]] inline bool ScanCursor::sequential(int ci, std::int16_t* blk) {
     BitReader& r = reader_;
     // DC: a code of at most 16 bits and at most 15 magnitude bits fit one refill.
     r.refill();
@@ -252,6 +185,97 @@ bool ScanCursor::sequential(int ci, std::int16_t* blk) {
         r.skip_fast(s);
         ++k;
     }
+    return true;
+}
+
+Status ScanCursor::decode(long first, long last, std::span<const BlockTarget> targets) {
+    last = std::min(last, total_);
+    bool fresh = false;
+    if (first != next_) {
+        const long interval = restart_ > 0 ? first / restart_ : 0;
+        if (restart_ > 0 ? first % restart_ != 0 : first != 0) return error("scan cursor misuse");
+        if (Status st = start_segment(std::size_t(interval)); !st) return st;
+        fresh = true;
+    }
+    const bool single = scan_.comps.size() == 1;
+    // The MCU position advanced without a division per MCU; the next restart boundary likewise.
+    int mx = int(first % mcus_x_), my = int(first / mcus_x_);
+    long boundary = restart_ > 0 ? (first / restart_ + 1) * restart_ : -1;
+    if (restart_ > 0 && first > 0 && first % restart_ == 0 && !fresh) boundary = first;
+    Status st = frame_.progressive ? mcu_loop<false>(first, last, targets, single, mx, my, boundary)
+                                   : mcu_loop<true>(first, last, targets, single, mx, my, boundary);
+    if (!st) return st;
+    next_ = last;
+    return Status::success();
+}
+
+// The MCU loop of decode. Each component's blocks of the current MCU are found from a pointer
+// to its MCU row's first block, advanced by h blocks per MCU (no index arithmetic per block).
+template <bool Sequential>
+Status ScanCursor::mcu_loop(long first, long last, std::span<const BlockTarget> targets, bool single,
+                            int mx, int my, long boundary) {
+    struct Geometry {
+        int h, v;
+        std::size_t row_step;  // coefficients from one block row to the next
+        std::int16_t* at;      // the current MCU's first block
+    };
+    const int ncomp = int(scan_.comps.size());
+    Geometry geo[4];
+    auto locate = [&] {
+        for (int ci = 0; ci < ncomp; ++ci) {
+            Geometry& g = geo[ci];
+            g.at = single ? targets[0].at(mx, my) : targets[std::size_t(ci)].at(mx * g.h, my * g.v);
+        }
+    };
+    for (int ci = 0; ci < ncomp; ++ci) {
+        const FrameComponent& k = frame_.comps[std::size_t(scan_.comps[std::size_t(ci)].index)];
+        geo[ci] = {single ? 1 : k.h, single ? 1 : k.v, targets[std::size_t(ci)].stride * 64, nullptr};
+    }
+    if (first < last) locate();
+    auto code = [&](int ci, std::int16_t* blk) { return Sequential ? sequential(ci, blk) : block(ci, blk); };
+    for (long m = first; m < last; ++m) {
+        if (m == boundary) {
+            if (reader_.overrun()) return error("entropy-coded data truncated");
+            if (Status st = start_segment(segment_ + 1); !st) return st;
+            boundary += restart_;
+        }
+        if (single) {
+            if (!code(0, geo[0].at)) return error("invalid Huffman code or coefficient");
+        } else {
+            for (int ci = 0; ci < ncomp; ++ci) {
+                const Geometry& g = geo[ci];
+                std::int16_t* row = g.at;
+                for (int v = 0; v < g.v; ++v, row += g.row_step) {
+                    std::int16_t* blk = row;
+                    for (int h = 0; h < g.h; ++h, blk += 64) {
+                        if (!code(ci, blk)) return error("invalid Huffman code or coefficient");
+                    }
+                }
+            }
+        }
+        if (reader_.overrun()) return error("entropy-coded data truncated");
+        if (++mx == mcus_x_) {
+            mx = 0, ++my;
+            if (m + 1 < last) locate();
+        } else {
+            for (int ci = 0; ci < ncomp; ++ci) geo[ci].at += 64 * std::size_t(geo[ci].h);
+        }
+    }
+    return Status::success();
+}
+
+bool ScanCursor::block(int ci, std::int16_t* blk) {
+    if (!frame_.progressive) return sequential(ci, blk);
+    if (scan_.ss == 0) return scan_.ah == 0 ? dc_first(ci, blk) : dc_refine(blk);
+    return scan_.ah == 0 ? ac_first(ci, blk) : ac_refine(ci, blk);
+}
+
+// F.2.2.1 DC difference.
+bool ScanCursor::dc_diff(int ci, int& diff) {
+    BitReader& r = reader_;
+    const int s = dc_[ci]->decode(r);
+    if (s < 0 || s > 15) return false;
+    diff = s ? extend(r.get(s), s) : 0;
     return true;
 }
 

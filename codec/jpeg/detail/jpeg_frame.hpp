@@ -128,6 +128,9 @@ private:
     int pred_[4] = {0, 0, 0, 0};
     int eobrun_ = 0;
 
+    template <bool Sequential>
+    Status mcu_loop(long first, long last, std::span<const BlockTarget> targets, bool single, int mx,
+                    int my, long boundary);
     bool block(int ci, std::int16_t* blk);
     bool sequential(int ci, std::int16_t* blk);
     bool dc_first(int ci, std::int16_t* blk);
