@@ -41,7 +41,7 @@ struct RenderArgs {
     bool stats = false;
     bool json = false;
     double frame = 0;
-    double adaptive_threshold = 0.05;
+    double adaptive_threshold = -1;  // the mode's default
     int adaptive_levels = 3;
     std::uint64_t seed = 0;
     bool no_packets = false;
@@ -525,14 +525,18 @@ Subcommand render_command() {
                                "Samples per pixel: jitter uses ceil(sqrt)^2; lens samples per ray for depth of field")
                     ->check(CLI::Range(1, 65536))
                     ->capture_default_str();
-                sub.add_option("--aa", args->aa, "Anti-aliasing: center, corners, adaptive, jitter")
-                    ->check(CLI::IsMember({"center", "corners", "adaptive", "jitter"}))
+                sub.add_option("--aa", args->aa,
+                               "Anti-aliasing: center, corners, subdivide (the course's corner subdivision), "
+                               "adaptive (4, 16, 64 ... stratified samples, more only where their noise says so), jitter")
+                    ->check(CLI::IsMember({"center", "corners", "subdivide", "adaptive", "jitter"}))
                     ->capture_default_str();
                 sub.add_option("--adaptive-threshold", args->adaptive_threshold,
-                               "Adaptive: subdivide where corner colours differ by more than this")
-                    ->check(CLI::Range(0.0, 10.0))
-                    ->capture_default_str();
-                sub.add_option("--adaptive-levels", args->adaptive_levels, "Adaptive: subdivision levels at most")
+                               "adaptive: stop refining a pixel when the relative standard error of its mean (in a "
+                               "gamma-2 scale) is at most this (default 0.08); subdivide: split where a corner colour "
+                               "differs from the corners' mean by more than this (default 0.05)")
+                    ->check(CLI::Range(0.0, 10.0));
+                sub.add_option("--adaptive-levels", args->adaptive_levels,
+                               "adaptive: at most 4^levels samples per pixel (1..6); subdivide: subdivision levels at most")
                     ->check(CLI::Range(0, 6))
                     ->capture_default_str();
                 sub.add_option("--max-depth", args->max_depth, "Recursion depth (default: the scene's)")

@@ -145,6 +145,10 @@ Runner render_setup(CLI::App& sub) {
     sub.add_option("--ray-height", o->ray_height, "Image height of the primary-ray throughput")
         ->check(CLI::Range(8, 8192))
         ->capture_default_str();
+    sub.add_option("--adaptive-thresholds", o->adaptive_thresholds, "Thresholds of the adaptive sampler's curve")
+        ->delimiter(',')
+        ->capture_default_str();
+    sub.add_option("--plot", o->plot, "Write render time vs RMSE per scene and AA mode as SVG (log-log)");
     sub.add_flag("--skip-aa", o->skip_aa, "Only the primary-ray throughput");
     sub.add_flag("--skip-rays", o->skip_rays, "Only the AA measurements");
     return [o](int runs) {

@@ -104,17 +104,26 @@ std::optional<PlotFile> rd_plot(const Report& report) {
     return PlotFile{"rd.svg", rd_plot_svg(curves, "JPEG rate-distortion, " + sub + " (mean over the images)")};
 }
 
-// aa.svg: per scene, each AA mode's render time against its RMSE (markers labelled by mode).
+// aa.svg: per scene, the jitter sample counts and the adaptive thresholds as two curves of
+// render time against RMSE (points labelled by spp or threshold); the other modes are single
+// points and stay in the table.
 std::optional<PlotFile> aa_plot(const Report& report) {
     MeanPoints points;
-    for (const Record& r : report.records())
-        if (r.operation == "render") points.add(r.input, r.variant, r.measured.value, number(r, "rmse_vs_reference"));
+    for (const Record& r : report.records()) {
+        if (r.operation != "render") continue;
+        const std::size_t slash = r.variant.find('/');
+        const std::string mode = r.variant.substr(0, slash);
+        if (mode != "jitter" && mode != "adaptive") continue;
+        points.add(r.input + " " + mode, r.variant.substr(slash + 1), r.measured.value, number(r, "rmse_vs_reference"));
+    }
     if (points.empty()) return std::nullopt;
     Plot p;
-    p.title = "Ray tracer anti-aliasing: time vs error against the reference render";
+    p.title = "Ray tracer anti-aliasing: jitter (spp) and adaptive (threshold), time vs error";
     p.x = {"render time (ms)", true, {}, {}};
     p.y = {"RMSE vs high-sample reference", true, {}, {}};
-    p.series = points.series(false, true);
+    p.series = points.series(true, true);
+    p.width = 900;
+    p.height = 560;
     return PlotFile{"aa.svg", cli::plot_svg(p)};
 }
 
@@ -250,6 +259,11 @@ std::string lossless_plot_svg(const Report& report) {
     }
     s << "</svg>\n";
     return s.str();
+}
+
+std::string aa_plot_svg(const Report& report) {
+    auto p = aa_plot(report);
+    return p ? p->svg : cli::plot_svg(Plot{});
 }
 
 }  // namespace imgtool::bench

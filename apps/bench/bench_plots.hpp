@@ -37,4 +37,9 @@ std::vector<PlotFile> summary_plots(const std::vector<AreaResult>& areas);
 // plots its "mean" rows, one without any mean rows its per-image rows.
 std::string lossless_plot_svg(const Report& report);
 
+// aa.svg from the records of `imgtool bench render` (also its --plot FILE): render time against
+// RMSE, log-log, per scene one series of the jitter sample counts and one of the adaptive
+// sampler's thresholds (lines), and the single-point modes as labelled markers.
+std::string aa_plot_svg(const Report& report);
+
 }  // namespace imgtool::bench

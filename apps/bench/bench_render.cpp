@@ -1,11 +1,14 @@
 // The render bench (see bench_render.hpp).
 #include "apps/bench/bench_render.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
+#include "apps/bench/bench_plots.hpp"
 #include "apps/bench/embree_reference.hpp"
 #include "apps/cli.hpp"
+#include "color/core/file_io.hpp"
 #include "color/core/parallel.hpp"
 #include "render/scene/camera.hpp"
 #include "render/ray/intersect.hpp"
@@ -183,9 +186,10 @@ Status primary_ray_bench(const std::string& name, Scene scene, const RenderBench
 Result<Report> run_render_bench(const RenderBenchOptions& o) {
     Report report;
     if (!o.skip_aa) {
-        struct Mode { AaMode aa; int spp; };
-        const Mode modes[] = {{AaMode::center, 1}, {AaMode::corners, 1}, {AaMode::adaptive, 1},
-                              {AaMode::jitter, 4}, {AaMode::jitter, 16}, {AaMode::jitter, 64}};
+        struct Mode { AaMode aa; int spp; double threshold = -1; };
+        std::vector<Mode> modes = {{AaMode::center, 1}, {AaMode::corners, 1}, {AaMode::subdivide, 1}};
+        for (double t : o.adaptive_thresholds) modes.push_back({AaMode::adaptive, 1, t});
+        for (int n : {4, 16, 64}) modes.push_back({AaMode::jitter, n});
         cli::Progress progress("bench render", o.scenes.size() * std::size(modes));
         for (const std::string& name : o.scenes) {
             auto desc = load_scene(o.scene_dir + "/" + name + ".json");
@@ -203,10 +207,13 @@ Result<Report> run_render_bench(const RenderBenchOptions& o) {
             auto ref = render::render(*scene, ref_opt);
             if (!ref) return ref.error();
             const bool lens = scene->camera.aperture > 0;
+            std::vector<std::pair<double, double>> adaptive_curve;  // (RMSE, ms)
+            double jitter16_ms = 0, jitter16_rmse = 0;
             for (const Mode& m : modes) {
                 progress.step(name + " " + to_string(m.aa));
                 RenderOptions opt = base;
                 opt.aa = m.aa;
+                opt.adaptive_threshold = m.threshold;
                 // With a lens, every mode needs lens samples: centre/corners/adaptive take spp
                 // lens samples per ray, so they are run with 16.
                 opt.spp = lens && m.aa != AaMode::jitter ? 16 : m.spp;
@@ -216,7 +223,10 @@ Result<Report> run_render_bench(const RenderBenchOptions& o) {
                 r.area = "render";
                 r.input = name;
                 r.operation = "render";
-                r.variant = std::string(to_string(m.aa)) + "/" + std::to_string(opt.spp);
+                char tbuf[32];
+                std::snprintf(tbuf, sizeof tbuf, "/t%g", m.threshold);
+                r.variant = std::string(to_string(m.aa)) +
+                            (m.aa == AaMode::adaptive ? std::string(tbuf) : "/" + std::to_string(opt.spp));
                 r.measured = {"imgtool", "ms", t.median_s * 1e3, t};
                 if (!lens && (m.aa == AaMode::center || m.aa == AaMode::corners)) {
                     // The same render with every primary ray traced alone (no 8×8 packets):
@@ -234,9 +244,54 @@ Result<Report> run_render_bench(const RenderBenchOptions& o) {
                            {"rays_total", std::uint64_t(last.stats.primary_rays + last.stats.shadow_rays +
                                                         last.stats.reflection_rays + last.stats.refraction_rays)},
                            {"threads", o.threads}};
+                const double e = rmse(last.rgb, ref->rgb);
+                if (m.aa == AaMode::adaptive) {
+                    r.extra["samples_per_pixel"] = double(last.stats.samples) / (double(o.width) * o.height);
+                    r.extra["cap"] = 64;
+                    adaptive_curve.push_back({e, t.median_s * 1e3});
+                }
+                if (m.aa == AaMode::jitter && m.spp == 16) jitter16_ms = t.median_s * 1e3, jitter16_rmse = e;
                 report.add(std::move(r));
             }
+            // The adaptive curve's time at jitter/16's RMSE: log-log interpolation between the two
+            // thresholds that bracket it (none when the curve does not reach it).
+            // When every threshold measured already has a lower RMSE, the fastest one's time is an
+            // upper bound (reported as such).
+            std::sort(adaptive_curve.begin(), adaptive_curve.end());
+            const bool below = !adaptive_curve.empty() && adaptive_curve.back().first <= jitter16_rmse;
+            if (below) adaptive_curve.push_back(adaptive_curve.back());
+            for (std::size_t i = 0; i + 1 < adaptive_curve.size() && jitter16_ms > 0; ++i) {
+                const auto [e0, t0] = adaptive_curve[i];
+                const auto [e1, t1] = adaptive_curve[i + 1];
+                if (!below && (!(e0 <= jitter16_rmse && jitter16_rmse <= e1) || e0 <= 0)) continue;
+                if (below && i + 2 != adaptive_curve.size()) continue;
+                const double f = e1 > e0 ? std::log(jitter16_rmse / e0) / std::log(e1 / e0) : 0;
+                const double ms = below ? t1 : std::exp(std::log(t0) + f * (std::log(t1) - std::log(t0)));
+                Record r;
+                r.area = "render";
+                r.input = name;
+                r.operation = "equal-error";
+                r.variant = "adaptive at jitter/16's RMSE";
+                Timing ti;
+                ti.median_s = ms / 1e3;
+                r.measured = {"imgtool adaptive (interpolated)", "ms", ms, ti};
+                Timing tj;
+                tj.median_s = jitter16_ms / 1e3;
+                r.reference = Measurement{"jitter/16", "ms", jitter16_ms, tj};
+                r.extra = {{"rmse", jitter16_rmse},
+                           {"estimate", below ? "upper bound: the largest threshold measured already has RMSE " +
+                                                    std::to_string(e1)
+                                              : "log-log interpolation between two thresholds"}};
+                report.add(std::move(r));
+                break;
+            }
         }
+    }
+    if (!o.skip_aa && !o.plot.empty()) {
+        const std::string svg = aa_plot_svg(report);
+        if (Status st = write_file_atomic(o.plot, std::span(reinterpret_cast<const std::uint8_t*>(svg.data()), svg.size()));
+            !st)
+            return st.error();
     }
     if (!o.skip_rays) {
         auto desc = load_scene(o.scene_dir + "/bunny.json");

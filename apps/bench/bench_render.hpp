@@ -15,7 +15,11 @@ namespace imgtool::bench {
 
 struct RenderBenchOptions {
     std::string scene_dir = "data/scenes";
-    std::vector<std::string> scenes = {"whitted", "bunny", "polygons", "dof"};
+    std::vector<std::string> scenes = {"whitted", "bunny", "polygons", "dof", "billboards", "animation", "bounce"};
+    // The adaptive sampler's thresholds measured (its time-against-error curve; 0.08 is the
+    // default of `imgtool render --aa adaptive`, chosen from this curve).
+    std::vector<double> adaptive_thresholds = {0.16, 0.12, 0.08, 0.04, 0.02};
+    std::string plot;  // SVG of render time vs RMSE per scene and mode, when set
     int width = 160, height = 120;
     int ref_spp = 256;
     int threads = 2;

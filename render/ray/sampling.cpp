@@ -7,6 +7,7 @@ const char* to_string(AaMode m) {
     switch (m) {
         case AaMode::center: return "center";
         case AaMode::corners: return "corners";
+        case AaMode::subdivide: return "subdivide";
         case AaMode::adaptive: return "adaptive";
         case AaMode::jitter: return "jitter";
     }
@@ -16,6 +17,7 @@ const char* to_string(AaMode m) {
 std::optional<AaMode> parse_aa_mode(std::string_view n) {
     if (n == "center") return AaMode::center;
     if (n == "corners") return AaMode::corners;
+    if (n == "subdivide") return AaMode::subdivide;
     if (n == "adaptive") return AaMode::adaptive;
     if (n == "jitter") return AaMode::jitter;
     return std::nullopt;

@@ -2,8 +2,13 @@
 //   center   — one ray through the pixel centre (spp > 1: repeated, for lens samples only);
 //   corners  — the course's rays through the four pixel corners, averaged; each corner ray is
 //              shared by the (up to) four pixels that meet there;
-//   adaptive — corners first; where the four corner colours differ by more than a threshold,
-//              the square is split into four and the new corners traced, recursively;
+//   subdivide — the course's adaptive supersampling: corners first; where the four corner
+//              colours differ by more than a threshold, the square is split into four and the
+//              new corners traced, recursively;
+//   adaptive — progressive stratified sampling with a stopping rule from the samples' own
+//              noise: 4, 16, 64, … samples (one per stratum of a 2×2, 4×4, 8×8 … grid), more
+//              only while the estimated error of the pixel's mean, in a perceptual space and
+//              relative to the pixel's value, is above a threshold (render/ray/adaptive.hpp);
 //   jitter   — stratified n×n: one random point in each of n×n sub-squares (n = ⌈√spp⌉).
 // Depth of field samples the lens for every ray (render/scene/camera.hpp).
 #pragma once
@@ -14,7 +19,7 @@
 
 namespace imgtool::render {
 
-enum class AaMode { center, corners, adaptive, jitter };
+enum class AaMode { center, corners, subdivide, adaptive, jitter };
 const char* to_string(AaMode m);
 std::optional<AaMode> parse_aa_mode(std::string_view name);
 

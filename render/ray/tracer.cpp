@@ -8,6 +8,7 @@
 #include "color/core/parallel.hpp"
 #include "color/transfer.hpp"
 #include "render/scene/camera.hpp"
+#include "render/ray/adaptive.hpp"
 #include "render/ray/packet.hpp"
 #include "render/ray/shade.hpp"
 #include "render/scene/texture.hpp"
@@ -56,15 +57,16 @@ struct Renderer {
 
     static double difference(const Vec3& a, const Vec3& b) { return max_component(vabs(a - b)); }
 
-    // Adaptive supersampling of the square with corner grid coordinates (x0, y0) and side
+    // Subdividing supersampling of the square with corner grid coordinates (x0, y0) and side
     // `size` (in fine units, 2^levels per pixel): if the corners differ by more than the
     // threshold and the square can still be split, split it into four.
-    Vec3 adaptive(long long x0, long long y0, long long size, const Vec3 c[4], int level,
+    Vec3 subdivide(long long x0, long long y0, long long size, const Vec3 c[4], int level,
                   Stats& st) const {
         const Vec3 mean = (c[0] + c[1] + c[2] + c[3]) * 0.25;
         double diff = 0;
         for (int i = 0; i < 4; ++i) diff = std::max(diff, difference(c[i], mean));
-        if (diff <= opt.adaptive_threshold || level >= opt.adaptive_levels || size < 2) return mean;
+        const double threshold = opt.adaptive_threshold >= 0 ? opt.adaptive_threshold : 0.05;
+        if (diff <= threshold || level >= opt.adaptive_levels || size < 2) return mean;
         ++st.adaptive_subdivisions;
         const int L = opt.adaptive_levels;
         const long long h = size / 2;
@@ -76,9 +78,9 @@ struct Renderer {
         // Corner order: top-left, top-right, bottom-left, bottom-right.
         const Vec3 q0[4] = {c[0], top, left, mid}, q1[4] = {top, c[1], mid, right};
         const Vec3 q2[4] = {left, mid, c[2], bottom}, q3[4] = {mid, right, bottom, c[3]};
-        return (adaptive(x0, y0, h, q0, level + 1, st) + adaptive(x0 + h, y0, h, q1, level + 1, st) +
-                adaptive(x0, y0 + h, h, q2, level + 1, st) +
-                adaptive(x0 + h, y0 + h, h, q3, level + 1, st)) * 0.25;
+        return (subdivide(x0, y0, h, q0, level + 1, st) + subdivide(x0 + h, y0, h, q1, level + 1, st) +
+                subdivide(x0, y0 + h, h, q2, level + 1, st) +
+                subdivide(x0 + h, y0 + h, h, q3, level + 1, st)) * 0.25;
     }
 
     // Packets apply to pinhole cameras: a thin lens gives every ray its own origin.
@@ -125,13 +127,39 @@ struct Renderer {
         }
     }
 
+    AdaptiveSampling adaptive_cfg;
+
+    // The adaptive sampler over the tile (render/ray/adaptive.hpp), before the pixel loop.
+    void adaptive_samples(int x0, int y0, int tw, int th, std::vector<AdaptivePixel>& px,
+                          std::vector<std::uint16_t>& cells, Stats& st) const {
+        const int levels = std::clamp(adaptive_cfg.levels, 1, 6);
+        const std::size_t cap = std::size_t(1) << (2 * levels);
+        const bool lens = cam.thin_lens();
+        px.assign(std::size_t(tw) * th, AdaptivePixel{});
+        cells.assign(px.size() * cap * (lens ? 2 : 1), 0);
+        for (int y = 0; y < th; ++y) {
+            for (int x = 0; x < tw; ++x) {
+                AdaptivePixel& p = px[std::size_t(y) * tw + x];
+                p.rng = Pcg32(pixel_seed(opt.seed, x0 + x, y0 + y, opt.frame), 3);
+                p.cells = cells.data() + (std::size_t(y) * tw + x) * cap;
+                if (lens) p.lens_cells = cells.data() + (px.size() + std::size_t(y) * tw + x) * cap;
+            }
+        }
+        AdaptivePixel::Scratch scratch;
+        st.adaptive_subdivisions += adaptive_tile(adaptive_cfg, tw, th, px.data(), scratch,
+                                                  [&](int i, double u, double v, double lu, double lv) {
+            ++st.samples;
+            return trace(ctx, cam.ray(x0 + i % tw + u, y0 + i / tw + v, lu, lv), 0, 1.0, RayKind::primary, st);
+        });
+    }
+
     void tile(int tx, int ty, Stats& st) const {
         const int x0 = tx * kTile, y0 = ty * kTile;
         const int x1 = std::min(width, x0 + kTile), y1 = std::min(height, y0 + kTile);
         const int tw = x1 - x0, th = y1 - y0;
         std::vector<Vec3> corners;
-        const int L = opt.aa == AaMode::adaptive ? opt.adaptive_levels : 0;
-        if (opt.aa == AaMode::corners || opt.aa == AaMode::adaptive) {
+        const int L = opt.aa == AaMode::subdivide ? opt.adaptive_levels : 0;
+        if (opt.aa == AaMode::corners || opt.aa == AaMode::subdivide) {
             // The corner grid of the tile: (tw+1)·(th+1) rays for tw·th pixels.
             corners.resize(std::size_t(tw + 1) * (th + 1));
             if (use_packets()) {
@@ -145,6 +173,9 @@ struct Renderer {
                             shared_sample((long long)(x0 + x) << L, (long long)(y0 + y) << L, L, st);
             }
         }
+        std::vector<AdaptivePixel> adaptive_px;
+        std::vector<std::uint16_t> adaptive_cells;
+        if (opt.aa == AaMode::adaptive) adaptive_samples(x0, y0, tw, th, adaptive_px, adaptive_cells, st);
         std::vector<Vec3> centre;
         if (opt.aa == AaMode::center && opt.spp == 1 && use_packets()) {
             centre.resize(std::size_t(tw) * th);
@@ -176,15 +207,18 @@ struct Renderer {
                         c = c / double(n * n);
                         break;
                     }
+                    case AaMode::adaptive:
+                        c = adaptive_px[std::size_t(y - y0) * tw + (x - x0)].mean();
+                        break;
                     case AaMode::corners:
-                    case AaMode::adaptive: {
+                    case AaMode::subdivide: {
                         const int lx = x - x0, ly = y - y0;
                         auto at = [&](int cx, int cy) { return corners[std::size_t(cy) * (tw + 1) + cx]; };
                         const Vec3 q[4] = {at(lx, ly), at(lx + 1, ly), at(lx, ly + 1), at(lx + 1, ly + 1)};
                         if (opt.aa == AaMode::corners) {
                             c = (q[0] + q[1] + q[2] + q[3]) * 0.25;
                         } else {
-                            c = adaptive((long long)x << L, (long long)y << L, 1LL << L, q, 0, st);
+                            c = subdivide((long long)x << L, (long long)y << L, 1LL << L, q, 0, st);
                         }
                         break;
                     }
@@ -215,6 +249,10 @@ Result<RenderResult> render(const Scene& scene, const RenderOptions& options) {
         return make_error(ErrorKind::invalid_argument, "spp must be in 1..65536");
     if (options.adaptive_levels < 0 || options.adaptive_levels > 6)
         return make_error(ErrorKind::invalid_argument, "adaptive levels must be in 0..6");
+    if (options.aa == AaMode::adaptive && options.adaptive_levels < 1)
+        return make_error(ErrorKind::invalid_argument, "adaptive sampling needs levels in 1..6 (4^levels samples at most)");
+    if (!std::isfinite(options.adaptive_threshold))
+        return make_error(ErrorKind::invalid_argument, "adaptive threshold must be a finite number");
     out.width = cam.width;
     out.height = cam.height;
     const auto t_build = Clock::now();
@@ -233,7 +271,9 @@ Result<RenderResult> render(const Scene& scene, const RenderOptions& options) {
         out.normal.assign(std::size_t(out.width) * out.height * 3, 0.0f);
         out.albedo.assign(std::size_t(out.width) * out.height * 3, 0.0f);
     }
-    Renderer r{scene, options, camera, ctx, out.width, out.height, out};
+    Renderer r{scene, options, camera, ctx, out.width, out.height, out, {}};
+    if (options.adaptive_threshold >= 0) r.adaptive_cfg.threshold = options.adaptive_threshold;
+    r.adaptive_cfg.levels = options.adaptive_levels;
     const int tiles_x = (out.width + kTile - 1) / kTile, tiles_y = (out.height + kTile - 1) / kTile;
     const int tiles = tiles_x * tiles_y;
     // Tiles are handed out one at a time by oneTBB's work stealing (color/core/parallel.hpp):

@@ -22,8 +22,13 @@ struct RenderOptions {
     AaMode aa = AaMode::center;
     int max_depth = -1;         // -1: the scene's
     double min_weight = -1;     // -1: the scene's
-    double adaptive_threshold = 0.05;  // max channel difference of corner samples
-    int adaptive_levels = 3;           // subdivisions per pixel at most (4^levels sub-squares)
+    // adaptive: the relative standard error at which a pixel stops (render/ray/adaptive.hpp);
+    // subdivide: the largest channel difference of a corner from the corners' mean.
+    // Negative: the mode's default (adaptive 0.08, subdivide 0.05).
+    double adaptive_threshold = -1;
+    // adaptive: at most 4^levels samples per pixel (levels ≥ 1); subdivide: subdivisions per
+    // pixel at most (4^levels sub-squares).
+    int adaptive_levels = 3;
     int threads = 0;            // 0: all hardware threads
     AccelChoice accel = AccelChoice::automatic;
     bool aov = false;           // also fill depth, normal, albedo

@@ -26,7 +26,7 @@ void check_golden(const char* scene_name, AaMode aa, int spp, int frame = 0) {
     test::compare_with_golden(*img, std::string("tests/render/golden/") + scene_name + ".png", 40.0);
 }
 
-TEST(Golden, Whitted) { check_golden("whitted", AaMode::adaptive, 1); }
+TEST(Golden, Whitted) { check_golden("whitted", AaMode::subdivide, 1); }
 TEST(Golden, Bunny) { check_golden("bunny", AaMode::corners, 1); }
 TEST(Golden, Polygons) { check_golden("polygons", AaMode::jitter, 4); }
 TEST(Golden, DepthOfField) { check_golden("dof", AaMode::center, 16); }

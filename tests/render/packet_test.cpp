@@ -163,7 +163,7 @@ TEST(Packet, IntervalCullNeverRejectsABoxARayEnters) {
 
 TEST(Packet, RendererGivesTheSameImageWithAndWithoutPackets) {
     Scene s = bunny();
-    for (AaMode aa : {AaMode::center, AaMode::corners, AaMode::adaptive}) {
+    for (AaMode aa : {AaMode::center, AaMode::corners, AaMode::subdivide}) {
         RenderOptions o;
         o.width = 100;
         o.height = 75;

@@ -6,6 +6,7 @@
 #include <cmath>
 
 #include "render/scene/scene_json.hpp"
+#include "render/ray/adaptive.hpp"
 #include "render/ray/tracer.hpp"
 #include "test_util.hpp"
 
@@ -28,7 +29,7 @@ RenderResult run(const Scene& s, RenderOptions o) {
 
 TEST(Tracer, IdenticalBytesForOneTwoAndThreeThreads) {
     Scene s = load("whitted");
-    for (AaMode aa : {AaMode::center, AaMode::adaptive, AaMode::jitter}) {
+    for (AaMode aa : {AaMode::center, AaMode::subdivide, AaMode::adaptive, AaMode::jitter}) {
         RenderOptions o;
         o.width = 96;
         o.height = 72;
@@ -115,14 +116,14 @@ TEST(Plan, WeightAndDepthCutoffsAreCounted) {
               cut.stats.reflection_rays + cut.stats.refraction_rays);
 }
 
-TEST(Plan, AdaptiveSamplesOnlyWhereTheImageIsNotFlat) {
+TEST(Plan, SubdivisionSamplesOnlyWhereTheImageIsNotFlat) {
     Scene s = load("whitted");
     RenderOptions o;
     o.width = 64;
     o.height = 48;
     o.aa = AaMode::corners;
     RenderResult corners = run(s, o);
-    o.aa = AaMode::adaptive;
+    o.aa = AaMode::subdivide;
     RenderResult adaptive = run(s, o);
     EXPECT_GT(adaptive.stats.adaptive_subdivisions, 0u);
     // Subdivision happens at edges, not everywhere: far fewer than the 1 + 4 + 16 squares per
@@ -212,14 +213,100 @@ TEST(AntiAliasing, SupersamplingConvergesToTheReference) {
     const double e_center = rmse(run(s, o));
     o.aa = AaMode::corners;
     const double e_corners = rmse(run(s, o));
+    o.aa = AaMode::subdivide;
+    const double e_subdivide = rmse(run(s, o));
     o.aa = AaMode::adaptive;
     const double e_adaptive = rmse(run(s, o));
     o.aa = AaMode::jitter;
     o.spp = 16;
     const double e_jitter16 = rmse(run(s, o));
-    EXPECT_LT(e_adaptive, e_center);
+    EXPECT_LT(e_subdivide, e_center);
+    EXPECT_LT(e_subdivide, e_corners);
     EXPECT_LT(e_adaptive, e_corners);
     EXPECT_LT(e_jitter16, e_center * 0.6);
+}
+
+// The adaptive sampler: 4 samples at least, 4^levels at most, per pixel; flat regions stop at
+// the first check; a lower threshold never takes fewer samples; the same image for any thread
+// count (IdenticalBytesForOneTwoAndThreeThreads) and for the same seed.
+TEST(AntiAliasing, AdaptiveSamplingKeepsToItsCapAndRefinesOnlyWhereNeeded) {
+    Scene s = load("whitted");
+    RenderOptions o;
+    o.width = 48;
+    o.height = 36;
+    o.aa = AaMode::adaptive;
+    const std::uint64_t pixels = 48 * 36;
+    std::uint64_t last_samples = 0;
+    for (double t : {0.2, 0.05, 0.02, 0.005, 0.0}) {
+        o.adaptive_threshold = t;
+        for (int levels : {1, 2, 3}) {
+            o.adaptive_levels = levels;
+            const RenderResult r = run(s, o);
+            const std::uint64_t cap = std::uint64_t(1) << (2 * levels);
+            EXPECT_GE(r.stats.primary_rays, 4 * pixels) << t << " " << levels;
+            EXPECT_LE(r.stats.primary_rays, cap * pixels) << t << " " << levels;
+            if (levels == 1) {
+                EXPECT_EQ(r.stats.primary_rays, 4 * pixels);
+            }
+            if (levels == 3) {
+                EXPECT_GE(r.stats.primary_rays, last_samples) << t;
+                last_samples = r.stats.primary_rays;
+            }
+        }
+    }
+    // Threshold 0.02, cap 64: some pixels refine, but far from all of them.
+    o.adaptive_threshold = 0.02;
+    o.adaptive_levels = 3;
+    const RenderResult r = run(s, o);
+    EXPECT_GT(r.stats.primary_rays, 4 * pixels);
+    EXPECT_LT(r.stats.primary_rays, 32 * pixels);
+    EXPECT_TRUE(run(s, o).rgb == r.rgb);
+    // The background alone: every pixel stops at 4 samples.
+    Scene empty = s;
+    empty.spheres.clear();
+    empty.planes.clear();
+    const RenderResult flat = run(empty, o);
+    EXPECT_EQ(flat.stats.primary_rays, 4 * pixels);
+    EXPECT_EQ(flat.stats.adaptive_subdivisions, 0u);
+}
+
+// Progressive jittered samples: after each level, exactly one sample per stratum of the 2^l grid.
+TEST(AntiAliasing, ProgressiveJitterIsStratifiedAtEveryLevel) {
+    for (std::uint64_t seed : {1u, 2u, 3u, 99u}) {
+        std::vector<std::uint16_t> cells(256), lens_cells(256);
+        AdaptivePixel::Scratch occupied;
+        std::vector<std::pair<double, double>> taken, lens_taken;
+        AdaptivePixel p;
+        p.rng = Pcg32(seed, 3);
+        p.cells = cells.data();
+        p.lens_cells = lens_cells.data();
+        for (int l = 1; l <= 4; ++l) {
+            // Three batches complete a level (level 1 from nothing: four single samples).
+            for (int b = 0; b < (l == 1 ? 4 : 3); ++b) {
+                p.refine(4, occupied, [&](double u, double v, double lu, double lv) {
+                    taken.push_back({u, v});
+                    lens_taken.push_back({lu, lv});
+                    return Vec3{u, v, 0};
+                });
+            }
+            ASSERT_EQ(p.level, l);
+            const int g = 1 << l;
+            ASSERT_EQ(p.n, g * g);
+            ASSERT_EQ(taken.size(), std::size_t(g * g));
+            std::vector<int> count(std::size_t(g * g), 0);
+            for (const auto& [u, v] : taken) {
+                ASSERT_GE(u, 0.0);
+                ASSERT_LT(u, 1.0);
+                ASSERT_GE(v, 0.0);
+                ASSERT_LT(v, 1.0);
+                ++count[std::size_t(int(v * g) * g + int(u * g))];
+            }
+            for (int c : count) EXPECT_EQ(c, 1) << "level " << l << " seed " << seed;
+            std::vector<int> lens_count(std::size_t(g * g), 0);
+            for (const auto& [u, v] : lens_taken) ++lens_count[std::size_t(int(v * g) * g + int(u * g))];
+            for (int c : lens_count) EXPECT_EQ(c, 1) << "lens, level " << l << " seed " << seed;
+        }
+    }
 }
 
 TEST(Tracer, RejectsBadOptions) {
