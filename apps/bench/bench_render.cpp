@@ -107,6 +107,7 @@ Status primary_ray_bench(const std::string& name, Scene scene, const RenderBench
     for (float t : ours) hits += std::isfinite(t);
     r.extra = {{"rays", rays.size()}, {"hit_fraction", double(hits) / rays.size()},
                {"bvh_nodes", world.bvh().nodes().size()}, {"bvh_depth", world.bvh().depth()},
+               {"bytes_per_triangle", double(world.memory().total()) / double(std::max<std::size_t>(1, scene.triangles.size()))},
                {"node_tests_per_ray", double(single_stats.node_visits) / rays.size()},
                {"triangle_tests_per_ray", double(single_stats.intersection_tests) / rays.size()}};
     Record rb = r;

@@ -32,6 +32,9 @@ public:
     void build(const Bvh& binary);
     bool empty() const { return nodes_.empty(); }
     std::size_t size() const { return nodes_.size(); }
+    std::size_t bytes() const {
+        return nodes_.capacity() * sizeof(nodes_[0]) + from_binary_.capacity() * sizeof(std::uint32_t);
+    }
 
     // Calls test(leaf_position) for the primitives of every leaf the ray enters before `best`
     // (test lowers best); `any` stops at the first true.

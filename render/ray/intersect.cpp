@@ -40,6 +40,16 @@ Aabb bounds_of(const Scene& s, PrimRef p) {
     return b;
 }
 
+SceneIntersector::Memory SceneIntersector::memory() const {
+    Memory m;
+    m.triangle_records = scene_.triangles.capacity() * sizeof(Triangle);
+    m.leaf_triangles = slots_.capacity() * sizeof(SlotTriangle);
+    m.prim_refs = (bounded_.capacity() + unbounded_.capacity() + bvh_.prims().capacity()) * sizeof(PrimRef);
+    m.bvh_nodes = bvh_.nodes().capacity() * sizeof(BvhNode);
+    m.bvh4_nodes = bvh4_.bytes();
+    return m;
+}
+
 SceneIntersector::SceneIntersector(const Scene& scene, AccelKind accel)
     : scene_(scene), accel_(accel) {
     std::vector<Aabb> boxes;

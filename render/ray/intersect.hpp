@@ -28,6 +28,14 @@ public:
     std::size_t unbounded_count() const { return unbounded_.size(); }
     const Bvh& bvh() const { return bvh_; }
     const Bvh4& bvh4() const { return bvh4_; }
+    // Bytes held for the scene's triangles and the acceleration structures (capacity of each
+    // array): the scene's Triangle records, the leaf-order copies traversal reads, the
+    // primitive references and the two BVHs. Per triangle when the scene is all triangles.
+    struct Memory {
+        std::size_t triangle_records = 0, leaf_triangles = 0, prim_refs = 0, bvh_nodes = 0, bvh4_nodes = 0;
+        std::size_t total() const { return triangle_records + leaf_triangles + prim_refs + bvh_nodes + bvh4_nodes; }
+    };
+    Memory memory() const;
     // Single rays traverse the 4-wide SSE BVH (default) or the binary one with the scalar
     // slab test (the portable reference path, kept for tests and the bench).
     void use_wide_bvh(bool on) { wide_ = on; }

@@ -259,6 +259,8 @@ Result<RenderResult> render(const Scene& scene, const RenderOptions& options) {
     out.plan = make_plan(scene, options.accel);
     SceneIntersector world(scene, out.plan.accel);
     out.accel_nodes = world.bvh().nodes().size();
+    out.memory = world.memory();
+    out.triangles = scene.triangles.size();
     out.times.build_s = seconds_since(t_build);
 
     ShadeContext ctx{scene, world, out.plan,

@@ -10,6 +10,7 @@
 #include "color/core/error.hpp"
 #include "color/core/image.hpp"
 #include "render/ray/plan.hpp"
+#include "render/ray/intersect.hpp"
 #include "render/ray/sampling.hpp"
 #include "render/scene/scene.hpp"
 #include "render/ray/stats.hpp"
@@ -52,6 +53,8 @@ struct RenderResult {
     StageTimes times;
     int threads = 1;
     std::size_t accel_nodes = 0;
+    SceneIntersector::Memory memory;  // triangles and acceleration structures, bytes
+    std::size_t triangles = 0;        // triangles of the scene (meshes flattened)
 };
 
 Result<RenderResult> render(const Scene& scene, const RenderOptions& options);

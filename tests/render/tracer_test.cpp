@@ -322,3 +322,26 @@ TEST(Tracer, RejectsBadOptions) {
 
 }  // namespace
 }  // namespace imgtool::render
+
+namespace imgtool::render {
+namespace {
+
+// The memory breakdown of --stats: every part accounted at least at its element size.
+TEST(Tracer, MemoryOfTrianglesAndBvhIsReported) {
+    Scene s = load("bunny");
+    RenderOptions o;
+    o.width = 16;
+    o.height = 12;
+    const RenderResult r = run(s, o);
+    ASSERT_GT(r.triangles, 1000u);
+    EXPECT_EQ(r.triangles, s.triangles.size());
+    EXPECT_GE(r.memory.triangle_records, r.triangles * sizeof(Triangle));
+    EXPECT_GE(r.memory.leaf_triangles, r.triangles * 80);
+    EXPECT_GT(r.memory.bvh_nodes, 0u);
+    EXPECT_GT(r.memory.bvh4_nodes, 0u);
+    EXPECT_EQ(r.memory.total(), r.memory.triangle_records + r.memory.leaf_triangles + r.memory.prim_refs +
+                                    r.memory.bvh_nodes + r.memory.bvh4_nodes);
+}
+
+}  // namespace
+}  // namespace imgtool::render
