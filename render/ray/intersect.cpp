@@ -2,11 +2,13 @@
 // nearest hit (point, normals turned towards the ray, texture coordinates).
 #include "render/ray/intersect.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
 #include "render/ray/octree.hpp"
 #include "render/ray/shapes.hpp"
+#include "render/ray/triangle_test.hpp"
 #include "render/scene/texture.hpp"
 
 namespace imgtool::render {
@@ -36,6 +38,7 @@ Aabb bounds_of(const Scene& s, PrimRef p) {
             for (const Vec3& v : s.triangles[p.index].p) b.extend(v);
             return b;
         case PrimKind::plane: return Aabb{Vec3(-INFINITY), Vec3(INFINITY)};
+        case PrimKind::instance: return s.instances[p.index].bounds;
     }
     return b;
 }
@@ -47,6 +50,12 @@ SceneIntersector::Memory SceneIntersector::memory() const {
     m.prim_refs = (bounded_.capacity() + unbounded_.capacity() + bvh_.prims().capacity()) * sizeof(PrimRef);
     m.bvh_nodes = bvh_.nodes().capacity() * sizeof(BvhNode);
     m.bvh4_nodes = bvh4_.bytes();
+    for (const MeshAccel& a : meshes_) {
+        m.mesh_triangle_records += a.triangles->capacity() * sizeof(Triangle);
+        m.mesh_accel += a.slots.capacity() * sizeof(SlotTriangle) + a.bvh.nodes().capacity() * sizeof(BvhNode) +
+                        a.bvh.prims().capacity() * sizeof(PrimRef) + a.bvh4.bytes();
+    }
+    m.instance_records = scene_.instances.capacity() * sizeof(MeshInstance) + instance_mesh_.capacity() * sizeof(std::uint32_t);
     return m;
 }
 
@@ -71,6 +80,34 @@ SceneIntersector::SceneIntersector(const Scene& scene, AccelKind accel)
     add(PrimKind::polygon, scene.polygons.size());
     add(PrimKind::triangle, scene.triangles.size());
     add(PrimKind::plane, scene.planes.size());
+    add(PrimKind::instance, scene.instances.size());
+    // One object-space BVH per distinct mesh (instances share it).
+    std::vector<const std::vector<Triangle>*> distinct;
+    for (const MeshInstance& in : scene.instances) {
+        const auto* mesh = in.mesh.get();
+        auto it = std::find(distinct.begin(), distinct.end(), mesh);
+        if (it == distinct.end()) {
+            distinct.push_back(mesh);
+            MeshAccel& a = meshes_.emplace_back();
+            a.triangles = mesh;
+            std::vector<PrimRef> prims(mesh->size());
+            std::vector<Aabb> tri_boxes(mesh->size());
+            for (std::size_t i = 0; i < mesh->size(); ++i) {
+                prims[i] = {PrimKind::triangle, std::uint32_t(i)};
+                for (const Vec3& v : (*mesh)[i].p) tri_boxes[i].extend(v);
+            }
+            a.bvh.build(std::move(prims), tri_boxes);
+            a.bvh4.build(a.bvh);
+            a.slots.resize(a.bvh.prims().size());
+            for (std::size_t i = 0; i < a.bvh.prims().size(); ++i) {
+                const std::uint32_t t = a.bvh.prims()[i].index;
+                const Triangle& tr = (*mesh)[t];
+                a.slots[i] = {{tr.p[0], tr.p[1], tr.p[2]}, t | (tr.has_normals ? kSmooth : 0u), tr.material};
+            }
+            it = distinct.end() - 1;
+        }
+        instance_mesh_.push_back(std::uint32_t(it - distinct.begin()));
+    }
     if (accel_ == AccelKind::bvh) {
         bvh_.build(bounded_, boxes);
         bvh4_.build(bvh_);
@@ -133,10 +170,68 @@ bool SceneIntersector::occluded(const Ray& ray, Stats& stats) const {
 
 SceneIntersector::~SceneIntersector() = default;
 
+// The flattened triangle's normals, from the object-space one: the geometric normal of the
+// transformed vertices is det(M)·M⁻ᵀ·n (cross(Ma, Mb) = det(M)·M⁻ᵀ(a × b)), so the sign of the
+// determinant keeps the winding (front face) of a mirrored instance; vertex normals are
+// transformed by M⁻ᵀ and normalized before the interpolation, as scene_at_frame does for a
+// flattened mesh.
+void SceneIntersector::finish_instance(std::uint32_t index, Hit& hit, Vec3& shading) const {
+    const MeshInstance& in = scene_.instances[index];
+    const MeshAccel& a = meshes_[instance_mesh_[index]];
+    const SlotTriangle& s = a.slots[hit.slot];
+    const Triangle& t = (*a.triangles)[s.index & kIndexMask];
+    const Vec3* p = s.p;
+    hit.material = s.material;
+    const double w0 = 1 - hit.u - hit.v;
+    hit.geometric_normal = normalize(in.normal_to_world.vector(cross(p[1] - p[0], p[2] - p[0])) * in.det_sign);
+    if (s.index & kSmooth) {
+        Vec3 n[3];
+        for (int k = 0; k < 3; ++k) n[k] = normalize(in.normal_to_world.vector(t.n[k]));
+        shading = normalize(w0 * n[0] + hit.u * n[1] + hit.v * n[2]);
+    } else {
+        shading = hit.geometric_normal;
+    }
+    if (scene_.materials[hit.material].texture >= 0) {
+        const double u = w0 * t.uv[0][0] + hit.u * t.uv[1][0] + hit.v * t.uv[2][0];
+        const double v = w0 * t.uv[0][1] + hit.u * t.uv[1][1] + hit.v * t.uv[2][1];
+        hit.u = u;
+        hit.v = v;
+    } else {
+        hit.u = hit.v = 0;
+    }
+}
+
+bool SceneIntersector::test_instance(std::uint32_t index, const Ray& ray, double& best, Hit& hit, bool any) const {
+    const MeshInstance& in = scene_.instances[index];
+    const MeshAccel& a = meshes_[instance_mesh_[index]];
+    // The affine map keeps the ray parameter: M⁻¹(o + t·d) = M⁻¹o + t·(M⁻¹d).
+    Ray r = ray;
+    r.origin = in.to_object.point(ray.origin);
+    r.dir = in.to_object.vector(ray.dir);
+    r.tmax = best;
+    const RayPre pre(r);
+    Hit h;
+    std::uint32_t found_slot = 0;
+    Stats inner;  // the inner traversal's counts are not the scene's node visits
+    const bool found = a.bvh4.traverse(pre, best, any, inner, [&](std::uint32_t s) {
+        if (!intersect_triangle(a.slots[s].p, r, pre, best, h)) return false;
+        found_slot = s;
+        return true;
+    });
+    if (!found) return false;
+    hit.t = h.t;
+    hit.u = h.u;
+    hit.v = h.v;
+    hit.slot = found_slot;
+    hit.material = a.slots[found_slot].material;
+    return true;
+}
+
 bool SceneIntersector::test(PrimRef p, const Ray& ray, const RayPre& pre, double& best,
-                            Hit& hit) const {
+                            Hit& hit, bool any) const {
     bool h = false;
     switch (p.kind) {
+        case PrimKind::instance: h = test_instance(p.index, ray, best, hit, any); break;
         case PrimKind::sphere: h = intersect(scene_.spheres[p.index], ray, best, hit); break;
         case PrimKind::box: h = intersect(scene_.boxes[p.index], ray, pre, best, hit); break;
         case PrimKind::quadric: h = intersect(scene_.quadrics[p.index], ray, best, hit); break;
@@ -149,9 +244,9 @@ bool SceneIntersector::test(PrimRef p, const Ray& ray, const RayPre& pre, double
 }
 
 bool SceneIntersector::test_slot(std::uint32_t slot, const Ray& ray, const RayPre& pre, double& best,
-                                 Hit& hit) const {
+                                 Hit& hit, bool any) const {
     const SlotTriangle& s = slots_[slot];
-    if (s.index & kNotTriangle) return test(bvh_.prims()[slot], ray, pre, best, hit);
+    if (s.index & kNotTriangle) return test(bvh_.prims()[slot], ray, pre, best, hit, any);
     if (!intersect_triangle(s.p, ray, pre, best, hit)) return false;
     hit.prim = (std::uint32_t(PrimKind::triangle) << 28) | (s.index & kIndexMask);
     hit.material = s.material;
@@ -198,11 +293,11 @@ bool SceneIntersector::occluded_any(const Ray& ray, Stats& stats) const {
     Hit scratch;
     auto one = [&](PrimRef p) {
         ++stats.intersection_tests;
-        return test(p, ray, pre, best, scratch);
+        return test(p, ray, pre, best, scratch, true);
     };
     auto slot = [&](std::uint32_t s) {
         ++stats.intersection_tests;
-        return test_slot(s, ray, pre, best, scratch);
+        return test_slot(s, ray, pre, best, scratch, true);
     };
     for (PrimRef p : unbounded_)
         if (one(p)) return true;
@@ -249,6 +344,7 @@ void SceneIntersector::finish(const Ray& ray, Hit& hit) const {
             }
             break;
         }
+        case PrimKind::instance: finish_instance(index, hit, shading); break;
         case PrimKind::sphere: {
             // Longitude/latitude parameters.
             const Sphere& s = scene_.spheres[index];

@@ -33,7 +33,13 @@ public:
     // primitive references and the two BVHs. Per triangle when the scene is all triangles.
     struct Memory {
         std::size_t triangle_records = 0, leaf_triangles = 0, prim_refs = 0, bvh_nodes = 0, bvh4_nodes = 0;
-        std::size_t total() const { return triangle_records + leaf_triangles + prim_refs + bvh_nodes + bvh4_nodes; }
+        // Instanced meshes: their object-space Triangle records (once per mesh), leaf copies,
+        // references and BVHs; and the instance records.
+        std::size_t mesh_triangle_records = 0, mesh_accel = 0, instance_records = 0;
+        std::size_t total() const {
+            return triangle_records + leaf_triangles + prim_refs + bvh_nodes + bvh4_nodes + mesh_triangle_records +
+                   mesh_accel + instance_records;
+        }
     };
     Memory memory() const;
     // Single rays traverse the 4-wide SSE BVH (default) or the binary one with the scalar
@@ -59,12 +65,17 @@ private:
     bool occluded_any(const Ray& ray, Stats& stats) const;
     bool cut(const Hit& hit) const;  // a finished hit on a transparent texel of an alpha-tested material
     bool alpha_cut_ = false;
-    bool test(PrimRef p, const Ray& ray, const RayPre& pre, double& best, Hit& hit) const;
+    // `any`: an occlusion query (an instance's own BVH may stop at its first hit).
+    bool test(PrimRef p, const Ray& ray, const RayPre& pre, double& best, Hit& hit, bool any = false) const;
+    // An instance: the ray moved into the mesh's space (same t), its BVH traversed.
+    bool test_instance(std::uint32_t index, const Ray& ray, double& best, Hit& hit, bool any) const;
+    void finish_instance(std::uint32_t index, Hit& hit, Vec3& shading) const;
     void finish(const Ray& ray, Hit& hit) const;
     const Scene& scene_;
     AccelKind accel_;
     // Tests the primitive at BVH leaf position `slot`.
-    bool test_slot(std::uint32_t slot, const Ray& ray, const RayPre& pre, double& best, Hit& hit) const;
+    bool test_slot(std::uint32_t slot, const Ray& ray, const RayPre& pre, double& best, Hit& hit,
+                   bool any = false) const;
     std::vector<PrimRef> bounded_, unbounded_;
     Bvh bvh_;
     Bvh4 bvh4_;
@@ -82,6 +93,17 @@ private:
     };
     std::vector<SlotTriangle, AlignedAllocator<SlotTriangle, 64>> slots_;
     std::unique_ptr<Octree> octree_;
+    // Two-level acceleration: one BVH per distinct mesh of the scene's instances (built once,
+    // shared by every instance of it), in object space; the instances themselves are bounded
+    // primitives of the scene's BVH (the top level).
+    struct MeshAccel {
+        const std::vector<Triangle>* triangles = nullptr;
+        Bvh bvh;
+        Bvh4 bvh4;
+        std::vector<SlotTriangle, AlignedAllocator<SlotTriangle, 64>> slots;
+    };
+    std::vector<MeshAccel> meshes_;
+    std::vector<std::uint32_t> instance_mesh_;  // scene instance -> meshes_ index
 };
 
 // World-space bounds of a primitive (infinite for unbounded ones).

@@ -174,9 +174,38 @@ void add_billboard(Scene& s, const LocalShape& sh, const Mat4& m) {
 }
 
 // `bodies`: the simulated spheres' centres at this frame (SCENE.md, "Simulation"), or null.
-void add_shape(Scene& s, const LocalShape& sh, const Mat4& m, const std::vector<Vec3>* bodies) {
+bool instanced(const LocalShape& sh, const FlattenOptions& o) {
+    return o.instance_meshes && !sh.is_billboard && sh.kind == PrimKind::triangle && sh.mesh &&
+           sh.mesh->size() >= FlattenOptions::kMinInstanceTriangles;
+}
+
+// The mesh placed by m, its world box from the transformed vertices (the box of the transformed
+// object box would be looser).
+void add_instance(Scene& s, const LocalShape& sh, const Mat4& m) {
+    MeshInstance in;
+    in.mesh = sh.mesh;
+    in.to_world = m;
+    in.to_object = m.inverse_affine();
+    in.normal_to_world = in.to_object.transposed();
+    in.det_sign = m.det3() < 0 ? -1 : 1;
+    for (const Triangle& t : *sh.mesh) {
+        for (const Vec3& p : t.p) {
+            const Vec3 w = m.point(p);
+            check_world(w, sh.path);
+            in.bounds.extend(w);
+        }
+    }
+    s.instances.push_back(std::move(in));
+}
+
+void add_shape(Scene& s, const LocalShape& sh, const Mat4& m, const std::vector<Vec3>* bodies,
+               const FlattenOptions& o) {
     if (sh.is_billboard) {
         add_billboard(s, sh, m);
+        return;
+    }
+    if (instanced(sh, o) && std::isnormal(m.det3())) {  // a singular transform is flattened
+        add_instance(s, sh, m);
         return;
     }
     const bool identity = m.m == Mat4{}.m;
@@ -268,31 +297,34 @@ void add_shape(Scene& s, const LocalShape& sh, const Mat4& m, const std::vector<
             }
             break;
         }
+        case PrimKind::instance: break;  // not a local shape kind (instances come from meshes)
     }
 }
 
 // Primitives node `i` expands to (at most; a box may become 6 polygons), saturating at
 // kMaxFlatPrimitives + 1; memoized, so a DAG is counted in linear time.
-std::size_t flat_count(const SceneDesc& d, int i, std::vector<std::size_t>& memo) {
+std::size_t flat_count(const SceneDesc& d, int i, std::vector<std::size_t>& memo, const FlattenOptions& o) {
     if (memo[i] != SIZE_MAX) return memo[i];
     std::size_t n = 0;
-    for (const LocalShape& sh : d.nodes[i].shapes) n += sh.is_billboard ? 2 : sh.kind == PrimKind::triangle ? sh.mesh->size() : 6;
-    for (int c : d.nodes[i].children) n = std::min(n + flat_count(d, c, memo), kMaxFlatPrimitives + 1);
+    for (const LocalShape& sh : d.nodes[i].shapes) {
+        n += sh.is_billboard ? 2 : instanced(sh, o) ? 1 : sh.kind == PrimKind::triangle ? sh.mesh->size() : 6;
+    }
+    for (int c : d.nodes[i].children) n = std::min(n + flat_count(d, c, memo, o), kMaxFlatPrimitives + 1);
     return memo[i] = std::min(n, kMaxFlatPrimitives + 1);
 }
 
 void walk(const SceneDesc& d, int node, const Mat4& parent, double frame, Scene& s, int depth,
-          const std::vector<Vec3>* bodies) {
+          const std::vector<Vec3>* bodies, const FlattenOptions& o) {
     if (depth > 64) throw SceneFail{"scene: hierarchy nested deeper than 64 levels"};
     const Node& n = d.nodes[node];
     const Mat4 m = parent * key_matrix(n.keys, frame) * n.transform;
-    for (const LocalShape& sh : n.shapes) add_shape(s, sh, m, bodies);
-    for (int c : n.children) walk(d, c, m, frame, s, depth + 1, bodies);
+    for (const LocalShape& sh : n.shapes) add_shape(s, sh, m, bodies, o);
+    for (int c : n.children) walk(d, c, m, frame, s, depth + 1, bodies, o);
 }
 
 }  // namespace
 
-Result<Scene> scene_at_frame(const SceneDesc& d, double frame) {
+Result<Scene> scene_at_frame(const SceneDesc& d, double frame, const FlattenOptions& options) {
     Scene s = d.base;
     if (!d.camera_keys.empty()) {
         const auto& k = d.camera_keys;
@@ -316,7 +348,7 @@ Result<Scene> scene_at_frame(const SceneDesc& d, double frame) {
         // Instancing multiplies geometry (k levels of two instances each make 2^k copies):
         // refuse before memory runs out.
         std::vector<std::size_t> memo(d.nodes.size(), SIZE_MAX);
-        if (flat_count(d, 0, memo) > kMaxFlatPrimitives)
+        if (flat_count(d, 0, memo, options) > kMaxFlatPrimitives)
             return make_error(ErrorKind::limit_exceeded, "scene: more than " + std::to_string(kMaxFlatPrimitives) +
                                                              " primitives after instancing");
     }
@@ -324,7 +356,7 @@ Result<Scene> scene_at_frame(const SceneDesc& d, double frame) {
     std::vector<Vec3> bodies;
     if (d.simulation) bodies = d.simulation->positions_at_frame(frame);
     try {
-        if (!d.nodes.empty()) walk(d, 0, Mat4{}, frame, s, 0, d.simulation ? &bodies : nullptr);
+        if (!d.nodes.empty()) walk(d, 0, Mat4{}, frame, s, 0, d.simulation ? &bodies : nullptr, options);
     } catch (const SceneFail& e) {
         return make_error(ErrorKind::invalid_argument, e.message);
     }

@@ -133,10 +133,21 @@ struct Triangle {
     int material;
 };
 
-enum class PrimKind : std::uint8_t { sphere, box, quadric, polygon, triangle, plane };
+enum class PrimKind : std::uint8_t { sphere, box, quadric, polygon, triangle, plane, instance };
 
 // One bounded or unbounded primitive: kind + index into its array.
 struct PrimRef { PrimKind kind; std::uint32_t index; };
+
+// A mesh placed by a transform and traced in its own space (two-level acceleration: one BVH
+// per mesh, shared by its instances, under the scene's BVH) instead of copied into world
+// space. Built by scene_at_frame with FlattenOptions::instance_meshes.
+struct MeshInstance {
+    std::shared_ptr<const std::vector<Triangle>> mesh;  // object space
+    Mat4 to_world, to_object;  // affine, to_object = to_world⁻¹
+    Mat4 normal_to_world;      // (to_world⁻¹)ᵀ: object normals to world normals
+    double det_sign = 1;       // sign of det(to_world): a mirroring transform flips the winding
+    Aabb bounds;               // world-space box of the transformed mesh
+};
 
 struct Scene {
     Camera camera;
@@ -151,13 +162,14 @@ struct Scene {
     std::vector<Quadric> quadrics;
     std::vector<Polygon> polygons;
     std::vector<Triangle> triangles;
+    std::vector<MeshInstance> instances;
     // Render settings the file may give (the CLI overrides them).
     int max_depth = 5;
     double min_weight = 0.01;
 
     std::size_t primitive_count() const {
         return spheres.size() + planes.size() + boxes.size() + quadrics.size() + polygons.size() +
-               triangles.size();
+               triangles.size() + instances.size();
     }
 };
 

@@ -17,7 +17,16 @@ Result<SceneDesc> parse_scene(const std::string& text, const std::string& name,
 // Reads and parses a scene file.
 Result<SceneDesc> load_scene(const std::string& path);
 
+struct FlattenOptions {
+    // Meshes of at least kMinInstanceTriangles triangles become MeshInstances (one shared
+    // object-space copy, placed by the instance's transform, traced in its own space by the ray
+    // tracer) instead of world-space copies per instance. The rasterizer and everything else
+    // take the fully flattened scene (the default).
+    bool instance_meshes = false;
+    static constexpr std::size_t kMinInstanceTriangles = 16;
+};
+
 // One frame of the described scene, flattened to world space (render/scene/hierarchy.cpp).
-Result<Scene> scene_at_frame(const SceneDesc& desc, double frame);
+Result<Scene> scene_at_frame(const SceneDesc& desc, double frame, const FlattenOptions& options = {});
 
 }  // namespace imgtool::render

@@ -7,6 +7,7 @@ imgtool_add_test(render_test
   scene_json_test.cpp
   simulation_test.cpp
   tracer_test.cpp
+  instance_test.cpp
   packet_test.cpp
   golden_test.cpp
   specular_test.cpp
