@@ -45,6 +45,7 @@ struct RenderArgs {
     int adaptive_levels = 3;
     std::uint64_t seed = 0;
     bool no_packets = false;
+    bool flatten = false;
     // --renderer raster
     std::string shading = "gouraud";
     std::string lighting = "course";
@@ -165,7 +166,11 @@ int run_render(const RenderArgs& args, bool stats_given, const render::SceneDesc
                                      std::to_string(desc->frames - 1),
                                  args.scene));
     }
-    auto scene = render::scene_at_frame(*desc, args.frame);
+    // The ray tracer keeps instanced meshes in their own space (two-level BVH); the
+    // rasterizer draws world-space triangles.
+    render::FlattenOptions flat;
+    flat.instance_meshes = args.renderer != "raster" && !args.flatten;
+    auto scene = render::scene_at_frame(*desc, args.frame, flat);
     if (!scene) {
         Error e = scene.error();
         e.path = args.scene;
@@ -561,6 +566,9 @@ Subcommand render_command() {
                 sub.add_option("--seed", args->seed, "Seed of the per-pixel random numbers")->capture_default_str();
                 sub.add_flag("--no-packets", args->no_packets,
                              "Trace every primary ray alone instead of in 8x8 packets (for comparison)");
+                sub.add_flag("--flatten", args->flatten,
+                             "Ray tracer: copy instanced meshes into world space instead of tracing them in their "
+                             "own space through one shared BVH per mesh (for comparison; more memory)");
                 sub.add_flag("--json", args->json, "Print a JSON summary (statistics) on stdout");
                 set_examples(sub, {"imgtool render data/scenes/whitted.json -o whitted.png",
                                    "imgtool render data/scenes/bunny.json -o bunny.exr --aov depth,normal,albedo",

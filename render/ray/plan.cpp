@@ -28,9 +28,11 @@ RenderPlan make_plan(const Scene& scene, AccelChoice accel) {
     std::size_t bounded = 0;
     for (const Quadric& q : scene.quadrics) bounded += q.clip.finite();
     bounded += scene.spheres.size() + scene.boxes.size() + scene.polygons.size() + scene.triangles.size();
+    // An instance stands for a whole mesh: any scene with one gets the BVH.
+    bounded += scene.instances.size();
     switch (accel) {
         case AccelChoice::automatic:
-            if (bounded <= kSmallScene) {
+            if (bounded <= kSmallScene && scene.instances.empty()) {
                 plan.accel = AccelKind::none;
                 plan.skipped.push_back("acceleration structure: only " + std::to_string(bounded) +
                                        " bounded primitives (<= " + std::to_string(kSmallScene) +
