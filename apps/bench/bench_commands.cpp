@@ -149,6 +149,10 @@ Runner render_setup(CLI::App& sub) {
         ->delimiter(',')
         ->capture_default_str();
     sub.add_option("--plot", o->plot, "Write render time vs RMSE per scene and AA mode as SVG (log-log)");
+    sub.add_option("--forest-instances", o->forest_instances,
+                   "Instances of the generated mesh in the two-level BVH row (0: leave it out)")
+        ->check(CLI::Range(0, 1000000))
+        ->capture_default_str();
     sub.add_flag("--skip-aa", o->skip_aa, "Only the primary-ray throughput");
     sub.add_flag("--skip-rays", o->skip_rays, "Only the AA measurements");
     return [o](int runs) {

@@ -2,6 +2,8 @@
 #include "apps/bench/bench_render.hpp"
 
 #include <algorithm>
+#include <chrono>
+#include <memory>
 #include <cmath>
 #include <numbers>
 
@@ -184,6 +186,97 @@ Status primary_ray_bench(const std::string& name, Scene scene, const RenderBench
 
 }  // namespace
 
+// Two-level acceleration against flattening: `count` instances of `mesh` (object space) on a
+// grid with varied rotations, under the mesh scene's camera and lights; memory of triangles
+// and BVHs (SceneIntersector::memory), build time, and a 1-spp render (scene to image, so the
+// BVH build is included), both ways. With `flat` false the flattened variant is left out (it
+// would not fit) and the render is timed once.
+Status instance_bench(const std::string& name, const Scene& base, std::shared_ptr<const std::vector<Triangle>> mesh,
+                      int count, double spacing, int width, int height, bool flat, const RenderBenchOptions& o,
+                      Report& report) {
+    Scene inst = base;
+    std::vector<Triangle>().swap(inst.triangles);  // (clear() would keep, and count, the capacity)
+    const int side = int(std::ceil(std::sqrt(double(count))));
+    const Aabb object_box = mesh_bounds(*mesh);
+    for (int i = 0; i < count; ++i) {
+        const double a = double((i * 37) % 360) * std::numbers::pi / 180;
+        // A rotation about y, then the grid position.
+        const Mat4 m = Mat4::translate({(i % side - 0.5 * (side - 1)) * spacing, 0, -(i / side) * spacing}) *
+                       Mat4::rotate({0, 1, 0}, a);
+        inst.instances.push_back(make_instance(mesh, m, object_box));
+    }
+    RenderOptions ro;
+    ro.width = width;
+    ro.height = height;
+    ro.threads = o.threads;
+    std::size_t one_bytes = 0;
+    {
+        Scene one = base;
+        one.triangles = *mesh;  // exact capacity
+        one_bytes = SceneIntersector(one, AccelKind::bvh).memory().total();
+    }
+    auto measure = [&](const Scene& scene, double& build_ms, std::size_t& bytes) -> Result<Timing> {
+        const auto t0 = std::chrono::steady_clock::now();
+        const SceneIntersector world(scene, AccelKind::bvh);
+        build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+        bytes = world.memory().total();
+        Status failed = Status::success();
+        auto once = [&] {
+            auto r = render::render(scene, ro);
+            if (!r) failed = r.error();
+        };
+        Timing t;
+        if (flat) {
+            t = time_operation(once, o.timing);
+        } else {  // the forest: one render of several seconds (no warm-up, no median)
+            const auto r0 = std::chrono::steady_clock::now();
+            once();
+            t.median_s = t.min_s = t.max_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - r0).count();
+            t.runs = 1;
+        }
+        if (!failed) return failed.error();
+        return t;
+    };
+    double build_i = 0, build_f = 0;
+    std::size_t bytes_i = 0, bytes_f = 0;
+    auto ti = measure(inst, build_i, bytes_i);
+    if (!ti) return ti.error();
+    const std::size_t records = inst.instances.size() * sizeof(MeshInstance);
+    Record r;
+    r.area = "render";
+    r.input = name + " x" + std::to_string(count);
+    r.operation = "instances";
+    r.variant = "two-level bvh, " + std::to_string(width) + "x" + std::to_string(height) + " 1 spp";
+    r.measured = {"imgtool instanced", "ms", ti->median_s * 1e3, *ti};
+    r.extra = {{"triangles_per_mesh", mesh->size()},
+               {"memory_bytes", bytes_i},
+               {"one_mesh_bytes", one_bytes},
+               {"instance_record_bytes", records},
+               {"memory_vs_one_mesh_plus_records", double(bytes_i) / double(one_bytes + records)},
+               {"build_ms", build_i}};
+    if (flat) {
+        Scene flattened = base;
+        std::vector<Triangle>().swap(flattened.triangles);
+        flattened.triangles.reserve(mesh->size() * std::size_t(count));
+        for (const MeshInstance& in : inst.instances) {
+            for (Triangle t : *mesh) {
+                for (int k = 0; k < 3; ++k) {
+                    t.p[k] = in.to_world.point(t.p[k]);
+                    t.n[k] = normalize(in.normal_to_world.vector(t.n[k]));
+                }
+                flattened.triangles.push_back(t);
+            }
+        }
+        auto tf = measure(flattened, build_f, bytes_f);
+        if (!tf) return tf.error();
+        r.reference = Measurement{"flattened copies", "ms", tf->median_s * 1e3, *tf};
+        r.extra["flattened_memory_bytes"] = bytes_f;
+        r.extra["flattened_build_ms"] = build_f;
+    }
+    report.add(std::move(r));
+    return Status::success();
+}
+
 Result<Report> run_render_bench(const RenderBenchOptions& o) {
     Report report;
     if (!o.skip_aa) {
@@ -306,6 +399,21 @@ Result<Report> run_render_bench(const RenderBenchOptions& o) {
         big.camera.eye = {0, 1.6, 2.6};
         big.camera.look_at = {0, 0, 0};
         big.camera.fov_deg = 45;
+        // Instancing: 100 bunnies (flattened too), and a forest of --forest-instances copies
+        // of the generated mesh (instanced only: flattened it would not fit).
+        auto bunny_mesh = std::make_shared<const std::vector<Triangle>>(bunny->triangles);
+        if (auto st = instance_bench("bunny", *bunny, bunny_mesh, 100, 0.5, 320, 240, true, o, report); !st)
+            return st.error();
+        Scene forest_base = big;
+        auto big_mesh = std::make_shared<const std::vector<Triangle>>(std::move(forest_base.triangles));
+        forest_base.camera.eye = {0, 30, 40};
+        forest_base.camera.look_at = {0, 0, -40};
+        if (o.forest_instances > 0) {
+            if (auto st = instance_bench("torus " + std::to_string(big_mesh->size()) + " tri", forest_base, big_mesh,
+                                         o.forest_instances, 2.5, 640, 480, false, o, report);
+                !st)
+                return st.error();
+        }
         if (auto st = primary_ray_bench("torus", std::move(big), o, report); !st) return st.error();
     }
     return report;

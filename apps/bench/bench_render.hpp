@@ -25,6 +25,7 @@ struct RenderBenchOptions {
     int threads = 2;
     int mesh_triangles = 2000000;
     int ray_width = 1024, ray_height = 768;  // the resolution of the Whitted target
+    int forest_instances = 10000;  // instances of the generated mesh in the instancing row (0: none)
     bool skip_aa = false, skip_rays = false;
     TimingOptions timing;
 };

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdint>
 #include <numbers>
+#include <unordered_map>
 
 #include "render/scene/scene_fields.hpp"
 #include "render/scene/scene_json.hpp"
@@ -181,31 +182,27 @@ bool instanced(const LocalShape& sh, const FlattenOptions& o) {
 
 // The mesh placed by m, its world box from the transformed vertices (the box of the transformed
 // object box would be looser).
-void add_instance(Scene& s, const LocalShape& sh, const Mat4& m) {
-    MeshInstance in;
-    in.mesh = sh.mesh;
-    in.to_world = m;
-    in.to_object = m.inverse_affine();
-    in.normal_to_world = in.to_object.transposed();
-    in.det_sign = m.det3() < 0 ? -1 : 1;
-    for (const Triangle& t : *sh.mesh) {
-        for (const Vec3& p : t.p) {
-            const Vec3 w = m.point(p);
-            check_world(w, sh.path);
-            in.bounds.extend(w);
-        }
-    }
+// Object-space boxes of the meshes met while flattening one frame (a mesh instanced many times
+// is bounded once).
+using MeshBoxes = std::unordered_map<const std::vector<Triangle>*, Aabb>;
+
+void add_instance(Scene& s, const LocalShape& sh, const Mat4& m, MeshBoxes& boxes) {
+    auto it = boxes.find(sh.mesh.get());
+    if (it == boxes.end()) it = boxes.emplace(sh.mesh.get(), mesh_bounds(*sh.mesh)).first;
+    MeshInstance in = make_instance(sh.mesh, m, it->second);
+    check_world(in.bounds.lo, sh.path);
+    check_world(in.bounds.hi, sh.path);
     s.instances.push_back(std::move(in));
 }
 
 void add_shape(Scene& s, const LocalShape& sh, const Mat4& m, const std::vector<Vec3>* bodies,
-               const FlattenOptions& o) {
+               const FlattenOptions& o, MeshBoxes& boxes) {
     if (sh.is_billboard) {
         add_billboard(s, sh, m);
         return;
     }
     if (instanced(sh, o) && std::isnormal(m.det3())) {  // a singular transform is flattened
-        add_instance(s, sh, m);
+        add_instance(s, sh, m, boxes);
         return;
     }
     const bool identity = m.m == Mat4{}.m;
@@ -314,15 +311,35 @@ std::size_t flat_count(const SceneDesc& d, int i, std::vector<std::size_t>& memo
 }
 
 void walk(const SceneDesc& d, int node, const Mat4& parent, double frame, Scene& s, int depth,
-          const std::vector<Vec3>* bodies, const FlattenOptions& o) {
+          const std::vector<Vec3>* bodies, const FlattenOptions& o, MeshBoxes& boxes) {
     if (depth > 64) throw SceneFail{"scene: hierarchy nested deeper than 64 levels"};
     const Node& n = d.nodes[node];
     const Mat4 m = parent * key_matrix(n.keys, frame) * n.transform;
-    for (const LocalShape& sh : n.shapes) add_shape(s, sh, m, bodies, o);
-    for (int c : n.children) walk(d, c, m, frame, s, depth + 1, bodies, o);
+    for (const LocalShape& sh : n.shapes) add_shape(s, sh, m, bodies, o, boxes);
+    for (int c : n.children) walk(d, c, m, frame, s, depth + 1, bodies, o, boxes);
 }
 
 }  // namespace
+
+Aabb mesh_bounds(const std::vector<Triangle>& mesh) {
+    Aabb b;
+    for (const Triangle& t : mesh)
+        for (const Vec3& p : t.p) b.extend(p);
+    return b;
+}
+
+MeshInstance make_instance(std::shared_ptr<const std::vector<Triangle>> mesh, const Mat4& m, const Aabb& box) {
+    MeshInstance in;
+    in.to_world = m;
+    in.to_object = m.inverse_affine();
+    in.normal_to_world = in.to_object.transposed();
+    in.det_sign = m.det3() < 0 ? -1 : 1;
+    for (int c = 0; c < 8; ++c) {
+        in.bounds.extend(m.point({(c & 1) ? box.hi.x : box.lo.x, (c & 2) ? box.hi.y : box.lo.y, (c & 4) ? box.hi.z : box.lo.z}));
+    }
+    in.mesh = std::move(mesh);
+    return in;
+}
 
 Result<Scene> scene_at_frame(const SceneDesc& d, double frame, const FlattenOptions& options) {
     Scene s = d.base;
@@ -356,7 +373,8 @@ Result<Scene> scene_at_frame(const SceneDesc& d, double frame, const FlattenOpti
     std::vector<Vec3> bodies;
     if (d.simulation) bodies = d.simulation->positions_at_frame(frame);
     try {
-        if (!d.nodes.empty()) walk(d, 0, Mat4{}, frame, s, 0, d.simulation ? &bodies : nullptr, options);
+        MeshBoxes boxes;
+        if (!d.nodes.empty()) walk(d, 0, Mat4{}, frame, s, 0, d.simulation ? &bodies : nullptr, options, boxes);
     } catch (const SceneFail& e) {
         return make_error(ErrorKind::invalid_argument, e.message);
     }

@@ -149,6 +149,13 @@ struct MeshInstance {
     Aabb bounds;               // world-space box of the transformed mesh
 };
 
+// The instance of `mesh` placed by the affine, invertible `to_world` (inverse, normal matrix,
+// determinant sign). Its world box is that of the eight transformed corners of the mesh's
+// object-space box `object_box` (conservative, O(1) per instance, as Embree bounds instances).
+MeshInstance make_instance(std::shared_ptr<const std::vector<Triangle>> mesh, const Mat4& to_world,
+                           const Aabb& object_box);
+Aabb mesh_bounds(const std::vector<Triangle>& mesh);
+
 struct Scene {
     Camera camera;
     Vec3 background{0};
