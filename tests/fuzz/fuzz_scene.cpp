@@ -7,7 +7,8 @@
 // message starts with the JSON path root "scene" (or reports invalid JSON); a parsed scene
 // flattens or returns an error (at the last frame too, where a simulation is cheap enough to
 // integrate); a flattened scene of moderate size renders 8×6 pixels with
-// finite, non-negative colours, and rendering it twice gives the same pixels; the rasterizer
+// finite, non-negative colours, and rendering it twice gives the same pixels (also with meshes
+// instanced: render/ray/intersect.cpp's two-level BVH); the rasterizer
 // either renders (same invariants) or returns an error for what it cannot draw.
 #include <cmath>
 #include <cstddef>
@@ -59,6 +60,18 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     FUZZ_CHECK(a->rgb.size() == b->rgb.size());
     for (std::size_t i = 0; i < a->rgb.size(); ++i)
         FUZZ_CHECK(a->rgb[i] == b->rgb[i] || (std::isnan(a->rgb[i]) && std::isnan(b->rgb[i])));
+    // The ray tracer's flattening with instanced meshes (two-level BVH): it flattens whenever the
+    // full flattening did, and renders under the same invariants.
+    FlattenOptions inst;
+    inst.instance_meshes = true;
+    auto iscene = scene_at_frame(*desc, 0, inst);
+    FUZZ_CHECK(iscene.ok());
+    if (!iscene->instances.empty()) {
+        auto c = render(*iscene, o);
+        FUZZ_CHECK(c.ok());
+        FUZZ_CHECK(c->rgb.size() == a->rgb.size());
+        for (float v : c->rgb) FUZZ_CHECK(!(v < 0) && !std::isinf(v));
+    }
 
     // Unbounded quadrics (no finite clip box) are cut to the view and tessellated on a graded
     // grid that can take about a second in a release build (an unbounded cone, README "Rasterizer",
