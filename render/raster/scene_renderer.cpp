@@ -412,7 +412,11 @@ double halton(std::uint32_t i, std::uint32_t base) {
 
 }  // namespace
 
-Result<SceneRasterResult> render_scene_raster(const Scene& scene, const SceneRasterOptions& o) {
+Result<SceneRasterResult> render_scene_raster(const Scene& in, const SceneRasterOptions& o) {
+    // The rasterizer draws world-space triangles: instanced meshes are copied out first.
+    std::optional<Scene> flat;
+    if (!in.instances.empty()) flat = without_instances(in);
+    const Scene& scene = flat ? *flat : in;
     SceneRasterResult out;
     Prepared prep;
     if (Status st = prepare_scene(scene, o, prep, out); !st) return st.error();

@@ -341,6 +341,21 @@ MeshInstance make_instance(std::shared_ptr<const std::vector<Triangle>> mesh, co
     return in;
 }
 
+Scene without_instances(const Scene& scene) {
+    Scene s = scene;
+    s.instances.clear();
+    for (const MeshInstance& in : scene.instances) {
+        for (Triangle t : *in.mesh) {
+            for (int k = 0; k < 3; ++k) {
+                t.p[k] = in.to_world.point(t.p[k]);
+                t.n[k] = normalize(in.normal_to_world.vector(t.n[k]));
+            }
+            s.triangles.push_back(t);
+        }
+    }
+    return s;
+}
+
 Result<Scene> scene_at_frame(const SceneDesc& d, double frame, const FlattenOptions& options) {
     Scene s = d.base;
     if (!d.camera_keys.empty()) {

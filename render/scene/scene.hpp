@@ -180,6 +180,10 @@ struct Scene {
     }
 };
 
+// The scene with its mesh instances copied into world-space triangles (what scene_at_frame gives
+// without FlattenOptions::instance_meshes); for consumers that draw triangles only.
+Scene without_instances(const Scene& scene);
+
 // ---- the hierarchy as written (SceneDesc), flattened per frame ----
 struct TransformKey {  // one keyframe: T · R · S
     double frame = 0;

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <string>
 
+#include "render/raster/scene_renderer.hpp"
 #include "render/ray/intersect.hpp"
 #include "render/ray/tracer.hpp"
 #include "render/scene/scene_json.hpp"
@@ -115,6 +116,24 @@ TEST(Instancing, QueriesAgreeWithTheFlattenedSceneOnRandomRays) {
         EXPECT_EQ(hf.front_face, hi.front_face) << i;
     }
     EXPECT_GT(hits, 500);
+}
+
+// The rasterizer draws world-space triangles: given a scene with instances it copies them out,
+// and draws exactly what it draws from the flattened scene.
+TEST(Instancing, TheRasterizerDrawsInstancedScenesAsFlattenedOnes) {
+    auto d = parse_scene(scene_text(true), "instances", ".");
+    ASSERT_TRUE(d.ok());
+    const Scene flat = flatten(*d, false), inst = flatten(*d, true);
+    raster::SceneRasterOptions o;
+    o.width = 64;
+    o.height = 48;
+    o.threads = 1;
+    auto a = raster::render_scene_raster(flat, o), b = raster::render_scene_raster(inst, o);
+    ASSERT_TRUE(a.ok() && b.ok());
+    EXPECT_TRUE(a->rgb == b->rgb);
+    const Scene copied = without_instances(inst);
+    EXPECT_EQ(copied.triangles.size(), flat.triangles.size());
+    EXPECT_TRUE(copied.instances.empty());
 }
 
 }  // namespace
