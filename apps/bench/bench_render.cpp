@@ -175,7 +175,22 @@ Status primary_ray_bench(const std::string& name, Scene scene, const RenderBench
             if (a != b || (a && std::abs(ours[i] - theirs[i]) > 1e-3f * std::max(1.0f, ours[i]))) ++disagree;
         }
         r.extra["rays_disagreeing_with_embree"] = disagree;
-        rp.reference = r.reference;
+        // Packets against Embree's packet API: rtcIntersect16 on 4×4 blocks of the same rays.
+        std::vector<float> theirs16(rays.size(), INFINITY);
+        const std::size_t blocks16 = std::size_t((cam.width + 3) / 4) * std::size_t((cam.height + 3) / 4);
+        Timing t_emb16 = time_operation([&] {
+            parallel_chunks(blocks16, o.threads, [&](std::size_t b, std::size_t e) {
+                emb.intersect16(rays, cam.width, cam.height, b, e, theirs16.data());
+            }, 64);
+        }, o.timing);
+        std::size_t disagree16 = 0;
+        for (std::size_t i = 0; i < rays.size(); ++i) {
+            bool a = std::isfinite(theirs[i]), b = std::isfinite(theirs16[i]);
+            if (a != b || (a && std::abs(theirs[i] - theirs16[i]) > 1e-3f * std::max(1.0f, theirs[i]))) ++disagree16;
+        }
+        rp.reference = Measurement{"embree rtcIntersect16", "Mrays/s", mrays / t_emb16.median_s, t_emb16};
+        rp.extra["embree_rtcIntersect1_mrays"] = mrays / t_emb.median_s;
+        rp.extra["embree16_rays_differing_from_embree1"] = disagree16;
         rb.reference = r.reference;
     }
     report.add(std::move(rb));

@@ -1,5 +1,6 @@
 // Embree 3 as the reference for primary-ray throughput: a triangle scene built with the default
-// (high-quality off) BVH, traced with single rays (rtcIntersect1). Available when the build
+// (high-quality off) BVH, traced with single rays (rtcIntersect1) or 16-ray packets
+// (rtcIntersect16). Available when the build
 // found Embree (IMGTOOL_HAVE_EMBREE).
 #pragma once
 
@@ -21,6 +22,10 @@ public:
     // Nearest-hit distance (INFINITY on a miss) of each ray in [begin, end).
     void intersect(const std::vector<render::Ray>& rays, std::size_t begin, std::size_t end,
                    float* t_out) const;
+    // The same through Embree's packet API: rtcIntersect16 on each 4×4 pixel block of the
+    // width×height ray image (raster order), for the blocks [begin, end) in block raster order.
+    void intersect16(const std::vector<render::Ray>& rays, int width, int height, std::size_t begin,
+                     std::size_t end, float* t_out) const;
 
 private:
     struct Impl;
