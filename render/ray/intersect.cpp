@@ -201,7 +201,8 @@ void SceneIntersector::finish_instance(std::uint32_t index, Hit& hit, Vec3& shad
     }
 }
 
-bool SceneIntersector::test_instance(std::uint32_t index, const Ray& ray, double& best, Hit& hit, bool any) const {
+bool SceneIntersector::test_instance(std::uint32_t index, const Ray& ray, double& best, Hit& hit, bool any,
+                                     Stats& stats) const {
     const MeshInstance& in = scene_.instances[index];
     const MeshAccel& a = meshes_[instance_mesh_[index]];
     // The affine map keeps the ray parameter: M⁻¹(o + t·d) = M⁻¹o + t·(M⁻¹d).
@@ -212,8 +213,8 @@ bool SceneIntersector::test_instance(std::uint32_t index, const Ray& ray, double
     const RayPre pre(r);
     Hit h;
     std::uint32_t found_slot = 0;
-    Stats inner;  // the inner traversal's counts are not the scene's node visits
-    const bool found = a.bvh4.traverse(pre, best, any, inner, [&](std::uint32_t s) {
+    const bool found = a.bvh4.traverse(pre, best, any, stats, [&](std::uint32_t s) {
+        ++stats.intersection_tests;
         if (!intersect_triangle(a.slots[s].p, r, pre, best, h)) return false;
         found_slot = s;
         return true;
@@ -228,10 +229,10 @@ bool SceneIntersector::test_instance(std::uint32_t index, const Ray& ray, double
 }
 
 bool SceneIntersector::test(PrimRef p, const Ray& ray, const RayPre& pre, double& best,
-                            Hit& hit, bool any) const {
+                            Hit& hit, bool any, Stats& stats) const {
     bool h = false;
     switch (p.kind) {
-        case PrimKind::instance: h = test_instance(p.index, ray, best, hit, any); break;
+        case PrimKind::instance: h = test_instance(p.index, ray, best, hit, any, stats); break;
         case PrimKind::sphere: h = intersect(scene_.spheres[p.index], ray, best, hit); break;
         case PrimKind::box: h = intersect(scene_.boxes[p.index], ray, pre, best, hit); break;
         case PrimKind::quadric: h = intersect(scene_.quadrics[p.index], ray, best, hit); break;
@@ -244,9 +245,9 @@ bool SceneIntersector::test(PrimRef p, const Ray& ray, const RayPre& pre, double
 }
 
 bool SceneIntersector::test_slot(std::uint32_t slot, const Ray& ray, const RayPre& pre, double& best,
-                                 Hit& hit, bool any) const {
+                                 Hit& hit, bool any, Stats& stats) const {
     const SlotTriangle& s = slots_[slot];
-    if (s.index & kNotTriangle) return test(bvh_.prims()[slot], ray, pre, best, hit, any);
+    if (s.index & kNotTriangle) return test(bvh_.prims()[slot], ray, pre, best, hit, any, stats);
     if (!intersect_triangle(s.p, ray, pre, best, hit)) return false;
     hit.prim = (std::uint32_t(PrimKind::triangle) << 28) | (s.index & kIndexMask);
     hit.material = s.material;
@@ -266,11 +267,11 @@ bool SceneIntersector::nearest_first(const Ray& ray, Hit& hit, Stats& stats) con
     bool found = false;
     auto one = [&](PrimRef p) {
         ++stats.intersection_tests;
-        return test(p, ray, pre, best, hit);
+        return test(p, ray, pre, best, hit, false, stats);
     };
     auto slot = [&](std::uint32_t s) {
         ++stats.intersection_tests;
-        return test_slot(s, ray, pre, best, hit);
+        return test_slot(s, ray, pre, best, hit, false, stats);
     };
     for (PrimRef p : unbounded_) found |= one(p);
     switch (accel_) {
@@ -293,11 +294,11 @@ bool SceneIntersector::occluded_any(const Ray& ray, Stats& stats) const {
     Hit scratch;
     auto one = [&](PrimRef p) {
         ++stats.intersection_tests;
-        return test(p, ray, pre, best, scratch, true);
+        return test(p, ray, pre, best, scratch, true, stats);
     };
     auto slot = [&](std::uint32_t s) {
         ++stats.intersection_tests;
-        return test_slot(s, ray, pre, best, scratch, true);
+        return test_slot(s, ray, pre, best, scratch, true, stats);
     };
     for (PrimRef p : unbounded_)
         if (one(p)) return true;

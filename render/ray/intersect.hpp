@@ -66,16 +66,17 @@ private:
     bool cut(const Hit& hit) const;  // a finished hit on a transparent texel of an alpha-tested material
     bool alpha_cut_ = false;
     // `any`: an occlusion query (an instance's own BVH may stop at its first hit).
-    bool test(PrimRef p, const Ray& ray, const RayPre& pre, double& best, Hit& hit, bool any = false) const;
+    // `stats`: where an instance's inner traversal counts its node visits and triangle tests.
+    bool test(PrimRef p, const Ray& ray, const RayPre& pre, double& best, Hit& hit, bool any, Stats& stats) const;
     // An instance: the ray moved into the mesh's space (same t), its BVH traversed.
-    bool test_instance(std::uint32_t index, const Ray& ray, double& best, Hit& hit, bool any) const;
+    bool test_instance(std::uint32_t index, const Ray& ray, double& best, Hit& hit, bool any, Stats& stats) const;
     void finish_instance(std::uint32_t index, Hit& hit, Vec3& shading) const;
     void finish(const Ray& ray, Hit& hit) const;
     const Scene& scene_;
     AccelKind accel_;
     // Tests the primitive at BVH leaf position `slot`.
     bool test_slot(std::uint32_t slot, const Ray& ray, const RayPre& pre, double& best, Hit& hit,
-                   bool any = false) const;
+                   bool any, Stats& stats) const;
     std::vector<PrimRef> bounded_, unbounded_;
     Bvh bvh_;
     Bvh4 bvh4_;

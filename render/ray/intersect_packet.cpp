@@ -21,13 +21,13 @@ std::uint64_t SceneIntersector::nearest_packet(const Ray* rays, int n, Hit* hits
         pk.best[i] = rays[i].tmax;
         for (PrimRef p : unbounded_) {
             ++stats.intersection_tests;
-            if (test(p, rays[i], pk.pre[i], pk.best[i], hits[i])) found |= std::uint64_t(1) << i;
+            if (test(p, rays[i], pk.pre[i], pk.best[i], hits[i], false, stats)) found |= std::uint64_t(1) << i;
         }
     }
     pk.update_max_best();
     auto test_ray = [&](int i, std::uint32_t slot) {
         ++stats.intersection_tests;
-        if (!test_slot(slot, rays[i], pk.pre[i], pk.best[i], hits[i])) return false;
+        if (!test_slot(slot, rays[i], pk.pre[i], pk.best[i], hits[i], false, stats)) return false;
         found |= std::uint64_t(1) << i;
         return true;
     };
