@@ -170,6 +170,20 @@ bool SceneIntersector::occluded(const Ray& ray, Stats& stats) const {
 
 SceneIntersector::~SceneIntersector() = default;
 
+// The texture coordinates at the hit's barycentric weights (u of p[1], v of p[2]), replacing
+// them; 0 for untextured materials (not needed).
+void SceneIntersector::triangle_uv(const Triangle& t, Hit& hit) const {
+    if (scene_.materials[std::size_t(hit.material)].texture < 0) {
+        hit.u = hit.v = 0;
+        return;
+    }
+    const double w0 = 1 - hit.u - hit.v;
+    const double u = w0 * t.uv[0][0] + hit.u * t.uv[1][0] + hit.v * t.uv[2][0];
+    const double v = w0 * t.uv[0][1] + hit.u * t.uv[1][1] + hit.v * t.uv[2][1];
+    hit.u = u;
+    hit.v = v;
+}
+
 // The flattened triangle's normals, from the object-space one: the geometric normal of the
 // transformed vertices is det(M)·M⁻ᵀ·n (cross(Ma, Mb) = det(M)·M⁻ᵀ(a × b)), so the sign of the
 // determinant keeps the winding (front face) of a mirrored instance; vertex normals are
@@ -191,14 +205,7 @@ void SceneIntersector::finish_instance(std::uint32_t index, Hit& hit, Vec3& shad
     } else {
         shading = hit.geometric_normal;
     }
-    if (scene_.materials[hit.material].texture >= 0) {
-        const double u = w0 * t.uv[0][0] + hit.u * t.uv[1][0] + hit.v * t.uv[2][0];
-        const double v = w0 * t.uv[0][1] + hit.u * t.uv[1][1] + hit.v * t.uv[2][1];
-        hit.u = u;
-        hit.v = v;
-    } else {
-        hit.u = hit.v = 0;
-    }
+    triangle_uv(t, hit);
 }
 
 bool SceneIntersector::test_instance(std::uint32_t index, const Ray& ray, double& best, Hit& hit, bool any,
@@ -335,14 +342,7 @@ void SceneIntersector::finish(const Ray& ray, Hit& hit) const {
             const double w0 = 1 - hit.u - hit.v;
             hit.geometric_normal = normalize(cross(p[1] - p[0], p[2] - p[0]));
             shading = smooth ? normalize(w0 * t.n[0] + hit.u * t.n[1] + hit.v * t.n[2]) : hit.geometric_normal;
-            if (scene_.materials[hit.material].texture >= 0) {
-                const double u = w0 * t.uv[0][0] + hit.u * t.uv[1][0] + hit.v * t.uv[2][0];
-                const double v = w0 * t.uv[0][1] + hit.u * t.uv[1][1] + hit.v * t.uv[2][1];
-                hit.u = u;
-                hit.v = v;
-            } else {
-                hit.u = hit.v = 0;  // untextured: the texture coordinates are not needed
-            }
+            triangle_uv(t, hit);
             break;
         }
         case PrimKind::instance: finish_instance(index, hit, shading); break;

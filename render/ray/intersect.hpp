@@ -71,6 +71,7 @@ private:
     // An instance: the ray moved into the mesh's space (same t), its BVH traversed.
     bool test_instance(std::uint32_t index, const Ray& ray, double& best, Hit& hit, bool any, Stats& stats) const;
     void finish_instance(std::uint32_t index, Hit& hit, Vec3& shading) const;
+    void triangle_uv(const Triangle& t, Hit& hit) const;
     void finish(const Ray& ray, Hit& hit) const;
     const Scene& scene_;
     AccelKind accel_;
