@@ -527,7 +527,8 @@ Subcommand render_command() {
                 sub.add_option("--height", args->height, "Image height (default: the scene camera's)")
                     ->check(CLI::Range(1, 16384));
                 sub.add_option("--spp", args->spp,
-                               "Samples per pixel: jitter uses ceil(sqrt)^2; lens samples per ray for depth of field")
+                               "Samples per pixel: jitter uses ceil(sqrt)^2; lens samples per ray for depth of field "
+                               "(adaptive: not used, it takes 4 to 4^levels samples per pixel, lens points included)")
                     ->check(CLI::Range(1, 65536))
                     ->capture_default_str();
                 sub.add_option("--aa", args->aa,
