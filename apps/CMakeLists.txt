@@ -157,3 +157,26 @@ endif()
 
 install(TARGETS imgtool RUNTIME DESTINATION bin)
 install(TARGETS imgtool_oiio imgtool_bench LIBRARY DESTINATION lib/imgtool)
+
+# The Python module (apps/python/), on by default when pybind11 and NumPy are found for the
+# Debian interpreter /usr/bin/python3 (Debian's python3-numpy and python3-pybind11 install for it
+# only, not for another python3 first on PATH); -DIMGTOOL_PYTHON=OFF leaves it out.
+if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "The Python of the imgtool module")
+endif()
+find_package(Python3 COMPONENTS Interpreter Development.Module NumPy QUIET)
+set(PYBIND11_FINDPYTHON ON)
+find_package(pybind11 CONFIG QUIET)
+set(IMGTOOL_PYTHON_DEFAULT OFF)
+if(Python3_FOUND AND Python3_NumPy_FOUND AND pybind11_FOUND)
+  set(IMGTOOL_PYTHON_DEFAULT ON)
+endif()
+option(IMGTOOL_PYTHON "Build the Python module imgtool (apps/python)" ${IMGTOOL_PYTHON_DEFAULT})
+if(IMGTOOL_PYTHON)
+  if(NOT pybind11_FOUND OR NOT Python3_NumPy_FOUND)
+    message(FATAL_ERROR "IMGTOOL_PYTHON needs pybind11 and NumPy (scripts/deps.sh installs them)")
+  endif()
+  add_subdirectory(python)
+else()
+  message(STATUS "imgtool: Python module off (pybind11 or NumPy for ${Python3_EXECUTABLE} not found)")
+endif()

@@ -21,6 +21,7 @@
 #include <sstream>
 
 #include "apps/cli.hpp"
+#include "apps/compare_space.hpp"
 #include "apps/image_formats.hpp"
 #include "color/core/image_convert.hpp"
 #include "color/core/image_io.hpp"
@@ -30,45 +31,6 @@
 
 namespace imgtool::cli {
 
-namespace {
-
-struct CompareArgs {
-    std::string a, b;
-    std::string metric = "all";
-    std::string space;        // --space: compare in this space instead of A's
-    std::string delta_e_map;  // --delta-e-map: write ΔE00 per pixel here
-    bool json = false;
-    double fail_below_psnr = NAN;
-};
-
-// Finite numbers as they are; +inf (identical images) as the string "inf", which JSON lacks.
-nlohmann::json number(double v) {
-    if (std::isfinite(v)) return v;
-    if (std::isnan(v)) return nullptr;
-    return v > 0 ? "inf" : "-inf";
-}
-
-std::string db(double v) {
-    if (std::isinf(v)) return "inf";
-    std::ostringstream s;
-    s << std::fixed << std::setprecision(3) << v;
-    return s.str();
-}
-
-std::string tag_name(ColorSpace cs) { return std::string(to_string(cs)); }
-
-// The one place compare reads its inputs.
-Result<Image> read_input(const std::string& path) { return load_image(path); }
-
-// Where PSNR, MSE, max error and SSIM are computed, and the images brought there.
-struct ComparisonSpace {
-    std::string name;   // the space name, or "unknown" (two untagged images as stored)
-    std::string from;   // "a" (A's tag), "b" (B's tag, A untagged), "option" (--space), "tags"
-                        // (both tagged alike), "untagged" (neither tagged)
-    bool converted_a = false, converted_b = false;
-};
-
-// A and B are replaced by their versions in the comparison space.
 Result<ComparisonSpace> bring_to_one_space(Image& a, Image& b, const std::string& a_read_as,
                                            const std::string& b_read_as,
                                            const std::string& option) {
@@ -105,6 +67,36 @@ Result<ComparisonSpace> bring_to_one_space(Image& a, Image& b, const std::string
     b = std::move(*cb);
     return cs;
 }
+
+namespace {
+
+struct CompareArgs {
+    std::string a, b;
+    std::string metric = "all";
+    std::string space;        // --space: compare in this space instead of A's
+    std::string delta_e_map;  // --delta-e-map: write ΔE00 per pixel here
+    bool json = false;
+    double fail_below_psnr = NAN;
+};
+
+// Finite numbers as they are; +inf (identical images) as the string "inf", which JSON lacks.
+nlohmann::json number(double v) {
+    if (std::isfinite(v)) return v;
+    if (std::isnan(v)) return nullptr;
+    return v > 0 ? "inf" : "-inf";
+}
+
+std::string db(double v) {
+    if (std::isinf(v)) return "inf";
+    std::ostringstream s;
+    s << std::fixed << std::setprecision(3) << v;
+    return s.str();
+}
+
+std::string tag_name(ColorSpace cs) { return std::string(to_string(cs)); }
+
+// The one place compare reads its inputs.
+Result<Image> read_input(const std::string& path) { return load_image(path); }
 
 int run_compare(const CompareArgs& args) {
     auto a = read_input(args.a);

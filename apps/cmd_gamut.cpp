@@ -44,7 +44,7 @@ bool contains(const Gamut& g, const color::Vec3& xyz) {
 
 }  // namespace
 
-Result<nlohmann::json> gamut_job(const GamutJob& args) {
+Result<GamutResult> gamut_analysis(const GamutJob& args, const ConstImageView* img, bool draw) {
     std::vector<Gamut> gamuts;
     for (const std::string& name : args.spaces) {
         if (name == "printer") {
@@ -66,9 +66,7 @@ Result<nlohmann::json> gamut_job(const GamutJob& args) {
     // The image's pixels as XYZ, through the transfer and matrix of its space.
     std::vector<color::Vec3> pixels;
     std::string image_space;
-    if (!args.image.empty()) {
-        auto img = load_image(args.image);
-        if (!img) return img.error();
+    if (img) {
         if (img->channels() < 3)
             return make_error(ErrorKind::invalid_argument, "gamut: the image must be RGB or RGBA",
                               args.image);
@@ -84,7 +82,7 @@ Result<nlohmann::json> gamut_job(const GamutJob& args) {
         std::vector<float> row(std::size_t(img->width()) * std::size_t(img->channels()));
         pixels.reserve(std::size_t(img->width()) * std::size_t(img->height()));
         for (int y = 0; y < img->height(); ++y) {
-            load_row_normalized(img->view(), y, row.data());
+            load_row_normalized(*img, y, row.data());
             for (int x = 0; x < img->width(); ++x) {
                 const float* p = row.data() + std::size_t(x) * std::size_t(img->channels());
                 pixels.push_back(s->to_xyz * color::Vec3{color::decode(s->transfer, p[0]),
@@ -114,7 +112,8 @@ Result<nlohmann::json> gamut_job(const GamutJob& args) {
         }
         j["spaces"].push_back(e);
     }
-    if (!args.output.empty()) {
+    GamutResult result;
+    if (draw) {
         std::vector<DiagramOutline> outlines;
         for (const Gamut& g : gamuts) {
             if (g.rgb)
@@ -133,11 +132,28 @@ Result<nlohmann::json> gamut_job(const GamutJob& args) {
             (contains(gamuts.front(), p) ? points.inside : points.outside)
                 .push_back(color::xyz_to_xy(p));
         }
-        Image diagram = draw_chromaticity_diagram(args.size, outlines, points);
-        if (Status s = save_image(args.output, diagram.view(), {}); !s) return s.error();
-        j["output"] = args.output;
+        result.diagram = draw_chromaticity_diagram(args.size, outlines, points);
     }
-    return j;
+    result.summary = std::move(j);
+    return result;
+}
+
+Result<nlohmann::json> gamut_job(const GamutJob& args) {
+    Image img;
+    ConstImageView view;
+    if (!args.image.empty()) {
+        auto loaded = load_image(args.image);
+        if (!loaded) return loaded.error();
+        img = std::move(*loaded);
+        view = img.view();
+    }
+    auto r = gamut_analysis(args, args.image.empty() ? nullptr : &view, !args.output.empty());
+    if (!r) return r.error();
+    if (!args.output.empty()) {
+        if (Status s = save_image(args.output, r->diagram.view(), {}); !s) return s.error();
+        r->summary["output"] = args.output;
+    }
+    return std::move(r->summary);
 }
 
 namespace {

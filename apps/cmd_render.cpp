@@ -67,41 +67,6 @@ bool parse_frame_range(const std::string& text, double& a, double& b) {
     return *end == 0 && end != text.c_str() + colon + 1 && std::isfinite(a) && std::isfinite(b) && a < b;
 }
 
-// The rasterizer's statistics as JSON (what it did and what it skipped).
-nlohmann::json raster_stats_json(const render::raster::SceneRasterResult& r) {
-    const render::raster::RasterStats& s = r.stats;
-    nlohmann::json objects = nlohmann::json::array();
-    for (const auto& o : r.objects)
-        objects.push_back({{"kind", o.kind}, {"index", o.index}, {"triangles", o.triangles},
-                           {"max_error", o.max_error}});
-    return {{"renderer", "raster"},
-            {"width", r.width},
-            {"height", r.height},
-            {"threads", r.threads},
-            {"simd", render::raster::simd_name(render::raster::detected_simd())},
-            {"near", r.near_plane},
-            {"far", r.far_plane},
-            {"vertices_in", s.vertices_in},
-            {"vertices_lit", s.vertices_lit},
-            {"triangles_in", s.triangles_in},
-            {"triangles_trivially_rejected", s.triangles_trivially_rejected},
-            {"triangles_culled", s.triangles_culled},
-            {"triangles_clipped", s.triangles_clipped},
-            {"triangles_rasterized", s.triangles_rasterized},
-            {"fragments_shaded", s.fragments_shaded},
-            {"fragments_depth_rejected", s.fragments_depth_rejected},
-            {"samples_covered", s.samples_covered},
-            {"tessellated", objects},
-            {"notes", r.notes},
-            {"times_s",
-             {{"tessellate", r.tessellate_s},
-              {"transform", s.transform_s},
-              {"lighting", s.lighting_s},
-              {"setup_and_clip", s.setup_s},
-              {"raster", s.raster_s},
-              {"draw_total", r.draw_s}}}};
-}
-
 // Writes the linear RGB render to `output` (EXR/HDR linear float, other formats 8-bit sRGB).
 Status write_render(const std::string& output, const WriteRequest& out, bool linear, int width,
                     int height, std::vector<float> rgb) {

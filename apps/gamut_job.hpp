@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "color/core/error.hpp"
+#include "color/core/image.hpp"
 
 namespace imgtool::cli {
 
@@ -21,5 +22,14 @@ struct GamutJob {
 // {"spaces": [{name, area_xy, area_uv[, outside_pixels, outside_percent]}], "image", "pixels",
 //  "image_space", "output"}.
 Result<nlohmann::json> gamut_job(const GamutJob& job);
+
+// The same for pixels already in memory (the Python module's gamut_diagram): `image` (RGB or
+// RGBA in job.image_space, else its tag's RGB space, else sRGB; nullptr: none, job.image is
+// then only the name in the summary) and, when `draw`, the diagram as an image instead of a file.
+struct GamutResult {
+    nlohmann::json summary;
+    Image diagram;  // uint8 RGB, job.size pixels square; empty unless drawn
+};
+Result<GamutResult> gamut_analysis(const GamutJob& job, const ConstImageView* image, bool draw);
 
 }  // namespace imgtool::cli

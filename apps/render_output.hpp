@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "color/core/error.hpp"
+#include "render/raster/scene_renderer.hpp"
 #include "render/ray/tracer.hpp"
 
 namespace imgtool::cli {
@@ -18,6 +19,8 @@ struct AovSelection {
 };
 
 nlohmann::json render_stats_json(const render::RenderResult& r);
+// The rasterizer's statistics as JSON (what it did and what it skipped).
+nlohmann::json raster_stats_json(const render::raster::SceneRasterResult& r);
 
 // The frame range of a --frames A:B option: two whole numbers with 0 <= A <= B (the rule of
 // `imgtool render --frames`); invalid-argument saying what is expected otherwise. Whether B is
