@@ -22,6 +22,9 @@ PACKAGES=(
   clang libclang-rt-14-dev
   parallel
   chromium chromium-driver python3-selenium
+  # the Python module (apps/python) for Debian's /usr/bin/python3, its tests and notebooks
+  pybind11-dev python3-pybind11 python3-dev python3-numpy python3-pytest python3-matplotlib
+  python3-nbclient python3-nbformat python3-ipykernel
 )
 
 missing=()

@@ -39,6 +39,10 @@ add_subdirectory(quantize)
 add_subdirectory(render)
 add_subdirectory(apps)
 add_subdirectory(fuzz)
+# The Python module's pytest suite (apps/python), when the module is built.
+if(IMGTOOL_PYTHON)
+  add_subdirectory(python)
+endif()
 
 # The folder rules of tests/architecture/check_includes.cmake: color/core below colour science,
 # codec/jpeg and codec/lossless apart, detail/ headers private, only apps/ joins the libraries.

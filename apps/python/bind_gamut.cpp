@@ -10,7 +10,7 @@ namespace {
 cli::GamutResult analyse(const std::vector<std::string>& spaces, const py::object& image,
                          const std::string& image_space, int size, std::size_t max_points,
                          bool draw) {
-    if (size < 64 || size > 8192) invalid_argument("size must be 64..8192 pixels");
+    if (size < 200 || size > 4000) invalid_argument("size must be 200..4000 pixels (as imgtool gamut --size)");
     cli::GamutJob job;
     job.spaces = spaces;
     job.image_space = image_space;
