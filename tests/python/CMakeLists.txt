@@ -21,7 +21,7 @@ if(IMGTOOL_SANITIZE)
        "LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/tests/lsan.supp:use_tls=0")
 endif()
 
-foreach(name arrays errors cli_agreement resources examples)
+foreach(name arrays errors cli_agreement stub resources examples)
   add_test(NAME python.${name}
     COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider -rs
             ${CMAKE_CURRENT_SOURCE_DIR}/test_${name}.py
