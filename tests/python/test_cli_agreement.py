@@ -169,3 +169,19 @@ def test_gamut_diagram_matches_imgtool_gamut(exe, data, tmp_path, photo):
                   json_out=True)
     py = imgtool.gamut_summary(spaces=["srgb", "p3"], image=photo)
     assert py["spaces"] == cli["spaces"]
+
+
+def test_thread_options_are_honoured_and_do_not_change_results(data, photo):
+    # threads= reaches the C++ side (the render stats say how many ran) and, as in the CLI,
+    # the bytes are the same for any count.
+    assert np.array_equal(imgtool.convert(photo, "srgb8", "lab", threads=1),
+                          imgtool.convert(photo, "srgb8", "lab", threads=2))
+    a = imgtool.quantize(photo, colors=32, threads=1)
+    b = imgtool.quantize(photo, colors=32, threads=2)
+    assert all(np.array_equal(x, y) for x, y in zip(a, b))
+    scene = str(data / "scenes" / "whitted.json")
+    r1, s1 = imgtool.render(scene, width=64, height=48, threads=1)
+    r2, s2 = imgtool.render(scene, width=64, height=48, threads=2)
+    assert s1["threads"] == 1 and s2["threads"] == 2
+    assert np.array_equal(r1, r2)
+    assert imgtool.jpeg_encode(photo, threads=1, restart=8) == imgtool.jpeg_encode(photo, threads=2, restart=8)
