@@ -4,7 +4,8 @@
 #
 # Sanitizer builds: the module is linked with ASan/UBSan, whose runtime must come first in the
 # process, so the interpreter (not built with it) gets it by LD_PRELOAD; leak detection is off
-# there (CPython's own allocations at exit are not ours; test_resources.py checks leaks by RSS).
+# there (CPython's own allocations at exit are not ours; test_resources.py checks leaks by RSS,
+# with ASan's quarantine off so that freed memory does not count).
 set(IMGTOOL_PYTEST_ENV
   "PYTHONPATH=${IMGTOOL_PYTHON_MODULE_DIR}"
   "IMGTOOL_EXE=$<TARGET_FILE:imgtool>"
@@ -29,3 +30,11 @@ foreach(name arrays errors cli_agreement stub resources examples)
   set_tests_properties(python.${name} PROPERTIES ENVIRONMENT "${IMGTOOL_PYTEST_ENV}" TIMEOUT 900)
 endforeach()
 set_tests_properties(python.resources PROPERTIES RUN_SERIAL TRUE)
+if(IMGTOOL_SANITIZE)
+  # ASan keeps freed memory in its quarantine (256 MB by default), which the RSS bound of the
+  # leak test would count; without it freed blocks are reused and the bound means what it says.
+  set(IMGTOOL_PYTEST_RESOURCES_ENV ${IMGTOOL_PYTEST_ENV})
+  list(TRANSFORM IMGTOOL_PYTEST_RESOURCES_ENV REPLACE "^ASAN_OPTIONS=.*$"
+       "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1:quarantine_size_mb=0")
+  set_tests_properties(python.resources PROPERTIES ENVIRONMENT "${IMGTOOL_PYTEST_RESOURCES_ENV}")
+endif()
