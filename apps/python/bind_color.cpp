@@ -164,8 +164,15 @@ py::object color_value(const std::vector<double>& value, const std::string& src,
     return t;
 }
 
-py::object delta_e00(const py::array& a, const py::array& b, const std::string& a_space,
+// Sequences (lists, tuples) as arrays, as NumPy functions take them.
+py::array as_array(const py::object& obj) {
+    if (py::isinstance<py::array>(obj)) return py::reinterpret_borrow<py::array>(obj);
+    return py::module_::import("numpy").attr("asarray")(obj);
+}
+
+py::object delta_e00(const py::object& ao, const py::object& bo, const std::string& a_space,
                      const std::string& b_space) {
+    const py::array a = as_array(ao), b = as_array(bo);
     if (a.ndim() == 1) {  // two L*a*b* triples
         auto fa = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(a);
         auto fb = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(b);
@@ -183,10 +190,15 @@ py::object delta_e00(const py::array& a, const py::array& b, const std::string& 
     return to_array(std::move(unwrap(std::move(r)).map), true);
 }
 
-py::object in_gamut(const py::array& array, const std::string& space, const std::string& src,
+py::object in_gamut(const py::object& array_like, const std::string& space, const std::string& src,
                    double tolerance, int threads) {
     const color::RgbSpace* rgb = color::find_rgb_space(std::string_view(space));
     if (!rgb) invalid_argument("in_gamut: '" + space + "' is not an RGB space");
+    const py::array array = as_array(array_like);
+    // One colour given as a list: uint8 for srgb8, float32 for every other space.
+    const char* one = src == "srgb8" ? "uint8" : "float32";
+    if (array.ndim() == 1 && !array.dtype().is(py::dtype(one)))
+        return in_gamut(array.attr("astype")(one), space, src, tolerance, threads);
     py::array holder;
     const py::array shaped =
         array.ndim() == 1 ? py::array(array).reshape(std::vector<py::ssize_t>{1, 1, array.size()}) : array;
@@ -239,9 +251,10 @@ srgb8, uint16 for rgb565/rgb555.
           "with_gamut"_a = false,
           R"doc(One colour from space src to dst, as `imgtool color VALUE --from src --to dst`.
 
-    >>> imgtool.color((255, 128, 0), 'srgb8', 'hsv')
-    (30.11764705882353, 1.0, 1.0)
-    >>> imgtool.color((0, 1, 0), 'p3', 'srgb', with_gamut=True)   # ((r, g, b), False)
+    >>> imgtool.color((255, 128, 0), 'srgb8', 'hsv')              # hue in degrees, s, v
+    (30.117647058823522, 0.9999999999999998, 0.9999999999999999)
+    >>> imgtool.color((0, 1, 0), 'p3', 'srgb', with_gamut=True)   # P3 green is outside sRGB
+    ((-0.5116049825853448, 1.0182656579378029, -0.3106746212905826), False)
 
 with_gamut=True returns (value, in_gamut).)doc");
     m.def("delta_e00", &delta_e00, "a"_a, "b"_a, py::kw_only(), "a_space"_a = "srgb",
@@ -252,15 +265,18 @@ Two L*a*b* triples give a float; two images of equal size give the H×W float32 
 pixel, each image read as L*a*b* (D65) from its space (a_space, b_space; default sRGB-encoded),
 as `imgtool compare --delta-e-map` computes it.
 
-    >>> imgtool.delta_e00([50, 2.6772, -79.7751], [50, 0, -82.7485])
-    2.0424...
+    >>> imgtool.delta_e00([50, 2.6772, -79.7751], [50, 0, -82.7485])   # Sharma's pair 1
+    2.042459680156577
     >>> imgtool.delta_e00(img, decoded).mean())doc");
     m.def("in_gamut", &in_gamut, "array"_a, "space"_a, py::kw_only(), "src"_a = "xyz",
           "tolerance"_a = 1e-9, "threads"_a = 0,
           R"doc(Whether colours lie inside the gamut of an RGB space (linear RGB in [0, 1]³).
 
-array: H×W×3 colours in space src (default CIE XYZ, D65, white Y = 1), or one triple. Returns
-an H×W bool mask (a bool for one triple).
+array: H×W×3 colours in space src (default CIE XYZ, D65, white Y = 1), or one triple (a list
+is fine). Returns an H×W bool mask (a bool for one triple).
+
+    >>> imgtool.in_gamut((0, 1, 0), 'srgb', src='p3')
+    False
 
     >>> mask = imgtool.in_gamut(wide, 'srgb', src='rec2020')
     >>> 100 * (1 - mask.mean())      # percent of pixels outside sRGB)doc");

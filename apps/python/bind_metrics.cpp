@@ -123,8 +123,9 @@ void register_metrics(py::module_& m) {
           R"doc(Peak signal-to-noise ratio in dB over all samples, peak 255 / 65535 / 1.0 by the
 sample type (inf for identical images); both arrays of one shape and dtype.
 
+    >>> img = imgtool.read('data/images/kodim01.png')
     >>> imgtool.psnr(img, imgtool.jpeg_decode(imgtool.jpeg_encode(img, quality=75)))
-    31.2...)doc");
+    32.39769184413784)doc");
     m.def("ssim", &ssim_of, "a"_a, "b"_a,
           R"doc(Mean SSIM on luma (Wang et al. 2004: 11×11 Gaussian window, σ = 1.5).
 

@@ -185,3 +185,11 @@ def test_thread_options_are_honoured_and_do_not_change_results(data, photo):
     assert s1["threads"] == 1 and s2["threads"] == 2
     assert np.array_equal(r1, r2)
     assert imgtool.jpeg_encode(photo, threads=1, restart=8) == imgtool.jpeg_encode(photo, threads=2, restart=8)
+
+
+def test_single_colours_as_lists_match_the_published_values():
+    # Sharma, Wu & Dalal (2005), table 1, pair 1; P3 green is outside sRGB, sRGB red inside Rec.2020.
+    assert abs(imgtool.delta_e00([50, 2.6772, -79.7751], [50, 0, -82.7485]) - 2.0425) < 1e-4
+    assert imgtool.in_gamut((0, 1, 0), "srgb", src="p3") is False
+    assert imgtool.in_gamut([255, 0, 0], "rec2020", src="srgb8") is True
+    assert imgtool.in_gamut(imgtool.color((0.3, 0.4, 0.2), "srgb", "xyz"), "srgb") is True
