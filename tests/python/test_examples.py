@@ -68,3 +68,19 @@ def test_notebook_executes_headless(script, tmp_path, monkeypatch):
     except nbclient.exceptions.DeadKernelError as e:  # pragma: no cover
         pytest.fail(f"kernel died: {e}")
     assert (tmp_path / (script.stem + ".png")).exists()
+
+
+def test_the_readme_lines_make_the_readme_figure(tmp_path, monkeypatch):
+    # README.md, section "Python": the three lines under "The figure above is these three lines".
+    text = (SOURCE_DIR / "README.md").read_text()
+    start = text.index("The figure above is these three lines")
+    code = text[text.index("```python\n", start) + 10: text.index("```", text.index("```python\n", start) + 10)]
+    assert len(code.strip().splitlines()) == 3
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "data").symlink_to(SOURCE_DIR / "data")
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    exec(code, {"imgtool": imgtool, "plt": plt})
+    plt.close("all")
+    assert imgtool.read(str(tmp_path / "rd.png")).shape[0] > 100
