@@ -178,5 +178,6 @@ if(IMGTOOL_PYTHON)
   endif()
   add_subdirectory(python)
 else()
-  message(STATUS "imgtool: Python module off (pybind11 or NumPy for ${Python3_EXECUTABLE} not found)")
+  message(STATUS "imgtool: Python module off (IMGTOOL_PYTHON=OFF; on by default when pybind11 and "
+                 "NumPy are found for ${Python3_EXECUTABLE})")
 endif()
