@@ -41,10 +41,11 @@ struct RenderArgs {
     bool stats = false;
     bool json = false;
     double frame = 0;
-    double adaptive_threshold = 0.05;
+    double adaptive_threshold = -1;  // the mode's default
     int adaptive_levels = 3;
     std::uint64_t seed = 0;
     bool no_packets = false;
+    bool flatten = false;
     // --renderer raster
     std::string shading = "gouraud";
     std::string lighting = "course";
@@ -130,7 +131,11 @@ int run_render(const RenderArgs& args, bool stats_given, const render::SceneDesc
                                      std::to_string(desc->frames - 1),
                                  args.scene));
     }
-    auto scene = render::scene_at_frame(*desc, args.frame);
+    // The ray tracer keeps instanced meshes in their own space (two-level BVH); the
+    // rasterizer draws world-space triangles.
+    render::FlattenOptions flat;
+    flat.instance_meshes = args.renderer != "raster" && !args.flatten;
+    auto scene = render::scene_at_frame(*desc, args.frame, flat);
     if (!scene) {
         Error e = scene.error();
         e.path = args.scene;
@@ -490,14 +495,18 @@ Subcommand render_command() {
                                "Samples per pixel: jitter uses ceil(sqrt)^2; lens samples per ray for depth of field")
                     ->check(CLI::Range(1, 65536))
                     ->capture_default_str();
-                sub.add_option("--aa", args->aa, "Anti-aliasing: center, corners, adaptive, jitter")
-                    ->check(CLI::IsMember({"center", "corners", "adaptive", "jitter"}))
+                sub.add_option("--aa", args->aa,
+                               "Anti-aliasing: center, corners, subdivide (the course's corner subdivision), "
+                               "adaptive (4, 16, 64 ... stratified samples, more only where their noise says so), jitter")
+                    ->check(CLI::IsMember({"center", "corners", "subdivide", "adaptive", "jitter"}))
                     ->capture_default_str();
                 sub.add_option("--adaptive-threshold", args->adaptive_threshold,
-                               "Adaptive: subdivide where corner colours differ by more than this")
-                    ->check(CLI::Range(0.0, 10.0))
-                    ->capture_default_str();
-                sub.add_option("--adaptive-levels", args->adaptive_levels, "Adaptive: subdivision levels at most")
+                               "adaptive: stop refining a pixel when the relative standard error of its mean (in a "
+                               "gamma-2 scale) is at most this (default 0.08); subdivide: split where a corner colour "
+                               "differs from the corners' mean by more than this (default 0.05)")
+                    ->check(CLI::Range(0.0, 10.0));
+                sub.add_option("--adaptive-levels", args->adaptive_levels,
+                               "adaptive: at most 4^levels samples per pixel (1..6); subdivide: subdivision levels at most")
                     ->check(CLI::Range(0, 6))
                     ->capture_default_str();
                 sub.add_option("--max-depth", args->max_depth, "Recursion depth (default: the scene's)")
@@ -522,6 +531,9 @@ Subcommand render_command() {
                 sub.add_option("--seed", args->seed, "Seed of the per-pixel random numbers")->capture_default_str();
                 sub.add_flag("--no-packets", args->no_packets,
                              "Trace every primary ray alone instead of in 8x8 packets (for comparison)");
+                sub.add_flag("--flatten", args->flatten,
+                             "Ray tracer: copy instanced meshes into world space instead of tracing them in their "
+                             "own space through one shared BVH per mesh (for comparison; more memory)");
                 sub.add_flag("--json", args->json, "Print a JSON summary (statistics) on stdout");
                 set_examples(sub, {"imgtool render data/scenes/whitted.json -o whitted.png",
                                    "imgtool render data/scenes/bunny.json -o bunny.exr --aov depth,normal,albedo",

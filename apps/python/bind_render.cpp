@@ -20,10 +20,10 @@ struct RenderArgs {
     std::string renderer = "ray";
     int width = 0, height = 0, spp = 1, max_depth = -1, threads = 0;
     std::string aa = "center", accel = "auto";
-    double frame = 0, adaptive_threshold = 0.05;
+    double frame = 0, adaptive_threshold = -1;  // -1: the mode's default
     int adaptive_levels = 3;
     std::uint64_t seed = 0;
-    bool packets = true;
+    bool packets = true, flatten = false;
     std::string shading = "gouraud", lighting = "course";
     int msaa = 1, accum = 1;
     std::string output = "linear";
@@ -53,10 +53,13 @@ Image film_image(int width, int height, std::vector<float> rgb, bool srgb8) {
 }
 
 py::tuple render_scene(const py::object& scene, const RenderArgs& a, const std::string& base_dir) {
-    static const char* kAa[] = {"center", "corners", "adaptive", "jitter"};
     if (a.renderer != "ray" && a.renderer != "raster") invalid_argument("renderer must be 'ray' or 'raster'");
-    if (std::find(std::begin(kAa), std::end(kAa), a.aa) == std::end(kAa))
-        invalid_argument("aa must be center, corners, adaptive or jitter (got '" + a.aa + "')");
+    if (!render::parse_aa_mode(a.aa)) {
+        std::string names;  // the modes of render/ray/sampling.hpp, in their order
+        for (int m = 0; m <= int(render::AaMode::jitter); ++m)
+            names += (m ? ", " : "") + std::string(render::to_string(render::AaMode(m)));
+        invalid_argument("aa must be one of " + names + " (got '" + a.aa + "')");
+    }
     if (a.accel != "auto" && a.accel != "none" && a.accel != "bvh" && a.accel != "octree")
         invalid_argument("accel must be auto, none, bvh or octree");
     if (a.shading != "flat" && a.shading != "gouraud" && a.shading != "phong")
@@ -77,7 +80,11 @@ py::tuple render_scene(const py::object& scene, const RenderArgs& a, const std::
                                       name));
     const bool srgb8 = a.output == "srgb8";
     py::gil_scoped_release nogil;
-    render::Scene sc = unwrap(render::scene_at_frame(desc, a.frame), name);
+    // As `imgtool render`: the ray tracer keeps instanced meshes in their own space (two-level
+    // BVH) unless flatten; the rasterizer draws world-space triangles.
+    render::FlattenOptions flat;
+    flat.instance_meshes = a.renderer != "raster" && !a.flatten;
+    render::Scene sc = unwrap(render::scene_at_frame(desc, a.frame, flat), name);
     const double load_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (a.renderer == "raster") {
         namespace rr = render::raster;
@@ -140,7 +147,8 @@ void register_render(py::module_& m) {
         "render",
         [](const py::object& scene, const std::string& renderer, int width, int height,
            const std::string& aa, int spp, double frame, int max_depth, int threads,
-           const std::string& accel, std::uint64_t seed, bool packets, double adaptive_threshold,
+           const std::string& accel, std::uint64_t seed, bool packets, bool flatten,
+           double adaptive_threshold,
            int adaptive_levels, const std::string& shading, const std::string& lighting, int msaa,
            int accum, const std::string& output, const std::string& base_dir) {
             RenderArgs a;
@@ -155,6 +163,7 @@ void register_render(py::module_& m) {
             a.accel = accel;
             a.seed = seed;
             a.packets = packets;
+            a.flatten = flatten;
             a.adaptive_threshold = adaptive_threshold;
             a.adaptive_levels = adaptive_levels;
             a.shading = shading;
@@ -167,14 +176,15 @@ void register_render(py::module_& m) {
         "scene"_a, py::kw_only(), "renderer"_a = "ray", "width"_a = 0, "height"_a = 0,
         "aa"_a = "center", "spp"_a = 1, "frame"_a = 0.0, "max_depth"_a = -1, "threads"_a = 0,
         "accel"_a = "auto", "seed"_a = std::uint64_t(0), "packets"_a = true,
-        "adaptive_threshold"_a = 0.05, "adaptive_levels"_a = 3, "shading"_a = "gouraud",
+        "flatten"_a = false, "adaptive_threshold"_a = -1.0, "adaptive_levels"_a = 3, "shading"_a = "gouraud",
         "lighting"_a = "course", "msaa"_a = 1, "accum"_a = 1, "output"_a = "linear",
         "base_dir"_a = "",
         R"doc(Render a scene (a JSON file path, or the same structure as a dict) as
 `imgtool render` does; returns (image, stats).
 
-renderer 'ray' (Whitted ray tracer: aa 'center'|'corners'|'adaptive'|'jitter', spp, max_depth,
-accel, seed) or 'raster' (shading 'flat'|'gouraud'|'phong', lighting 'course'|'gl', msaa,
+renderer 'ray' (Whitted ray tracer: aa 'center'|'corners'|'subdivide'|'adaptive'|'jitter',
+spp, max_depth, accel, seed, adaptive_threshold (-1: the mode's default), flatten (world-space
+copies of instanced meshes instead of the two-level BVH)) or 'raster' (shading 'flat'|'gouraud'|'phong', lighting 'course'|'gl', msaa,
 accum passes); width/height 0 take the camera's; frame of an animation; threads 0 = all cores.
 image: H×W×3 float32 linear sRGB (output='srgb8': the uint8 bytes of the CLI's PNG). stats:
 the dict of `imgtool render --stats` (rays, timings, ...). Errors in a dict scene name its JSON

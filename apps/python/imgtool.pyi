@@ -95,9 +95,10 @@ def reduce_depth(array: Image, bits: str, *, dither: str = "none",
 # Render
 def render(scene: dict[str, Any] | str | os.PathLike[str], *,
            renderer: Literal["ray", "raster"] = "ray", width: int = 0, height: int = 0,
-           aa: Literal["center", "corners", "adaptive", "jitter"] = "center", spp: int = 1,
-           frame: float = 0.0, max_depth: int = -1, threads: int = 0, accel: str = "auto",
-           seed: int = 0, packets: bool = True, adaptive_threshold: float = 0.05,
+           aa: Literal["center", "corners", "subdivide", "adaptive", "jitter"] = "center",
+           spp: int = 1, frame: float = 0.0, max_depth: int = -1, threads: int = 0,
+           accel: str = "auto", seed: int = 0, packets: bool = True, flatten: bool = False,
+           adaptive_threshold: float = -1.0,
            adaptive_levels: int = 3, shading: Literal["flat", "gouraud", "phong"] = "gouraud",
            lighting: Literal["course", "gl"] = "course", msaa: int = 1, accum: int = 1,
            output: Literal["linear", "srgb8"] = "linear", base_dir: str = ""

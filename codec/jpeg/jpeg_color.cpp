@@ -95,7 +95,6 @@ IMGTOOL_AVX2_INLINE __m256i avx2_unpack16(__m256i a, __m256i b) {
 // Y, Cb, Cr of 8 of the 16 pixels (the low or high half of each 128-bit lane) in 32-bit lanes.
 template <bool Hi>
 IMGTOOL_AVX2_INLINE void avx2_ycc_half(__m256i r, __m256i g, __m256i b, __m256i out[3]) {
-    const __m256i zero = _mm256_setzero_si256();
     // 38470 = 2·19235 split over the (R, G) and (G, B) pairs; 2^15·B and 2^15·R as shifts.
     const __m256i k_y_rg = _mm256_set1_epi32(int(19235u << 16 | 19595u));
     const __m256i k_y_gb = _mm256_set1_epi32(int(7471u << 16 | 19235u));
@@ -103,11 +102,15 @@ IMGTOOL_AVX2_INLINE void avx2_ycc_half(__m256i r, __m256i g, __m256i b, __m256i 
     const __m256i k_cr_gb = _mm256_set1_epi32(int(std::uint32_t(std::uint16_t(-5329)) << 16 | std::uint16_t(-27439)));
     const __m256i y_bias = _mm256_set1_epi32(1 << 15);
     const __m256i c_bias = _mm256_set1_epi32((128 << 16) + (1 << 15) - 1);
+    // 2^15·B and 2^15·R as 2·(16384·B) from the (G, B) pair and 2·(16384·R) from the (R, G)
+    // pair: a multiply (ports 0/1) instead of one more unpack (the shuffle port).
+    const __m256i k_b = _mm256_set1_epi32(int(16384u << 16)), k_r = _mm256_set1_epi32(16384);
     const __m256i rg = avx2_unpack16<Hi>(r, g), gb = avx2_unpack16<Hi>(g, b);
-    const __m256i r32 = avx2_unpack16<Hi>(r, zero), b32 = avx2_unpack16<Hi>(b, zero);
     const __m256i yy = _mm256_add_epi32(_mm256_add_epi32(_mm256_madd_epi16(rg, k_y_rg), _mm256_madd_epi16(gb, k_y_gb)), y_bias);
-    const __m256i cbv = _mm256_add_epi32(_mm256_madd_epi16(rg, k_cb_rg), _mm256_add_epi32(_mm256_slli_epi32(b32, 15), c_bias));
-    const __m256i crv = _mm256_add_epi32(_mm256_madd_epi16(gb, k_cr_gb), _mm256_add_epi32(_mm256_slli_epi32(r32, 15), c_bias));
+    const __m256i b15 = _mm256_slli_epi32(_mm256_madd_epi16(gb, k_b), 1);
+    const __m256i r15 = _mm256_slli_epi32(_mm256_madd_epi16(rg, k_r), 1);
+    const __m256i cbv = _mm256_add_epi32(_mm256_madd_epi16(rg, k_cb_rg), _mm256_add_epi32(b15, c_bias));
+    const __m256i crv = _mm256_add_epi32(_mm256_madd_epi16(gb, k_cr_gb), _mm256_add_epi32(r15, c_bias));
     out[0] = _mm256_srai_epi32(yy, 16);
     out[1] = _mm256_srai_epi32(cbv, 16);
     out[2] = _mm256_srai_epi32(crv, 16);
@@ -142,6 +145,41 @@ __attribute__((target("avx2"))) void rgb_to_ycbcr_avx2(const std::uint8_t* rgb, 
                                                        std::uint8_t* cr) {
     auto mask = [&](int c, int j) { return _mm_load_si128(reinterpret_cast<const __m128i*>(kDeinterleave.m[c][j])); };
     int i = 0;
+    // 32 pixels: register j holds 16-byte chunk j of pixels 0..15 in its low lane and of pixels
+    // 16..31 in its high lane, so the in-lane shuffles gather each channel with pixels 0..15 |
+    // 16..31; the zero extension by unpacking puts pixels 0..7 | 16..23 and 8..15 | 24..31 in
+    // 16-bit lanes, and the saturating packs restore the order.
+    for (; i + 32 <= width; i += 32) {
+        const std::uint8_t* p = rgb + 3 * i;
+        __m256i in[3];
+        for (int j = 0; j < 3; ++j) {
+            in[j] = _mm256_inserti128_si256(
+                _mm256_castsi128_si256(_mm_loadu_si128(reinterpret_cast<const __m128i*>(p + 16 * j))),
+                _mm_loadu_si128(reinterpret_cast<const __m128i*>(p + 48 + 16 * j)), 1);
+        }
+        __m256i lo16[3], hi16[3];
+        const __m256i zero = _mm256_setzero_si256();
+        for (int c = 0; c < 3; ++c) {
+            const __m256i m0 = _mm256_broadcastsi128_si256(mask(c, 0));
+            const __m256i m1 = _mm256_broadcastsi128_si256(mask(c, 1));
+            const __m256i m2 = _mm256_broadcastsi128_si256(mask(c, 2));
+            const __m256i ch = _mm256_or_si256(_mm256_or_si256(_mm256_shuffle_epi8(in[0], m0), _mm256_shuffle_epi8(in[1], m1)),
+                                               _mm256_shuffle_epi8(in[2], m2));
+            lo16[c] = _mm256_unpacklo_epi8(ch, zero);
+            hi16[c] = _mm256_unpackhi_epi8(ch, zero);
+        }
+        __m256i a[3], b[3], out16[2][3];
+        avx2_ycc_half<false>(lo16[0], lo16[1], lo16[2], a);
+        avx2_ycc_half<true>(lo16[0], lo16[1], lo16[2], b);
+        for (int c = 0; c < 3; ++c) out16[0][c] = _mm256_packs_epi32(a[c], b[c]);
+        avx2_ycc_half<false>(hi16[0], hi16[1], hi16[2], a);
+        avx2_ycc_half<true>(hi16[0], hi16[1], hi16[2], b);
+        for (int c = 0; c < 3; ++c) out16[1][c] = _mm256_packs_epi32(a[c], b[c]);
+        std::uint8_t* dst[3] = {y + i, cb + i, cr + i};
+        for (int c = 0; c < 3; ++c) {
+            _mm256_storeu_si256(reinterpret_cast<__m256i*>(dst[c]), _mm256_packus_epi16(out16[0][c], out16[1][c]));
+        }
+    }
     for (; i + 16 <= width; i += 16) {
         const __m128i in0 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(rgb + 3 * i));
         const __m128i in1 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(rgb + 3 * i + 16));
@@ -162,56 +200,91 @@ __attribute__((target("avx2"))) void rgb_to_ycbcr_avx2(const std::uint8_t* rgb, 
     rgb_to_ycbcr_body(rgb + 3 * i, width - i, y + i, cb + i, cr + i);
 }
 
-// 16 pixels at a time in 16-bit lanes, exact: each 17-bit constant is split into a multiple of
-// 2^16 (added as a whole multiple of the input, which commutes with the >> 16) and a 16-bit rest
-// that _mm256_madd_epi16 multiplies together with the rounding term:
-//   R − Y = (91881·v + 2^15) >> 16  = v  + ((26345·v + 16384·2) >> 16)
+// 16-bit lanes, exact. R and B have one product each: (k·v + 2^15) >> 16 is the high half of
+// the product plus the top bit of its low half, _mm256_mulhi_epi16 + (_mm256_mullo_epi16 >> 15),
+// with each 17-bit constant split into a multiple of 2^16 (added as a whole multiple of the input,
+// which commutes with the >> 16) and a 16-bit rest. G has two products, summed by
+// _mm256_madd_epi16 together with the rounding term:
+//   R − Y = (91881·v + 2^15) >> 16  = v  + ((26345·v + 2^15) >> 16)
 //   G − Y = (−22554·u − 46802·v + 2^15) >> 16 = −v + ((−22554·u + 18734·v + 2^15) >> 16)
-//   B − Y = (116130·u + 2^15) >> 16 = 2u + ((−14942·u + 16384·2) >> 16)
+//   B − Y = (116130·u + 2^15) >> 16 = 2u + ((−14942·u + 2^15) >> 16)
 // (91881 = 2^16 + 26345, −46802 = −2^16 + 18734, 116130 = 2·2^16 − 14942), then saturating packs
 // clamp to 0..255 and byte shuffles interleave R, G, B.
+IMGTOOL_AVX2_INLINE __m256i avx2_round_mulhi(__m256i a, __m256i k) {
+    return _mm256_add_epi16(_mm256_mulhi_epi16(a, k), _mm256_srli_epi16(_mm256_mullo_epi16(a, k), 15));
+}
+
+// R, G, B of 16 pixels in 16-bit lanes (unclamped).
+IMGTOOL_AVX2_INLINE void ycc_to_rgb16(const std::uint8_t* y, const std::uint8_t* cb, const std::uint8_t* cr,
+                                      __m256i& r, __m256i& g, __m256i& b) {
+    const __m256i c128 = _mm256_set1_epi16(128);
+    const __m256i kr = _mm256_set1_epi16(26345), kb = _mm256_set1_epi16(-14942);
+    const __m256i kg = _mm256_set1_epi32(int(std::uint32_t(18734) << 16 | std::uint16_t(-22554)));
+    const __m256i half = _mm256_set1_epi32(1 << 15);
+    const __m256i l = _mm256_cvtepu8_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(y)));
+    const __m256i u = _mm256_sub_epi16(
+        _mm256_cvtepu8_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(cb))), c128);
+    const __m256i v = _mm256_sub_epi16(
+        _mm256_cvtepu8_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(cr))), c128);
+    r = _mm256_add_epi16(_mm256_add_epi16(l, v), avx2_round_mulhi(v, kr));
+    g = _mm256_add_epi16(_mm256_sub_epi16(l, v), avx2_madd16(u, v, kg, half));
+    b = _mm256_add_epi16(_mm256_add_epi16(l, _mm256_add_epi16(u, u)), avx2_round_mulhi(u, kb));
+}
+
+// pshufb masks: output byte j of the 48 takes channel j % 3 of pixel j / 3 (the same in both lanes).
+alignas(32) const std::int8_t kRgbInterleave[9][32] = {
+    {0, -1, -1, 1, -1, -1, 2, -1, -1, 3, -1, -1, 4, -1, -1, 5, 0, -1, -1, 1, -1, -1, 2, -1, -1, 3, -1, -1, 4, -1, -1, 5},
+    {-1, 0, -1, -1, 1, -1, -1, 2, -1, -1, 3, -1, -1, 4, -1, -1, -1, 0, -1, -1, 1, -1, -1, 2, -1, -1, 3, -1, -1, 4, -1, -1},
+    {-1, -1, 0, -1, -1, 1, -1, -1, 2, -1, -1, 3, -1, -1, 4, -1, -1, -1, 0, -1, -1, 1, -1, -1, 2, -1, -1, 3, -1, -1, 4, -1},
+    {-1, -1, 6, -1, -1, 7, -1, -1, 8, -1, -1, 9, -1, -1, 10, -1, -1, -1, 6, -1, -1, 7, -1, -1, 8, -1, -1, 9, -1, -1, 10, -1},
+    {5, -1, -1, 6, -1, -1, 7, -1, -1, 8, -1, -1, 9, -1, -1, 10, 5, -1, -1, 6, -1, -1, 7, -1, -1, 8, -1, -1, 9, -1, -1, 10},
+    {-1, 5, -1, -1, 6, -1, -1, 7, -1, -1, 8, -1, -1, 9, -1, -1, -1, 5, -1, -1, 6, -1, -1, 7, -1, -1, 8, -1, -1, 9, -1, -1},
+    {-1, 11, -1, -1, 12, -1, -1, 13, -1, -1, 14, -1, -1, 15, -1, -1, -1, 11, -1, -1, 12, -1, -1, 13, -1, -1, 14, -1, -1, 15, -1, -1},
+    {-1, -1, 11, -1, -1, 12, -1, -1, 13, -1, -1, 14, -1, -1, 15, -1, -1, -1, 11, -1, -1, 12, -1, -1, 13, -1, -1, 14, -1, -1, 15, -1},
+    {10, -1, -1, 11, -1, -1, 12, -1, -1, 13, -1, -1, 14, -1, -1, 15, 10, -1, -1, 11, -1, -1, 12, -1, -1, 13, -1, -1, 14, -1, -1, 15},
+};
+
+// Bytes 16·(m/3) .. 16·(m/3) + 15 of the interleaved 48 of each lane's 16 pixels.
+IMGTOOL_AVX2_INLINE __m256i rgb_interleave(__m256i r8, __m256i g8, __m256i b8, int m) {
+    const auto* mask = reinterpret_cast<const __m256i*>(kRgbInterleave[m]);
+    return _mm256_or_si256(_mm256_or_si256(_mm256_shuffle_epi8(r8, _mm256_load_si256(mask)),
+                                           _mm256_shuffle_epi8(g8, _mm256_load_si256(mask + 1))),
+                           _mm256_shuffle_epi8(b8, _mm256_load_si256(mask + 2)));
+}
+
 __attribute__((target("avx2"))) void ycbcr_to_rgb_avx2(const std::uint8_t* y, const std::uint8_t* cb,
                                                        const std::uint8_t* cr, int width,
                                                        std::uint8_t* rgb) {
-    const __m256i c128 = _mm256_set1_epi16(128), two = _mm256_set1_epi16(2);
-    const __m256i kr = _mm256_set1_epi32(int(16384u << 16 | 26345u));
-    const __m256i kg = _mm256_set1_epi32(int(std::uint32_t(18734) << 16 | std::uint16_t(-22554)));
-    const __m256i kb = _mm256_set1_epi32(int(16384u << 16 | std::uint16_t(-14942)));
-    const __m256i half = _mm256_set1_epi32(1 << 15);
-    // pshufb masks: output byte j of the 48 takes channel j % 3 of pixel j / 3.
-    alignas(16) static const std::int8_t kMask[9][16] = {
-        {0, -1, -1, 1, -1, -1, 2, -1, -1, 3, -1, -1, 4, -1, -1, 5},
-        {-1, 0, -1, -1, 1, -1, -1, 2, -1, -1, 3, -1, -1, 4, -1, -1},
-        {-1, -1, 0, -1, -1, 1, -1, -1, 2, -1, -1, 3, -1, -1, 4, -1},
-        {-1, -1, 6, -1, -1, 7, -1, -1, 8, -1, -1, 9, -1, -1, 10, -1},
-        {5, -1, -1, 6, -1, -1, 7, -1, -1, 8, -1, -1, 9, -1, -1, 10},
-        {-1, 5, -1, -1, 6, -1, -1, 7, -1, -1, 8, -1, -1, 9, -1, -1},
-        {-1, 11, -1, -1, 12, -1, -1, 13, -1, -1, 14, -1, -1, 15, -1, -1},
-        {-1, -1, 11, -1, -1, 12, -1, -1, 13, -1, -1, 14, -1, -1, 15, -1},
-        {10, -1, -1, 11, -1, -1, 12, -1, -1, 13, -1, -1, 14, -1, -1, 15},
-    };
-    auto mask = [&](int i) { return _mm_load_si128(reinterpret_cast<const __m128i*>(kMask[i])); };
-    const __m256i zero = _mm256_setzero_si256();
     int i = 0;
+    // 32 pixels: two halves of 16 converted, packed to bytes (packus interleaves the halves by
+    // 8-byte groups; vpermq 0xD8 puts pixels 0..15 in the low lane, 16..31 in the high lane), each
+    // lane interleaved into 48 bytes, and the six 16-byte pieces stored in order as three 32-byte
+    // stores.
+    for (; i + 32 <= width; i += 32) {
+        __m256i r0, g0, b0, r1, g1, b1;
+        ycc_to_rgb16(y + i, cb + i, cr + i, r0, g0, b0);
+        ycc_to_rgb16(y + i + 16, cb + i + 16, cr + i + 16, r1, g1, b1);
+        const __m256i r8 = _mm256_permute4x64_epi64(_mm256_packus_epi16(r0, r1), 0xD8);
+        const __m256i g8 = _mm256_permute4x64_epi64(_mm256_packus_epi16(g0, g1), 0xD8);
+        const __m256i b8 = _mm256_permute4x64_epi64(_mm256_packus_epi16(b0, b1), 0xD8);
+        const __m256i o0 = rgb_interleave(r8, g8, b8, 0);  // bytes 0..15 | 48..63
+        const __m256i o1 = rgb_interleave(r8, g8, b8, 3);  // bytes 16..31 | 64..79
+        const __m256i o2 = rgb_interleave(r8, g8, b8, 6);  // bytes 32..47 | 80..95
+        auto* out = reinterpret_cast<__m256i*>(rgb + 3 * i);
+        _mm256_storeu_si256(out, _mm256_permute2x128_si256(o0, o1, 0x20));
+        _mm256_storeu_si256(out + 1, _mm256_permute2x128_si256(o2, o0, 0x30));
+        _mm256_storeu_si256(out + 2, _mm256_permute2x128_si256(o1, o2, 0x31));
+    }
     for (; i + 16 <= width; i += 16) {
-        const __m256i l = _mm256_cvtepu8_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(y + i)));
-        const __m256i u = _mm256_sub_epi16(
-            _mm256_cvtepu8_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(cb + i))), c128);
-        const __m256i v = _mm256_sub_epi16(
-            _mm256_cvtepu8_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(cr + i))), c128);
-        const __m256i r = _mm256_add_epi16(_mm256_add_epi16(l, v), avx2_madd16(v, two, kr, zero));
-        const __m256i g = _mm256_add_epi16(_mm256_sub_epi16(l, v), avx2_madd16(u, v, kg, half));
-        const __m256i b = _mm256_add_epi16(_mm256_add_epi16(l, _mm256_add_epi16(u, u)), avx2_madd16(u, two, kb, zero));
-        const __m128i r8 = avx2_to_u8(r), g8 = avx2_to_u8(g), b8 = avx2_to_u8(b);
-        const __m128i o0 = _mm_or_si128(_mm_or_si128(_mm_shuffle_epi8(r8, mask(0)), _mm_shuffle_epi8(g8, mask(1))),
-                                        _mm_shuffle_epi8(b8, mask(2)));
-        const __m128i o1 = _mm_or_si128(_mm_or_si128(_mm_shuffle_epi8(r8, mask(3)), _mm_shuffle_epi8(g8, mask(4))),
-                                        _mm_shuffle_epi8(b8, mask(5)));
-        const __m128i o2 = _mm_or_si128(_mm_or_si128(_mm_shuffle_epi8(r8, mask(6)), _mm_shuffle_epi8(g8, mask(7))),
-                                        _mm_shuffle_epi8(b8, mask(8)));
-        _mm_storeu_si128(reinterpret_cast<__m128i*>(rgb + 3 * i), o0);
-        _mm_storeu_si128(reinterpret_cast<__m128i*>(rgb + 3 * i + 16), o1);
-        _mm_storeu_si128(reinterpret_cast<__m128i*>(rgb + 3 * i + 32), o2);
+        __m256i r, g, b;
+        ycc_to_rgb16(y + i, cb + i, cr + i, r, g, b);
+        const __m256i r8 = _mm256_broadcastsi128_si256(avx2_to_u8(r));
+        const __m256i g8 = _mm256_broadcastsi128_si256(avx2_to_u8(g));
+        const __m256i b8 = _mm256_broadcastsi128_si256(avx2_to_u8(b));
+        auto* out = reinterpret_cast<__m128i*>(rgb + 3 * i);
+        _mm_storeu_si128(out, _mm256_castsi256_si128(rgb_interleave(r8, g8, b8, 0)));
+        _mm_storeu_si128(out + 1, _mm256_castsi256_si128(rgb_interleave(r8, g8, b8, 3)));
+        _mm_storeu_si128(out + 2, _mm256_castsi256_si128(rgb_interleave(r8, g8, b8, 6)));
     }
     ycbcr_to_rgb_body(y + i, cb + i, cr + i, width - i, rgb + 3 * i);
 }
@@ -359,10 +432,35 @@ namespace {
     }
 }
 
+// 3·near + far of 16 columns from column i, in 16-bit lanes.
+IMGTOOL_AVX2_INLINE __m256i h2v2_colsum(const std::uint8_t* near, const std::uint8_t* far, int i) {
+    const __m256i n = _mm256_cvtepu8_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(near + i)));
+    const __m256i f = _mm256_cvtepu8_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(far + i)));
+    return _mm256_add_epi16(_mm256_add_epi16(n, _mm256_slli_epi16(n, 1)), f);
+}
+
+// 16 input columns at a time: the column sums at i − 1, i and i + 1 from three unaligned loads;
+// even output (3·s[i] + s[i−1] + 8) >> 4 and odd output (3·s[i] + s[i+1] + 7) >> 4 (at most
+// 4080 + 8, 12 bits) combine into one 16-bit lane, even | odd << 8, which is the two output
+// bytes in memory order.
 __attribute__((target("avx2"))) void h2v2_interior_avx2(const std::uint8_t* near,
                                                         const std::uint8_t* far, int width,
                                                         std::uint8_t* out) {
-    h2v2_interior(near, far, width, out);
+    const __m256i c8 = _mm256_set1_epi16(8), c7 = _mm256_set1_epi16(7);
+    int i = 1;
+    for (; i + 16 <= width - 1; i += 16) {
+        const __m256i l = h2v2_colsum(near, far, i - 1), c = h2v2_colsum(near, far, i),
+                      r = h2v2_colsum(near, far, i + 1);
+        const __m256i c3 = _mm256_add_epi16(c, _mm256_slli_epi16(c, 1));
+        const __m256i even = _mm256_srli_epi16(_mm256_add_epi16(_mm256_add_epi16(c3, l), c8), 4);
+        const __m256i odd = _mm256_srli_epi16(_mm256_add_epi16(_mm256_add_epi16(c3, r), c7), 4);
+        _mm256_storeu_si256(reinterpret_cast<__m256i*>(out + 2 * i), _mm256_or_si256(even, _mm256_slli_epi16(odd, 8)));
+    }
+    for (; i < width - 1; ++i) {
+        const int l = near[i - 1] * 3 + far[i - 1], c = near[i] * 3 + far[i], r = near[i + 1] * 3 + far[i + 1];
+        out[2 * i] = static_cast<std::uint8_t>((c * 3 + l + 8) >> 4);
+        out[2 * i + 1] = static_cast<std::uint8_t>((c * 3 + r + 7) >> 4);
+    }
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 #include "color/core/error.hpp"
 #include "color/core/image.hpp"
 #include "render/ray/plan.hpp"
+#include "render/ray/intersect.hpp"
 #include "render/ray/sampling.hpp"
 #include "render/scene/scene.hpp"
 #include "render/ray/stats.hpp"
@@ -22,8 +23,13 @@ struct RenderOptions {
     AaMode aa = AaMode::center;
     int max_depth = -1;         // -1: the scene's
     double min_weight = -1;     // -1: the scene's
-    double adaptive_threshold = 0.05;  // max channel difference of corner samples
-    int adaptive_levels = 3;           // subdivisions per pixel at most (4^levels sub-squares)
+    // adaptive: the relative standard error at which a pixel stops (render/ray/adaptive.hpp);
+    // subdivide: the largest channel difference of a corner from the corners' mean.
+    // Negative: the mode's default (adaptive 0.08, subdivide 0.05).
+    double adaptive_threshold = -1;
+    // adaptive: at most 4^levels samples per pixel (levels ≥ 1); subdivide: subdivisions per
+    // pixel at most (4^levels sub-squares).
+    int adaptive_levels = 3;
     int threads = 0;            // 0: all hardware threads
     AccelChoice accel = AccelChoice::automatic;
     bool aov = false;           // also fill depth, normal, albedo
@@ -47,6 +53,8 @@ struct RenderResult {
     StageTimes times;
     int threads = 1;
     std::size_t accel_nodes = 0;
+    SceneIntersector::Memory memory;  // triangles and acceleration structures, bytes
+    std::size_t triangles = 0;        // triangles of the scene (meshes flattened)
 };
 
 Result<RenderResult> render(const Scene& scene, const RenderOptions& options);

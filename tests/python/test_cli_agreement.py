@@ -135,7 +135,7 @@ def test_reduce_depth_matches_imgtool_quantize_bits(exe, data, tmp_path, photo):
 
 
 @pytest.mark.parametrize("renderer, options", [
-    ("ray", {"aa": "adaptive"}), ("ray", {"aa": "jitter", "spp": 4}),
+    ("ray", {"aa": "adaptive"}), ("ray", {"aa": "subdivide"}), ("ray", {"aa": "jitter", "spp": 4}),
     ("raster", {"shading": "phong", "msaa": 4}),
 ])
 def test_render_matches_imgtool_render_png_and_stats(exe, data, tmp_path, renderer, options):

@@ -1,8 +1,9 @@
 # %% [markdown]
 # # Chapter 5 — ray tracing: anti-aliasing modes and the time–error curve
 # The Whitted scene (mirror and glass spheres on a checkerboard) traced with one ray per pixel
-# through the centre, with corner samples, adaptive subdivision and jittered supersampling; the
-# error against a 256-sample reference plotted against the render time.
+# through the centre, with corner samples, the course's corner subdivision, adaptive stratified
+# sampling (more samples only where their noise says so) and jittered supersampling; the error
+# against a 256-sample reference plotted against the render time.
 
 # %%
 import os
@@ -31,7 +32,7 @@ def rmse(a, b):
 
 
 # %%
-modes = [("center", {}), ("corners", {}), ("adaptive", {})]
+modes = [("center", {}), ("corners", {}), ("subdivide", {}), ("adaptive", {})]
 modes += [("jitter", {"spp": n}) for n in ([4, 16] if QUICK else [4, 16, 64])]
 points, images = [], {}
 for aa, extra in modes:
