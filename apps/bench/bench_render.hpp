@@ -18,7 +18,7 @@ struct RenderBenchOptions {
     std::vector<std::string> scenes = {"whitted", "bunny", "polygons", "dof", "billboards", "animation", "bounce"};
     // The adaptive sampler's thresholds measured (its time-against-error curve; 0.08 is the
     // default of `imgtool render --aa adaptive`, chosen from this curve).
-    std::vector<double> adaptive_thresholds = {0.16, 0.12, 0.08, 0.04, 0.02};
+    std::vector<double> adaptive_thresholds = {0.32, 0.24, 0.16, 0.12, 0.08, 0.06, 0.04, 0.02};
     std::string plot;  // SVG of render time vs RMSE per scene and mode, when set
     int width = 160, height = 120;
     int ref_spp = 256;
