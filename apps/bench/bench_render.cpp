@@ -75,7 +75,9 @@ Status primary_ray_bench(const std::string& name, Scene scene, const RenderBench
 
     cli::Progress progress("bench render rays", 2);
     progress.step(name + " build");
+    const auto t_build0 = std::chrono::steady_clock::now();
     SceneIntersector world(scene, AccelKind::bvh);
+    const double build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_build0).count();
     std::vector<float> ours(rays.size()), binary(rays.size()), theirs(rays.size());
     // Single rays one by one, through the 4-wide SSE BVH (wide) or the binary scalar one.
     auto single_rays = [&](bool wide, std::vector<float>& out, Stats& stats) {
@@ -162,7 +164,14 @@ Status primary_ray_bench(const std::string& name, Scene scene, const RenderBench
     rp.extra["triangle_tests_per_ray"] = double(packet_stats.intersection_tests) / rays.size();
     if (EmbreeScene::available()) {
         progress.step(name + " embree");
+        // Build times, one build each (ours: the binary SAH BVH, its 4-wide collapse and the leaf
+        // copies; Embree: the default-quality BVH of rtcCommitScene plus the vertex upload).
+        const auto t_emb0 = std::chrono::steady_clock::now();
         EmbreeScene emb(scene.triangles);
+        const double emb_build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_emb0).count();
+        r.extra["build_ms"] = build_ms;
+        r.extra["embree_build_ms"] = emb_build_ms;
+        r.extra["build_ratio_to_embree"] = build_ms / emb_build_ms;
         Timing t_emb = time_operation([&] {
             parallel_chunks(rays.size(), o.threads,
                             [&](std::size_t b, std::size_t e) { emb.intersect(rays, b, e, theirs.data()); });
