@@ -54,16 +54,21 @@ py::dict encode_stats(const py::array& array, const std::string& chain, const st
                     "ratio"_a = raw / double(file.size()));
 }
 
+// The CLI's JPEG decode options from decode()'s and jpeg_decode()'s arguments (checked).
+cli::JpegCliOptions decode_options(const std::string& upsampling, int threads) {
+    if (upsampling != "fancy" && upsampling != "box") invalid_argument("upsampling must be 'fancy' or 'box'");
+    cli::JpegCliOptions j;
+    j.upsampling = upsampling;
+    j.threads = threads;
+    return j;
+}
+
 // Any coded image the CLI's `decode` reads from memory: .itc container, frame 0 of a sequence,
 // JPEG (own decoder).
 py::array decode(const py::object& data, int frame, const std::string& upsampling, int threads) {
     py::buffer_info info;
     auto bytes = byte_span(data, info);
-    if (upsampling != "fancy" && upsampling != "box")
-        invalid_argument("upsampling must be 'fancy' or 'box'");
-    cli::JpegCliOptions j;
-    j.upsampling = upsampling;
-    j.threads = threads;
+    const cli::JpegCliOptions j = decode_options(upsampling, threads);
     Result<Image> img = [&]() -> Result<Image> {
         py::gil_scoped_release nogil;
         if (codec::is_sequence(bytes)) {
@@ -101,11 +106,7 @@ py::bytes jpeg_encode(const py::array& array, const JpegArgs& args) {
 py::array jpeg_decode(const py::object& data, const std::string& upsampling, int threads) {
     py::buffer_info info;
     auto bytes = byte_span(data, info);
-    if (upsampling != "fancy" && upsampling != "box")
-        invalid_argument("upsampling must be 'fancy' or 'box'");
-    cli::JpegCliOptions j;
-    j.upsampling = upsampling;
-    j.threads = threads;
+    const cli::JpegCliOptions j = decode_options(upsampling, threads);
     Result<Image> img = [&] {
         py::gil_scoped_release nogil;
         return codec::decode_jpeg(bytes, j.decode_options());
