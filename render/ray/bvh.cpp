@@ -5,11 +5,15 @@
 #include <cmath>
 #include <numeric>
 
+#include "color/core/parallel.hpp"
+
 namespace imgtool::render {
 
 namespace {
 constexpr int kMaxBins = 32;
 constexpr int kMaxDepth = 100;  // traversal stack holds 128 entries
+constexpr std::size_t kParallelMin = 32768;  // primitives of a node whose subtrees build at once
+constexpr int kParallelLevels = 4;
 }  // namespace
 
 void Bvh::build(std::vector<PrimRef> prims, const std::vector<Aabb>& bounds,
@@ -24,7 +28,7 @@ void Bvh::build(std::vector<PrimRef> prims, const std::vector<Aabb>& bounds,
     std::vector<std::uint32_t> idx(input_.size());
     std::iota(idx.begin(), idx.end(), 0u);
     nodes_.reserve(2 * input_.size());
-    build_node(idx, 0, idx.size(), bounds, centers, options, 1);
+    build_node(idx, 0, idx.size(), bounds, centers, options, 1, nodes_, depth_);
     prims_.reserve(idx.size());
     for (std::uint32_t i : idx) prims_.push_back(input_[i]);
     input_.clear();
@@ -64,7 +68,7 @@ void Bvh::pair_layout() {
 
 std::uint32_t Bvh::build_node(std::vector<std::uint32_t>& idx, std::size_t lo, std::size_t hi,
                               const std::vector<Aabb>& bounds, const std::vector<Vec3>& centers,
-                              const BvhOptions& options, int depth) {
+                              const BvhOptions& options, int depth, NodeArray& nodes_, int& depth_) {
     depth_ = std::max(depth_, depth);
     const std::uint32_t me = std::uint32_t(nodes_.size());
     nodes_.emplace_back();
@@ -154,10 +158,32 @@ std::uint32_t Bvh::build_node(std::vector<std::uint32_t>& idx, std::size_t lo, s
     }
     if (mid == lo || mid == hi) mid = lo + n / 2;
     nodes_[me].axis = std::uint8_t(best_axis);
-    build_node(idx, lo, mid, bounds, centers, options, depth + 1);
-    std::uint32_t right = build_node(idx, mid, hi, bounds, centers, options, depth + 1);
-    nodes_[me].offset = right;
     nodes_[me].count = 0;
+    if (n >= kParallelMin && depth <= kParallelLevels && resolve_threads(options.threads) > 1) {
+        // Both subtrees at once, each into its own array, then spliced: left at me + 1, right
+        // after it, the inner nodes' right-child indices moved by where their array landed.
+        NodeArray sub[2];
+        int sub_depth[2] = {depth_, depth_};
+        const std::size_t range[3] = {lo, mid, hi};
+        parallel_for(2, options.threads, 1, [&](std::size_t b, std::size_t) {
+            sub[b].reserve(2 * (range[b + 1] - range[b]));
+            build_node(idx, range[b], range[b + 1], bounds, centers, options, depth + 1, sub[b], sub_depth[b]);
+        });
+        std::uint32_t base[2];
+        for (int b = 0; b < 2; ++b) {
+            base[b] = std::uint32_t(nodes_.size());
+            for (BvhNode node : sub[b]) {
+                if (node.count == 0) node.offset += base[b];
+                nodes_.push_back(node);
+            }
+            depth_ = std::max(depth_, sub_depth[b]);
+        }
+        nodes_[me].offset = base[1];
+        return me;
+    }
+    build_node(idx, lo, mid, bounds, centers, options, depth + 1, nodes_, depth_);
+    std::uint32_t right = build_node(idx, mid, hi, bounds, centers, options, depth + 1, nodes_, depth_);
+    nodes_[me].offset = right;
     return me;
 }
 

@@ -48,6 +48,10 @@ struct BvhOptions {
     int bins = 16;
     int max_leaf = 4;
     double traversal_cost = 1.0, intersection_cost = 1.0;
+    // Threads of the build (≤ 0: all cores): the two subtrees of a large node (≥ 32768
+    // primitives, in the top four levels) are built at once into their own node arrays and
+    // spliced in depth-first order, so the tree is the same for any count.
+    int threads = 0;
 };
 
 class Bvh {
@@ -87,9 +91,11 @@ public:
     }
 
 private:
-    std::uint32_t build_node(std::vector<std::uint32_t>& idx, std::size_t lo, std::size_t hi,
-                             const std::vector<Aabb>& bounds, const std::vector<Vec3>& centers,
-                             const BvhOptions& options, int depth);
+    // Builds the subtree of idx[lo, hi) at the end of `out` (its root first; inner nodes hold
+    // their right child's index in `out`); the deepest level reached goes to max_depth.
+    static std::uint32_t build_node(std::vector<std::uint32_t>& idx, std::size_t lo, std::size_t hi,
+                                    const std::vector<Aabb>& bounds, const std::vector<Vec3>& centers,
+                                    const BvhOptions& options, int depth, NodeArray& out, int& max_depth);
     void pair_layout();
     NodeArray nodes_;
     std::vector<PrimRef> prims_;

@@ -2,6 +2,7 @@
 // triangle sharing it), the BVH and octree against brute force, parametric tessellation.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -198,6 +199,38 @@ TEST(Acceleration, FourWideBvhFindsTheHitsOfTheBinaryOne) {
     EXPECT_GT(hits, 500);
     EXPECT_GT(wide_stats.node_visits, 0u);
     EXPECT_EQ(wide_stats.intersection_tests > 0, binary_stats.intersection_tests > 0);
+}
+
+// The parallel build (the two subtrees of large nodes at once) gives the tree of the serial
+// one, node for node, and the same leaf order.
+TEST(Acceleration, BvhBuildIsTheSameForAnyThreadCount) {
+    std::mt19937 gen(5);
+    std::uniform_real_distribution<double> u(-10, 10), s(0.01, 0.3);
+    const std::size_t n = 150000;  // large enough for parallel subtrees in the top levels
+    std::vector<PrimRef> prims(n);
+    std::vector<Aabb> boxes(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        prims[i] = {PrimKind::triangle, std::uint32_t(i)};
+        const Vec3 c{u(gen), u(gen) * 0.3, u(gen)};
+        boxes[i].extend(c - Vec3(s(gen)));
+        boxes[i].extend(c + Vec3(s(gen)));
+    }
+    Bvh serial, parallel3;
+    BvhOptions one;
+    one.threads = 1;
+    BvhOptions many;
+    many.threads = 3;
+    serial.build(prims, boxes, one);
+    parallel3.build(prims, boxes, many);
+    ASSERT_EQ(serial.nodes().size(), parallel3.nodes().size());
+    EXPECT_EQ(serial.depth(), parallel3.depth());
+    for (std::size_t i = 0; i < serial.nodes().size(); ++i) {
+        const BvhNode &a = serial.nodes()[i], &b = parallel3.nodes()[i];
+        ASSERT_TRUE(a.offset == b.offset && a.count == b.count && a.axis == b.axis &&
+                    std::equal(a.lo, a.lo + 3, b.lo) && std::equal(a.hi, a.hi + 3, b.hi))
+            << "node " << i;
+    }
+    for (std::size_t i = 0; i < n; ++i) ASSERT_EQ(serial.prims()[i].index, parallel3.prims()[i].index) << i;
 }
 
 TEST(Acceleration, SiblingNodesShareACacheLine) {
