@@ -2,14 +2,18 @@
 # convert in parallel), and the per-call overhead of the binding against the same C++ call.
 # CTest runs this file alone (RUN_SERIAL): the timings need the machine's cores.
 import os
-import statistics
+import sys
 import threading
-import time
+from pathlib import Path
 
 import numpy as np
 import pytest
 
 import imgtool
+
+# The measurements themselves are the benchmark's (apps/python/bench_overhead.py).
+sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "apps" / "python"))
+import bench_overhead  # noqa: E402
 
 
 def rss_bytes():
@@ -74,10 +78,6 @@ def test_two_threads_convert_in_about_half_the_time():
     img = np.random.default_rng(3).integers(0, 256, (1024, 1024, 3), dtype=np.uint8)
     imgtool.convert(img, "srgb8", "lab", threads=1)
 
-    def work():
-        for _ in range(4):
-            imgtool.convert(img, "srgb8", "lab", threads=1)
-
     def machine_ratio():
         # What the machine gives right now: the C++ call on 2 threads against 1 (the cores are
         # shared with other jobs, so two free cores cannot be assumed).
@@ -87,17 +87,7 @@ def test_two_threads_convert_in_about_half_the_time():
 
     results = []
     for _ in range(3):  # best of 3
-        t0 = time.perf_counter()
-        work()
-        work()
-        serial = time.perf_counter() - t0
-        ts = [threading.Thread(target=work) for _ in range(2)]
-        t0 = time.perf_counter()
-        for t in ts:
-            t.start()
-        for t in ts:
-            t.join()
-        parallel = time.perf_counter() - t0
+        serial, parallel = bench_overhead.gil(img, 4)
         machine = machine_ratio()
         results.append((parallel / serial, machine))
         print(f"serial {serial:.3f} s, two threads {parallel:.3f} s, ratio {parallel / serial:.2f} "
@@ -112,14 +102,7 @@ def test_two_threads_convert_in_about_half_the_time():
 def test_binding_overhead_on_a_megapixel_conversion_is_small():
     img = np.random.default_rng(4).integers(0, 256, (1024, 1024, 3), dtype=np.uint8)
     imgtool.convert(img, "srgb8", "lab", threads=1)
-    py_t, cpp_t = [], []
-    for _ in range(15):
-        t0 = time.perf_counter()
-        out = imgtool.convert(img, "srgb8", "lab", threads=1)
-        py_t.append(time.perf_counter() - t0)
-        del out
-        cpp_t += imgtool._time_convert_cpp(img, "srgb8", "lab", repeats=1, threads=1)
-    py, cpp = statistics.median(py_t), statistics.median(cpp_t)
+    py, cpp = bench_overhead.overhead(img, "srgb8", "lab", calls=15, threads=1)
     print(f"1 MP srgb8 -> lab: Python {py * 1e3:.2f} ms, C++ {cpp * 1e3:.2f} ms, "
           f"overhead {100 * (py / cpp - 1):+.2f} %")
     # Target 5 % (apps/python/bench_overhead.py prints it); 15 % here so a shared machine's
