@@ -104,30 +104,42 @@ std::optional<PlotFile> rd_plot(const Report& report) {
     return PlotFile{"rd.svg", rd_plot_svg(curves, "JPEG rate-distortion, " + sub + " (mean over the images)")};
 }
 
-// aa.svg: per scene, the jitter sample counts and the adaptive thresholds as two curves of
-// render time against RMSE (points labelled by spp or threshold); the other modes are single
-// points and stay in the table.
+// aa.svg: one panel per scene (three to a row), each with the jitter sample counts and the
+// adaptive thresholds as two curves of render time against RMSE, log-log (points labelled by
+// spp or threshold); the other modes are single points and stay in the table.
 std::optional<PlotFile> aa_plot(const Report& report) {
-    MeanPoints points;
+    std::vector<std::string> scenes;
+    std::map<std::string, MeanPoints> per_scene;
     for (const Record& r : report.records()) {
         if (r.operation != "render") continue;
         const std::size_t slash = r.variant.find('/');
         const std::string mode = r.variant.substr(0, slash);
         if (mode != "jitter" && mode != "adaptive") continue;
-        points.add(r.input + " " + mode, r.variant.substr(slash + 1), r.measured.value, number(r, "rmse_vs_reference"));
+        if (!per_scene.count(r.input)) scenes.push_back(r.input);
+        per_scene[r.input].add(mode, r.variant.substr(slash + 1), r.measured.value, number(r, "rmse_vs_reference"));
     }
-    if (points.empty()) return std::nullopt;
-    Plot p;
-    p.title = "Ray tracer anti-aliasing: jitter (spp) and adaptive (threshold), time vs error";
-    p.x = {"render time (ms)", true, {}, {}};
-    p.y = {"RMSE vs high-sample reference", true, {}, {}};
-    p.series = points.series(true, true);
-    p.width = 900;
-    p.height = 560;
-    return PlotFile{"aa.svg", cli::plot_svg(p)};
+    if (scenes.empty()) return std::nullopt;
+    const int panel_w = 480, panel_h = 340, columns = std::min<int>(3, int(scenes.size()));
+    const int rows = (int(scenes.size()) + columns - 1) / columns;
+    const int total_w = columns * panel_w, total_h = rows * panel_h;
+    std::ostringstream s;
+    s << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << total_w << "\" height=\"" << total_h
+      << "\" viewBox=\"0 0 " << total_w << " " << total_h << "\">\n";
+    for (std::size_t i = 0; i < scenes.size(); ++i) {
+        Plot p;
+        p.title = scenes[i] + ": jitter (spp) and adaptive (threshold)";
+        p.x = {"render time (ms)", true, {}, {}};
+        p.y = {"RMSE vs reference", true, {}, {}};
+        p.series = per_scene[scenes[i]].series(true, true, {"jitter", "adaptive"});
+        p.width = panel_w;
+        p.height = panel_h;
+        s << "<g transform=\"translate(" << int(i) % columns * panel_w << "," << int(i) / columns * panel_h << ")\">\n"
+          << cli::plot_svg(p) << "</g>\n";
+    }
+    s << "</svg>\n";
+    return PlotFile{"aa.svg", s.str()};
 }
 
-// quantize.svg: PSNR against palette size per method (one dither mode), mean over the images.
 std::optional<PlotFile> quantize_plot(const Report& report) {
     std::string dither;
     for (const Record& r : report.records()) {

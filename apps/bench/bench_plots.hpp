@@ -2,8 +2,9 @@
 //   rd.svg        codec-lossy: bits per pixel vs PSNR (RGB) per JPEG coder — imgtool (standard
 //                 tables, optimized tables, trellis) and libjpeg-turbo (TurboJPEG, libjpeg
 //                 -optimize) — mean over the images per quality, the first subsampling measured
-//   aa.svg        render: ray tracer anti-aliasing modes, render ms vs RMSE against the
-//                 high-sample reference render, one series per scene (log-log)
+//   aa.svg        render: ray tracer anti-aliasing, render ms vs RMSE against the high-sample
+//                 reference render, one panel per scene with the jitter and adaptive curves
+//                 (log-log)
 //   quantize.svg  quantize: PSNR vs palette size per method and libimagequant speed, without
 //                 dithering (else the first dither measured), mean over the images
 //   sim.svg       sim: max position error of the mass on a spring vs step dt per integrator
@@ -38,8 +39,8 @@ std::vector<PlotFile> summary_plots(const std::vector<AreaResult>& areas);
 std::string lossless_plot_svg(const Report& report);
 
 // aa.svg from the records of `imgtool bench render` (also its --plot FILE): render time against
-// RMSE, log-log, per scene one series of the jitter sample counts and one of the adaptive
-// sampler's thresholds (lines), and the single-point modes as labelled markers.
+// RMSE, log-log, one panel per scene with a curve of the jitter sample counts and one of the
+// adaptive sampler's thresholds (the single-point modes stay in the table).
 std::string aa_plot_svg(const Report& report);
 
 }  // namespace imgtool::bench

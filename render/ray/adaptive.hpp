@@ -42,8 +42,8 @@ struct AdaptiveSampling {
     double threshold = 0.08;
     int levels = 3;           // cap: 4^levels samples per pixel (1 ≤ levels ≤ 6)
     static constexpr double kFloor = 0.1;
-    // The neighbourhood estimate refines a pixel at half the threshold (measured on the shipped
-    // scenes: factors 0.5, 1, 2, 4 — 0.5 gave the lowest time at equal RMSE on every scene).
+    // The neighbourhood estimate refines a pixel at half the threshold (factors 0.5, 1, 2, 4
+    // measured on whitted, bunny, polygons and dof: 0.5 gave the lowest time at equal RMSE).
     static constexpr double kRegionFactor = 0.5;
 };
 
@@ -70,8 +70,9 @@ struct AdaptivePixel {
     Vec3 pmean() const { return psum / double(n); }
     // The error of the pixel's current estimate, relative: from level 2 on, from the change
     // of the p-mean since the previous level (a complete stratified set of its own), scaled
-    // by kConvergence (the error at level l is expected to be about a third (edges) to a half
-    // (noise) of level l − 1's); at level 1, s/√n of the four samples.
+    // by kConvergence (with stratified sampling's rates, N^-3/4 at edges and N^-1/2 for noise,
+    // level l's error is about 0.35 to 0.5 of level l − 1's); at level 1, s/√n of the four
+    // samples.
     double own_error() const {
         if (level < 2) return relative_error(psum, psq, n, pmean(), n);
         const Vec3 now = pmean(), before = psum_prev / double(n_prev);
