@@ -40,8 +40,19 @@ nlohmann::json render_stats_json(const render::RenderResult& r) {
           {"prim_refs", r.memory.prim_refs},
           {"bvh_nodes", r.memory.bvh_nodes},
           {"bvh4_nodes", r.memory.bvh4_nodes},
+          {"mesh_storage", r.memory.mesh_storage},
+          {"mesh_accel", r.memory.mesh_accel},
+          {"instance_records", r.memory.instance_records},
           {"total", r.memory.total()},
-          {"per_triangle", r.triangles == 0 ? 0.0 : double(r.memory.total()) / double(r.triangles)}}},
+          // World-space triangles (flattened): their records and the scene BVH per triangle.
+          {"per_triangle",
+           r.triangles == 0 ? 0.0
+                            : double(r.memory.total() - r.memory.mesh_storage - r.memory.mesh_accel -
+                                     r.memory.instance_records) /
+                                  double(r.triangles)},
+          // Instanced meshes: storage and their BVHs per mesh triangle (each mesh once).
+          {"mesh_triangles", r.memory.mesh_triangles},
+          {"per_mesh_triangle", r.memory.per_mesh_triangle()}}},
         {"plan",
          {{"reflection", r.plan.reflection},
           {"refraction", r.plan.refraction},

@@ -7,6 +7,7 @@ add_library(imgtool_render STATIC
   scene/texture.cpp
   scene/mipmap.cpp
   scene/mesh.cpp
+  scene/compact_mesh.cpp
   scene/polygon.cpp
   scene/scene_json.cpp
   scene/scene_fields.cpp

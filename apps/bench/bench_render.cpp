@@ -44,14 +44,20 @@ void parallel_chunks(std::size_t n, int threads, const Fn& fn, std::size_t chunk
 }
 
 // A torus of about `n` triangles (bumpy, so the BVH is not trivially regular).
-std::vector<Triangle> generated_mesh(int n) {
+std::shared_ptr<const CompactMesh> generated_mesh(int n) {
     const int nu = std::max(8, int(std::sqrt(n / 2.0) * 1.4142)), nv = std::max(4, n / (2 * nu));
     const double R = 1.0, r = 0.35;
     auto tris = tessellate([&](double u, double v) {
         double rr = r * (1 + 0.08 * std::sin(13 * u) * std::sin(7 * v));
         return Vec3{(R + rr * std::cos(v)) * std::cos(u), rr * std::sin(v), (R + rr * std::cos(v)) * std::sin(u)};
     }, 0, 2 * std::numbers::pi, 0, 2 * std::numbers::pi, nu, nv, 0);
-    return *tris;
+    return tris;
+}
+
+std::vector<Triangle> expanded(const CompactMesh& mesh) {
+    std::vector<Triangle> out(mesh.size());
+    for (std::size_t i = 0; i < mesh.size(); ++i) out[i] = mesh.triangle(i);
+    return out;
 }
 
 Status primary_ray_bench(const std::string& name, Scene scene, const RenderBenchOptions& o, Report& report) {
@@ -215,7 +221,7 @@ Status primary_ray_bench(const std::string& name, Scene scene, const RenderBench
 // and BVHs (SceneIntersector::memory), build time, and a 1-spp render (scene to image, so the
 // BVH build is included), both ways. With `flat` false the flattened variant is left out (it
 // would not fit) and the render is timed once.
-Status instance_bench(const std::string& name, const Scene& base, std::shared_ptr<const std::vector<Triangle>> mesh,
+Status instance_bench(const std::string& name, const Scene& base, std::shared_ptr<const CompactMesh> mesh,
                       int count, double spacing, int width, int height, bool flat, const RenderBenchOptions& o,
                       Report& report) {
     Scene inst = base;
@@ -233,11 +239,16 @@ Status instance_bench(const std::string& name, const Scene& base, std::shared_pt
     ro.width = width;
     ro.height = height;
     ro.threads = o.threads;
+    // One placed mesh: its storage, its BVH, one instance record and the top level over it.
     std::size_t one_bytes = 0;
+    double per_mesh_triangle = 0;
     {
         Scene one = base;
-        one.triangles = *mesh;  // exact capacity
-        one_bytes = SceneIntersector(one, AccelKind::bvh).memory().total();
+        std::vector<Triangle>().swap(one.triangles);
+        one.instances.push_back(inst.instances.front());
+        const auto m = SceneIntersector(one, AccelKind::bvh).memory();
+        one_bytes = m.total();
+        per_mesh_triangle = m.per_mesh_triangle();
     }
     auto measure = [&](const Scene& scene, double& build_ms, std::size_t& bytes) -> Result<Timing> {
         const auto t0 = std::chrono::steady_clock::now();
@@ -275,6 +286,7 @@ Status instance_bench(const std::string& name, const Scene& base, std::shared_pt
     r.extra = {{"triangles_per_mesh", mesh->size()},
                {"memory_bytes", bytes_i},
                {"one_mesh_bytes", one_bytes},
+               {"mesh_bytes_per_triangle", per_mesh_triangle},
                {"instance_record_bytes", records},
                {"memory_vs_one_mesh_plus_records", double(bytes_i) / double(one_bytes + records)},
                {"build_ms", build_i}};
@@ -283,7 +295,8 @@ Status instance_bench(const std::string& name, const Scene& base, std::shared_pt
         std::vector<Triangle>().swap(flattened.triangles);
         flattened.triangles.reserve(mesh->size() * std::size_t(count));
         for (const MeshInstance& in : inst.instances) {
-            for (Triangle t : *mesh) {
+            for (std::size_t i = 0; i < mesh->size(); ++i) {
+                Triangle t = mesh->triangle(i);
                 for (int k = 0; k < 3; ++k) {
                     t.p[k] = in.to_world.point(t.p[k]);
                     t.n[k] = normalize(in.normal_to_world.vector(t.n[k]));
@@ -418,18 +431,19 @@ Result<Report> run_render_bench(const RenderBenchOptions& o) {
         if (!bunny) return bunny.error();
         if (auto st = primary_ray_bench("bunny", *bunny, o, report); !st) return st.error();
         Scene big;
-        big.triangles = generated_mesh(o.mesh_triangles);
+        const auto big_mesh = generated_mesh(o.mesh_triangles);
+        big.triangles = expanded(*big_mesh);
         big.materials.push_back(Material{});
         big.camera.eye = {0, 1.6, 2.6};
         big.camera.look_at = {0, 0, 0};
         big.camera.fov_deg = 45;
         // Instancing: 100 bunnies (flattened too), and a forest of --forest-instances copies
         // of the generated mesh (instanced only: flattened it would not fit).
-        auto bunny_mesh = std::make_shared<const std::vector<Triangle>>(bunny->triangles);
+        auto bunny_mesh = std::make_shared<const CompactMesh>(CompactMesh::from_triangles(bunny->triangles));
         if (auto st = instance_bench("bunny", *bunny, bunny_mesh, 100, 0.5, 320, 240, true, o, report); !st)
             return st.error();
         Scene forest_base = big;
-        auto big_mesh = std::make_shared<const std::vector<Triangle>>(std::move(forest_base.triangles));
+        std::vector<Triangle>().swap(forest_base.triangles);
         forest_base.camera.eye = {0, 30, 40};
         forest_base.camera.look_at = {0, 0, -40};
         if (o.forest_instances > 0) {

@@ -14,12 +14,15 @@ double half_area(const BvhNode& n) {
 
 }  // namespace
 
-void Bvh4::build(const Bvh& binary) {
+void Bvh4::build(const Bvh& binary, bool map) {
     nodes_.clear();
     from_binary_.assign(binary.nodes().size(), kNone);
-    if (binary.empty()) return;
-    nodes_.reserve(binary.nodes().size() / 2 + 1);
-    collapse(binary, 0);
+    if (!binary.empty()) {
+        nodes_.reserve(binary.nodes().size() / 2 + 1);
+        collapse(binary, 0);
+    }
+    nodes_.shrink_to_fit();  // the reserve is an upper bound
+    if (!map) std::vector<std::uint32_t>().swap(from_binary_);
 }
 
 std::uint32_t Bvh4::collapse(const Bvh& b, std::uint32_t node) {

@@ -12,6 +12,7 @@
 
 #include <emmintrin.h>
 
+#include <algorithm>
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -29,7 +30,9 @@ struct alignas(64) Bvh4Node {
 
 class Bvh4 {
 public:
-    void build(const Bvh& binary);
+    // `map`: keep from_binary() (the packets' single-ray fallback needs it; an instanced mesh's
+    // BVH, traversed by single rays only, does not, and drops the binary tree after this).
+    void build(const Bvh& binary, bool map = true);
     bool empty() const { return nodes_.empty(); }
     std::size_t size() const { return nodes_.size(); }
     std::size_t bytes() const {
@@ -39,9 +42,29 @@ public:
     // Calls test(leaf_position) for the primitives of every leaf the ray enters before `best`
     // (test lowers best); `any` stops at the first true.
     // `start` begins at a subtree (its children are tested, not its own box).
-    template <class Test>
+    // Scalar = true: the four slab tests one after another in scalar code (the portable twin
+    // that tests compare the SSE path with: the same operations, so the same hits).
+    template <bool Scalar = false, class Test>
     bool traverse(const RayPre& pre, double& best, bool any, Stats& stats, Test&& test,
                   std::uint32_t start = 0) const;
+
+    // The slab tests of node n's four boxes in scalar code: bit i of the result is set when the
+    // ray enters box i before `bound` (and slot i is valid); tn[i] is its entry distance.
+    static unsigned slab4_scalar(const Bvh4Node& n, const RayPre& pre, float bound, float tn[4]) {
+        unsigned mask = 0;
+        for (int i = 0; i < 4; ++i) {
+            const float t0x = (n.lo[0][i] - pre.of[0]) * pre.idf[0], t1x = (n.hi[0][i] - pre.of[0]) * pre.idf[0];
+            const float t0y = (n.lo[1][i] - pre.of[1]) * pre.idf[1], t1y = (n.hi[1][i] - pre.of[1]) * pre.idf[1];
+            const float t0z = (n.lo[2][i] - pre.of[2]) * pre.idf[2], t1z = (n.hi[2][i] - pre.of[2]) * pre.idf[2];
+            const float lo = std::max(std::max(std::min(t0x, t1x), std::min(t0y, t1y)),
+                                      std::max(std::min(t0z, t1z), pre.tminf));
+            const float hi = std::min(std::min(std::max(t0x, t1x), std::max(t0y, t1y)),
+                                      std::min(std::max(t0z, t1z), bound));
+            tn[i] = lo;
+            if (lo <= hi * (1 + 0x1p-20f)) mask |= 1u << i;
+        }
+        return mask & n.valid;
+    }
 
     // The 4-wide node made from binary node `binary_node`, or kNone when the collapse opened
     // that node (it has no 4-wide counterpart).
@@ -54,7 +77,7 @@ private:
     std::vector<std::uint32_t> from_binary_;
 };
 
-template <class Test>
+template <bool Scalar, class Test>
 bool Bvh4::traverse(const RayPre& pre, double& best, bool any, Stats& stats, Test&& test,
                     std::uint32_t start) const {
     if (nodes_.empty()) return false;
@@ -86,6 +109,11 @@ bool Bvh4::traverse(const RayPre& pre, double& best, bool any, Stats& stats, Tes
         const Bvh4Node& n = nodes_[cur];
         // 4-bit population count of the valid mask (no POPCNT in the x86-64 baseline).
         stats.node_visits += (0x4332322132212110ull >> (4 * n.valid)) & 0xf;
+        alignas(16) float tn[4];
+        unsigned mask;
+        if constexpr (Scalar) {
+            mask = slab4_scalar(n, pre, bound(), tn);
+        } else {
         // Slab test of the four boxes (the same operations, in the same order, as Bvh::slab).
         const __m128 t0x = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(n.lo[0]), ox), ix);
         const __m128 t1x = _mm_mul_ps(_mm_sub_ps(_mm_load_ps(n.hi[0]), ox), ix);
@@ -101,12 +129,12 @@ bool Bvh4::traverse(const RayPre& pre, double& best, bool any, Stats& stats, Tes
         const __m128 far_xy = _mm_min_ps(_mm_max_ps(t1y, t0y), _mm_max_ps(t1x, t0x));
         const __m128 far_zb = _mm_min_ps(bx, _mm_max_ps(t1z, t0z));
         const __m128 hi = _mm_min_ps(far_zb, far_xy);
-        unsigned mask = unsigned(_mm_movemask_ps(_mm_cmple_ps(lo, _mm_mul_ps(hi, widen)))) & n.valid;
+        mask = unsigned(_mm_movemask_ps(_mm_cmple_ps(lo, _mm_mul_ps(hi, widen)))) & n.valid;
+        _mm_store_ps(tn, lo);
+        }
         Entry next{0, 0, 0};
         bool have_next = false;
         if (mask) {
-            alignas(16) float tn[4];
-            _mm_store_ps(tn, lo);
             int i = __builtin_ctz(mask);
             mask &= mask - 1;
             next = {tn[i], n.child[i], n.count[i]};

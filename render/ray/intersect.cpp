@@ -51,9 +51,9 @@ SceneIntersector::Memory SceneIntersector::memory() const {
     m.bvh_nodes = bvh_.nodes().capacity() * sizeof(BvhNode);
     m.bvh4_nodes = bvh4_.bytes();
     for (const MeshAccel& a : meshes_) {
-        m.mesh_triangle_records += a.triangles->capacity() * sizeof(Triangle);
-        m.mesh_accel += a.slots.capacity() * sizeof(SlotTriangle) + a.bvh.nodes().capacity() * sizeof(BvhNode) +
-                        a.bvh.prims().capacity() * sizeof(PrimRef) + a.bvh4.bytes();
+        m.mesh_storage += a.mesh->bytes();
+        m.mesh_accel += a.slots.capacity() * sizeof(MeshSlot) + a.bvh4.bytes() + sizeof(MeshAccel);
+        m.mesh_triangles += a.mesh->size();
     }
     m.instance_records = scene_.instances.capacity() * sizeof(MeshInstance) + instance_mesh_.capacity() * sizeof(std::uint32_t);
     return m;
@@ -82,27 +82,32 @@ SceneIntersector::SceneIntersector(const Scene& scene, AccelKind accel)
     add(PrimKind::plane, scene.planes.size());
     add(PrimKind::instance, scene.instances.size());
     // One object-space BVH per distinct mesh (instances share it).
-    std::vector<const std::vector<Triangle>*> distinct;
+    std::vector<const CompactMesh*> distinct;
     for (const MeshInstance& in : scene.instances) {
-        const auto* mesh = in.mesh.get();
+        const CompactMesh* mesh = in.mesh.get();
         auto it = std::find(distinct.begin(), distinct.end(), mesh);
         if (it == distinct.end()) {
             distinct.push_back(mesh);
             MeshAccel& a = meshes_.emplace_back();
-            a.triangles = mesh;
-            std::vector<PrimRef> prims(mesh->size());
-            std::vector<Aabb> tri_boxes(mesh->size());
-            for (std::size_t i = 0; i < mesh->size(); ++i) {
-                prims[i] = {PrimKind::triangle, std::uint32_t(i)};
-                for (const Vec3& v : (*mesh)[i].p) tri_boxes[i].extend(v);
-            }
-            a.bvh.build(std::move(prims), tri_boxes);
-            a.bvh4.build(a.bvh);
-            a.slots.resize(a.bvh.prims().size());
-            for (std::size_t i = 0; i < a.bvh.prims().size(); ++i) {
-                const std::uint32_t t = a.bvh.prims()[i].index;
-                const Triangle& tr = (*mesh)[t];
-                a.slots[i] = {{tr.p[0], tr.p[1], tr.p[2]}, t | (tr.has_normals ? kSmooth : 0u), tr.material};
+            a.mesh = mesh;
+            {
+                std::vector<PrimRef> prims(mesh->size());
+                std::vector<Aabb> tri_boxes(mesh->size());
+                for (std::size_t i = 0; i < mesh->size(); ++i) {
+                    prims[i] = {PrimKind::triangle, std::uint32_t(i)};
+                    for (std::uint32_t v : mesh->faces[i]) tri_boxes[i].extend(mesh->position(v));
+                }
+                Bvh binary;  // dropped at the end of this block
+                binary.build(std::move(prims), tri_boxes);
+                a.bvh4.build(binary, false);
+                a.slots.resize(binary.prims().size());
+                for (std::size_t i = 0; i < binary.prims().size(); ++i) {
+                    const std::uint32_t f = binary.prims()[i].index;
+                    MeshSlot& s = a.slots[i];
+                    for (int k = 0; k < 3; ++k)
+                        for (int c = 0; c < 3; ++c) s.p[k][c] = mesh->positions[mesh->faces[f][std::size_t(k)]][std::size_t(c)];
+                    s.face = f;
+                }
             }
             it = distinct.end() - 1;
         }
@@ -192,20 +197,32 @@ void SceneIntersector::triangle_uv(const Triangle& t, Hit& hit) const {
 void SceneIntersector::finish_instance(std::uint32_t index, Hit& hit, Vec3& shading) const {
     const MeshInstance& in = scene_.instances[index];
     const MeshAccel& a = meshes_[instance_mesh_[index]];
-    const SlotTriangle& s = a.slots[hit.slot];
-    const Triangle& t = (*a.triangles)[s.index & kIndexMask];
-    const Vec3* p = s.p;
-    hit.material = s.material;
+    const CompactMesh& mesh = *a.mesh;
+    const MeshSlot& s = a.slots[hit.slot];
+    const Vec3 p[3] = {{s.p[0][0], s.p[0][1], s.p[0][2]}, {s.p[1][0], s.p[1][1], s.p[1][2]},
+                       {s.p[2][0], s.p[2][1], s.p[2][2]}};
+    const auto& face = mesh.faces[s.face];
+    hit.material = mesh.material;
     const double w0 = 1 - hit.u - hit.v;
     hit.geometric_normal = normalize(in.normal_to_world.vector(cross(p[1] - p[0], p[2] - p[0])) * in.det_sign);
-    if (s.index & kSmooth) {
+    if (mesh.smooth()) {
         Vec3 n[3];
-        for (int k = 0; k < 3; ++k) n[k] = normalize(in.normal_to_world.vector(t.n[k]));
+        for (int k = 0; k < 3; ++k) n[k] = normalize(in.normal_to_world.vector(mesh.normal(face[std::size_t(k)])));
         shading = normalize(w0 * n[0] + hit.u * n[1] + hit.v * n[2]);
     } else {
         shading = hit.geometric_normal;
     }
-    triangle_uv(t, hit);
+    if (scene_.materials[std::size_t(hit.material)].texture < 0 || mesh.uvs.empty()) {
+        hit.u = hit.v = 0;
+    } else {
+        const auto& t0 = mesh.uvs[face[0]];
+        const auto& t1 = mesh.uvs[face[1]];
+        const auto& t2 = mesh.uvs[face[2]];
+        const double u = w0 * double(t0[0]) + hit.u * double(t1[0]) + hit.v * double(t2[0]);
+        const double v = w0 * double(t0[1]) + hit.u * double(t1[1]) + hit.v * double(t2[1]);
+        hit.u = u;
+        hit.v = v;
+    }
 }
 
 bool SceneIntersector::test_instance(std::uint32_t index, const Ray& ray, double& best, Hit& hit, bool any,
@@ -220,18 +237,23 @@ bool SceneIntersector::test_instance(std::uint32_t index, const Ray& ray, double
     const RayPre pre(r);
     Hit h;
     std::uint32_t found_slot = 0;
-    const bool found = a.bvh4.traverse(pre, best, any, stats, [&](std::uint32_t s) {
+    auto leaf = [&](std::uint32_t s) {
         ++stats.intersection_tests;
-        if (!intersect_triangle(a.slots[s].p, r, pre, best, h)) return false;
+        const MeshSlot& m = a.slots[s];
+        const Vec3 p[3] = {{m.p[0][0], m.p[0][1], m.p[0][2]}, {m.p[1][0], m.p[1][1], m.p[1][2]},
+                           {m.p[2][0], m.p[2][1], m.p[2][2]}};
+        if (!intersect_triangle(p, r, pre, best, h)) return false;
         found_slot = s;
         return true;
-    });
+    };
+    const bool found = wide_ ? a.bvh4.traverse(pre, best, any, stats, leaf)
+                             : a.bvh4.traverse<true>(pre, best, any, stats, leaf);
     if (!found) return false;
     hit.t = h.t;
     hit.u = h.u;
     hit.v = h.v;
     hit.slot = found_slot;
-    hit.material = a.slots[found_slot].material;
+    hit.material = a.mesh->material;
     return true;
 }
 

@@ -8,6 +8,7 @@
 
 #include "render/ray/bvh.hpp"
 #include "render/ray/bvh4.hpp"
+#include "render/scene/compact_mesh.hpp"
 #include "render/scene/ray.hpp"
 #include "render/scene/scene.hpp"
 #include "render/ray/stats.hpp"
@@ -33,12 +34,16 @@ public:
     // primitive references and the two BVHs. Per triangle when the scene is all triangles.
     struct Memory {
         std::size_t triangle_records = 0, leaf_triangles = 0, prim_refs = 0, bvh_nodes = 0, bvh4_nodes = 0;
-        // Instanced meshes: their object-space Triangle records (once per mesh), leaf copies,
-        // references and BVHs; and the instance records.
-        std::size_t mesh_triangle_records = 0, mesh_accel = 0, instance_records = 0;
+        // Instanced meshes: their storage (render/scene/compact_mesh.hpp, once per mesh), their
+        // leaf-order float vertices and 4-wide BVHs; the mesh triangles; the instance records.
+        std::size_t mesh_storage = 0, mesh_accel = 0, mesh_triangles = 0, instance_records = 0;
         std::size_t total() const {
-            return triangle_records + leaf_triangles + prim_refs + bvh_nodes + bvh4_nodes + mesh_triangle_records +
+            return triangle_records + leaf_triangles + prim_refs + bvh_nodes + bvh4_nodes + mesh_storage +
                    mesh_accel + instance_records;
+        }
+        // Bytes per triangle of the instanced meshes (storage and acceleration), 0 without.
+        double per_mesh_triangle() const {
+            return mesh_triangles == 0 ? 0.0 : double(mesh_storage + mesh_accel) / double(mesh_triangles);
         }
     };
     Memory memory() const;
@@ -97,12 +102,18 @@ private:
     std::unique_ptr<Octree> octree_;
     // Two-level acceleration: one BVH per distinct mesh of the scene's instances (built once,
     // shared by every instance of it), in object space; the instances themselves are bounded
-    // primitives of the scene's BVH (the top level).
+    // primitives of the scene's BVH (the top level). A mesh keeps only the 4-wide BVH (its
+    // binary tree is dropped after the collapse; Bvh4's scalar traversal is the portable path)
+    // and its triangles' float vertices in leaf order (40 bytes a triangle), widened to double
+    // for the watertight test exactly as the flattened copies are.
+    struct MeshSlot {
+        float p[3][3];
+        std::uint32_t face;  // index into the mesh's faces
+    };
     struct MeshAccel {
-        const std::vector<Triangle>* triangles = nullptr;
-        Bvh bvh;
+        const CompactMesh* mesh = nullptr;
         Bvh4 bvh4;
-        std::vector<SlotTriangle, AlignedAllocator<SlotTriangle, 64>> slots;
+        std::vector<MeshSlot, AlignedAllocator<MeshSlot, 64>> slots;
     };
     std::vector<MeshAccel> meshes_;
     std::vector<std::uint32_t> instance_mesh_;  // scene instance -> meshes_ index

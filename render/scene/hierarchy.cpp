@@ -8,6 +8,7 @@
 #include <numbers>
 #include <unordered_map>
 
+#include "render/scene/compact_mesh.hpp"
 #include "render/scene/scene_fields.hpp"
 #include "render/scene/scene_json.hpp"
 #include "render/scene/polygon.hpp"
@@ -184,7 +185,7 @@ bool instanced(const LocalShape& sh, const FlattenOptions& o) {
 // object box would be looser).
 // Object-space boxes of the meshes met while flattening one frame (a mesh instanced many times
 // is bounded once).
-using MeshBoxes = std::unordered_map<const std::vector<Triangle>*, Aabb>;
+using MeshBoxes = std::unordered_map<const CompactMesh*, Aabb>;
 
 void add_instance(Scene& s, const LocalShape& sh, const Mat4& m, MeshBoxes& boxes) {
     auto it = boxes.find(sh.mesh.get());
@@ -282,7 +283,8 @@ void add_shape(Scene& s, const LocalShape& sh, const Mat4& m, const std::vector<
         }
         case PrimKind::triangle: {
             const Mat4 nm = m.inverse_affine().transposed();
-            for (Triangle t : *sh.mesh) {
+            for (std::size_t i = 0; i < sh.mesh->size(); ++i) {
+                Triangle t = sh.mesh->triangle(i);
                 if (!identity) {
                     for (int k = 0; k < 3; ++k) {
                         t.p[k] = m.point(t.p[k]);
@@ -321,14 +323,7 @@ void walk(const SceneDesc& d, int node, const Mat4& parent, double frame, Scene&
 
 }  // namespace
 
-Aabb mesh_bounds(const std::vector<Triangle>& mesh) {
-    Aabb b;
-    for (const Triangle& t : mesh)
-        for (const Vec3& p : t.p) b.extend(p);
-    return b;
-}
-
-MeshInstance make_instance(std::shared_ptr<const std::vector<Triangle>> mesh, const Mat4& m, const Aabb& box) {
+MeshInstance make_instance(std::shared_ptr<const CompactMesh> mesh, const Mat4& m, const Aabb& box) {
     MeshInstance in;
     in.to_world = m;
     in.to_object = m.inverse_affine();
@@ -345,7 +340,8 @@ Scene without_instances(const Scene& scene) {
     Scene s = scene;
     s.instances.clear();
     for (const MeshInstance& in : scene.instances) {
-        for (Triangle t : *in.mesh) {
+        for (std::size_t i = 0; i < in.mesh->size(); ++i) {
+            Triangle t = in.mesh->triangle(i);
             for (int k = 0; k < 3; ++k) {
                 t.p[k] = in.to_world.point(t.p[k]);
                 t.n[k] = normalize(in.normal_to_world.vector(t.n[k]));

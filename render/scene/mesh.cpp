@@ -9,8 +9,7 @@
 
 namespace imgtool::render {
 
-Result<std::shared_ptr<const std::vector<Triangle>>> load_obj(const std::string& path, bool smooth,
-                                                              int material) {
+Result<std::shared_ptr<const CompactMesh>> load_obj(const std::string& path, bool smooth, int material) {
     std::error_code ec;
     if (!std::filesystem::is_regular_file(path, ec)) {
         return make_error(ErrorKind::file_not_found, "mesh file not found", path);
@@ -78,12 +77,11 @@ Result<std::shared_ptr<const std::vector<Triangle>>> load_obj(const std::string&
         for (Triangle& t : *tris)
             for (int k = 0; k < 3; ++k) t.n[k] = normalize(sums[Key{t.p[k].x, t.p[k].y, t.p[k].z}]);
     }
-    return std::shared_ptr<const std::vector<Triangle>>(std::move(tris));
+    return std::make_shared<const CompactMesh>(CompactMesh::from_triangles(*tris));
 }
 
-std::shared_ptr<const std::vector<Triangle>> tessellate(const SurfaceFn& f, double u0, double u1,
-                                                        double v0, double v1, int nu, int nv,
-                                                        int material) {
+std::shared_ptr<const CompactMesh> tessellate(const SurfaceFn& f, double u0, double u1, double v0, double v1,
+                                              int nu, int nv, int material) {
     auto tris = std::make_shared<std::vector<Triangle>>();
     const double du = (u1 - u0) / nu, dv = (v1 - v0) / nv;
     const double hu = du * 1e-3, hv = dv * 1e-3;
@@ -125,7 +123,7 @@ std::shared_ptr<const std::vector<Triangle>> tessellate(const SurfaceFn& f, doub
             add(0, 0, 1, 1, 0, 1);
         }
     }
-    return tris;
+    return std::make_shared<const CompactMesh>(CompactMesh::from_triangles(*tris));
 }
 
 }  // namespace imgtool::render

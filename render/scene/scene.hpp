@@ -141,8 +141,10 @@ struct PrimRef { PrimKind kind; std::uint32_t index; };
 // A mesh placed by a transform and traced in its own space (two-level acceleration: one BVH
 // per mesh, shared by its instances, under the scene's BVH) instead of copied into world
 // space. Built by scene_at_frame with FlattenOptions::instance_meshes.
+struct CompactMesh;  // render/scene/compact_mesh.hpp
+
 struct MeshInstance {
-    std::shared_ptr<const std::vector<Triangle>> mesh;  // object space
+    std::shared_ptr<const CompactMesh> mesh;  // object space
     Mat4 to_world, to_object;  // affine, to_object = to_world⁻¹
     Mat4 normal_to_world;      // (to_world⁻¹)ᵀ: object normals to world normals
     double det_sign = 1;       // sign of det(to_world): a mirroring transform flips the winding
@@ -152,9 +154,8 @@ struct MeshInstance {
 // The instance of `mesh` placed by the affine, invertible `to_world` (inverse, normal matrix,
 // determinant sign). Its world box is that of the eight transformed corners of the mesh's
 // object-space box `object_box` (conservative, O(1) per instance, as Embree bounds instances).
-MeshInstance make_instance(std::shared_ptr<const std::vector<Triangle>> mesh, const Mat4& to_world,
+MeshInstance make_instance(std::shared_ptr<const CompactMesh> mesh, const Mat4& to_world,
                            const Aabb& object_box);
-Aabb mesh_bounds(const std::vector<Triangle>& mesh);
 
 struct Scene {
     Camera camera;
@@ -203,7 +204,7 @@ struct LocalShape {
     Box box{};
     Quadric quadric{};
     Polygon polygon{};
-    std::shared_ptr<const std::vector<Triangle>> mesh;
+    std::shared_ptr<const CompactMesh> mesh;
     int material_override = -1;  // material for meshes (applied to every triangle)
     // A billboard (kind == triangle, mesh empty): turned into a camera-facing quad of two
     // triangles when the frame is flattened (render/scene/hierarchy.cpp), from the frame's eye.

@@ -58,7 +58,7 @@ struct Parser {
     SceneDesc desc;
     std::string base_dir;
     std::map<std::string, int> materials, textures, models;
-    std::map<std::string, std::shared_ptr<const std::vector<Triangle>>> mesh_cache;
+    std::map<std::string, std::shared_ptr<const CompactMesh>> mesh_cache;
     std::map<std::string, const json*> model_json;
     std::set<std::string> models_in_progress;
     // Billboard materials by (named material or -1 for the default, texture): made once each.
@@ -433,14 +433,18 @@ LocalShape Parser::shape(const json& j, const std::string& path, const std::stri
         if (it == mesh_cache.end()) {
             auto m = load_obj(file, smooth, mat);
             if (!m) fail(key_path(path, "file"), m.error().describe(), m.error().kind);
-            std::shared_ptr<const std::vector<Triangle>> mesh = *m;
+            std::shared_ptr<const CompactMesh> mesh = *m;
             if (texgen) {
-                auto generated = std::make_shared<std::vector<Triangle>>(*mesh);
-                for (Triangle& tri : *generated)
-                    for (int v = 0; v < 3; ++v)
-                        for (int k = 0; k < 2; ++k)
-                            tri.uv[v][k] = planes[k][0] * tri.p[v].x + planes[k][1] * tri.p[v].y +
-                                           planes[k][2] * tri.p[v].z + planes[k][3];
+                // Texture coordinates per vertex from its position (vertices that differed only
+                // in their file uv may now coincide; they stay separate, harmlessly).
+                auto generated = std::make_shared<CompactMesh>(*mesh);
+                generated->uvs.resize(generated->positions.size());
+                for (std::size_t v = 0; v < generated->positions.size(); ++v) {
+                    const Vec3 p = generated->position(std::uint32_t(v));
+                    for (int k = 0; k < 2; ++k)
+                        generated->uvs[v][std::size_t(k)] =
+                            float(planes[k][0] * p.x + planes[k][1] * p.y + planes[k][2] * p.z + planes[k][3]);
+                }
                 mesh = generated;
             }
             it = mesh_cache.emplace(key, mesh).first;
