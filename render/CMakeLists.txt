@@ -26,6 +26,7 @@ add_library(imgtool_render STATIC
   ray/shapes/triangle.cpp
   ray/bvh.cpp
   ray/bvh4.cpp
+  ray/triangle_pack_avx2.cpp
   ray/octree.cpp
   ray/intersect.cpp
   ray/intersect_packet.cpp

@@ -14,6 +14,7 @@
 #include "color/core/parallel.hpp"
 #include "render/scene/camera.hpp"
 #include "render/ray/intersect.hpp"
+#include "render/scene/compact_mesh.hpp"
 #include "render/scene/mesh.hpp"
 #include "render/ray/packet.hpp"
 #include "render/scene/scene_json.hpp"
@@ -86,7 +87,7 @@ Status primary_ray_bench(const std::string& name, Scene scene, const RenderBench
     const double build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_build0).count();
     std::vector<float> ours(rays.size()), binary(rays.size()), theirs(rays.size());
     // Single rays one by one, through the 4-wide SSE BVH (wide) or the binary scalar one.
-    auto single_rays = [&](bool wide, std::vector<float>& out, Stats& stats) {
+    auto single_rays = [&](bool wide, std::vector<float>& out, Stats& stats, SceneIntersector& world) {
         world.use_wide_bvh(wide);
         Timing t = time_operation([&] {
             std::vector<Stats> per_chunk(rays.size() / 4096 + 1);
@@ -105,8 +106,22 @@ Status primary_ray_bench(const std::string& name, Scene scene, const RenderBench
         return t;
     };
     Stats single_stats, binary_stats;
-    const Timing t_ours = single_rays(true, ours, single_stats);
-    const Timing t_binary = single_rays(false, binary, binary_stats);
+    const Timing t_ours = single_rays(true, ours, single_stats, world);
+    const Timing t_binary = single_rays(false, binary, binary_stats, world);
+    // The same triangles as one compact mesh (render/scene/compact_mesh.hpp) under an identity
+    // instance: float leaf vertices, the mesh's own 4-wide BVH (what instanced models use).
+    progress.step(name + " compact mesh");
+    Scene compact = scene;
+    std::vector<Triangle>().swap(compact.triangles);
+    compact.instances.push_back(make_instance(std::make_shared<const CompactMesh>(CompactMesh::from_triangles(scene.triangles)),
+                                              Mat4{}, mesh_bounds(CompactMesh::from_triangles(scene.triangles))));
+    const auto t_compact0 = std::chrono::steady_clock::now();
+    SceneIntersector world_compact(compact, AccelKind::bvh);
+    const double compact_build_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_compact0).count();
+    std::vector<float> compact_t(rays.size());
+    Stats compact_stats;
+    const Timing t_compact = single_rays(true, compact_t, compact_stats, world_compact);
     Record r;
     r.area = "render";
     r.input = name + " " + std::to_string(scene.triangles.size()) + " tri";
@@ -129,6 +144,20 @@ Status primary_ray_bench(const std::string& name, Scene scene, const RenderBench
     for (std::size_t i = 0; i < rays.size(); ++i)
         if (!(binary[i] == ours[i])) ++binary_mismatch;
     r.extra["rays_differing_from_bvh2"] = binary_mismatch;
+    Record rc = r;
+    rc.variant = "bvh4 sse compact mesh " + std::to_string(o.threads) + "t";
+    rc.measured = {"imgtool", "Mrays/s", mrays / t_compact.median_s, t_compact};
+    std::size_t compact_mismatch = 0;
+    for (std::size_t i = 0; i < rays.size(); ++i)
+        if (!(compact_t[i] == ours[i])) ++compact_mismatch;
+    rc.extra.erase("rays_differing_from_bvh2");
+    rc.extra.erase("speedup_over_bvh2");
+    rc.extra["rays_differing_from_flat_bvh4"] = compact_mismatch;
+    rc.extra["bytes_per_triangle"] = world_compact.memory().per_mesh_triangle();
+    rc.extra["build_ms"] = compact_build_ms;
+    rc.extra["speed_vs_flat_bvh4"] = t_ours.median_s / t_compact.median_s;
+    rc.extra["node_tests_per_ray"] = double(compact_stats.node_visits) / rays.size();
+    rc.extra["triangle_tests_per_ray"] = double(compact_stats.intersection_tests) / rays.size();
     r.extra["speedup_over_bvh2"] = t_binary.median_s / t_ours.median_s;
     // The same rays in 8×8 packets (render/ray/packet.hpp): block b holds the rays of pixels
     // (8·bx .. 8·bx+7, 8·by .. 8·by+7).
@@ -207,8 +236,12 @@ Status primary_ray_bench(const std::string& name, Scene scene, const RenderBench
         rp.extra["embree_rtcIntersect1_mrays"] = mrays / t_emb.median_s;
         rp.extra["embree16_rays_differing_from_embree1"] = disagree16;
         rb.reference = r.reference;
+        rc.reference = r.reference;
+        rc.extra["embree_build_ms"] = emb_build_ms;
+        rc.extra["build_ratio_to_embree"] = compact_build_ms / emb_build_ms;
     }
     report.add(std::move(rb));
+    report.add(std::move(rc));
     report.add(std::move(r));
     report.add(std::move(rp));
     return {};

@@ -97,6 +97,9 @@ std::uint32_t Bvh::build_node(std::vector<std::uint32_t>& idx, std::size_t lo, s
     // Binned SAH: for each axis, bin centroids into `bins` buckets, sweep the bucket
     // boundaries and keep the cheapest split.
     const int bins = std::clamp(options.bins, 2, kMaxBins);
+    // Leaves tested `leaf_block` primitives at once cost per block: ⌈N / leaf_block⌉.
+    const std::size_t block = std::size_t(std::max(1, options.leaf_block));
+    auto blocks = [block](std::size_t count) { return double((count + block - 1) / block); };
     double best_cost = INFINITY;
     int best_axis = -1, best_split = 0;
     Vec3 ext = cbox.extent();
@@ -127,7 +130,7 @@ std::uint32_t Bvh::build_node(std::vector<std::uint32_t>& idx, std::size_t lo, s
             acc.extend(bin_box[b - 1]);
             cnt += bin_count[b - 1];
             if (cnt == 0 || right_count[b] == 0) continue;
-            double cost = acc.area() * double(cnt) + right_area[b] * double(right_count[b]);
+            double cost = acc.area() * blocks(cnt) + right_area[b] * blocks(right_count[b]);
             if (cost < best_cost) {
                 best_cost = cost;
                 best_axis = axis;
@@ -139,7 +142,7 @@ std::uint32_t Bvh::build_node(std::vector<std::uint32_t>& idx, std::size_t lo, s
     const double split_cost =
         options.traversal_cost +
         (parent_area > 0 ? options.intersection_cost * best_cost / parent_area : INFINITY);
-    const double leaf_cost = options.intersection_cost * double(n);
+    const double leaf_cost = options.intersection_cost * blocks(n);
     if (best_axis < 0 || (split_cost >= leaf_cost && n <= std::size_t(options.max_leaf) * 4)) {
         if (n <= 65535 && (best_axis < 0 || n <= 16)) return make_leaf();
     }

@@ -52,6 +52,9 @@ struct BvhOptions {
     // primitives, in the top four levels) are built at once into their own node arrays and
     // spliced in depth-first order, so the tree is the same for any count.
     int threads = 0;
+    // Primitives a leaf test handles at once (render/ray/triangle_pack.hpp: 4): the SAH counts
+    // a leaf's and a child's cost in blocks of this many (Wald et al. 2014, Embree §4.2).
+    int leaf_block = 1;
 };
 
 class Bvh {

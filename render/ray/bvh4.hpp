@@ -46,7 +46,31 @@ public:
     // that tests compare the SSE path with: the same operations, so the same hits).
     template <bool Scalar = false, class Test>
     bool traverse(const RayPre& pre, double& best, bool any, Stats& stats, Test&& test,
-                  std::uint32_t start = 0) const;
+                  std::uint32_t start = 0) const {
+        return traverse_leaves<Scalar>(pre, best, any, stats, [&](std::uint32_t first, std::uint32_t count) {
+            bool found = false;
+            for (std::uint32_t i = 0; i < count; ++i) {
+                if (test(first + i)) {
+                    found = true;
+                    if (any) return true;
+                }
+            }
+            return found;
+        }, start);
+    }
+    // The same with one call per leaf: leaf(child, count) tests the leaf's primitives (child and
+    // count as stored, see for_each_leaf) and returns whether it found a hit (lowering best).
+    template <bool Scalar = false, class Leaf>
+    bool traverse_leaves(const RayPre& pre, double& best, bool any, Stats& stats, Leaf&& leaf,
+                         std::uint32_t start = 0) const;
+    // Calls f(child, count) for every leaf slot, in node order; f may rewrite child (e.g. to the
+    // index of the leaf's first triangle pack).
+    template <class F>
+    void for_each_leaf(F&& f) {
+        for (Bvh4Node& n : nodes_)
+            for (int i = 0; i < 4; ++i)
+                if ((n.valid >> i & 1) && n.count[i] > 0) f(n.child[i], std::uint32_t(n.count[i]));
+    }
 
     // The slab tests of node n's four boxes in scalar code: bit i of the result is set when the
     // ray enters box i before `bound` (and slot i is valid); tn[i] is its entry distance.
@@ -77,9 +101,9 @@ private:
     std::vector<std::uint32_t> from_binary_;
 };
 
-template <bool Scalar, class Test>
-bool Bvh4::traverse(const RayPre& pre, double& best, bool any, Stats& stats, Test&& test,
-                    std::uint32_t start) const {
+template <bool Scalar, class Leaf>
+bool Bvh4::traverse_leaves(const RayPre& pre, double& best, bool any, Stats& stats, Leaf&& leaf_test,
+                           std::uint32_t start) const {
     if (nodes_.empty()) return false;
     struct Entry {
         float t;
@@ -96,13 +120,9 @@ bool Bvh4::traverse(const RayPre& pre, double& best, bool any, Stats& stats, Tes
     auto bound = [&] { return best > 3e38 ? INFINITY : float(best) * (1 + 0x1p-20f); };
     // Tests the primitives of a leaf; true when the query is answered (any-hit found).
     auto leaf = [&](std::uint32_t first, std::uint32_t count) {
-        for (std::uint32_t i = 0; i < count; ++i) {
-            if (test(first + i)) {
-                found = true;
-                if (any) return true;
-            }
-        }
-        return false;
+        if (!leaf_test(first, count)) return false;
+        found = true;
+        return any;
     };
     std::uint32_t cur = start;  // its own box is the union of its children's
     for (;;) {

@@ -52,7 +52,7 @@ SceneIntersector::Memory SceneIntersector::memory() const {
     m.bvh4_nodes = bvh4_.bytes();
     for (const MeshAccel& a : meshes_) {
         m.mesh_storage += a.mesh->bytes();
-        m.mesh_accel += a.slots.capacity() * sizeof(MeshSlot) + a.bvh4.bytes() + sizeof(MeshAccel);
+        m.mesh_accel += a.packs.capacity() * sizeof(TrianglePack) + a.bvh4.bytes() + sizeof(MeshAccel);
         m.mesh_triangles += a.mesh->size();
     }
     m.instance_records = scene_.instances.capacity() * sizeof(MeshInstance) + instance_mesh_.capacity() * sizeof(std::uint32_t);
@@ -98,16 +98,27 @@ SceneIntersector::SceneIntersector(const Scene& scene, AccelKind accel)
                     for (std::uint32_t v : mesh->faces[i]) tri_boxes[i].extend(mesh->position(v));
                 }
                 Bvh binary;  // dropped at the end of this block
-                binary.build(std::move(prims), tri_boxes);
+                BvhOptions bo;
+                bo.leaf_block = TrianglePack::kLanes;
+                binary.build(std::move(prims), tri_boxes, bo);
                 a.bvh4.build(binary, false);
-                a.slots.resize(binary.prims().size());
-                for (std::size_t i = 0; i < binary.prims().size(); ++i) {
-                    const std::uint32_t f = binary.prims()[i].index;
-                    MeshSlot& s = a.slots[i];
-                    for (int k = 0; k < 3; ++k)
-                        for (int c = 0; c < 3; ++c) s.p[k][c] = mesh->positions[mesh->faces[f][std::size_t(k)]][std::size_t(c)];
-                    s.face = f;
-                }
+                // Each leaf's triangles into ⌈count/4⌉ packs, in node order; padding lanes
+                // repeat the leaf's last triangle (masked out by the count).
+                a.bvh4.for_each_leaf([&](std::uint32_t& child, std::uint32_t count) {
+                    const std::uint32_t first = child;
+                    child = std::uint32_t(a.packs.size());
+                    for (std::uint32_t b = 0; b < count; b += TrianglePack::kLanes) {
+                        TrianglePack& pk = a.packs.emplace_back();
+                        for (int l = 0; l < TrianglePack::kLanes; ++l) {
+                            const std::uint32_t f = binary.prims()[first + std::min(b + std::uint32_t(l), count - 1)].index;
+                            pk.face[l] = f;
+                            for (int k = 0; k < 3; ++k)
+                                for (int c = 0; c < 3; ++c)
+                                    pk.p[k][c][l] = mesh->positions[mesh->faces[f][std::size_t(k)]][std::size_t(c)];
+                        }
+                    }
+                });
+                a.packs.shrink_to_fit();
             }
             it = distinct.end() - 1;
         }
@@ -198,10 +209,12 @@ void SceneIntersector::finish_instance(std::uint32_t index, Hit& hit, Vec3& shad
     const MeshInstance& in = scene_.instances[index];
     const MeshAccel& a = meshes_[instance_mesh_[index]];
     const CompactMesh& mesh = *a.mesh;
-    const MeshSlot& s = a.slots[hit.slot];
-    const Vec3 p[3] = {{s.p[0][0], s.p[0][1], s.p[0][2]}, {s.p[1][0], s.p[1][1], s.p[1][2]},
-                       {s.p[2][0], s.p[2][1], s.p[2][2]}};
-    const auto& face = mesh.faces[s.face];
+    const TrianglePack& pk = a.packs[hit.slot / TrianglePack::kLanes];
+    const int l = int(hit.slot % TrianglePack::kLanes);
+    const Vec3 p[3] = {{pk.p[0][0][l], pk.p[0][1][l], pk.p[0][2][l]},
+                       {pk.p[1][0][l], pk.p[1][1][l], pk.p[1][2][l]},
+                       {pk.p[2][0][l], pk.p[2][1][l], pk.p[2][2][l]}};
+    const auto& face = mesh.faces[pk.face[l]];
     hit.material = mesh.material;
     const double w0 = 1 - hit.u - hit.v;
     hit.geometric_normal = normalize(in.normal_to_world.vector(cross(p[1] - p[0], p[2] - p[0])) * in.det_sign);
@@ -237,17 +250,26 @@ bool SceneIntersector::test_instance(std::uint32_t index, const Ray& ray, double
     const RayPre pre(r);
     Hit h;
     std::uint32_t found_slot = 0;
-    auto leaf = [&](std::uint32_t s) {
-        ++stats.intersection_tests;
-        const MeshSlot& m = a.slots[s];
-        const Vec3 p[3] = {{m.p[0][0], m.p[0][1], m.p[0][2]}, {m.p[1][0], m.p[1][1], m.p[1][2]},
-                           {m.p[2][0], m.p[2][1], m.p[2][2]}};
-        if (!intersect_triangle(p, r, pre, best, h)) return false;
-        found_slot = s;
-        return true;
+    // A leaf: its packs of four triangles, in AVX2 lanes or one triangle after another.
+    const bool simd = wide_ && pack_simd_available();
+    auto leaf = [&](std::uint32_t first_pack, std::uint32_t count) {
+        bool hit_here = false;
+        for (std::uint32_t b = 0; count > 0; ++b) {
+            const int lanes = int(std::min<std::uint32_t>(count, TrianglePack::kLanes));
+            count -= std::uint32_t(lanes);
+            stats.intersection_tests += std::uint64_t(lanes);
+            const TrianglePack& pk = a.packs[first_pack + b];
+            const int l = simd ? intersect_pack_avx2(pk, lanes, r, pre, best, h)
+                               : intersect_pack_scalar(pk, lanes, r, pre, best, h);
+            if (l < 0) continue;
+            found_slot = (first_pack + b) * TrianglePack::kLanes + std::uint32_t(l);
+            hit_here = true;
+            if (any) return true;
+        }
+        return hit_here;
     };
-    const bool found = wide_ ? a.bvh4.traverse(pre, best, any, stats, leaf)
-                             : a.bvh4.traverse<true>(pre, best, any, stats, leaf);
+    const bool found = wide_ ? a.bvh4.traverse_leaves(pre, best, any, stats, leaf)
+                             : a.bvh4.traverse_leaves<true>(pre, best, any, stats, leaf);
     if (!found) return false;
     hit.t = h.t;
     hit.u = h.u;

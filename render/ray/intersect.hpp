@@ -8,6 +8,7 @@
 
 #include "render/ray/bvh.hpp"
 #include "render/ray/bvh4.hpp"
+#include "render/ray/triangle_pack.hpp"
 #include "render/scene/compact_mesh.hpp"
 #include "render/scene/ray.hpp"
 #include "render/scene/scene.hpp"
@@ -49,6 +50,8 @@ public:
     Memory memory() const;
     // Single rays traverse the 4-wide SSE BVH (default) or the binary one with the scalar
     // slab test (the portable reference path, kept for tests and the bench).
+    // Instanced meshes: also their leaves, four triangles at once in AVX2 (when the CPU has it)
+    // or one after another.
     void use_wide_bvh(bool on) { wide_ = on; }
 
     // Nearest hit in (ray.tmin, ray.tmax); fills point, normals (facing the ray), uv. A hit on
@@ -104,16 +107,14 @@ private:
     // shared by every instance of it), in object space; the instances themselves are bounded
     // primitives of the scene's BVH (the top level). A mesh keeps only the 4-wide BVH (its
     // binary tree is dropped after the collapse; Bvh4's scalar traversal is the portable path)
-    // and its triangles' float vertices in leaf order (40 bytes a triangle), widened to double
-    // for the watertight test exactly as the flattened copies are.
-    struct MeshSlot {
-        float p[3][3];
-        std::uint32_t face;  // index into the mesh's faces
-    };
+    // and its leaves' triangles as float vertices in packs of four (render/ray/triangle_pack.hpp:
+    // 160 bytes a pack, built with the SAH in blocks of four so that leaves are full), widened to
+    // double for the watertight test exactly as the flattened copies are. A leaf slot's child is
+    // the index of its first pack, its count the number of triangles; hit.slot = 4·pack + lane.
     struct MeshAccel {
         const CompactMesh* mesh = nullptr;
         Bvh4 bvh4;
-        std::vector<MeshSlot, AlignedAllocator<MeshSlot, 64>> slots;
+        std::vector<TrianglePack, AlignedAllocator<TrianglePack, 64>> packs;
     };
     std::vector<MeshAccel> meshes_;
     std::vector<std::uint32_t> instance_mesh_;  // scene instance -> meshes_ index

@@ -118,6 +118,56 @@ TEST(Instancing, QueriesAgreeWithTheFlattenedSceneOnRandomRays) {
     EXPECT_GT(hits, 500);
 }
 
+// The instanced meshes' 4-wide BVH traversed by the SSE slab test and by its scalar twin
+// (Bvh4::slab4_scalar, use_wide_bvh(false)): the same hits, bit for bit, and the same count of
+// node visits and triangle tests.
+TEST(Instancing, ScalarAndSseTraversalOfAMeshBvhFindIdenticalHits) {
+    auto d = parse_scene(scene_text(true), "instances", ".");
+    ASSERT_TRUE(d.ok());
+    const Scene inst = flatten(*d, true);
+    SceneIntersector sse(inst, AccelKind::bvh), scalar(inst, AccelKind::bvh);
+    scalar.use_wide_bvh(false);
+    std::uint64_t state = 11;
+    auto rnd = [&] {
+        state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+        return double(state >> 11) * 0x1p-53;
+    };
+    int hits = 0;
+    Stats sa, sb;
+    for (int i = 0; i < 4000; ++i) {
+        Ray r;
+        r.origin = {rnd() * 6 - 3, rnd() * 3, rnd() * 6 - 3};
+        r.dir = normalize(Vec3{rnd() - 0.5, rnd() - 0.5, rnd() - 0.5});
+        r.tmin = 1e-6;
+        r.tmax = 10;
+        Hit ha, hb;
+        const bool a = sse.nearest(r, ha, sa), b = scalar.nearest(r, hb, sb);
+        ASSERT_EQ(a, b) << i;
+        EXPECT_EQ(sse.occluded(r, sa), scalar.occluded(r, sb)) << i;
+        if (!a) continue;
+        hits += ha.prim >> 28 == std::uint32_t(PrimKind::instance);
+        EXPECT_EQ(ha.t, hb.t) << i;
+        EXPECT_EQ(ha.slot, hb.slot) << i;
+        EXPECT_EQ(ha.prim, hb.prim) << i;
+    }
+    EXPECT_GT(hits, 150);  // rays that hit a bunny (205 of 4000)
+    EXPECT_EQ(sa.node_visits, sb.node_visits);
+    EXPECT_EQ(sa.intersection_tests, sb.intersection_tests);
+}
+
+// An instanced mesh is stored once, compactly (render/scene/compact_mesh.hpp): its storage and
+// its BVH take at most 100 bytes a triangle (issue 19's target; the bunny: about 84).
+TEST(Instancing, AMeshWithItsBvhTakesAtMost100BytesATriangle) {
+    auto d = parse_scene(scene_text(true), "instances", ".");
+    ASSERT_TRUE(d.ok());
+    const Scene inst = flatten(*d, true);
+    const SceneIntersector w(inst, AccelKind::bvh);
+    const auto m = w.memory();
+    EXPECT_EQ(m.mesh_triangles, inst.instances[0].mesh->size());  // counted once for 3 instances
+    EXPECT_GT(m.per_mesh_triangle(), 40.0);  // at least the leaf vertices: the count is real
+    EXPECT_LE(m.per_mesh_triangle(), 100.0);
+}
+
 // The rasterizer draws world-space triangles: given a scene with instances it copies them out,
 // and draws exactly what it draws from the flattened scene.
 TEST(Instancing, TheRasterizerDrawsInstancedScenesAsFlattenedOnes) {

@@ -9,6 +9,7 @@
 #include "render/ray/intersect.hpp"
 #include "render/scene/mesh.hpp"
 #include "render/ray/shapes.hpp"
+#include "render/ray/triangle_pack.hpp"
 #include "test_util.hpp"
 
 namespace imgtool::render {
@@ -36,12 +37,44 @@ std::vector<Triangle> fan(int n, Vec3 c, double r) {
     return tris;
 }
 
-bool hits_any(const std::vector<Triangle>& tris, const Ray& r) {
+// The three paths of the watertight test: one Triangle at a time, and the instanced meshes'
+// packs of four (render/ray/triangle_pack.hpp) in scalar code and in AVX2 lanes.
+enum class TestPath { triangle, pack_scalar, pack_avx2 };
+std::vector<TestPath> test_paths() {
+    std::vector<TestPath> p{TestPath::triangle, TestPath::pack_scalar};
+    if (pack_simd_available()) p.push_back(TestPath::pack_avx2);
+    return p;
+}
+
+// The triangles with their vertices rounded to float (what packs store), so that rays aimed
+// at their edges aim at the stored edges.
+std::vector<Triangle> float_rounded(std::vector<Triangle> tris) {
+    for (Triangle& t : tris)
+        for (Vec3& v : t.p) v = {double(float(v.x)), double(float(v.y)), double(float(v.z))};
+    return tris;
+}
+
+bool hits_any(const std::vector<Triangle>& tris, const Ray& r, TestPath path = TestPath::triangle) {
     RayPre pre(r);
-    for (const Triangle& t : tris) {
+    if (path == TestPath::triangle) {
+        for (const Triangle& t : tris) {
+            double best = INFINITY;
+            Hit h;
+            if (intersect(t, r, pre, best, h)) return true;
+        }
+        return false;
+    }
+    for (std::size_t b = 0; b < tris.size(); b += 4) {
+        TrianglePack pk{};
+        const int lanes = int(std::min<std::size_t>(4, tris.size() - b));
+        for (int l = 0; l < lanes; ++l)
+            for (int k = 0; k < 3; ++k)
+                for (int a = 0; a < 3; ++a) pk.p[k][a][l] = float(tris[b + std::size_t(l)].p[k][a]);
         double best = INFINITY;
         Hit h;
-        if (intersect(t, r, pre, best, h)) return true;
+        const int hit = path == TestPath::pack_avx2 ? intersect_pack_avx2(pk, lanes, r, pre, best, h)
+                                                    : intersect_pack_scalar(pk, lanes, r, pre, best, h);
+        if (hit >= 0) return true;
     }
     return false;
 }
@@ -49,8 +82,9 @@ bool hits_any(const std::vector<Triangle>& tris, const Ray& r) {
 TEST(Watertight, StressRaysThroughSharedEdgesNeverMissBoth) {
     // Every ray aims at a point exactly on a shared edge (a lerp of its two end points, in
     // floating point) or exactly at the shared centre vertex, from random origins.
+    for (TestPath path : test_paths())
     for (double scale : {1e-3, 1.0, 1e5}) {
-        auto tris = fan(12, Vec3{0.3, -0.2, -4} * scale, 1.5 * scale);
+        auto tris = float_rounded(fan(12, Vec3{0.3, -0.2, -4} * scale, 1.5 * scale));
         std::mt19937 rng(11);
         std::uniform_real_distribution<double> u(0, 1), o(-3, 3);
         int misses = 0, rays = 0;
@@ -60,9 +94,10 @@ TEST(Watertight, StressRaysThroughSharedEdgesNeverMissBoth) {
             Vec3 origin = Vec3{o(rng), o(rng), 0} * scale + Vec3{0, 0, (2 + u(rng) * 3) * scale};
             Ray r{origin, target - origin, 0, INFINITY};
             ++rays;
-            if (!hits_any(tris, r)) ++misses;
+            if (!hits_any(tris, r, path)) ++misses;
         }
-        EXPECT_EQ(misses, 0) << "scale " << scale << ": " << misses << " of " << rays << " rays leaked";
+        EXPECT_EQ(misses, 0) << "path " << int(path) << ", scale " << scale << ": " << misses << " of " << rays
+                             << " rays leaked";
     }
 }
 
@@ -79,14 +114,15 @@ TEST(Watertight, StressCountsAtLeastOneHitOnTheSharedVertexOfAGrid) {
             tris.push_back(t1);
             tris.push_back(t2);
         }
+    for (TestPath path : test_paths())
     for (double x : {0.0, 0.5, -0.5, 0.25}) {
         for (Vec3 dir : {Vec3{0, 0, -1}, normalize(Vec3{0.3, 0.1, -1}), normalize(Vec3{-0.7, 0.2, -0.2})}) {
             Vec3 target{x, 0, 0};
             Ray r{target - 3.0 * dir, dir, 0, INFINITY};
-            EXPECT_TRUE(hits_any(tris, r)) << "x " << x;
+            EXPECT_TRUE(hits_any(tris, r, path)) << "x " << x << ", path " << int(path);
             Vec3 t2{0, x, 0};
             Ray r2{t2 - 3.0 * dir, dir, 0, INFINITY};
-            EXPECT_TRUE(hits_any(tris, r2)) << "y " << x;
+            EXPECT_TRUE(hits_any(tris, r2, path)) << "y " << x << ", path " << int(path);
         }
     }
 }
@@ -253,6 +289,85 @@ TEST(Acceleration, SiblingNodesShareACacheLine) {
             }
     }
     EXPECT_GT(inner, 20u);
+}
+
+// Packs of four triangles: the AVX2 lanes find the hit of the scalar loop over the lanes, bit for
+// bit (t, u, v and lane), on random triangles and rays, with partly filled packs and ties.
+TEST(TrianglePack, Avx2LanesFindTheScalarLoopsHitsBitForBit) {
+    if (!pack_simd_available()) GTEST_SKIP() << "no AVX2 on this CPU (the scalar path is the only one)";
+    std::mt19937 rng(17);
+    std::uniform_real_distribution<float> p(-1, 1);
+    std::uniform_real_distribution<double> d(-1, 1);
+    int hits = 0, ties = 0;
+    for (int k = 0; k < 20000; ++k) {
+        TrianglePack pk{};
+        for (int l = 0; l < 4; ++l)
+            for (int v = 0; v < 3; ++v)
+                for (int a = 0; a < 3; ++a) pk.p[v][a][l] = p(rng);
+        if (k % 5 == 0) {  // two lanes with the same triangle: the lower lane must win
+            for (int v = 0; v < 3; ++v)
+                for (int a = 0; a < 3; ++a) pk.p[v][a][3] = pk.p[v][a][1];
+        }
+        const int lanes = 1 + k % 4;
+        Ray r{{d(rng) * 0.3, d(rng) * 0.3, 3}, normalize(Vec3{d(rng) * 0.3, d(rng) * 0.3, -1}), 1e-4, INFINITY};
+        if (k % 3 == 0) r.dir = normalize(Vec3{d(rng), d(rng), d(rng)});
+        const RayPre pre(r);
+        double best_a = k % 7 == 0 ? 3.0 : INFINITY, best_b = best_a;
+        Hit ha, hb;
+        const int la = intersect_pack_avx2(pk, lanes, r, pre, best_a, ha);
+        const int lb = intersect_pack_scalar(pk, lanes, r, pre, best_b, hb);
+        ASSERT_EQ(la, lb) << k;
+        EXPECT_EQ(best_a, best_b) << k;
+        if (la < 0) continue;
+        ++hits;
+        ties += (k % 5 == 0 && lanes == 4 && la == 1);
+        EXPECT_EQ(ha.t, hb.t) << k;
+        EXPECT_EQ(ha.u, hb.u) << k;
+        EXPECT_EQ(ha.v, hb.v) << k;
+    }
+    EXPECT_GT(hits, 2000);
+    EXPECT_GT(ties, 10);
+}
+
+// The compact mesh (render/scene/compact_mesh.hpp): equal vertices stored once, each triangle
+// expanded back with the float-rounded values of its input, one material and smooth flag.
+TEST(CompactMesh, SharesEqualVerticesAndExpandsTrianglesBack) {
+    std::vector<Triangle> tris = fan(12, {0.1, 0.2, 0.3}, 1.0 / 3);  // 13 distinct positions
+    for (Triangle& t : tris) {
+        t.has_normals = true;
+        for (Vec3& n : t.n) n = {0, 0, 1};
+        t.material = 2;
+    }
+    const CompactMesh m = CompactMesh::from_triangles(tris);
+    ASSERT_EQ(m.size(), tris.size());
+    EXPECT_EQ(m.positions.size(), 13u);
+    EXPECT_EQ(m.normals.size(), 13u);
+    EXPECT_TRUE(m.uvs.empty());
+    EXPECT_EQ(m.material, 2);
+    for (std::size_t i = 0; i < tris.size(); ++i) {
+        const Triangle t = m.triangle(i);
+        EXPECT_TRUE(t.has_normals);
+        EXPECT_EQ(t.material, 2);
+        for (int k = 0; k < 3; ++k)
+            for (int a = 0; a < 3; ++a) {
+                EXPECT_EQ(t.p[k][a], double(float(tris[i].p[k][a])));
+                EXPECT_EQ(t.n[k][a], tris[i].n[k][a]);
+            }
+    }
+    // Texture coordinates split a vertex that has two of them.
+    tris[0].uv[0][0] = 0.5;
+    const CompactMesh textured = CompactMesh::from_triangles(tris);
+    EXPECT_EQ(textured.uvs.size(), textured.positions.size());
+    EXPECT_EQ(textured.positions.size(), 14u);
+    EXPECT_EQ(textured.triangle(0).uv[0][0], 0.5);
+    // The bunny: about half as many vertices as triangles, all faces in range.
+    auto bunny = load_obj(test::repo_path("data/meshes/bunny.obj").string(), true, 0);
+    ASSERT_TRUE(bunny.ok());
+    const CompactMesh& b = **bunny;
+    EXPECT_LT(b.positions.size(), b.size() * 6 / 10);
+    for (const auto& f : b.faces)
+        for (std::uint32_t v : f) ASSERT_LT(v, b.positions.size());
+    EXPECT_LT(double(b.bytes()) / double(b.size()), 40.0);
 }
 
 }  // namespace
