@@ -79,6 +79,7 @@ add_library(imgtool_bench MODULE
   bench/bench_quantize.cpp
   bench/libimagequant_ref.cpp
   bench/bench_startup.cpp
+  bench/bench_process.cpp
   bench/bench_raster.cpp
   bench/bench_sim.cpp
   # `imgtool bench`'s area table and `bench all` (summary.md, plots)

@@ -3,11 +3,14 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdlib>
+#include <filesystem>
 #include <memory>
 #include <cmath>
 #include <numbers>
 
 #include "apps/bench/bench_plots.hpp"
+#include "apps/bench/bench_process.hpp"
 #include "apps/bench/embree_reference.hpp"
 #include "apps/cli.hpp"
 #include "color/core/file_io.hpp"
@@ -247,6 +250,44 @@ Status primary_ray_bench(const std::string& name, Scene scene, const RenderBench
     return {};
 }
 
+// The Whitted scene against POV-Ray's version of it (data/scenes/whitted.pov: same camera,
+// lights, materials), whole processes as a user runs them — parse, build, trace, PNG write — at
+// --ray-width × --ray-height, centre sampling (POV-Ray: -A), --threads threads; each program
+// timed over max(runs, 5) runs after 2 warm-ups. Ratio = our time / POV-Ray's (lower is
+// better). Skipped when povray is not installed.
+Status povray_bench(const RenderBenchOptions& o, Report& report) {
+    if (!program_on_path("povray")) return {};
+    std::error_code ec;
+    const std::string self = std::filesystem::read_symlink("/proc/self/exe", ec).string();
+    if (ec) return make_error(ErrorKind::unreadable, "cannot find the imgtool executable", "/proc/self/exe");
+    Scratch scratch;
+    std::string templ = (std::filesystem::temp_directory_path(ec) / "imgtool-povray-XXXXXX").string();
+    if (!::mkdtemp(templ.data())) return make_error(ErrorKind::write_failed, "cannot create a scratch folder", templ);
+    scratch.dir = templ;
+    const std::string w = std::to_string(o.ray_width), h = std::to_string(o.ray_height);
+    const std::string t = std::to_string(o.threads);
+    cli::Progress progress("bench render povray", 2);
+    progress.step("imgtool whitted.json");
+    auto ours = time_command("imgtool render", {self, "render", o.scene_dir + "/whitted.json", "-o",
+                                                (scratch.dir / "w.png").string(), "--width", w, "--height", h,
+                                                "--threads", t}, o.timing.runs);
+    if (!ours) return make_error(ErrorKind::invalid_argument, "imgtool render of whitted.json failed", o.scene_dir);
+    progress.step("povray whitted.pov");
+    auto theirs = time_command("povray 3.7", {"povray", "+I" + o.scene_dir + "/whitted.pov",
+                                              "+O" + (scratch.dir / "p.png").string(), "+W" + w, "+H" + h, "-A",
+                                              "+WT" + t, "-D"}, o.timing.runs);
+    Record r;
+    r.area = "render";
+    r.input = "whitted " + w + "x" + h;
+    r.operation = "whole process";
+    r.variant = "center, " + t + " threads";
+    r.measured = *ours;
+    if (theirs) r.reference = *theirs;
+    r.extra = {{"lower_is_better", true}};
+    report.add(std::move(r));
+    return {};
+}
+
 }  // namespace
 
 // Two-level acceleration against flattening: `count` instances of `mesh` (object space) on a
@@ -458,6 +499,7 @@ Result<Report> run_render_bench(const RenderBenchOptions& o) {
             return st.error();
     }
     if (!o.skip_rays) {
+        if (auto st = povray_bench(o, report); !st) return st.error();
         auto desc = load_scene(o.scene_dir + "/bunny.json");
         if (!desc) return desc.error();
         auto bunny = scene_at_frame(*desc, 0);

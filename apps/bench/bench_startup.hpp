@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "apps/bench/bench_process.hpp"
 #include "apps/bench/harness.hpp"
 
 namespace imgtool::bench {
@@ -23,9 +24,8 @@ struct StartupBenchOptions {
 // (lower is better here).
 Result<Report> run_startup_bench(const StartupBenchOptions& options);
 
-// The reference programs of the start-up bench, and whether a program is on $PATH (a row whose
-// reference is missing is measured without it).
+// The reference programs of the start-up bench (a row whose reference is missing from $PATH,
+// see program_on_path, is measured without it).
 std::vector<std::string> startup_reference_programs();
-bool program_on_path(const std::string& program);
 
 }  // namespace imgtool::bench

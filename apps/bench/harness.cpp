@@ -126,16 +126,24 @@ nlohmann::json Record::to_json() const {
 }
 
 void Report::print_table() const {
-    std::cout << std::left << std::setw(18) << "input" << std::setw(8) << "op" << std::setw(10)
+    // The text columns as wide as their longest entry (plus a space), so none runs into the next.
+    auto short_input = [](std::string input) {
+        if (auto slash = input.find_last_of('/'); slash != std::string::npos) input = input.substr(slash + 1);
+        return input.substr(0, 40);
+    };
+    int wi = 6, wo = 3, wv = 8;
+    for (const Record& r : records_) {
+        wi = std::max(wi, int(short_input(r.input).size()) + 1);
+        wo = std::max(wo, int(r.operation.size()) + 1);
+        wv = std::max(wv, int(r.variant.size()) + 1);
+    }
+    std::cout << std::left << std::setw(wi) << "input" << std::setw(wo) << "op" << std::setw(wv)
               << "variant" << std::right << std::setw(12) << "imgtool" << std::setw(10)
               << "median" << std::setw(10) << "min" << std::setw(12) << "reference" << std::setw(8) << "ratio"
               << "  extra\n";
     for (const Record& r : records_) {
-        std::string input = r.input;
-        if (auto slash = input.find_last_of('/'); slash != std::string::npos)
-            input = input.substr(slash + 1);
-        std::cout << std::left << std::setw(18) << input.substr(0, 17) << std::setw(8)
-                  << r.operation << std::setw(10) << r.variant << std::right << std::setw(12)
+        std::cout << std::left << std::setw(wi) << short_input(r.input) << std::setw(wo)
+                  << r.operation << std::setw(wv) << r.variant << std::right << std::setw(12)
                   << (fixed(r.measured.value, 1) + " " + r.measured.unit).substr(0, 12)
                   << std::setw(10) << (fixed(r.measured.timing.median_s * 1e3, 2) + "ms")
                   << std::setw(10) << (fixed(r.measured.timing.min_s * 1e3, 2) + "ms");
