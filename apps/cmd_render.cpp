@@ -45,6 +45,7 @@ struct RenderArgs {
     int adaptive_levels = 3;
     std::uint64_t seed = 0;
     bool no_packets = false;
+    bool shadow_cache = false;
     bool flatten = false;
     // --renderer raster
     std::string shading = "gouraud";
@@ -208,6 +209,7 @@ int run_render(const RenderArgs& args, bool stats_given, const render::SceneDesc
     o.frame = int(args.frame);
     o.seed = args.seed;
     o.packets = !args.no_packets;
+    o.shadow_cache = args.shadow_cache;
     o.adaptive_threshold = args.adaptive_threshold;
     o.adaptive_levels = args.adaptive_levels;
     o.accel = args.accel == "none"     ? render::AccelChoice::none
@@ -532,6 +534,10 @@ Subcommand render_command() {
                 sub.add_option("--seed", args->seed, "Seed of the per-pixel random numbers")->capture_default_str();
                 sub.add_flag("--no-packets", args->no_packets,
                              "Trace every primary ray alone instead of in 8x8 packets (for comparison)");
+                sub.add_flag("--shadow-cache", args->shadow_cache,
+                             "Ray tracer: test each light's last occluder first on its next shadow ray (the "
+                             "same image; off by default: on the shipped scenes it saves 2-4 % of the node "
+                             "visits and costs 0-5 % of the time)");
                 sub.add_flag("--flatten", args->flatten,
                              "Ray tracer: copy instanced meshes into world space instead of tracing them in their "
                              "own space through one shared BVH per mesh (for comparison; more memory)");

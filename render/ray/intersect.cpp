@@ -339,7 +339,32 @@ bool SceneIntersector::nearest_first(const Ray& ray, Hit& hit, Stats& stats) con
     return found;
 }
 
-bool SceneIntersector::occluded_any(const Ray& ray, Stats& stats) const {
+bool SceneIntersector::occluded(const Ray& ray, Stats& stats, Occluder& cache) const {
+    if (alpha_cut_ || accel_ != AccelKind::bvh) return occluded(ray, stats);
+    return occluded_any(ray, stats, &cache);
+}
+
+bool SceneIntersector::cached_blocks(const Ray& ray, const RayPre& pre, const Occluder& c, Stats& stats) const {
+    double best = ray.tmax;
+    Hit scratch;
+    ++stats.intersection_tests;
+    const PrimRef p = bvh_.prims()[c.slot];
+    if (p.kind != PrimKind::instance || c.pack == Occluder::kNone)
+        return test_slot(c.slot, ray, pre, best, scratch, true, stats);
+    // One pack of the instance (its padding lanes repeat a real triangle, so all four count).
+    const MeshInstance& in = scene_.instances[p.index];
+    const MeshAccel& a = meshes_[instance_mesh_[p.index]];
+    Ray r = ray;
+    r.origin = in.to_object.point(ray.origin);
+    r.dir = in.to_object.vector(ray.dir);
+    const RayPre po(r);
+    stats.intersection_tests += TrianglePack::kLanes;
+    const TrianglePack& pk = a.packs[c.pack];
+    return (wide_ && pack_simd_available() ? intersect_pack_avx2(pk, TrianglePack::kLanes, r, po, best, scratch)
+                                           : intersect_pack_scalar(pk, TrianglePack::kLanes, r, po, best, scratch)) >= 0;
+}
+
+bool SceneIntersector::occluded_any(const Ray& ray, Stats& stats, Occluder* cache) const {
     RayPre pre(ray);
     double best = ray.tmax;
     Hit scratch;
@@ -347,9 +372,17 @@ bool SceneIntersector::occluded_any(const Ray& ray, Stats& stats) const {
         ++stats.intersection_tests;
         return test(p, ray, pre, best, scratch, true, stats);
     };
+    if (cache && cache->slot != Occluder::kNone && cached_blocks(ray, pre, *cache, stats)) return true;
     auto slot = [&](std::uint32_t s) {
         ++stats.intersection_tests;
-        return test_slot(s, ray, pre, best, scratch, true, stats);
+        if (!test_slot(s, ray, pre, best, scratch, true, stats)) return false;
+        if (cache) {
+            cache->slot = s;
+            // An instance's hit names its pack (hit.slot = 4·pack + lane, see test_instance).
+            cache->pack = bvh_.prims()[s].kind == PrimKind::instance ? scratch.slot / TrianglePack::kLanes
+                                                                     : Occluder::kNone;
+        }
+        return true;
     };
     for (PrimRef p : unbounded_)
         if (one(p)) return true;

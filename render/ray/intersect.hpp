@@ -61,6 +61,18 @@ public:
     // True when anything lies in (ray.tmin, ray.tmax) — shadow rays; alpha-cut hits do not
     // occlude (so an alpha-tested billboard casts a shadow of its texture's shape).
     bool occluded(const Ray& ray, Stats& stats) const;
+    // Shadow cache (Haines & Greenberg 1986, "The Light Buffer": the last object that blocked a
+    // light is the likeliest blocker of the next shadow ray towards it): the occluder found by
+    // the last query that used this entry — a BVH leaf slot and, for an instance, the pack of
+    // four triangles that blocked — is tested first; on a miss the full query runs and the entry
+    // takes its occluder. The answer is the same as occluded()'s; only the work differs.
+    // Applies to the BVH without alpha-tested materials (else the plain query runs).
+    struct Occluder {
+        static constexpr std::uint32_t kNone = 0xffffffffu;
+        std::uint32_t slot = kNone;  // BVH leaf position of the occluding primitive
+        std::uint32_t pack = kNone;  // an instance's occluding pack
+    };
+    bool occluded(const Ray& ray, Stats& stats, Occluder& cache) const;
     // Whether the scene has alpha-tested image-textured materials (then packets are not used).
     bool alpha_tested() const { return alpha_cut_; }
     // Nearest hits of n ≤ kPacketMax rays at once (render/ray/intersect_packet.cpp): traced as one
@@ -70,7 +82,9 @@ public:
 
 private:
     bool nearest_first(const Ray& ray, Hit& hit, Stats& stats) const;
-    bool occluded_any(const Ray& ray, Stats& stats) const;
+    bool occluded_any(const Ray& ray, Stats& stats, Occluder* cache = nullptr) const;
+    // The cached occluder alone: true when it blocks the ray.
+    bool cached_blocks(const Ray& ray, const RayPre& pre, const Occluder& c, Stats& stats) const;
     bool cut(const Hit& hit) const;  // a finished hit on a transparent texel of an alpha-tested material
     bool alpha_cut_ = false;
     // `any`: an occlusion query (an instance's own BVH may stop at its first hit).

@@ -76,7 +76,8 @@ Vec3 shade(const ShadeContext& ctx, const Ray& ray, const Hit& hit, int depth, d
     const Vec3 above = hit.point + hit.geometric_normal * eps;
 
     Vec3 color = ka * ctx.scene.ambient;
-    for (const Light& light : ctx.scene.lights) {
+    for (std::size_t li = 0; li < ctx.scene.lights.size(); ++li) {
+        const Light& light = ctx.scene.lights[li];
         Vec3 l;
         double dist;
         Vec3 L = light_incidence(light, hit.point, l, dist);
@@ -90,7 +91,9 @@ Vec3 shade(const ShadeContext& ctx, const Ray& ray, const Hit& hit, int depth, d
             sr.dir = l;
             sr.tmin = 0;
             sr.tmax = std::isinf(dist) ? INFINITY : dist - 2 * eps;
-            if (ctx.world.occluded(sr, stats)) continue;
+            if (ctx.shadow_cache && depth <= ctx.max_depth ? ctx.world.occluded(sr, stats, ctx.shadow_cache->at(li, depth))
+                                                           : ctx.world.occluded(sr, stats))
+                continue;
         }
         color += ndotl * kd * L;
         if (max_component(m.ks) > 0) {

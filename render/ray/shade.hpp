@@ -8,6 +8,8 @@
 // and spot lights, and for spot lights L = <d0,d>^n·L0 inside the cutoff cone, 0 outside.
 #pragma once
 
+#include <vector>
+
 #include "render/ray/intersect.hpp"
 #include "render/ray/plan.hpp"
 #include "render/scene/scene.hpp"
@@ -17,12 +19,27 @@ namespace imgtool::render {
 
 enum class RayKind { primary, reflection, refraction };
 
+// The shadow cache of one tile (SceneIntersector::Occluder): an entry per light and
+// recursion depth, as shadow rays of neighbouring pixels at the same depth towards the same
+// light are coherent. Made afresh for every tile, so the work done (and the statistics) do not
+// depend on which thread renders which tile.
+struct ShadowCache {
+    int depths = 1;
+    std::vector<SceneIntersector::Occluder> entries;
+    ShadowCache(std::size_t lights, int max_depth)
+        : depths(max_depth + 1), entries(lights * std::size_t(max_depth + 1)) {}
+    SceneIntersector::Occluder& at(std::size_t light, int depth) {
+        return entries[light * std::size_t(depths) + std::size_t(depth)];
+    }
+};
+
 struct ShadeContext {
     const Scene& scene;
     const SceneIntersector& world;
     const RenderPlan& plan;
     int max_depth = 5;
     double min_weight = 0.01;
+    ShadowCache* shadow_cache = nullptr;  // per tile; null: every shadow ray traced in full
 };
 
 // Extra outputs of a primary hit (AOVs).

@@ -287,7 +287,12 @@ Result<RenderResult> render(const Scene& scene, const RenderOptions& options) {
     const auto t_trace = Clock::now();
     parallel_for_workers(std::size_t(tiles), out.threads, 1, [&](std::size_t begin, std::size_t end, int worker) {
         for (std::size_t t = begin; t < end; ++t) {
-            r.tile(int(t) % tiles_x, int(t) / tiles_x, per_worker[std::size_t(worker)]);
+            // Each tile with its own shadow cache (and so its own context and renderer view).
+            ShadowCache cache(scene.lights.size(), std::max(0, ctx.max_depth));
+            ShadeContext tile_ctx = ctx;
+            if (options.shadow_cache) tile_ctx.shadow_cache = &cache;
+            const Renderer rt{scene, options, camera, tile_ctx, out.width, out.height, out, r.adaptive_cfg};
+            rt.tile(int(t) % tiles_x, int(t) / tiles_x, per_worker[std::size_t(worker)]);
             const int d = done.fetch_add(1) + 1;
             if (options.progress) options.progress(d, tiles);
         }

@@ -36,6 +36,10 @@ struct RenderOptions {
     // Pinhole primary rays of the centre and corner grids are traced in 8×8 packets
     // (render/ray/packet.hpp); false traces every ray alone (same image up to hit ties).
     bool packets = true;
+    // Shadow rays test the last occluder of their light first (render/ray/shade.hpp,
+    // ShadowCache): the same image. Off by default: measured on the shipped scenes it saves
+    // 2–4 % of the node visits and costs 0–5 % of the trace time (README, "Shadow rays").
+    bool shadow_cache = false;
     std::uint64_t seed = 0;
     int frame = 0;
     // Called from worker threads with (tiles done, tiles total); must be thread-safe.

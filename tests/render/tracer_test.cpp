@@ -27,6 +27,36 @@ RenderResult run(const Scene& s, RenderOptions o) {
     return std::move(*r);
 }
 
+// The shadow cache (ShadowCache, SceneIntersector::Occluder) changes the work, not the image:
+// the same bytes with and without it, on flattened and on instanced meshes; fewer node visits;
+// and, made afresh per tile, the same statistics for any thread count.
+TEST(Tracer, ShadowCacheGivesTheSameImageWithFewerNodeVisits) {
+    for (const char* name : {"bunny", "polygons", "animation"}) {
+        auto d = load_scene(test::repo_path(std::string("data/scenes/") + name + ".json").string());
+        ASSERT_TRUE(d.ok());
+        for (bool instanced : {false, true}) {
+            FlattenOptions fo;
+            fo.instance_meshes = instanced;
+            auto s = scene_at_frame(*d, 0, fo);
+            ASSERT_TRUE(s.ok());
+            RenderOptions o;
+            o.width = 120;
+            o.height = 90;
+            o.threads = 1;
+            const RenderResult plain = run(*s, o);
+            o.shadow_cache = true;
+            const RenderResult cached = run(*s, o);
+            o.threads = 3;
+            const RenderResult cached3 = run(*s, o);
+            EXPECT_TRUE(plain.rgb == cached.rgb) << name << " instanced " << instanced;
+            EXPECT_EQ(plain.stats.shadow_rays, cached.stats.shadow_rays);
+            EXPECT_LT(cached.stats.node_visits, plain.stats.node_visits) << name << " instanced " << instanced;
+            EXPECT_EQ(cached.stats.node_visits, cached3.stats.node_visits);
+            EXPECT_EQ(cached.stats.intersection_tests, cached3.stats.intersection_tests);
+        }
+    }
+}
+
 TEST(Tracer, IdenticalBytesForOneTwoAndThreeThreads) {
     Scene s = load("whitted");
     for (AaMode aa : {AaMode::center, AaMode::subdivide, AaMode::adaptive, AaMode::jitter}) {
