@@ -46,6 +46,7 @@ struct RenderArgs {
     std::uint64_t seed = 0;
     bool no_packets = false;
     bool shadow_cache = false;
+    bool shadow_packets = false;
     bool flatten = false;
     // --renderer raster
     std::string shading = "gouraud";
@@ -210,6 +211,7 @@ int run_render(const RenderArgs& args, bool stats_given, const render::SceneDesc
     o.seed = args.seed;
     o.packets = !args.no_packets;
     o.shadow_cache = args.shadow_cache;
+    o.shadow_packets = args.shadow_packets;
     o.adaptive_threshold = args.adaptive_threshold;
     o.adaptive_levels = args.adaptive_levels;
     o.accel = args.accel == "none"     ? render::AccelChoice::none
@@ -534,6 +536,10 @@ Subcommand render_command() {
                 sub.add_option("--seed", args->seed, "Seed of the per-pixel random numbers")->capture_default_str();
                 sub.add_flag("--no-packets", args->no_packets,
                              "Trace every primary ray alone instead of in 8x8 packets (for comparison)");
+                sub.add_flag("--shadow-packets", args->shadow_packets,
+                             "Ray tracer: trace the shadow rays of each primary packet towards a point or spot "
+                             "light as one packet from the light (off by default: on the shipped scenes it "
+                             "visits fewer nodes but takes 0-10 % more time)");
                 sub.add_flag("--shadow-cache", args->shadow_cache,
                              "Ray tracer: test each light's last occluder first on its next shadow ray (the "
                              "same image; off by default: on the shipped scenes it saves 2-4 % of the node "

@@ -79,6 +79,10 @@ public:
     // packet through the BVH when they are coherent (render/ray/packet.hpp), else one by one.
     // Bit i of the result is set when rays[i] hit; hits[i] is then filled as by nearest().
     std::uint64_t nearest_packet(const Ray* rays, int n, Hit* hits, Stats& stats) const;
+    // Occlusion of n ≤ kPacketMax rays at once (any hit, each ray stops at its first): bit i set
+    // when something lies on rays[i] in (tmin, tmax), as occluded() says. Rays with a common
+    // origin and tmin (shadow rays from a point light) go as one packet; others one by one.
+    std::uint64_t occluded_packet(const Ray* rays, int n, Stats& stats) const;
 
 private:
     bool nearest_first(const Ray& ray, Hit& hit, Stats& stats) const;

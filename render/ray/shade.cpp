@@ -53,8 +53,22 @@ Vec3 trace(const ShadeContext& ctx, const Ray& ray, int depth, double weight, Ra
     return shade(ctx, ray, hit, depth, weight, stats, info);
 }
 
+bool shadow_ray(const Ray& ray, const Hit& hit, const Light& light, Ray& out) {
+    Vec3 l;
+    double dist;
+    const Vec3 L = light_incidence(light, hit.point, l, dist);
+    if (L == Vec3{0}) return false;
+    if (dot(hit.normal, l) <= 0 || dot(hit.geometric_normal, l) <= 0) return false;  // light behind
+    const double eps = ray_offset(hit.point, ray.origin);
+    out.origin = hit.point + hit.geometric_normal * eps;
+    out.dir = l;
+    out.tmin = 0;
+    out.tmax = std::isinf(dist) ? INFINITY : dist - 2 * eps;
+    return true;
+}
+
 Vec3 shade(const ShadeContext& ctx, const Ray& ray, const Hit& hit, int depth, double weight,
-           Stats& stats, SurfaceInfo* info) {
+           Stats& stats, SurfaceInfo* info, const std::int8_t* visibility) {
     const Material& m = ctx.scene.materials[hit.material];
     Vec3 kd = m.kd, ka = m.ka;
     if (m.texture >= 0) {
@@ -84,7 +98,10 @@ Vec3 shade(const ShadeContext& ctx, const Ray& ray, const Hit& hit, int depth, d
         if (L == Vec3{0}) continue;
         const double ndotl = dot(n, l);
         if (ndotl <= 0 || dot(hit.geometric_normal, l) <= 0) continue;  // light behind the surface
-        if (ctx.plan.shadows) {
+        if (ctx.plan.shadows && visibility && visibility[li] >= 0) {
+            ++stats.shadow_rays;  // traced in a packet by the caller
+            if (visibility[li] == 0) continue;
+        } else if (ctx.plan.shadows) {
             ++stats.shadow_rays;
             Ray sr;
             sr.origin = above;

@@ -8,6 +8,7 @@
 // and spot lights, and for spot lights L = <d0,d>^n·L0 inside the cutoff cone, 0 outside.
 #pragma once
 
+#include <cstdint>
 #include <vector>
 
 #include "render/ray/intersect.hpp"
@@ -55,8 +56,14 @@ Vec3 trace(const ShadeContext& ctx, const Ray& ray, int depth, double weight, Ra
            Stats& stats, SurfaceInfo* info = nullptr);
 // Radiance leaving the surface `hit` (the nearest hit of `ray`) towards the ray's origin:
 // the part of trace() after the intersection, for hits found by a ray packet.
+// `visibility` (optional, one entry per light): 1 or 0 when the caller already traced that
+// light's shadow ray (shadow packets, render/ray/tracer.cpp), −1 to trace it here.
 Vec3 shade(const ShadeContext& ctx, const Ray& ray, const Hit& hit, int depth, double weight,
-           Stats& stats, SurfaceInfo* info = nullptr);
+           Stats& stats, SurfaceInfo* info = nullptr, const std::int8_t* visibility = nullptr);
+
+// The shadow ray shade() traces from `hit` (of `ray`) towards `light`, in `out`; false when the
+// light casts none there (no light arrives, or it lies behind the surface).
+bool shadow_ray(const Ray& ray, const Hit& hit, const Light& light, Ray& out);
 
 // Light arriving at `p` from light `light` before visibility: colour and the unit direction l
 // towards the light, and the distance to it (infinite for directional lights).

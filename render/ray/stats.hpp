@@ -22,6 +22,8 @@ struct alignas(64) Stats {
     std::uint64_t packets = 0;             // coherent primary-ray packets traced together
     std::uint64_t packet_rays = 0;         // rays traced in those packets
     std::uint64_t packet_fallback_rays = 0;  // rays that left a diverging packet (single rays on)
+    std::uint64_t shadow_packets = 0;      // shadow rays of a primary packet traced together
+    std::uint64_t shadow_packet_rays = 0;  // shadow rays traced in those packets
 
     Stats& operator+=(const Stats& o) {
         primary_rays += o.primary_rays;
@@ -39,6 +41,8 @@ struct alignas(64) Stats {
         packets += o.packets;
         packet_rays += o.packet_rays;
         packet_fallback_rays += o.packet_fallback_rays;
+        shadow_packets += o.shadow_packets;
+        shadow_packet_rays += o.shadow_packet_rays;
         return *this;
     }
 };

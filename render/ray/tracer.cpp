@@ -93,6 +93,7 @@ struct Renderer {
         constexpr int kBlock = 8;
         Ray rays[kBlock * kBlock];
         Hit hits[kBlock * kBlock];
+        std::vector<std::int8_t> visibility;
         for (int by = 0; by < gh; by += kBlock) {
             for (int bx = 0; bx < gw; bx += kBlock) {
                 std::size_t index[kBlock * kBlock];
@@ -103,9 +104,49 @@ struct Renderer {
                 st.samples += std::uint64_t(n);
                 st.primary_rays += std::uint64_t(n);
                 const std::uint64_t found = ctx.world.nearest_packet(rays, n, hits, st);
+                shadow_packets(rays, hits, n, found, visibility, st);
                 for (int i = 0; i < n; ++i)
-                    out[index[i]] = (found >> i & 1) ? shade(ctx, rays[i], hits[i], 0, 1.0, st) : scene.background;
+                    out[index[i]] = (found >> i & 1) ? shade(ctx, rays[i], hits[i], 0, 1.0, st, nullptr,
+                                                             visibility.data() + std::size_t(i) * scene.lights.size())
+                                                     : scene.background;
             }
+        }
+    }
+
+    // Shadow packets: the shadow rays of a primary packet's hits towards one point or spot light
+    // share an end point, so they are traced reversed — from the light, a common origin — as one
+    // packet of occlusion queries (SceneIntersector::occluded_packet); visibility[i·lights + l]
+    // gets 1 (lit) or 0 (blocked), or −1 where shade() traces the ray itself (directional
+    // lights, no shadow ray needed, packets off). The segment is the same one the forward ray
+    // tests, so the answer agrees with it except for hits that graze within rounding of an
+    // edge or an end point.
+    void shadow_packets(const Ray* rays, const Hit* hits, int n, std::uint64_t found, std::vector<std::int8_t>& visibility,
+                        Stats& st) const {
+        const std::size_t lights = scene.lights.size();
+        visibility.assign(std::size_t(n) * lights, -1);
+        if (!ctx.plan.shadows || !opt.packets || !opt.shadow_packets || ctx.plan.accel != AccelKind::bvh) return;
+        Ray back[kPacketMax];
+        int who[kPacketMax];
+        for (std::size_t li = 0; li < lights; ++li) {
+            const Light& light = scene.lights[li];
+            if (light.kind == LightKind::directional) continue;
+            int m = 0;
+            double tmin = 0;
+            for (int i = 0; i < n; ++i) {
+                Ray sr;
+                if (!(found >> i & 1) || !shadow_ray(rays[i], hits[i], light, sr)) continue;
+                // Reversed: from the light to the forward ray's origin; the forward ray's 2·eps
+                // gap at the light becomes the common tmin.
+                const Vec3 to = sr.origin - light.position;
+                const double len = length(to);
+                back[m] = {light.position, to / len, 0, len};
+                tmin = std::max(tmin, len - sr.tmax);
+                who[m++] = i;
+            }
+            if (m < 2) continue;  // nothing to share: shade() traces it
+            for (int k = 0; k < m; ++k) back[k].tmin = tmin;
+            const std::uint64_t blocked = ctx.world.occluded_packet(back, m, st);
+            for (int k = 0; k < m; ++k) visibility[std::size_t(who[k]) * lights + li] = std::int8_t(!(blocked >> k & 1));
         }
     }
 

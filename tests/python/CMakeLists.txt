@@ -1,6 +1,6 @@
 # The Python module's tests (pytest, Debian's python3-pytest for /usr/bin/python3): one CTest per
 # file, run as `python3 -m pytest FILE` with the built module on PYTHONPATH and the built
-# imgtool executable for the agreement tests. test_resources.py times threads: RUN_SERIAL.
+# imgtool executable for the agreement tests. test_resources.py measures RSS and GIL release: RUN_SERIAL.
 #
 # Sanitizer builds: the module is linked with ASan/UBSan, whose runtime must come first in the
 # process, so the interpreter (not built with it) gets it by LD_PRELOAD; leak detection is off

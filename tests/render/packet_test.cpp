@@ -194,5 +194,76 @@ TEST(Packet, RendererGivesTheSameImageWithAndWithoutPackets) {
     }
 }
 
+// Occlusion packets (SceneIntersector::occluded_packet): rays from one point towards many points
+// (a point light's shadow rays, reversed) get exactly occluded()'s answer, on flattened and on
+// instanced meshes, with segments that end before, at and beyond the surfaces.
+TEST(Packet, OcclusionPacketsAnswerAsSingleOcclusionQueries) {
+    auto d = load_scene(test::repo_path("data/scenes/bunny.json").string());
+    ASSERT_TRUE(d.ok());
+    std::mt19937 rng(23);
+    std::uniform_real_distribution<double> u(-1, 1), len(0.2, 1.5);
+    for (bool instanced : {false, true}) {
+        FlattenOptions fo;
+        fo.instance_meshes = instanced;
+        auto s = scene_at_frame(*d, 0, fo);
+        ASSERT_TRUE(s.ok());
+        const SceneIntersector world(*s, AccelKind::bvh);
+        ASSERT_EQ(world.accel(), AccelKind::bvh);
+        int blocked = 0, packets = 0, total = 0;
+        for (int k = 0; k < 200; ++k) {
+            const Vec3 light{u(rng) * 2, 2 + u(rng), 2 + u(rng)};
+            const Vec3 aim{u(rng) * 0.3, 0.4 + u(rng) * 0.3, u(rng) * 0.3};
+            Ray rays[kPacketMax];
+            const int n = 2 + k % (kPacketMax - 1);
+            for (int i = 0; i < n; ++i) {
+                const Vec3 to = aim + Vec3{u(rng), u(rng), u(rng)} * 0.05 - light;
+                rays[i] = {light, normalize(to), 1e-6, length(to) * len(rng)};
+            }
+            Stats st;
+            const std::uint64_t got = world.occluded_packet(rays, n, st);
+            packets += int(st.shadow_packets);
+            for (int i = 0; i < n; ++i) {
+                Stats one;
+                const bool want = world.occluded(rays[i], one);
+                ASSERT_EQ(bool(got >> i & 1), want) << "instanced " << instanced << ", packet " << k << ", ray " << i;
+                blocked += want;
+                ++total;
+            }
+        }
+        EXPECT_GT(packets, 150);         // most bundles were coherent enough for a packet
+        EXPECT_GT(blocked, total / 10);  // and both answers occur often
+        EXPECT_LT(blocked, total * 9 / 10);
+    }
+}
+
+// Shadow packets in the renderer: the same image as shadow rays one by one (up to rays that
+// graze an edge or an end point within rounding), the same count of shadow rays, and for any
+// thread count the same bytes.
+TEST(Packet, ShadowPacketsGiveTheImageOfSingleShadowRays) {
+    for (const char* name : {"bunny", "polygons"}) {
+        auto d = load_scene(test::repo_path(std::string("data/scenes/") + name + ".json").string());
+        ASSERT_TRUE(d.ok());
+        auto s = scene_at_frame(*d, 0);
+        ASSERT_TRUE(s.ok());
+        RenderOptions o;
+        o.width = 120;
+        o.height = 90;
+        o.threads = 1;
+        auto single = render(*s, o);
+        o.shadow_packets = true;
+        auto packed = render(*s, o);
+        o.threads = 3;
+        auto packed3 = render(*s, o);
+        ASSERT_TRUE(single.ok() && packed.ok() && packed3.ok());
+        EXPECT_EQ(packed->rgb, packed3->rgb) << name;
+        EXPECT_GT(packed->stats.shadow_packets, 0u) << name;
+        EXPECT_EQ(single->stats.shadow_packets, 0u);
+        EXPECT_EQ(packed->stats.shadow_rays, single->stats.shadow_rays) << name;
+        std::size_t differ = 0;
+        for (std::size_t i = 0; i < packed->rgb.size(); ++i) differ += std::abs(packed->rgb[i] - single->rgb[i]) > 1e-6f;
+        EXPECT_LE(differ, packed->rgb.size() / 1000) << name;
+    }
+}
+
 }  // namespace
 }  // namespace imgtool::render
