@@ -86,7 +86,7 @@ Status primary_ray_bench(const std::string& name, Scene scene, const RenderBench
     cli::Progress progress("bench render rays", 2);
     progress.step(name + " build");
     const auto t_build0 = std::chrono::steady_clock::now();
-    SceneIntersector world(scene, AccelKind::bvh);
+    SceneIntersector world(scene, AccelKind::bvh, o.threads);
     const double build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_build0).count();
     std::vector<float> ours(rays.size()), binary(rays.size()), theirs(rays.size());
     // Single rays one by one, through the 4-wide SSE BVH (wide) or the binary scalar one.
@@ -119,7 +119,7 @@ Status primary_ray_bench(const std::string& name, Scene scene, const RenderBench
     compact.instances.push_back(make_instance(std::make_shared<const CompactMesh>(CompactMesh::from_triangles(scene.triangles)),
                                               Mat4{}, mesh_bounds(CompactMesh::from_triangles(scene.triangles))));
     const auto t_compact0 = std::chrono::steady_clock::now();
-    SceneIntersector world_compact(compact, AccelKind::bvh);
+    SceneIntersector world_compact(compact, AccelKind::bvh, o.threads);
     const double compact_build_ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t_compact0).count();
     std::vector<float> compact_t(rays.size());
@@ -326,7 +326,7 @@ Status instance_bench(const std::string& name, const Scene& base, std::shared_pt
     }
     auto measure = [&](const Scene& scene, double& build_ms, std::size_t& bytes) -> Result<Timing> {
         const auto t0 = std::chrono::steady_clock::now();
-        const SceneIntersector world(scene, AccelKind::bvh);
+        const SceneIntersector world(scene, AccelKind::bvh, o.threads);
         build_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
         bytes = world.memory().total();
         Status failed = Status::success();

@@ -59,7 +59,7 @@ SceneIntersector::Memory SceneIntersector::memory() const {
     return m;
 }
 
-SceneIntersector::SceneIntersector(const Scene& scene, AccelKind accel)
+SceneIntersector::SceneIntersector(const Scene& scene, AccelKind accel, int threads)
     : scene_(scene), accel_(accel) {
     std::vector<Aabb> boxes;
     auto add = [&](PrimKind k, std::size_t n) {
@@ -100,6 +100,7 @@ SceneIntersector::SceneIntersector(const Scene& scene, AccelKind accel)
                 Bvh binary;  // dropped at the end of this block
                 BvhOptions bo;
                 bo.leaf_block = TrianglePack::kLanes;
+                bo.threads = threads;
                 binary.build(std::move(prims), tri_boxes, bo);
                 a.bvh4.build(binary, false);
                 // Each leaf's triangles into ⌈count/4⌉ packs, in node order; padding lanes
@@ -125,7 +126,9 @@ SceneIntersector::SceneIntersector(const Scene& scene, AccelKind accel)
         instance_mesh_.push_back(std::uint32_t(it - distinct.begin()));
     }
     if (accel_ == AccelKind::bvh) {
-        bvh_.build(bounded_, boxes);
+        BvhOptions bo;
+        bo.threads = threads;
+        bvh_.build(bounded_, boxes, bo);
         bvh4_.build(bvh_);
         slots_.resize(bvh_.prims().size());
         for (std::size_t i = 0; i < bvh_.prims().size(); ++i) {

@@ -23,7 +23,8 @@ const char* to_string(AccelKind k);
 
 class SceneIntersector {
 public:
-    SceneIntersector(const Scene& scene, AccelKind accel);
+    // `threads`: of the BVH builds (≤ 0: all cores; the trees are the same for any count).
+    SceneIntersector(const Scene& scene, AccelKind accel, int threads = 0);
     ~SceneIntersector();
     AccelKind accel() const { return accel_; }
     std::size_t bounded_count() const { return bounded_.size(); }

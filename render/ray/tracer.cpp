@@ -298,7 +298,7 @@ Result<RenderResult> render(const Scene& scene, const RenderOptions& options) {
     out.height = cam.height;
     const auto t_build = Clock::now();
     out.plan = make_plan(scene, options.accel);
-    SceneIntersector world(scene, out.plan.accel);
+    SceneIntersector world(scene, out.plan.accel, options.threads);
     out.accel_nodes = world.bvh().nodes().size();
     out.memory = world.memory();
     out.triangles = scene.triangles.size();
