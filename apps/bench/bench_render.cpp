@@ -166,27 +166,35 @@ Status primary_ray_bench(const std::string& name, Scene scene, const RenderBench
     // (8·bx .. 8·bx+7, 8·by .. 8·by+7).
     std::vector<float> packed(rays.size());
     const int bx_count = (cam.width + 7) / 8, by_count = (cam.height + 7) / 8;
+    auto packets_of = [&](const SceneIntersector& w, std::vector<float>& out, Stats& stats) {
+        return time_operation([&] {
+            std::vector<Stats> per_chunk((std::size_t(bx_count) * by_count + 63) / 64);
+            parallel_chunks(std::size_t(bx_count) * by_count, o.threads, [&](std::size_t b, std::size_t e) {
+                Stats& st = per_chunk[b / 64];
+                Ray block[kPacketMax];
+                Hit hits[kPacketMax];
+                std::size_t index[kPacketMax];
+                for (std::size_t k = b; k < e; ++k) {
+                    const int x0 = int(k % bx_count) * 8, y0 = int(k / bx_count) * 8;
+                    const int n = for_each_in_block(x0, y0, cam.width, cam.height, [&](int i, int x, int y) {
+                        index[i] = std::size_t(y) * cam.width + x;
+                        block[i] = rays[index[i]];
+                    });
+                    const std::uint64_t found = w.nearest_packet(block, n, hits, st);
+                    for (int i = 0; i < n; ++i) out[index[i]] = (found >> i & 1) ? float(hits[i].t) : INFINITY;
+                }
+            }, 64);
+            stats = Stats{};
+            for (const Stats& st : per_chunk) stats += st;
+        }, o.timing);
+    };
     Stats packet_stats;
-    Timing t_packet = time_operation([&] {
-        std::vector<Stats> per_chunk((std::size_t(bx_count) * by_count + 63) / 64);
-        parallel_chunks(std::size_t(bx_count) * by_count, o.threads, [&](std::size_t b, std::size_t e) {
-            Stats& st = per_chunk[b / 64];
-            Ray block[kPacketMax];
-            Hit hits[kPacketMax];
-            std::size_t index[kPacketMax];
-            for (std::size_t k = b; k < e; ++k) {
-                const int x0 = int(k % bx_count) * 8, y0 = int(k / bx_count) * 8;
-                const int n = for_each_in_block(x0, y0, cam.width, cam.height, [&](int i, int x, int y) {
-                    index[i] = std::size_t(y) * cam.width + x;
-                    block[i] = rays[index[i]];
-                });
-                const std::uint64_t found = world.nearest_packet(block, n, hits, st);
-                for (int i = 0; i < n; ++i) packed[index[i]] = (found >> i & 1) ? float(hits[i].t) : INFINITY;
-            }
-        }, 64);
-        packet_stats = Stats{};
-        for (const Stats& st : per_chunk) packet_stats += st;
-    }, o.timing);
+    const Timing t_packet = packets_of(world, packed, packet_stats);
+    // The same packets through the compact mesh (an identity instance: the packets continue
+    // in the mesh's own 4-wide BVH, render/ray/bvh4_packet.hpp).
+    std::vector<float> packed_compact(rays.size());
+    Stats packet_compact_stats;
+    const Timing t_packet_compact = packets_of(world_compact, packed_compact, packet_compact_stats);
     std::size_t packet_mismatch = 0;
     for (std::size_t i = 0; i < rays.size(); ++i)
         if (!(packed[i] == ours[i])) ++packet_mismatch;
@@ -200,6 +208,20 @@ Status primary_ray_bench(const std::string& name, Scene scene, const RenderBench
     rp.extra["packet_fallback_rays"] = std::uint64_t(packet_stats.packet_fallback_rays);
     rp.extra["node_tests_per_ray"] = double(packet_stats.node_visits) / rays.size();
     rp.extra["triangle_tests_per_ray"] = double(packet_stats.intersection_tests) / rays.size();
+    Record rpc = rp;
+    rpc.variant = "bvh 8x8 packets compact mesh " + std::to_string(o.threads) + "t";
+    rpc.measured = {"imgtool", "Mrays/s", mrays / t_packet_compact.median_s, t_packet_compact};
+    std::size_t packet_compact_mismatch = 0;
+    for (std::size_t i = 0; i < rays.size(); ++i)
+        if (!(packed_compact[i] == compact_t[i])) ++packet_compact_mismatch;
+    rpc.extra["rays_differing_from_compact_single_rays"] = packet_compact_mismatch;
+    rpc.extra.erase("rays_differing_from_single_rays");
+    rpc.extra["speedup_over_compact_single_rays"] = t_compact.median_s / t_packet_compact.median_s;
+    rpc.extra["speed_vs_flat_packets"] = t_packet.median_s / t_packet_compact.median_s;
+    rpc.extra["bytes_per_triangle"] = world_compact.memory().per_mesh_triangle();
+    rpc.extra["packet_fallback_rays"] = std::uint64_t(packet_compact_stats.packet_fallback_rays);
+    rpc.extra["node_tests_per_ray"] = double(packet_compact_stats.node_visits) / rays.size();
+    rpc.extra["triangle_tests_per_ray"] = double(packet_compact_stats.intersection_tests) / rays.size();
     if (EmbreeScene::available()) {
         progress.step(name + " embree");
         // Build times, one build each (ours: the binary SAH BVH, its 4-wide collapse and the leaf
@@ -236,6 +258,8 @@ Status primary_ray_bench(const std::string& name, Scene scene, const RenderBench
             if (a != b || (a && std::abs(theirs[i] - theirs16[i]) > 1e-3f * std::max(1.0f, theirs[i]))) ++disagree16;
         }
         rp.reference = Measurement{"embree rtcIntersect16", "Mrays/s", mrays / t_emb16.median_s, t_emb16};
+        rpc.reference = rp.reference;
+        rpc.extra["embree_rtcIntersect1_mrays"] = mrays / t_emb.median_s;
         rp.extra["embree_rtcIntersect1_mrays"] = mrays / t_emb.median_s;
         rp.extra["embree16_rays_differing_from_embree1"] = disagree16;
         rb.reference = r.reference;
@@ -247,6 +271,7 @@ Status primary_ray_bench(const std::string& name, Scene scene, const RenderBench
     report.add(std::move(rc));
     report.add(std::move(r));
     report.add(std::move(rp));
+    report.add(std::move(rpc));
     return {};
 }
 

@@ -34,6 +34,7 @@ public:
     // BVH, traversed by single rays only, does not, and drops the binary tree after this).
     void build(const Bvh& binary, bool map = true);
     bool empty() const { return nodes_.empty(); }
+    const Bvh4Node& node(std::uint32_t i) const { return nodes_[i]; }
     std::size_t size() const { return nodes_.size(); }
     std::size_t bytes() const {
         return nodes_.capacity() * sizeof(nodes_[0]) + from_binary_.capacity() * sizeof(std::uint32_t);

@@ -253,23 +253,11 @@ bool SceneIntersector::test_instance(std::uint32_t index, const Ray& ray, double
     const RayPre pre(r);
     Hit h;
     std::uint32_t found_slot = 0;
-    // A leaf: its packs of four triangles, in AVX2 lanes or one triangle after another.
-    const bool simd = wide_ && pack_simd_available();
     auto leaf = [&](std::uint32_t first_pack, std::uint32_t count) {
-        bool hit_here = false;
-        for (std::uint32_t b = 0; count > 0; ++b) {
-            const int lanes = int(std::min<std::uint32_t>(count, TrianglePack::kLanes));
-            count -= std::uint32_t(lanes);
-            stats.intersection_tests += std::uint64_t(lanes);
-            const TrianglePack& pk = a.packs[first_pack + b];
-            const int l = simd ? intersect_pack_avx2(pk, lanes, r, pre, best, h)
-                               : intersect_pack_scalar(pk, lanes, r, pre, best, h);
-            if (l < 0) continue;
-            found_slot = (first_pack + b) * TrianglePack::kLanes + std::uint32_t(l);
-            hit_here = true;
-            if (any) return true;
-        }
-        return hit_here;
+        const std::uint32_t s = mesh_leaf(a, first_pack, count, r, pre, best, h, any, stats);
+        if (s == kNoSlot) return false;
+        found_slot = s;
+        return true;
     };
     const bool found = wide_ ? a.bvh4.traverse_leaves(pre, best, any, stats, leaf)
                              : a.bvh4.traverse_leaves<true>(pre, best, any, stats, leaf);
@@ -280,6 +268,25 @@ bool SceneIntersector::test_instance(std::uint32_t index, const Ray& ray, double
     hit.slot = found_slot;
     hit.material = a.mesh->material;
     return true;
+}
+
+std::uint32_t SceneIntersector::mesh_leaf(const MeshAccel& a, std::uint32_t first_pack, std::uint32_t count,
+                                          const Ray& r, const RayPre& pre, double& best, Hit& h, bool any,
+                                          Stats& stats) const {
+    // The leaf's packs of four triangles, in AVX2 lanes or one triangle after another.
+    const bool simd = wide_ && pack_simd_available();
+    std::uint32_t found = kNoSlot;
+    for (std::uint32_t b = 0; count > 0; ++b) {
+        const int lanes = int(std::min<std::uint32_t>(count, TrianglePack::kLanes));
+        count -= std::uint32_t(lanes);
+        stats.intersection_tests += std::uint64_t(lanes);
+        const TrianglePack& pk = a.packs[first_pack + b];
+        const int l = simd ? intersect_pack_avx2(pk, lanes, r, pre, best, h) : intersect_pack_scalar(pk, lanes, r, pre, best, h);
+        if (l < 0) continue;
+        found = (first_pack + b) * TrianglePack::kLanes + std::uint32_t(l);
+        if (any) break;
+    }
+    return found;
 }
 
 bool SceneIntersector::test(PrimRef p, const Ray& ray, const RayPre& pre, double& best,

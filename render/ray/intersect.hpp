@@ -98,6 +98,9 @@ private:
     // An instance: the ray moved into the mesh's space (same t), its BVH traversed.
     bool test_instance(std::uint32_t index, const Ray& ray, double& best, Hit& hit, bool any, Stats& stats) const;
     void finish_instance(std::uint32_t index, Hit& hit, Vec3& shading) const;
+    // Instances the rays of a packet reached, each traced afterwards as a packet in its own space.
+    std::uint64_t instance_packets(const Ray* rays, const std::uint32_t* slots, const std::uint64_t* masks,
+                                   int count, RayPacket& pk, Hit* hits, Stats& stats) const;
     void triangle_uv(const Triangle& t, Hit& hit) const;
     void finish(const Ray& ray, Hit& hit) const;
     const Scene& scene_;
@@ -136,6 +139,11 @@ private:
         std::vector<TrianglePack, AlignedAllocator<TrianglePack, 64>> packs;
     };
     std::vector<MeshAccel> meshes_;
+    // Tests the packs from `first_pack` holding `count` triangles of mesh `a` for ray r (in the
+    // mesh's space); the hit's slot (4·pack + lane, lowering best, filling h) or kNoSlot.
+    static constexpr std::uint32_t kNoSlot = 0xffffffffu;
+    std::uint32_t mesh_leaf(const MeshAccel& a, std::uint32_t first_pack, std::uint32_t count, const Ray& r,
+                            const RayPre& pre, double& best, Hit& h, bool any, Stats& stats) const;
     std::vector<std::uint32_t> instance_mesh_;  // scene instance -> meshes_ index
 };
 
