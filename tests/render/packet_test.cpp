@@ -48,8 +48,17 @@ TEST(Packet, MortonPositionsCoverTheBlockOnce) {
     EXPECT_EQ(y, 1);
 }
 
-TEST(Packet, FindsExactlyTheHitsOfSingleRays) {
-    Scene s = bunny();
+// `instanced`: the bunny as a mesh instance (its packets continue in the mesh's own BVH,
+// SceneIntersector::instance_packets) rather than flattened world-space triangles.
+void packets_find_the_hits_of_single_rays(bool instanced) {
+    auto d = load_scene(test::repo_path("data/scenes/bunny.json").string());
+    ASSERT_TRUE(d.ok());
+    FlattenOptions fo;
+    fo.instance_meshes = instanced;
+    auto scene = scene_at_frame(*d, 0, fo);
+    ASSERT_TRUE(scene.ok());
+    const Scene& s = *scene;
+    ASSERT_EQ(s.instances.empty(), !instanced);
     SceneIntersector world(s, AccelKind::bvh);
     // Several views, some of which put the optical axis inside a block (direction signs
     // differ there, so those blocks take the single-ray path).
@@ -92,6 +101,10 @@ TEST(Packet, FindsExactlyTheHitsOfSingleRays) {
     // Sharing the upper levels of the tree: far fewer node tests than ray-by-ray.
     EXPECT_LT(packet_stats.node_visits * 2, single_stats.node_visits);
 }
+
+TEST(Packet, FindsExactlyTheHitsOfSingleRays) { packets_find_the_hits_of_single_rays(false); }
+
+TEST(Packet, FindsExactlyTheHitsOfSingleRaysInsideInstances) { packets_find_the_hits_of_single_rays(true); }
 
 TEST(Packet, IncoherentBundlesFallBackToSingleRays) {
     Scene s = bunny();
