@@ -47,6 +47,20 @@ Scene flatten(const SceneDesc& d, bool instances) {
     return std::move(*s);
 }
 
+// A ray from a random point of the scene's box in a random direction (LCG `state`).
+Ray random_ray(std::uint64_t& state) {
+    auto rnd = [&] {
+        state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+        return double(state >> 11) * 0x1p-53;
+    };
+    Ray r;
+    r.origin = {rnd() * 6 - 3, rnd() * 3, rnd() * 6 - 3};
+    r.dir = normalize(Vec3{rnd() - 0.5, rnd() - 0.5, rnd() - 0.5});
+    r.tmin = 1e-6;
+    r.tmax = 10;
+    return r;
+}
+
 TEST(Instancing, InstancedAndFlattenedRendersAgree) {
     for (bool smooth : {false, true}) {
         auto d = parse_scene(scene_text(smooth), "instances", ".");
@@ -92,17 +106,9 @@ TEST(Instancing, QueriesAgreeWithTheFlattenedSceneOnRandomRays) {
     const Scene flat = flatten(*d, false), inst = flatten(*d, true);
     const SceneIntersector wf(flat, AccelKind::bvh), wi(inst, AccelKind::bvh);
     std::uint64_t state = 7;
-    auto rnd = [&] {
-        state = state * 6364136223846793005ULL + 1442695040888963407ULL;
-        return double(state >> 11) * 0x1p-53;
-    };
     int hits = 0;
     for (int i = 0; i < 4000; ++i) {
-        Ray r;
-        r.origin = {rnd() * 6 - 3, rnd() * 3, rnd() * 6 - 3};
-        r.dir = normalize(Vec3{rnd() - 0.5, rnd() - 0.5, rnd() - 0.5});
-        r.tmin = 1e-6;
-        r.tmax = 10;
+        const Ray r = random_ray(state);
         Stats s;
         Hit hf, hi;
         const bool a = wf.nearest(r, hf, s), b = wi.nearest(r, hi, s);
@@ -128,18 +134,10 @@ TEST(Instancing, ScalarAndSseTraversalOfAMeshBvhFindIdenticalHits) {
     SceneIntersector sse(inst, AccelKind::bvh), scalar(inst, AccelKind::bvh);
     scalar.use_wide_bvh(false);
     std::uint64_t state = 11;
-    auto rnd = [&] {
-        state = state * 6364136223846793005ULL + 1442695040888963407ULL;
-        return double(state >> 11) * 0x1p-53;
-    };
     int hits = 0;
     Stats sa, sb;
     for (int i = 0; i < 4000; ++i) {
-        Ray r;
-        r.origin = {rnd() * 6 - 3, rnd() * 3, rnd() * 6 - 3};
-        r.dir = normalize(Vec3{rnd() - 0.5, rnd() - 0.5, rnd() - 0.5});
-        r.tmin = 1e-6;
-        r.tmax = 10;
+        const Ray r = random_ray(state);
         Hit ha, hb;
         const bool a = sse.nearest(r, ha, sa), b = scalar.nearest(r, hb, sb);
         ASSERT_EQ(a, b) << i;
