@@ -18,7 +18,7 @@ RayPre::RayPre(const Ray& r) {
     if (r.dir[kz] < 0) std::swap(kx, ky);  // keep the winding direction
     sx = r.dir[kx] / r.dir[kz];
     sy = r.dir[ky] / r.dir[kz];
-    sz = 1.0 / r.dir[kz];
+    sz = inv_dir[kz];  // = 1.0 / r.dir[kz], the same division
     for (int k = 0; k < 3; ++k) {
         of[k] = float(r.origin[k]);
         idf[k] = float(inv_dir[k]);
