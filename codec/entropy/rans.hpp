@@ -129,11 +129,13 @@ private:
     // Renormalisation without a data-dependent branch: the word at min(pos, size) is always
     // readable (the copy is padded with zeros), and pos only advances when it is taken.
     std::uint32_t renormalize(std::uint32_t x) {
-        const bool take = x < kRansLow;
+        // (Masks, not a conditional: compilers turn `take ? … : x` into a branch, and whether a
+        // word is taken is data, about one symbol in five.)
+        const std::uint32_t take = std::uint32_t(x < kRansLow), mask = 0u - take;
         const std::size_t at = pos_ < size_ ? pos_ : size_;
         const std::uint32_t w = std::uint32_t(data_[at]) | std::uint32_t(data_[at + 1]) << 8;
-        pos_ += take ? 2 : 0;
-        return take ? (x << 16 | w) : x;
+        pos_ += 2 * std::size_t(take);
+        return (x << (16 & mask)) | (w & mask);
     }
 
     const std::uint8_t* data_ = nullptr;  // the stream and 8 zero bytes (the caller's storage)

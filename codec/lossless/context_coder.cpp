@@ -178,6 +178,9 @@ bool code_planes_loop(Planes& p, Planes* ref, bool run_mode, Backend& be) {
                 }
             }
             force_regular = false;
+            // Unrolled: the per-channel state (the rANS states above all) then has constant
+            // indices and can live in registers.
+#pragma GCC unroll 4
             for (int c = 0; c < C; ++c) {
                 const int a = cur[c][x - 1], b = up[c][x], cc = up[c][x - 1];
                 const int d3 = cc - a;

@@ -19,8 +19,10 @@
 namespace imgtool::codec::ctx {
 
 // Errval (sign-corrected, reduced to [−RANGE/2, RANGE/2]) → 0, 1, 2, ... for the ANS tokens.
-inline std::uint32_t fold(int e) { return e >= 0 ? std::uint32_t(2 * e) : std::uint32_t(-2 * e - 1); }
-inline int unfold(std::uint32_t v) { return (v & 1u) ? -int((v + 1) >> 1) : int(v >> 1); }
+// Both without a branch (the sign is a coin flip on photographs, and a mispredicted branch costs
+// as much as the rest of a sample): 2e XOR (e >> 31), and (v >> 1) XOR −(v & 1).
+inline std::uint32_t fold(int e) { return std::uint32_t(2 * e) ^ std::uint32_t(e >> 31); }
+inline int unfold(std::uint32_t v) { return int(v >> 1) ^ -int(v & 1u); }
 
 // MSB-first bits without data-dependent branches: put() ORs n ≤ 32 bits into a 64-bit
 // accumulator and stores the whole bytes with one unaligned 8-byte store every time; room is
@@ -213,7 +215,9 @@ struct AnsReader {
     RansDecoder dec;
     PaddedBitReader raw;
     std::int64_t max_errval;  // per plane: |Errval| ≤ RANGE / 2; larger values are damage
-    bool bad = false;
+    // Nonzero after damage; 64-bit, not bool: a bool store may alias anything, and the loop's
+    // other members would be reloaded after each one.
+    std::uint64_t bad = 0;
 
     static constexpr bool kLocalCopy = true;
     int run_context() const { return channels * kActivityClasses; }
@@ -225,13 +229,13 @@ struct AnsReader {
     }
     [[gnu::always_inline]] int residual(int channel, int cls, const ContextStats&) {
         const std::uint32_t v = value(channel * kActivityClasses + cls, channel);
-        bad |= v > std::uint32_t(2 * max_errval);
+        bad |= std::uint64_t(v > std::uint32_t(2 * max_errval));
         return unfold(v);
     }
-    int run(int max) {
+    [[gnu::always_inline]] int run(int max) {
         const std::uint32_t r = value(run_context(), 0);
         if (r > std::uint32_t(max)) {
-            bad = true;
+            bad = 1;
             return max;
         }
         return int(r);

@@ -68,11 +68,12 @@ struct ContextStats {
     // high when B > 0: B −= N, C += 1 (not above MAX_C), B = min(B, 0).
     int b = s.b, c = s.c;
     const int low = -int(b <= -n), high = -int(b > 0);
+    // (The bounds by masks: `low ? max(b, 1 − N) : b` compiles to a branch.)
     b += n & low;
-    b = low ? std::max(b, 1 - n) : b;
+    b = std::max(b, ((1 - n) & low) | (INT32_MIN & ~low));
     c -= 1 & low & -int(c > kMinC);
     b -= n & high;
-    b = high ? std::min(b, 0) : b;
+    b = std::min(b, INT32_MAX & ~high);
     c += 1 & high & -int(c < kMaxC);
     s.b = b;
     s.c = static_cast<std::int16_t>(c);
@@ -121,13 +122,25 @@ inline HybridToken hybrid_token(std::uint32_t v) {
     const unsigned m = (v >> (e - 1)) & 1u;
     return {big ? 16u + 2u * unsigned(e - 4) + m : v, big ? e - 1 : 0, big ? v & ((1u << (e - 1)) - 1) : 0u};
 }
-// The value of a token with its raw bits (raw < 2^raw_bits(token)).
-inline int hybrid_raw_bits(unsigned token) { return token < 16 ? 0 : int(4 + (token - 16) / 2) - 1; }
-inline std::uint32_t hybrid_value(unsigned token, std::uint32_t raw) {
-    if (token < 16) return token;
-    const int e = int(4 + (token - 16) / 2);
-    return (1u << e) | ((token - 16) & 1u) << (e - 1) | raw;
-}
+// The value of a token with its raw bits (raw < 2^raw_bits(token)): base(token) + raw, with
+// base = token below 16, else (2 + m) · 2^(e − 1); by a 48-entry table, without a branch.
+struct HybridDecodeTable {
+    std::array<std::uint32_t, 64> base{};
+    std::array<std::uint8_t, 64> bits{};
+    constexpr HybridDecodeTable() {
+        for (unsigned t = 0; t < 64; ++t) {
+            if (t < 16) {
+                base[t] = t, bits[t] = 0;
+            } else {
+                const unsigned e = 4 + (t - 16) / 2, m = (t - 16) & 1u;
+                base[t] = e < 31 ? (2u + m) << (e - 1) : 0u, bits[t] = static_cast<std::uint8_t>(e - 1);
+            }
+        }
+    }
+};
+inline constexpr HybridDecodeTable kHybridDecode{};
+inline int hybrid_raw_bits(unsigned token) { return kHybridDecode.bits[token & 63u]; }
+inline std::uint32_t hybrid_value(unsigned token, std::uint32_t raw) { return kHybridDecode.base[token & 63u] + raw; }
 
 // T.87's run-length order J (A.7.1.1).
 inline constexpr std::array<int, 32> kRunJ = {0, 0, 0, 0, 1, 1, 1, 1, 2, 2, 2, 2, 3, 3, 3, 3,
