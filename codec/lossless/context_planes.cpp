@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <limits>
+#include <string>
 
 #include "codec/lossless/detail/context_model.hpp"
 
@@ -12,7 +13,7 @@ namespace imgtool::codec::ctx {
 namespace {
 
 // One pixel's R, G, B (x[0..2]) to the planes' values and back.
-inline void forward(CtxTransform t, int r, int g, int b, int out[3]) {
+[[gnu::always_inline]] inline void forward(CtxTransform t, int r, int g, int b, int out[3]) {
     switch (t) {
         case CtxTransform::none: out[0] = r, out[1] = g, out[2] = b; return;
         case CtxTransform::subtract_green: out[0] = g, out[1] = r - g, out[2] = b - g; return;
@@ -24,7 +25,7 @@ inline void forward(CtxTransform t, int r, int g, int b, int out[3]) {
         }
     }
 }
-inline void inverse(CtxTransform t, int p0, int p1, int p2, int rgb[3]) {
+[[gnu::always_inline]] inline void inverse(CtxTransform t, int p0, int p1, int p2, int rgb[3]) {
     switch (t) {
         case CtxTransform::none: rgb[0] = p0, rgb[1] = p1, rgb[2] = p2; return;
         case CtxTransform::subtract_green: rgb[1] = p0, rgb[0] = p1 + p0, rgb[2] = p2 + p0; return;
@@ -59,23 +60,100 @@ Result<Planes> empty_planes(int width, int height, int channels, int bits, CtxTr
     return p;
 }
 
+namespace {
+
+// Row loops specialised on the sample type and the transform (the per-pixel switch and type test
+// cost a tenth of the decoding time otherwise).
+template <class T, CtxTransform Tr>
+void image_to_planes(ConstImageView image, Planes& p) {
+    const int C = image.channels(), W = image.width();
+    for (int y = 0; y < image.height(); ++y) {
+        const T* src = image.row_as<T>(y);
+        std::int32_t* rows[4] = {};
+        for (int c = 0; c < C; ++c) rows[c] = p.row(c, y);
+        if (C >= 3) {
+            for (int x = 0; x < W; ++x) {
+                const T* px = src + std::size_t(x) * std::size_t(C);
+                int v[3];
+                forward(Tr, px[0], px[1], px[2], v);
+                rows[0][x] = v[0], rows[1][x] = v[1], rows[2][x] = v[2];
+                if (C == 4) rows[3][x] = px[3];
+            }
+        } else {
+            for (int x = 0; x < W; ++x) {
+                for (int c = 0; c < C; ++c) rows[c][x] = src[std::size_t(x) * std::size_t(C) + std::size_t(c)];
+            }
+        }
+    }
+}
+
+// Returns the first row with a colour outside the sample range (damaged planes), or −1.
+template <class T, CtxTransform Tr>
+int planes_to_image(const Planes& p, Image& img, int& bad_x) {
+    const int C = p.channels, W = p.width;
+    for (int y = 0; y < p.height; ++y) {
+        T* dst = img.row_as<T>(y);
+        const std::int32_t* rows[4] = {};
+        for (int c = 0; c < C; ++c) rows[c] = p.row(c, y);
+        if (C >= 3) {
+            unsigned outside = 0;
+            for (int x = 0; x < W; ++x) {
+                int rgb[3];
+                inverse(Tr, rows[0][x], rows[1][x], rows[2][x], rgb);
+                // Planes decoded from a damaged stream can hold combinations that no RGB triple
+                // gives; they must not wrap into valid-looking samples silently.
+                outside |= unsigned(rgb[0] | rgb[1] | rgb[2]) > unsigned(p.maxval) ? 1u : 0u;
+                T* px = dst + std::size_t(x) * std::size_t(C);
+                px[0] = static_cast<T>(rgb[0]), px[1] = static_cast<T>(rgb[1]), px[2] = static_cast<T>(rgb[2]);
+                if (C == 4) px[3] = static_cast<T>(rows[3][x]);
+            }
+            if (outside) {
+                for (int x = 0; x < W; ++x) {
+                    int rgb[3];
+                    inverse(Tr, rows[0][x], rows[1][x], rows[2][x], rgb);
+                    if (unsigned(rgb[0] | rgb[1] | rgb[2]) > unsigned(p.maxval)) {
+                        bad_x = x;
+                        return y;
+                    }
+                }
+            }
+        } else {
+            for (int x = 0; x < W; ++x) {
+                for (int c = 0; c < C; ++c) dst[std::size_t(x) * std::size_t(C) + std::size_t(c)] = static_cast<T>(rows[c][x]);
+            }
+        }
+    }
+    return -1;
+}
+
+template <class T>
+int planes_to_image_t(const Planes& p, CtxTransform t, Image& img, int& bad_x) {
+    switch (t) {
+        case CtxTransform::subtract_green: return planes_to_image<T, CtxTransform::subtract_green>(p, img, bad_x);
+        case CtxTransform::ycocg_r: return planes_to_image<T, CtxTransform::ycocg_r>(p, img, bad_x);
+        default: return planes_to_image<T, CtxTransform::none>(p, img, bad_x);
+    }
+}
+
+template <class T>
+void image_to_planes_t(ConstImageView image, CtxTransform t, Planes& p) {
+    switch (t) {
+        case CtxTransform::subtract_green: return image_to_planes<T, CtxTransform::subtract_green>(image, p);
+        case CtxTransform::ycocg_r: return image_to_planes<T, CtxTransform::ycocg_r>(image, p);
+        default: return image_to_planes<T, CtxTransform::none>(image, p);
+    }
+}
+
+}  // namespace
+
 Result<Planes> to_planes(ConstImageView image, CtxTransform transform) {
     const int C = image.channels();
     auto p = empty_planes(image.width(), image.height(), C, image.type() == SampleType::uint16 ? 16 : 8, transform);
     if (!p) return p;
-    for (int y = 0; y < image.height(); ++y) {
-        std::int32_t* rows[4] = {};
-        for (int c = 0; c < C; ++c) rows[c] = p->row(c, y);
-        for (int x = 0; x < image.width(); ++x) {
-            if (C >= 3) {
-                int v[3] = {};
-                forward(transform, sample(image, x, y, 0), sample(image, x, y, 1), sample(image, x, y, 2), v);
-                rows[0][x] = v[0], rows[1][x] = v[1], rows[2][x] = v[2];
-                if (C == 4) rows[3][x] = sample(image, x, y, 3);
-            } else {
-                for (int c = 0; c < C; ++c) rows[c][x] = sample(image, x, y, c);
-            }
-        }
+    if (image.type() == SampleType::uint16) {
+        image_to_planes_t<std::uint16_t>(image, transform, *p);
+    } else {
+        image_to_planes_t<std::uint8_t>(image, transform, *p);
     }
     return p;
 }
@@ -83,35 +161,12 @@ Result<Planes> to_planes(ConstImageView image, CtxTransform transform) {
 Result<Image> from_planes(const Planes& p, CtxTransform transform, SampleType type, const ImageLimits& limits) {
     auto img = Image::create(p.width, p.height, p.channels, type, ColorSpace::unknown, limits);
     if (!img) return img;
-    const int C = p.channels;
-    for (int y = 0; y < p.height; ++y) {
-        const std::int32_t* rows[4] = {};
-        for (int c = 0; c < C; ++c) rows[c] = p.row(c, y);
-        auto put = [&](int x, int c, int v) {
-            if (type == SampleType::uint16) {
-                img->row_as<std::uint16_t>(y)[std::size_t(x) * std::size_t(C) + std::size_t(c)] = static_cast<std::uint16_t>(v);
-            } else {
-                img->row_as<std::uint8_t>(y)[std::size_t(x) * std::size_t(C) + std::size_t(c)] = static_cast<std::uint8_t>(v);
-            }
-        };
-        for (int x = 0; x < p.width; ++x) {
-            if (C >= 3) {
-                int rgb[3] = {};
-                inverse(transform, rows[0][x], rows[1][x], rows[2][x], rgb);
-                for (int c = 0; c < 3; ++c) {
-                    // Planes decoded from a damaged stream can hold combinations that no RGB
-                    // triple gives; they must not wrap into valid-looking samples silently.
-                    if (rgb[c] < 0 || rgb[c] > p.maxval) {
-                        return make_error(ErrorKind::corrupt_data, "ctx: decoded colour outside the sample range at pixel (" +
-                                                                       std::to_string(x) + ", " + std::to_string(y) + ")");
-                    }
-                    put(x, c, rgb[c]);
-                }
-                if (C == 4) put(x, 3, rows[3][x]);
-            } else {
-                for (int c = 0; c < C; ++c) put(x, c, rows[c][x]);
-            }
-        }
+    int bad_x = 0;
+    const int bad_y = type == SampleType::uint16 ? planes_to_image_t<std::uint16_t>(p, transform, *img, bad_x)
+                                                 : planes_to_image_t<std::uint8_t>(p, transform, *img, bad_x);
+    if (bad_y >= 0) {
+        return make_error(ErrorKind::corrupt_data, "ctx: decoded colour outside the sample range at pixel (" +
+                                                       std::to_string(bad_x) + ", " + std::to_string(bad_y) + ")");
     }
     return img;
 }
