@@ -56,28 +56,38 @@ inline int quantize_gradient(int d, const Thresholds& t) {
 // channels interleaved per pixel, in regular and run mode; C channels (1..4). Returns false when
 // the back end reported damage. The channels' dependency chains are independent within a pixel,
 // so the processor overlaps them; the arithmetic is branch-free where the data decides.
-template <bool Decode, int C, bool Temporal, class Backend>
+// Wide: planes of more than 8 bits, whose gradients need clamping to the context table.
+template <bool Decode, int C, bool Temporal, bool Wide, class Backend>
 bool code_planes_loop(Planes& p, Planes* ref, bool run_mode, Backend& be);
 
 // Back ends that are trivially copyable (kLocalCopy) run on a local copy, copied back after.
 template <bool Decode, int C, bool Temporal, class Backend>
 bool code_planes_n(Planes& p, Planes* ref, bool run_mode, Backend& be) {
+    auto run = [&](Backend& b) {
+        return p.maxval > 255 ? code_planes_loop<Decode, C, Temporal, true>(p, ref, run_mode, b)
+                              : code_planes_loop<Decode, C, Temporal, false>(p, ref, run_mode, b);
+    };
     if constexpr (requires { Backend::kLocalCopy; }) {
         static_assert(std::is_trivially_copyable_v<Backend>);
         Backend local = be;
-        const bool ok = code_planes_loop<Decode, C, Temporal>(p, ref, run_mode, local);
+        const bool ok = run(local);
         be = local;
         return ok;
     } else {
-        return code_planes_loop<Decode, C, Temporal>(p, ref, run_mode, be);
+        return run(be);
     }
 }
 
-template <bool Decode, int C, bool Temporal, class Backend>
+// The terms of one sample that depend on the row above only (computed ahead of the serial pass).
+struct RowTerms {
+    std::int32_t qpart;  // 81·Q1 + 9·Q2
+    std::int32_t apart;  // |d − b| + |b − c| + |e_b| + (|e_c| + |e_d|) / 2
+};
+
+template <bool Decode, int C, bool Temporal, bool Wide, class Backend>
 bool code_planes_loop(Planes& p, Planes* ref, bool run_mode, Backend& be) {
     const int W = p.width, H = p.height;
     const ContextTables contexts(p.maxval);
-    static const ActivityClasses activity_class;
     int lo[C], hi[C], range[C];
     for (int c = 0; c < C; ++c) {
         lo[c] = p.lo[std::size_t(c)], hi[c] = p.hi[std::size_t(c)], range[c] = hi[c] - lo[c] + 1;
@@ -86,15 +96,20 @@ bool code_planes_loop(Planes& p, Planes* ref, bool run_mode, Backend& be) {
     for (int c = 0; c < C; ++c) {
         for (int q = 0; q < kContexts; ++q) stats[std::size_t(c) * kContexts + std::size_t(q)].a = std::max(2, (range[c] + 32) >> 6);
     }
-    // |Errval| of the previous and the current row per channel (index x + 1; 0 at the borders).
+    // |Errval| of the previous and the current row, channels interleaved: index (x + 1)·C + c
+    // (0 at the borders).
     const std::size_t stride = std::size_t(W + 2);
     std::vector<std::int32_t> err_up(static_cast<std::size_t>(C) * stride, 0), err_cur(err_up.size(), 0);
-    // Temporal: the errors of the spatial and of the temporal prediction alone, as err_up/err_cur.
+    // Temporal: the errors of the spatial and of the temporal prediction alone, per channel
+    // (index c·(W + 2) + x + 1).
     std::vector<std::int32_t> es_up, es_cur, et_up, et_cur;
     if constexpr (Temporal) es_up = es_cur = et_up = et_cur = err_up;
-    std::vector<std::int32_t> qpart(static_cast<std::size_t>(C) * std::size_t(W)), apart(qpart.size());
+    std::vector<RowTerms> terms(static_cast<std::size_t>(C) * std::size_t(W));
     std::vector<std::uint8_t> flat_up(static_cast<std::size_t>(W));
     const Thresholds th = default_thresholds(p.maxval);
+    // Indexed by c − a; 8-bit planes (all in [−255, 255], the decoder checks every sample) have
+    // |c − a| ≤ 510 < 1023, so only wider ones need the clamp.
+    const std::int16_t* q1 = contexts.q1.data() + 1023;
     std::int32_t* up[C];
     std::int32_t* cur[C];
     std::int32_t* rup[C];
@@ -112,32 +127,36 @@ bool code_planes_loop(Planes& p, Planes* ref, bool run_mode, Backend& be) {
                 rup[c][W] = rup[c][W - 1];
             }
         }
-        if constexpr (!Decode) be.reserve_row(W * C);
+        if constexpr (!Decode) be.reserve_row(W * (C + 1) + 1);  // a run symbol at most per regular pixel, + 1
         // The terms of every sample that depend on the row above only — the partial context
         // 81·Q1 + 9·Q2, the partial activity |d − b| + |b − c| + |e_b| + (|e_c| + |e_d|)/2, and
         // whether the row above is flat around x in every channel — in branch-free loops
-        // (vectorised by the compiler) ahead of the serial pass.
+        // ahead of the serial pass.
         std::fill(flat_up.begin(), flat_up.end(), std::uint8_t{1});
+        const std::int32_t* eu = err_up.data() + C;
         for (int c = 0; c < C; ++c) {
             const std::int32_t* u = up[c];
-            const std::int32_t* eu = &err_up[std::size_t(c) * stride + 1];
-            std::int32_t* qp = &qpart[std::size_t(c) * std::size_t(W)];
-            std::int32_t* ap = &apart[std::size_t(c) * std::size_t(W)];
+            RowTerms* t = terms.data() + c;
             for (int x = 0; x < W; ++x) {
                 const int b = u[x], cc = u[x - 1], d = u[x + 1];
                 const int d1 = d - b, d2 = b - cc;
-                qp[x] = 81 * quantize_gradient(d1, th) + 9 * quantize_gradient(d2, th);
-                ap[x] = std::abs(d1) + std::abs(d2) + eu[x] + ((eu[x - 1] + eu[x + 1]) >> 1);
+                t[x * C].qpart = 81 * quantize_gradient(d1, th) + 9 * quantize_gradient(d2, th);
+                t[x * C].apart = std::abs(d1) + std::abs(d2) + eu[x * C + c] + ((eu[(x - 1) * C + c] + eu[(x + 1) * C + c]) >> 1);
                 flat_up[std::size_t(x)] &= std::uint8_t(d1 == 0 && d2 == 0);
             }
         }
+        // The serial state of each channel in registers: a (the left sample), c (the upper-left
+        // one, the previous b) and |Errval| of the left sample.
+        int pa[C], pc[C], pe[C];
+        for (int c = 0; c < C; ++c) pa[c] = cur[c][-1], pc[c] = up[c][-1], pe[c] = 0;
+        std::int32_t* ecur = err_cur.data() + C;
         bool force_regular = false;
         for (int x = 0; x < W;) {
             if (run_mode && !force_regular && flat_up[std::size_t(x)]) {
                 bool flat = true;
                 for (int c = 0; c < C; ++c) {
                     const std::int32_t b = up[c][x];
-                    flat = flat && cur[c][x - 1] == b && up[c][x - 1] == b && up[c][x + 1] == b;
+                    flat = flat && pa[c] == b && pc[c] == b && up[c][x + 1] == b;
                 }
                 if (flat) {
                     int length;
@@ -147,17 +166,16 @@ bool code_planes_loop(Planes& p, Planes* ref, bool run_mode, Backend& be) {
                         length = 0;
                         while (x + length < W) {
                             bool same = true;
-                            for (int c = 0; c < C; ++c) same = same && cur[c][x + length] == cur[c][x - 1];
+                            for (int c = 0; c < C; ++c) same = same && cur[c][x + length] == pa[c];
                             if (!same) break;
                             ++length;
                         }
                         be.run(length, W - x);
                     }
                     for (int c = 0; c < C; ++c) {
-                        std::int32_t* e = &err_cur[std::size_t(c) * stride + 1];
                         for (int i = 0; i < length; ++i) {
-                            if constexpr (Decode) cur[c][x + i] = cur[c][x - 1];
-                            e[x + i] = 0;
+                            if constexpr (Decode) cur[c][x + i] = pa[c];
+                            ecur[(x + i) * C + c] = 0;
                         }
                         if constexpr (Temporal) {
                             // Spatial prediction is exact in a run; the temporal one's error is
@@ -171,6 +189,7 @@ bool code_planes_loop(Planes& p, Planes* ref, bool run_mode, Backend& be) {
                                     std::abs(v - (r + med(cur[c][xi - 1] - ra, up[c][xi] - rb, up[c][xi - 1] - rc)));
                             }
                         }
+                        if (length > 0) pc[c] = up[c][x + length - 1], pe[c] = 0;  // pa unchanged
                     }
                     x += length;
                     force_regular = true;  // the pixel that ends the run (if any) differs
@@ -178,13 +197,14 @@ bool code_planes_loop(Planes& p, Planes* ref, bool run_mode, Backend& be) {
                 }
             }
             force_regular = false;
+            const RowTerms* t = terms.data() + std::size_t(x) * C;
             // Unrolled: the per-channel state (the rANS states above all) then has constant
             // indices and can live in registers.
 #pragma GCC unroll 4
             for (int c = 0; c < C; ++c) {
-                const int a = cur[c][x - 1], b = up[c][x], cc = up[c][x - 1];
+                const int a = pa[c], b = up[c][x], cc = pc[c];
                 const int d3 = cc - a;
-                const int qs = qpart[std::size_t(c) * std::size_t(W) + std::size_t(x)] + contexts.q1[ContextTables::at(d3)];
+                const int qs = t[c].qpart + q1[Wide ? std::clamp(d3, -1023, 1023) : d3];
                 const int neg = qs >> 31;              // all ones for a negative context
                 const int q = (qs ^ neg) - neg;
                 ContextStats& s = stats[std::size_t(c) * kContexts + std::size_t(q)];
@@ -210,27 +230,27 @@ bool code_planes_loop(Planes& p, Planes* ref, bool run_mode, Backend& be) {
                     pred = int((pred * ws + pt * wt + (ws + wt) / 2) / (ws + wt));
                 }
                 const int px = std::min(std::max(pred + (Temporal ? 0 : (s.c ^ neg) - neg), lo[c]), hi[c]);
-                std::int32_t* ec = &err_cur[std::size_t(c) * stride + 1];
-                const int act = apart[std::size_t(c) * std::size_t(W) + std::size_t(x)] + std::abs(d3) + 2 * ec[x - 1];
-                const int cls = activity_class(act);
-                int errval;
+                const int act = t[c].apart + std::abs(d3) + 2 * pe[c];
+                int errval, v;
                 if constexpr (Decode) {
-                    errval = be.residual(c, cls, s);
-                    int v = px + ((errval ^ neg) - neg);
+                    errval = be.residual(c, act, s);
+                    v = px + ((errval ^ neg) - neg);
                     v += v < lo[c] ? range[c] : 0;
                     v -= v > hi[c] ? range[c] : 0;
                     if (v < lo[c] || v > hi[c]) return false;  // |Errval| beyond RANGE: damage
                     cur[c][x] = v;
                 } else {
-                    errval = ((cur[c][x] - px) ^ neg) - neg;
+                    v = cur[c][x];
+                    errval = ((v - px) ^ neg) - neg;
                     errval += errval < 0 ? range[c] : 0;
                     errval -= errval >= (range[c] + 1) / 2 ? range[c] : 0;
-                    be.residual(c, cls, s, errval);
+                    be.residual(c, act, s, errval);
                 }
                 update_stats(s, errval);
-                ec[x] = errval < 0 ? -errval : errval;
+                const int ae = errval < 0 ? -errval : errval;
+                ecur[x * C + c] = ae;
+                pe[c] = ae, pa[c] = v, pc[c] = b;
                 if constexpr (Temporal) {
-                    const int v = cur[c][x];
                     esc[x] = std::abs(v - std::min(std::max(a + b - cc, mn), mx));
                     etc[x] = std::abs(v - pt);
                 }
@@ -396,7 +416,17 @@ Result<Image> ctx_decode(std::span<const std::uint8_t> data, int width, int heig
         const std::span<const std::uint8_t> raw = body.subspan(at + 8 + std::size_t(n));
         int max_errval = 0;
         for (int c = 0; c < channels; ++c) max_errval = std::max(max_errval, (planes->hi[std::size_t(c)] - planes->lo[std::size_t(c)] + 1) / 2);
-        AnsReader r{channels, symbols.data(), freq_cum.data(), table_of.data(), *dec, PaddedBitReader(raw, raw_storage), max_errval};
+        // The table of each channel's activities directly (activity class, then its group).
+        static const ActivityClasses classes;
+        std::vector<std::uint16_t> table_of_activity(std::size_t(channels) * 4096);
+        for (int c = 0; c < channels; ++c) {
+            for (int act = 0; act < 4096; ++act) {
+                table_of_activity[std::size_t(c) * 4096 + std::size_t(act)] =
+                    static_cast<std::uint16_t>(table_of[std::size_t(c * kActivityClasses + classes(act))]);
+            }
+        }
+        AnsReader r{channels, symbols.data(), freq_cum.data(), table_of_activity.data(), table_of.back(), *dec,
+                    PaddedBitReader(raw, raw_storage), max_errval};
         if (!code_planes<true>(*planes, ref_planes ? &*ref_planes : nullptr, run_mode, r) || r.bad) return stream_error("coded residuals damaged");
         if (Status st = r.dec.finish("ctx"); !st) return st.error();
         if (r.raw.overrun() || r.raw.bytes_used() != raw.size()) return stream_error("raw bits damaged or truncated");

@@ -139,30 +139,58 @@ inline std::uint32_t group_classes(std::span<const std::uint64_t> counts) {
 }
 
 
+// The encoder's loop only records (context << 24 | value) per symbol; the tokens, their counts,
+// the raw bits and the rANS pass run over the records afterwards (finish), in tight loops whose
+// state stays in registers.
 struct AnsWriter {
     int channels;
-    std::vector<std::uint16_t> symbols;  // context << 6 | token, in coding order
-    std::vector<std::uint64_t> counts;   // per context, kTokens each
-    RawBitWriter raw;
+    std::vector<std::uint32_t> records;  // context << 24 | value, in coding order
+    std::uint32_t* out = nullptr;        // the next record
 
-    void reserve_row(int samples) { raw.reserve(std::size_t(samples) * 4 + 64); }
-
-    explicit AnsWriter(int c, std::size_t samples) : channels(c), counts((std::size_t(c) * kActivityClasses + 1) * kTokens, 0) {
-        symbols.reserve(samples + samples / 8);
+    explicit AnsWriter(int c, std::size_t samples) : channels(c), records(samples + samples / 8 + 64) { out = records.data(); }
+    // Room for n more records.
+    void reserve_row(int n) {
+        const std::size_t used = std::size_t(out - records.data());
+        if (records.size() < used + std::size_t(n)) records.resize(std::max(2 * records.size(), used + std::size_t(n)));
+        out = records.data() + used;
     }
     int run_context() const { return channels * kActivityClasses; }
-    void value(int context, std::uint32_t v) {
-        const HybridToken t = hybrid_token(v);
-        symbols.push_back(static_cast<std::uint16_t>(context << 6 | int(t.token)));
-        ++counts[std::size_t(context) * kTokens + t.token];
-        raw.put(t.raw, t.raw_bits);
+    [[gnu::always_inline]] void residual(int channel, int act, const ContextStats&, int errval) {
+        static const ActivityClasses classes;
+        *out++ = std::uint32_t(channel * kActivityClasses + classes(act)) << 24 | fold(errval);
     }
-    void residual(int channel, int cls, const ContextStats&, int errval) {
-        value(channel * kActivityClasses + cls, fold(errval));
-    }
-    void run(int length, int) { value(run_context(), std::uint32_t(length)); }
+    void run(int length, int) { *out++ = std::uint32_t(run_context()) << 24 | std::uint32_t(length); }
 
-    std::vector<std::uint8_t> finish(std::vector<std::uint8_t> out) {
+    std::vector<std::uint8_t> finish(std::vector<std::uint8_t> out_bytes) {
+        const std::uint32_t* rec = records.data();
+        const std::size_t n = std::size_t(out - rec);
+        const int contexts = run_context() + 1;
+        // The token counts per context and the raw bits, in coding order.
+        std::vector<std::uint64_t> counts(std::size_t(contexts) * kTokens, 0);
+        std::vector<std::uint8_t> raw_bytes(n * 3 + 16);  // ≤ 19 raw bits per value
+        {
+            std::uint8_t* buf = raw_bytes.data();
+            std::uint64_t* cnt = counts.data();
+            std::uint64_t acc = 0;
+            std::size_t pos = 0;
+            int used = 0;
+            for (std::size_t i = 0; i < n; ++i) {
+                const HybridToken t = hybrid_token(rec[i] & 0xFFFFFFu);
+                ++cnt[(rec[i] >> 24) * kTokens + t.token];
+                // RawBitWriter::put's arithmetic on locals (MSB first, whole bytes stored).
+                acc |= (std::uint64_t(t.raw) << (63 - used - t.raw_bits)) << 1;
+                used += t.raw_bits;
+                detail::store_be64(buf + pos, acc);
+                pos += std::size_t(used >> 3);
+                acc <<= (used & ~7);
+                used &= 7;
+            }
+            if (used > 0) {
+                detail::store_be64(buf + pos, acc);
+                ++pos;
+            }
+            raw_bytes.resize(pos);
+        }
         // Per channel, consecutive activity classes share a table where the bits a table costs
         // exceed what separate statistics save (small images, rarely used classes).
         BitWriter head;
@@ -189,19 +217,23 @@ struct AnsWriter {
             tables.push_back(*RansTable::from_frequencies(f, false));
         }
         const std::vector<std::uint8_t> h = head.finish();
-        out.insert(out.end(), h.begin(), h.end());
+        out_bytes.insert(out_bytes.end(), h.begin(), h.end());
+        std::vector<const RansTable*> table_of_context(static_cast<std::size_t>(contexts));
+        std::vector<int> state_of_context(static_cast<std::size_t>(contexts));
+        for (int k = 0; k < contexts; ++k) {
+            table_of_context[std::size_t(k)] = &tables[std::size_t(table_of[std::size_t(k)])];
+            state_of_context[std::size_t(k)] = k < run_context() ? k / kActivityClasses : 0;
+        }
         RansEncoder enc(channels);
-        for (std::size_t i = symbols.size(); i-- > 0;) {
-            const int context = symbols[i] >> 6;
-            const int state = context < run_context() ? context / kActivityClasses : 0;
-            enc.put(state, tables[std::size_t(table_of[std::size_t(context)])], symbols[i] & 63u);
+        for (std::size_t i = n; i-- > 0;) {
+            const std::uint32_t context = rec[i] >> 24;
+            enc.put(state_of_context[context], *table_of_context[context], hybrid_token(rec[i] & 0xFFFFFFu).token);
         }
         const std::vector<std::uint8_t> stream = enc.finish();
-        for (int b = 0; b < 8; ++b) out.push_back(static_cast<std::uint8_t>(std::uint64_t(stream.size()) >> (8 * b)));
-        out.insert(out.end(), stream.begin(), stream.end());
-        const std::vector<std::uint8_t> r = raw.finish();
-        out.insert(out.end(), r.begin(), r.end());
-        return out;
+        for (int b = 0; b < 8; ++b) out_bytes.push_back(static_cast<std::uint8_t>(std::uint64_t(stream.size()) >> (8 * b)));
+        out_bytes.insert(out_bytes.end(), stream.begin(), stream.end());
+        out_bytes.insert(out_bytes.end(), raw_bytes.begin(), raw_bytes.end());
+        return out_bytes;
     }
 };
 
@@ -211,7 +243,8 @@ struct AnsReader {
     int channels;
     const std::uint8_t* symbols;     // per table kRansTotal slot symbols (RansTable::symbol_of_slot)
     const std::uint32_t* freq_cum;   // per table kRansMaxAlphabet entries (RansTable::freq_cum)
-    const std::uint32_t* table_of;   // per context: its table
+    const std::uint16_t* table_of_activity;  // per channel 4096 entries: the table of min(activity, 4095)
+    std::uint32_t run_table;
     RansDecoder dec;
     PaddedBitReader raw;
     std::int64_t max_errval;  // per plane: |Errval| ≤ RANGE / 2; larger values are damage
@@ -220,20 +253,19 @@ struct AnsReader {
     std::uint64_t bad = 0;
 
     static constexpr bool kLocalCopy = true;
-    int run_context() const { return channels * kActivityClasses; }
-    [[gnu::always_inline]] std::uint32_t value(int context, int state) {
-        const std::size_t t = table_of[context];
+    [[gnu::always_inline]] std::uint32_t value(std::size_t t, int state) {
         const unsigned token = dec.get(state, symbols + t * kRansTotal, freq_cum + t * kRansMaxAlphabet);
         const int nb = hybrid_raw_bits(token);
         return hybrid_value(token, raw.get(nb));
     }
-    [[gnu::always_inline]] int residual(int channel, int cls, const ContextStats&) {
-        const std::uint32_t v = value(channel * kActivityClasses + cls, channel);
+    [[gnu::always_inline]] int residual(int channel, int act, const ContextStats&) {
+        const std::size_t t = table_of_activity[std::size_t(channel) * 4096 + std::size_t(std::min(act, 4095))];
+        const std::uint32_t v = value(t, channel);
         bad |= std::uint64_t(v > std::uint32_t(2 * max_errval));
         return unfold(v);
     }
     [[gnu::always_inline]] int run(int max) {
-        const std::uint32_t r = value(run_context(), 0);
+        const std::uint32_t r = value(run_table, 0);
         if (r > std::uint32_t(max)) {
             bad = 1;
             return max;
