@@ -60,32 +60,25 @@ inline int quantize_gradient(int d, const Thresholds& t) {
 template <bool Decode, int C, bool Temporal, bool Wide, class Backend>
 bool code_planes_loop(Planes& p, Planes* ref, bool run_mode, Backend& be);
 
-// Back ends that are trivially copyable (kLocalCopy) run on a local copy, copied back after.
 template <bool Decode, int C, bool Temporal, class Backend>
 bool code_planes_n(Planes& p, Planes* ref, bool run_mode, Backend& be) {
-    auto run = [&](Backend& b) {
-        return p.maxval > 255 ? code_planes_loop<Decode, C, Temporal, true>(p, ref, run_mode, b)
-                              : code_planes_loop<Decode, C, Temporal, false>(p, ref, run_mode, b);
-    };
-    if constexpr (requires { Backend::kLocalCopy; }) {
-        static_assert(std::is_trivially_copyable_v<Backend>);
-        Backend local = be;
-        const bool ok = run(local);
-        be = local;
-        return ok;
-    } else {
-        return run(be);
-    }
+    return p.maxval > 255 ? code_planes_loop<Decode, C, Temporal, true>(p, ref, run_mode, be)
+                          : code_planes_loop<Decode, C, Temporal, false>(p, ref, run_mode, be);
 }
 
-// The terms of one sample that depend on the row above only (computed ahead of the serial pass).
-struct RowTerms {
-    std::int32_t qpart;  // 81·Q1 + 9·Q2
-    std::int32_t apart;  // |d − b| + |b − c| + |e_b| + (|e_c| + |e_d|) / 2
-};
+// Back ends that are trivially copyable (kLocalCopy) are used through a local copy in the loop,
+// which the compiler can keep in registers (not through the caller's object, whose members
+// every store of the loop might alias); copied back when the loop ends.
+template <class Backend>
+using LoopBackend = std::conditional_t<requires { Backend::kLocalCopy; }, Backend, Backend&>;
 
 template <bool Decode, int C, bool Temporal, bool Wide, class Backend>
-bool code_planes_loop(Planes& p, Planes* ref, bool run_mode, Backend& be) {
+bool code_planes_loop(Planes& p, Planes* ref, bool run_mode, Backend& be_out) {
+    LoopBackend<Backend> be = be_out;
+    auto done = [&](bool ok) {
+        if constexpr (requires { Backend::kLocalCopy; }) be_out = be;
+        return ok;
+    };
     const int W = p.width, H = p.height;
     const ContextTables contexts(p.maxval);
     int lo[C], hi[C], range[C];
@@ -96,15 +89,14 @@ bool code_planes_loop(Planes& p, Planes* ref, bool run_mode, Backend& be) {
     for (int c = 0; c < C; ++c) {
         for (int q = 0; q < kContexts; ++q) stats[std::size_t(c) * kContexts + std::size_t(q)].a = std::max(2, (range[c] + 32) >> 6);
     }
-    // |Errval| of the previous and the current row, channels interleaved: index (x + 1)·C + c
-    // (0 at the borders).
+    // |Errval| of the previous and the current row per channel (index c·(W + 2) + x + 1; 0 at
+    // the borders).
     const std::size_t stride = std::size_t(W + 2);
     std::vector<std::int32_t> err_up(static_cast<std::size_t>(C) * stride, 0), err_cur(err_up.size(), 0);
-    // Temporal: the errors of the spatial and of the temporal prediction alone, per channel
-    // (index c·(W + 2) + x + 1).
+    // Temporal: the errors of the spatial and of the temporal prediction alone, as err_up/err_cur.
     std::vector<std::int32_t> es_up, es_cur, et_up, et_cur;
     if constexpr (Temporal) es_up = es_cur = et_up = et_cur = err_up;
-    std::vector<RowTerms> terms(static_cast<std::size_t>(C) * std::size_t(W));
+    std::vector<std::int32_t> qpart(static_cast<std::size_t>(C) * std::size_t(W)), apart(qpart.size());
     std::vector<std::uint8_t> flat_up(static_cast<std::size_t>(W));
     const Thresholds th = default_thresholds(p.maxval);
     // Indexed by c − a; 8-bit planes (all in [−255, 255], the decoder checks every sample) have
@@ -133,15 +125,16 @@ bool code_planes_loop(Planes& p, Planes* ref, bool run_mode, Backend& be) {
         // whether the row above is flat around x in every channel — in branch-free loops
         // ahead of the serial pass.
         std::fill(flat_up.begin(), flat_up.end(), std::uint8_t{1});
-        const std::int32_t* eu = err_up.data() + C;
         for (int c = 0; c < C; ++c) {
             const std::int32_t* u = up[c];
-            RowTerms* t = terms.data() + c;
+            const std::int32_t* eu = &err_up[std::size_t(c) * stride + 1];
+            std::int32_t* qp = &qpart[std::size_t(c) * std::size_t(W)];
+            std::int32_t* ap = &apart[std::size_t(c) * std::size_t(W)];
             for (int x = 0; x < W; ++x) {
                 const int b = u[x], cc = u[x - 1], d = u[x + 1];
                 const int d1 = d - b, d2 = b - cc;
-                t[x * C].qpart = 81 * quantize_gradient(d1, th) + 9 * quantize_gradient(d2, th);
-                t[x * C].apart = std::abs(d1) + std::abs(d2) + eu[x * C + c] + ((eu[(x - 1) * C + c] + eu[(x + 1) * C + c]) >> 1);
+                qp[x] = 81 * quantize_gradient(d1, th) + 9 * quantize_gradient(d2, th);
+                ap[x] = std::abs(d1) + std::abs(d2) + eu[x] + ((eu[x - 1] + eu[x + 1]) >> 1);
                 flat_up[std::size_t(x)] &= std::uint8_t(d1 == 0 && d2 == 0);
             }
         }
@@ -149,7 +142,7 @@ bool code_planes_loop(Planes& p, Planes* ref, bool run_mode, Backend& be) {
         // one, the previous b) and |Errval| of the left sample.
         int pa[C], pc[C], pe[C];
         for (int c = 0; c < C; ++c) pa[c] = cur[c][-1], pc[c] = up[c][-1], pe[c] = 0;
-        std::int32_t* ecur = err_cur.data() + C;
+        std::int32_t* ecur = err_cur.data() + 1;  // ecur[c·(W + 2) + x]
         bool force_regular = false;
         for (int x = 0; x < W;) {
             if (run_mode && !force_regular && flat_up[std::size_t(x)]) {
@@ -175,7 +168,7 @@ bool code_planes_loop(Planes& p, Planes* ref, bool run_mode, Backend& be) {
                     for (int c = 0; c < C; ++c) {
                         for (int i = 0; i < length; ++i) {
                             if constexpr (Decode) cur[c][x + i] = pa[c];
-                            ecur[(x + i) * C + c] = 0;
+                            ecur[std::size_t(c) * stride + std::size_t(x + i)] = 0;
                         }
                         if constexpr (Temporal) {
                             // Spatial prediction is exact in a run; the temporal one's error is
@@ -197,20 +190,19 @@ bool code_planes_loop(Planes& p, Planes* ref, bool run_mode, Backend& be) {
                 }
             }
             force_regular = false;
-            const RowTerms* t = terms.data() + std::size_t(x) * C;
             // Unrolled: the per-channel state (the rANS states above all) then has constant
             // indices and can live in registers.
 #pragma GCC unroll 4
             for (int c = 0; c < C; ++c) {
                 const int a = pa[c], b = up[c][x], cc = pc[c];
                 const int d3 = cc - a;
-                const int qs = t[c].qpart + q1[Wide ? std::clamp(d3, -1023, 1023) : d3];
+                const int qs = qpart[std::size_t(c) * std::size_t(W) + std::size_t(x)] + q1[Wide ? std::clamp(d3, -1023, 1023) : d3];
                 const int neg = qs >> 31;              // all ones for a negative context
                 const int q = (qs ^ neg) - neg;
                 ContextStats& s = stats[std::size_t(c) * kContexts + std::size_t(q)];
                 // MED = clamp(a + b − c, min(a, b), max(a, b)), then the bias, then the range.
-                const int mn = std::min(a, b), mx = std::max(a, b);
-                int pred = std::min(std::max(a + b - cc, mn), mx);
+                const int mn = min_bf(a, b), mx = max_bf(a, b);
+                int pred = min_bf(max_bf(a + b - cc, mn), mx);
                 int pt = 0;
                 std::int32_t* esc = nullptr;
                 std::int32_t* etc = nullptr;
@@ -230,25 +222,29 @@ bool code_planes_loop(Planes& p, Planes* ref, bool run_mode, Backend& be) {
                     pred = int((pred * ws + pt * wt + (ws + wt) / 2) / (ws + wt));
                 }
                 const int px = std::min(std::max(pred + (Temporal ? 0 : (s.c ^ neg) - neg), lo[c]), hi[c]);
-                const int act = t[c].apart + std::abs(d3) + 2 * pe[c];
+                const int act = apart[std::size_t(c) * std::size_t(W) + std::size_t(x)] + std::abs(d3) + 2 * pe[c];
                 int errval, v;
                 if constexpr (Decode) {
                     errval = be.residual(c, act, s);
                     v = px + ((errval ^ neg) - neg);
                     v += v < lo[c] ? range[c] : 0;
                     v -= v > hi[c] ? range[c] : 0;
-                    if (v < lo[c] || v > hi[c]) return false;  // |Errval| beyond RANGE: damage
+                    if (v < lo[c] || v > hi[c]) return done(false);  // |Errval| beyond RANGE: damage
                     cur[c][x] = v;
                 } else {
                     v = cur[c][x];
                     errval = ((v - px) ^ neg) - neg;
-                    errval += errval < 0 ? range[c] : 0;
-                    errval -= errval >= (range[c] + 1) / 2 ? range[c] : 0;
+                    errval += range[c] & (errval >> 31);  // (masks: the signs are data)
+                    errval -= range[c] & -int(errval >= (range[c] + 1) / 2);
                     be.residual(c, act, s, errval);
                 }
-                update_stats(s, errval);
+                if constexpr (requires { Backend::kUsesA; }) {
+                    update_stats<Backend::kUsesA>(s, errval);
+                } else {
+                    update_stats(s, errval);
+                }
                 const int ae = errval < 0 ? -errval : errval;
-                ecur[x * C + c] = ae;
+                ecur[std::size_t(c) * stride + std::size_t(x)] = ae;
                 pe[c] = ae, pa[c] = v, pc[c] = b;
                 if constexpr (Temporal) {
                     esc[x] = std::abs(v - std::min(std::max(a + b - cc, mn), mx));
@@ -263,10 +259,10 @@ bool code_planes_loop(Planes& p, Planes* ref, bool run_mode, Backend& be) {
             et_up.swap(et_cur);
         }
         if constexpr (Decode) {
-            if (be.bad) return false;
+            if (be.bad) return done(false);
         }
     }
-    return true;
+    return done(true);
 }
 
 template <bool Decode, bool Temporal, class Backend>
@@ -417,7 +413,7 @@ Result<Image> ctx_decode(std::span<const std::uint8_t> data, int width, int heig
         int max_errval = 0;
         for (int c = 0; c < channels; ++c) max_errval = std::max(max_errval, (planes->hi[std::size_t(c)] - planes->lo[std::size_t(c)] + 1) / 2);
         // The table of each channel's activities directly (activity class, then its group).
-        static const ActivityClasses classes;
+        const ActivityClasses& classes = kActivity;
         std::vector<std::uint16_t> table_of_activity(std::size_t(channels) * 4096);
         for (int c = 0; c < channels; ++c) {
             for (int act = 0; act < 4096; ++act) {

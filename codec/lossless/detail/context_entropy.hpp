@@ -154,10 +154,10 @@ struct AnsWriter {
         if (records.size() < used + std::size_t(n)) records.resize(std::max(2 * records.size(), used + std::size_t(n)));
         out = records.data() + used;
     }
+    static constexpr bool kUsesA = false;  // the statistic A is for Golomb codes only
     int run_context() const { return channels * kActivityClasses; }
     [[gnu::always_inline]] void residual(int channel, int act, const ContextStats&, int errval) {
-        static const ActivityClasses classes;
-        *out++ = std::uint32_t(channel * kActivityClasses + classes(act)) << 24 | fold(errval);
+        *out++ = std::uint32_t(channel * kActivityClasses + kActivity(act)) << 24 | fold(errval);
     }
     void run(int length, int) { *out++ = std::uint32_t(run_context()) << 24 | std::uint32_t(length); }
 
@@ -253,6 +253,7 @@ struct AnsReader {
     std::uint64_t bad = 0;
 
     static constexpr bool kLocalCopy = true;
+    static constexpr bool kUsesA = false;
     [[gnu::always_inline]] std::uint32_t value(std::size_t t, int state) {
         const unsigned token = dec.get(state, symbols + t * kRansTotal, freq_cum + t * kRansMaxAlphabet);
         const int nb = hybrid_raw_bits(token);

@@ -18,6 +18,11 @@ inline constexpr int kMinC = -128, kMaxC = 127;
 inline constexpr int kActivityClasses = 24;
 inline constexpr unsigned kTokens = 48;   // hybrid tokens of values < 2^20
 
+// Minimum and maximum by masks: GCC compiles the pair std::min(a, b), std::max(a, b) into a
+// branch (a > b swaps), which the data decides half the time.
+[[gnu::always_inline]] inline int min_bf(int x, int y) { return y ^ ((x ^ y) & -int(x < y)); }
+[[gnu::always_inline]] inline int max_bf(int x, int y) { return y ^ ((x ^ y) & -int(x > y)); }
+
 // T.87 C.2.4.1.1.1, default thresholds for NEAR = 0 from MAXVAL ≥ 128 (the planes here have
 // MAXVAL 255 or 65535).
 struct Thresholds {
@@ -53,30 +58,27 @@ struct ContextStats {
     std::int16_t c = 0, n = 1;
 };
 
-// A.6.1 and A.6.2 after coding Errval (sign-corrected, reduced) in context s.
+// A.6.1 and A.6.2 after coding Errval (sign-corrected, reduced) in context s. A (the sum of
+// |Errval|) only serves the Golomb parameter: TrackA = false leaves it (the ANS back end).
+template <bool TrackA = true>
 [[gnu::always_inline]] inline void update_stats(ContextStats& s, int errval) {
     s.b += errval;
-    s.a += errval < 0 ? -errval : errval;
+    if constexpr (TrackA) s.a += errval < 0 ? -errval : errval;
     if (s.n == kReset) [[unlikely]] {
         s.a >>= 1;
         s.b = s.b >= 0 ? s.b >> 1 : -((1 - s.b) >> 1);
         s.n = static_cast<std::int16_t>(s.n >> 1);
     }
     const int n = ++s.n;
-    // A.6.2 without data-dependent branches (the data decides them about half the time):
-    // low when B ≤ −N: B += N, C −= 1 (not below MIN_C), B = max(B, −N + 1);
-    // high when B > 0: B −= N, C += 1 (not above MAX_C), B = min(B, 0).
-    int b = s.b, c = s.c;
-    const int low = -int(b <= -n), high = -int(b > 0);
-    // (The bounds by masks: `low ? max(b, 1 − N) : b` compiles to a branch.)
-    b += n & low;
-    b = std::max(b, ((1 - n) & low) | (INT32_MIN & ~low));
-    c -= 1 & low & -int(c > kMinC);
-    b -= n & high;
-    b = std::min(b, INT32_MAX & ~high);
-    c += 1 & high & -int(c < kMaxC);
-    s.b = b;
-    s.c = static_cast<std::int16_t>(c);
+    // A.6.2: low when B ≤ −N: B += N, C −= 1 (not below MIN_C), B = max(B, −N + 1);
+    // high when B > 0: B −= N, C += 1 (not above MAX_C), B = min(B, 0). Whichever applies (or
+    // neither, when −N < B ≤ 0), B ends in [1 − N, 0], so one clamp after the step does both
+    // bounds; C moves by one within [MIN_C, MAX_C]. No branches: the data decides them about
+    // half the time.
+    const int b = s.b;
+    const int low = int(b <= -n), high = int(b > 0);
+    s.b = min_bf(max_bf(b + (n & -low) - (n & -high), 1 - n), 0);
+    s.c = static_cast<std::int16_t>(min_bf(max_bf(s.c + high - low, kMinC), kMaxC));
 }
 
 // A.5.1: the least k with N · 2^k ≥ A.
@@ -97,16 +99,17 @@ inline int med(int a, int b, int c) {
 // Activity → class 0..15: classes of roughly equal width in log scale.
 struct ActivityClasses {
     std::array<std::uint8_t, 4096> cls{};
-    ActivityClasses() {
-        static constexpr int kUpper[kActivityClasses - 1] = {1, 2, 3, 4, 6, 8, 10, 12, 15, 18, 22, 26, 31, 37, 44, 53, 64, 78, 96, 120, 155, 210, 300};
+    constexpr ActivityClasses() {
+        constexpr int kUpper[kActivityClasses - 1] = {1, 2, 3, 4, 6, 8, 10, 12, 15, 18, 22, 26, 31, 37, 44, 53, 64, 78, 96, 120, 155, 210, 300};
         int k = 0;
         for (int v = 0; v < 4096; ++v) {
             while (k < kActivityClasses - 1 && v >= kUpper[k]) ++k;
             cls[std::size_t(v)] = static_cast<std::uint8_t>(k);
         }
     }
-    int operator()(int activity) const { return cls[std::size_t(std::min(activity, 4095))]; }
+    constexpr int operator()(int activity) const { return cls[std::size_t(std::min(activity, 4095))]; }
 };
+inline constexpr ActivityClasses kActivity{};
 
 // Hybrid-integer token of v < 2^20: v itself below 16; else exponent e = floor(log2 v) ≥ 4 and
 // the bit below the leading one, token 16 + 2(e − 4) + that bit, and e − 1 raw bits.
