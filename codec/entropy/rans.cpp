@@ -129,13 +129,41 @@ Result<RansTable> RansTable::from_frequencies(std::span<const std::uint16_t> fre
     return t;
 }
 
+void RansEncoder::put_reversed(std::span<const std::uint8_t> symbols, std::span<const std::uint8_t> contexts,
+                               std::span<const RansTable* const> table_of_context,
+                               std::span<const std::uint8_t> state_of_context) {
+    const std::size_t n = std::min(symbols.size(), contexts.size());
+    reserve(n);
+    std::uint32_t x[kRansMaxStates];
+    for (int k = 0; k < kRansMaxStates; ++k) x[k] = x_[std::size_t(k)];
+    std::uint16_t* words = words_.data();
+    std::size_t used = used_;
+    for (std::size_t i = n; i-- > 0;) {
+        const std::size_t context = contexts[i];
+        const RansTable& table = *table_of_context[context];
+        const unsigned sym = symbols[i];
+        const unsigned k = state_of_context[context];
+        // put()'s arithmetic (the same bytes), the state in a local array.
+        const std::uint32_t f = table.freq[sym];
+        std::uint32_t xk = x[k];
+        const std::uint32_t move = std::uint32_t(std::uint64_t{xk} >= (std::uint64_t{kRansLow >> kRansProbBits} << 16) * f);
+        words[used] = static_cast<std::uint16_t>(xk & 0xFFFF);
+        used += move;
+        xk >>= 16 & (0u - move);
+        const auto q = static_cast<std::uint32_t>(double(xk) * table.inverse[sym] + 0x1p-20);
+        x[k] = (q << kRansProbBits) + (xk - q * f) + table.cum[sym];
+    }
+    used_ = used;
+    for (int k = 0; k < kRansMaxStates; ++k) x_[std::size_t(k)] = x[k];
+}
+
 std::vector<std::uint8_t> RansEncoder::finish() const {
     std::vector<std::uint8_t> out;
-    out.reserve(4 * std::size_t(states_) + 2 * words_.size());
+    out.reserve(4 * std::size_t(states_) + 2 * used_);
     for (int k = 0; k < states_; ++k) {
         for (int b = 0; b < 4; ++b) out.push_back(static_cast<std::uint8_t>(x_[std::size_t(k)] >> (8 * b)));
     }
-    for (std::size_t i = words_.size(); i-- > 0;) {
+    for (std::size_t i = used_; i-- > 0;) {
         out.push_back(static_cast<std::uint8_t>(words_[i] & 0xFF));
         out.push_back(static_cast<std::uint8_t>(words_[i] >> 8));
     }

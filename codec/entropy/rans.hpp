@@ -68,14 +68,23 @@ class RansEncoder {
 public:
     explicit RansEncoder(int states) : states_(states) { x_.fill(kRansLow); }
 
+    // Room for n more symbols (each moves at most one word out); put() grows the buffer itself
+    // when needed, this only saves the growing.
+    void reserve(std::size_t n) {
+        if (words_.size() < used_ + n) words_.resize(used_ + n);
+    }
+
     // Codes symbol s of `table` on state k; call in the reverse of the decoding order.
     void put(int k, const RansTable& table, unsigned s) {
         const std::uint32_t f = table.freq[s];
         std::uint32_t x = x_[std::size_t(k)];
-        if (std::uint64_t{x} >= (std::uint64_t{kRansLow >> kRansProbBits} << 16) * f) {  // 64-bit: f may be M
-            words_.push_back(static_cast<std::uint16_t>(x & 0xFFFF));
-            x >>= 16;
-        }
+        if (used_ == words_.size()) [[unlikely]] words_.resize(2 * used_ + 64);
+        // The word is stored always and kept when the state must shrink (a mask, not a branch:
+        // the data decides it about one symbol in five). 64-bit compare: f may be M.
+        const std::uint32_t move = std::uint32_t(std::uint64_t{x} >= (std::uint64_t{kRansLow >> kRansProbBits} << 16) * f);
+        words_[used_] = static_cast<std::uint16_t>(x & 0xFFFF);
+        used_ += move;
+        x >>= 16 & (0u - move);
         // floor(x / f) by the reciprocal: x < 2^32 and f ≤ 2^11, so x · (1/f) in double is within
         // 2^-21 of x / f, whose fraction is 0 or lies in [1/f, 1 − 1/f]; adding 2^-20 makes the
         // truncation exact (and the same on every IEEE-754 machine).
@@ -83,13 +92,19 @@ public:
         x_[std::size_t(k)] = (q << kRansProbBits) + (x - q * f) + table.cum[s];
     }
 
+    // put(state_of_context[k], *table_of_context[k], symbols[i]) with k = contexts[i] for
+    // i = n − 1 down to 0 (n = symbols.size() = contexts.size()), in one loop over local state.
+    void put_reversed(std::span<const std::uint8_t> symbols, std::span<const std::uint8_t> contexts,
+                      std::span<const RansTable* const> table_of_context, std::span<const std::uint8_t> state_of_context);
+
     // The stream (layout at the top of the file).
     std::vector<std::uint8_t> finish() const;
 
 private:
     int states_;
     std::array<std::uint32_t, kRansMaxStates> x_{};
-    std::vector<std::uint16_t> words_;  // in encoding order, i.e. reversed
+    std::vector<std::uint16_t> words_;  // in encoding order, i.e. reversed (the first used_)
+    std::size_t used_ = 0;
 };
 
 class RansDecoder {

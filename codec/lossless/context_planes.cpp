@@ -37,11 +37,6 @@ namespace {
     }
 }
 
-int sample(ConstImageView img, int x, int y, int c) {
-    return img.type() == SampleType::uint16 ? int(img.row_as<std::uint16_t>(y)[std::size_t(x) * std::size_t(img.channels()) + std::size_t(c)])
-                                            : int(img.row_as<std::uint8_t>(y)[std::size_t(x) * std::size_t(img.channels()) + std::size_t(c)]);
-}
-
 }  // namespace
 
 Result<Planes> empty_planes(int width, int height, int channels, int bits, CtxTransform transform) {
@@ -171,26 +166,60 @@ Result<Image> from_planes(const Planes& p, CtxTransform transform, SampleType ty
     return img;
 }
 
+namespace {
+
+// The sum of |MED residual| of transform Tr over one row (from x = 1) against the row above.
+template <class T, CtxTransform Tr>
+std::uint64_t row_cost(const T* cur, const T* up, int W, int C) {
+    int left[3] = {}, upleft[3] = {};
+    forward(Tr, cur[0], cur[1], cur[2], left);
+    forward(Tr, up[0], up[1], up[2], upleft);
+    std::uint64_t sum = 0;
+    for (int x = 1; x < W; ++x) {
+        const T* pc = cur + std::size_t(x) * std::size_t(C);
+        const T* pu = up + std::size_t(x) * std::size_t(C);
+        int v[3] = {}, u[3] = {};
+        forward(Tr, pc[0], pc[1], pc[2], v);
+        forward(Tr, pu[0], pu[1], pu[2], u);
+        for (int c = 0; c < 3; ++c) {
+            // MED (A.4.1) as clamp(a + b − c, min(a, b), max(a, b)), without a branch.
+            const int a = left[c], b = u[c], cc = upleft[c];
+            sum += std::uint64_t(std::abs(v[c] - min_bf(max_bf(a + b - cc, min_bf(a, b)), max_bf(a, b))));
+            left[c] = v[c], upleft[c] = u[c];
+        }
+    }
+    return sum;
+}
+
+// The costs of subtract-green, YCoCg-R and none over every eighth row.
+template <class T>
+void transform_costs(ConstImageView image, std::uint64_t cost[3]) {
+    const int C = image.channels(), W = image.width();
+    for (int y = 1; y < image.height(); y += 8) {
+        const T* cur = image.row_as<T>(y);
+        const T* up = image.row_as<T>(y - 1);
+        cost[0] += row_cost<T, CtxTransform::subtract_green>(cur, up, W, C);
+        cost[1] += row_cost<T, CtxTransform::ycocg_r>(cur, up, W, C);
+        cost[2] += row_cost<T, CtxTransform::none>(cur, up, W, C);
+    }
+}
+
+}  // namespace
+
 CtxTransform choose_transform(ConstImageView image) {
     CtxTransform best = CtxTransform::subtract_green;
     if (image.channels() < 3 || image.height() < 2) return best;
-    std::uint64_t best_cost = std::numeric_limits<std::uint64_t>::max();
-    for (CtxTransform t : {CtxTransform::subtract_green, CtxTransform::ycocg_r, CtxTransform::none}) {
-        std::uint64_t cost = 0;
-        for (int y = 1; y < image.height(); y += 8) {
-            int left[3] = {}, upleft[3] = {};
-            forward(t, sample(image, 0, y, 0), sample(image, 0, y, 1), sample(image, 0, y, 2), left);
-            forward(t, sample(image, 0, y - 1, 0), sample(image, 0, y - 1, 1), sample(image, 0, y - 1, 2), upleft);
-            for (int x = 1; x < image.width(); ++x) {
-                int cur[3] = {}, up[3] = {};
-                forward(t, sample(image, x, y, 0), sample(image, x, y, 1), sample(image, x, y, 2), cur);
-                forward(t, sample(image, x, y - 1, 0), sample(image, x, y - 1, 1), sample(image, x, y - 1, 2), up);
-                for (int c = 0; c < 3; ++c) cost += std::uint64_t(std::abs(cur[c] - med(left[c], up[c], upleft[c])));
-                std::copy(cur, cur + 3, left);
-                std::copy(up, up + 3, upleft);
-            }
-        }
-        if (cost < best_cost) best_cost = cost, best = t;
+    std::uint64_t cost[3] = {};
+    if (image.type() == SampleType::uint16) {
+        transform_costs<std::uint16_t>(image, cost);
+    } else {
+        transform_costs<std::uint8_t>(image, cost);
+    }
+    // The first of subtract-green, YCoCg-R, none with the least cost.
+    constexpr CtxTransform kOrder[3] = {CtxTransform::subtract_green, CtxTransform::ycocg_r, CtxTransform::none};
+    std::uint64_t best_cost = cost[0];
+    for (int t = 1; t < 3; ++t) {
+        if (cost[t] < best_cost) best_cost = cost[t], best = kOrder[t];
     }
     return best;
 }

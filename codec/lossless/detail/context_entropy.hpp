@@ -6,6 +6,7 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
 #include <cstdint>
@@ -139,6 +140,49 @@ inline std::uint32_t group_classes(std::span<const std::uint64_t> counts) {
 }
 
 
+// The hybrid tokens of values below 4096 (almost all), by table.
+struct SmallTokens {
+    std::array<std::uint8_t, 4096> token{};
+    constexpr SmallTokens() {
+        for (std::uint32_t v = 0; v < 4096; ++v) {
+            const int e = std::bit_width(v | 16u) - 1;
+            token[v] = static_cast<std::uint8_t>(v < 16 ? v : 16u + 2u * unsigned(e - 4) + ((v >> (e - 1)) & 1u));
+        }
+    }
+};
+inline constexpr SmallTokens kSmallTokens{};
+
+// Over n records (context << 24 | value): counts[context · kTokens + token] += 1, the tokens and
+// contexts as bytes, and the raw bits (MSB first, RawBitWriter's bytes) into `raw`, which has
+// room for 3n + 16 bytes; returns the number of raw bytes. State in locals, in registers.
+[[gnu::noinline]] inline std::size_t tokenize(const std::uint32_t* rec, std::size_t n, std::uint64_t* counts,
+                                              std::uint8_t* tokens, std::uint8_t* contexts, std::uint8_t* raw) {
+    std::uint64_t acc = 0;
+    std::size_t pos = 0;
+    int used = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+        const std::uint32_t v = rec[i] & 0xFFFFFFu, context = rec[i] >> 24;
+        const unsigned token = v < 4096 ? kSmallTokens.token[v] : hybrid_token(v).token;
+        const int nb = kHybridDecode.bits[token];
+        const std::uint32_t bits = v - kHybridDecode.base[token];
+        ++counts[context * kTokens + token];
+        tokens[i] = static_cast<std::uint8_t>(token);
+        contexts[i] = static_cast<std::uint8_t>(context);
+        // RawBitWriter::put's arithmetic.
+        acc |= (std::uint64_t(bits) << (63 - used - nb)) << 1;
+        used += nb;
+        detail::store_be64(raw + pos, acc);
+        pos += std::size_t(used >> 3);
+        acc <<= (used & ~7);
+        used &= 7;
+    }
+    if (used > 0) {
+        detail::store_be64(raw + pos, acc);
+        ++pos;
+    }
+    return pos;
+}
+
 // The encoder's loop only records (context << 24 | value) per symbol; the tokens, their counts,
 // the raw bits and the rANS pass run over the records afterwards (finish), in tight loops whose
 // state stays in registers.
@@ -168,29 +212,8 @@ struct AnsWriter {
         // The token counts per context and the raw bits, in coding order.
         std::vector<std::uint64_t> counts(std::size_t(contexts) * kTokens, 0);
         std::vector<std::uint8_t> raw_bytes(n * 3 + 16);  // ≤ 19 raw bits per value
-        {
-            std::uint8_t* buf = raw_bytes.data();
-            std::uint64_t* cnt = counts.data();
-            std::uint64_t acc = 0;
-            std::size_t pos = 0;
-            int used = 0;
-            for (std::size_t i = 0; i < n; ++i) {
-                const HybridToken t = hybrid_token(rec[i] & 0xFFFFFFu);
-                ++cnt[(rec[i] >> 24) * kTokens + t.token];
-                // RawBitWriter::put's arithmetic on locals (MSB first, whole bytes stored).
-                acc |= (std::uint64_t(t.raw) << (63 - used - t.raw_bits)) << 1;
-                used += t.raw_bits;
-                detail::store_be64(buf + pos, acc);
-                pos += std::size_t(used >> 3);
-                acc <<= (used & ~7);
-                used &= 7;
-            }
-            if (used > 0) {
-                detail::store_be64(buf + pos, acc);
-                ++pos;
-            }
-            raw_bytes.resize(pos);
-        }
+        std::vector<std::uint8_t> tokens(n), context_of(n);
+        raw_bytes.resize(tokenize(rec, n, counts.data(), tokens.data(), context_of.data(), raw_bytes.data()));
         // Per channel, consecutive activity classes share a table where the bits a table costs
         // exceed what separate statistics save (small images, rarely used classes).
         BitWriter head;
@@ -219,16 +242,13 @@ struct AnsWriter {
         const std::vector<std::uint8_t> h = head.finish();
         out_bytes.insert(out_bytes.end(), h.begin(), h.end());
         std::vector<const RansTable*> table_of_context(static_cast<std::size_t>(contexts));
-        std::vector<int> state_of_context(static_cast<std::size_t>(contexts));
+        std::vector<std::uint8_t> state_of_context(static_cast<std::size_t>(contexts));
         for (int k = 0; k < contexts; ++k) {
             table_of_context[std::size_t(k)] = &tables[std::size_t(table_of[std::size_t(k)])];
-            state_of_context[std::size_t(k)] = k < run_context() ? k / kActivityClasses : 0;
+            state_of_context[std::size_t(k)] = static_cast<std::uint8_t>(k < run_context() ? k / kActivityClasses : 0);
         }
         RansEncoder enc(channels);
-        for (std::size_t i = n; i-- > 0;) {
-            const std::uint32_t context = rec[i] >> 24;
-            enc.put(state_of_context[context], *table_of_context[context], hybrid_token(rec[i] & 0xFFFFFFu).token);
-        }
+        enc.put_reversed(tokens, context_of, table_of_context, state_of_context);
         const std::vector<std::uint8_t> stream = enc.finish();
         for (int b = 0; b < 8; ++b) out_bytes.push_back(static_cast<std::uint8_t>(std::uint64_t(stream.size()) >> (8 * b)));
         out_bytes.insert(out_bytes.end(), stream.begin(), stream.end());

@@ -119,11 +119,13 @@ struct HybridToken {
     std::uint32_t raw;
 };
 inline HybridToken hybrid_token(std::uint32_t v) {
-    // Branch-free (the choice below 16 is data-dependent): the small case selects its values.
-    const bool big = v >= 16;
+    // Branch-free (the choice below 16 is data-dependent): the small case selects its values by
+    // a mask (GCC compiles the conditional expressions into a branch).
+    const unsigned big = 0u - unsigned(v >= 16);
     const int e = std::bit_width(v | 16u) - 1;  // ≥ 4
     const unsigned m = (v >> (e - 1)) & 1u;
-    return {big ? 16u + 2u * unsigned(e - 4) + m : v, big ? e - 1 : 0, big ? v & ((1u << (e - 1)) - 1) : 0u};
+    const unsigned token = ((16u + 2u * unsigned(e - 4) + m) & big) | (v & ~big);
+    return {token, int(unsigned(e - 1) & big), v & ((1u << (e - 1)) - 1) & big};
 }
 // The value of a token with its raw bits (raw < 2^raw_bits(token)): base(token) + raw, with
 // base = token below 16, else (2 + m) · 2^(e − 1); by a 48-entry table, without a branch.
