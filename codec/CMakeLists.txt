@@ -12,6 +12,7 @@ add_library(imgtool_codec STATIC
   lossless/sequence.cpp
   lossless/context_planes.cpp
   lossless/context_coder.cpp
+  lossless/context_encoder.cpp
   entropy/rans.cpp
   jpeg/dct.cpp
   jpeg/dct_avx2.cpp

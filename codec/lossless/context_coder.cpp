@@ -9,6 +9,7 @@
 #include <type_traits>
 
 #include "codec/entropy/rans.hpp"
+#include "codec/lossless/detail/context_encoder.hpp"
 #include "codec/lossless/detail/context_entropy.hpp"
 #include "codec/lossless/detail/context_model.hpp"
 #include "codec/lossless/detail/context_planes.hpp"
@@ -27,30 +28,6 @@ Error stream_error(const std::string& message) {
 }
 
 // ---- The shared loop ----------------------------------------------------------------------------
-
-// The context index 81·Q1 + 9·Q2 + Q3 as three table lookups (A.3.3–A.3.4 before the sign
-// merge), over gradients clamped to ±1023 (T3 < 1023 for every MAXVAL).
-struct ContextTables {
-    std::array<std::int16_t, 2047> q81{}, q9{}, q1{};
-    explicit ContextTables(int maxval) {
-        const GradientQuantizer quantize(default_thresholds(maxval));
-        for (int d = -1023; d <= 1023; ++d) {
-            const int q = quantize(d);
-            q81[std::size_t(d + 1023)] = static_cast<std::int16_t>(81 * q);
-            q9[std::size_t(d + 1023)] = static_cast<std::int16_t>(9 * q);
-            q1[std::size_t(d + 1023)] = static_cast<std::int16_t>(q);
-        }
-    }
-    static std::size_t at(int d) { return std::size_t(std::clamp(d, -1023, 1023) + 1023); }
-    int operator()(int d1, int d2, int d3) const { return q81[at(d1)] + q9[at(d2)] + q1[at(d3)]; }
-};
-
-// Q of one gradient (A.3.3) without a branch or a table: the sign times the thresholds reached.
-inline int quantize_gradient(int d, const Thresholds& t) {
-    const int m = std::abs(d);
-    const int q = int(m > 0) + int(m >= t.t1) + int(m >= t.t2) + int(m >= t.t3);
-    return d < 0 ? -q : q;
-}
 
 // Codes (Decode = false: reads the planes; true: fills them) every sample in raster order,
 // channels interleaved per pixel, in regular and run mode; C channels (1..4). Returns false when
@@ -323,7 +300,11 @@ Result<std::vector<std::uint8_t>> ctx_encode(ConstImageView image, const CtxOpti
     const int C = image.channels();
     if (options.entropy == CtxEntropy::ans) {
         AnsWriter w(C, image.pixel_count() * std::size_t(C));
-        code_planes<false>(*planes, ref_planes ? &*ref_planes : nullptr, options.run_mode, w);
+        if (ref_planes || !ctx_pass_encoder_enabled) {
+            code_planes<false>(*planes, ref_planes ? &*ref_planes : nullptr, options.run_mode, w);
+        } else {
+            encode_spatial_ans(*planes, options.run_mode, w);  // the same records, in passes
+        }
         return w.finish(std::move(out));
     }
     GolombWriter w;

@@ -51,6 +51,30 @@ struct GradientQuantizer {
     }
 };
 
+// The context index 81·Q1 + 9·Q2 + Q3 as three table lookups (A.3.3–A.3.4 before the sign
+// merge), over gradients clamped to ±1023 (T3 < 1023 for every MAXVAL).
+struct ContextTables {
+    std::array<std::int16_t, 2047> q81{}, q9{}, q1{};
+    explicit ContextTables(int maxval) {
+        const GradientQuantizer quantize(default_thresholds(maxval));
+        for (int d = -1023; d <= 1023; ++d) {
+            const int q = quantize(d);
+            q81[std::size_t(d + 1023)] = static_cast<std::int16_t>(81 * q);
+            q9[std::size_t(d + 1023)] = static_cast<std::int16_t>(9 * q);
+            q1[std::size_t(d + 1023)] = static_cast<std::int16_t>(q);
+        }
+    }
+    static std::size_t at(int d) { return std::size_t(std::clamp(d, -1023, 1023) + 1023); }
+    int operator()(int d1, int d2, int d3) const { return q81[at(d1)] + q9[at(d2)] + q1[at(d3)]; }
+};
+
+// Q of one gradient (A.3.3) without a branch or a table: the sign times the thresholds reached.
+[[gnu::always_inline]] inline int quantize_gradient(int d, const Thresholds& t) {
+    const int m = std::abs(d);
+    const int q = int(m > 0) + int(m >= t.t1) + int(m >= t.t2) + int(m >= t.t3);
+    return d < 0 ? -q : q;
+}
+
 // The context statistics of one Q (A.2.1 initial values: A = max(2, (RANGE + 32) / 64),
 // B = C = 0, N = 1).
 struct ContextStats {
