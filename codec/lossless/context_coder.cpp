@@ -29,6 +29,36 @@ Error stream_error(const std::string& message) {
 
 // ---- The shared loop ----------------------------------------------------------------------------
 
+// The terms of one channel's row that depend on the row above u only (u[−1], u[W] the borders;
+// eu its |Errval|, eu[−1] = eu[W] = 0): the partial context 81·Q1 + 9·Q2 (A.3.3), the partial
+// activity |d − b| + |b − c| + |e_b| + (|e_c| + |e_d|)/2, and flatness (d − b = b − c = 0) ANDed
+// into flat_up. The same source built for AVX2 when the CPU has it (ctx_simd_enabled).
+[[gnu::always_inline]] inline void up_terms_body(const std::int32_t* __restrict u, const std::int32_t* __restrict eu, int W,
+                                                 Thresholds th, std::int32_t* __restrict qp, std::int32_t* __restrict ap,
+                                                 std::uint8_t* __restrict flat_up) {
+    const int t1 = th.t1, t2 = th.t2, t3 = th.t3;
+    auto quantize = [=](int d) {  // quantize_gradient on locals, for the vectoriser
+        const int m = d < 0 ? -d : d;
+        const int k = int(m > 0) + int(m >= t1) + int(m >= t2) + int(m >= t3);
+        return d < 0 ? -k : k;
+    };
+    for (int x = 0; x < W; ++x) {
+        const int b = u[x], cc = u[x - 1], d = u[x + 1];
+        const int d1 = d - b, d2 = b - cc;
+        qp[x] = 81 * quantize(d1) + 9 * quantize(d2);
+        ap[x] = std::abs(d1) + std::abs(d2) + eu[x] + ((eu[x - 1] + eu[x + 1]) >> 1);
+        flat_up[std::size_t(x)] &= std::uint8_t(d1 == 0 && d2 == 0);
+    }
+}
+__attribute__((target("avx2"))) void up_terms_avx2(const std::int32_t* u, const std::int32_t* eu, int W, Thresholds th,
+                                                   std::int32_t* qp, std::int32_t* ap, std::uint8_t* flat_up) {
+    up_terms_body(u, eu, W, th, qp, ap, flat_up);
+}
+void up_terms_default(const std::int32_t* u, const std::int32_t* eu, int W, Thresholds th, std::int32_t* qp,
+                      std::int32_t* ap, std::uint8_t* flat_up) {
+    up_terms_body(u, eu, W, th, qp, ap, flat_up);
+}
+
 // Codes (Decode = false: reads the planes; true: fills them) every sample in raster order,
 // channels interleaved per pixel, in regular and run mode; C channels (1..4). Returns false when
 // the back end reported damage. The channels' dependency chains are independent within a pixel,
@@ -76,6 +106,8 @@ bool code_planes_loop(Planes& p, Planes* ref, bool run_mode, Backend& be_out) {
     std::vector<std::int32_t> qpart(static_cast<std::size_t>(C) * std::size_t(W)), apart(qpart.size());
     std::vector<std::uint8_t> flat_up(static_cast<std::size_t>(W));
     const Thresholds th = default_thresholds(p.maxval);
+    static const bool has_avx2 = __builtin_cpu_supports("avx2");
+    const bool avx2 = has_avx2 && ctx_simd_enabled;
     // Indexed by c − a; 8-bit planes (all in [−255, 255], the decoder checks every sample) have
     // |c − a| ≤ 510 < 1023, so only wider ones need the clamp.
     const std::int16_t* q1 = contexts.q1.data() + 1023;
@@ -103,17 +135,9 @@ bool code_planes_loop(Planes& p, Planes* ref, bool run_mode, Backend& be_out) {
         // ahead of the serial pass.
         std::fill(flat_up.begin(), flat_up.end(), std::uint8_t{1});
         for (int c = 0; c < C; ++c) {
-            const std::int32_t* u = up[c];
-            const std::int32_t* eu = &err_up[std::size_t(c) * stride + 1];
-            std::int32_t* qp = &qpart[std::size_t(c) * std::size_t(W)];
-            std::int32_t* ap = &apart[std::size_t(c) * std::size_t(W)];
-            for (int x = 0; x < W; ++x) {
-                const int b = u[x], cc = u[x - 1], d = u[x + 1];
-                const int d1 = d - b, d2 = b - cc;
-                qp[x] = 81 * quantize_gradient(d1, th) + 9 * quantize_gradient(d2, th);
-                ap[x] = std::abs(d1) + std::abs(d2) + eu[x] + ((eu[x - 1] + eu[x + 1]) >> 1);
-                flat_up[std::size_t(x)] &= std::uint8_t(d1 == 0 && d2 == 0);
-            }
+            (avx2 ? up_terms_avx2 : up_terms_default)(up[c], &err_up[std::size_t(c) * stride + 1], W, th,
+                                                      &qpart[std::size_t(c) * std::size_t(W)],
+                                                      &apart[std::size_t(c) * std::size_t(W)], flat_up.data());
         }
         // The serial state of each channel in registers: a (the left sample), c (the upper-left
         // one, the previous b) and |Errval| of the left sample.

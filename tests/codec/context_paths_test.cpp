@@ -55,7 +55,7 @@ struct PathSwitch {  // restores the defaults when a test ends, also on failure
     ~PathSwitch() { ctx::ctx_simd_enabled = true, ctx::ctx_pass_encoder_enabled = true; }
 };
 
-TEST(ContextPathsTest, PassEncoderAndSimdGiveTheBytesOfTheSharedLoop) {
+TEST(ContextPathsTest, PassEncoderAndSimdGiveTheBytesOfTheSharedLoopAndDecode) {
     PathSwitch restore;
     const std::pair<int, int> sizes[] = {{1, 1}, {2, 7}, {9, 1}, {31, 12}, {100, 30}};
     std::uint32_t seed = 5;
@@ -82,6 +82,11 @@ TEST(ContextPathsTest, PassEncoderAndSimdGiveTheBytesOfTheSharedLoop) {
                     auto dec = ctx_decode(*fast, w, h, c, type);
                     ASSERT_TRUE(dec) << what << ": " << dec.error().describe();
                     EXPECT_TRUE(same_pixels(dec->view(), img.view())) << what;
+                    ctx::ctx_simd_enabled = false;  // the decoder's baseline row pass
+                    auto dec_baseline = ctx_decode(*fast, w, h, c, type);
+                    ctx::ctx_simd_enabled = true;
+                    ASSERT_TRUE(dec_baseline) << what << ": " << dec_baseline.error().describe();
+                    EXPECT_TRUE(same_pixels(dec_baseline->view(), img.view())) << what << " (baseline row pass)";
                     ++compared;
                 }
             }
