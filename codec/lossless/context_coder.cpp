@@ -1,5 +1,6 @@
 // The context coder (context_coder.hpp): the shared per-sample loop in regular and run mode,
-// spatial and temporal, over the back ends of detail/context_entropy.hpp, and the stream framing.
+// spatial and temporal, over the back ends of detail/context_entropy.hpp (the spatial rANS encoder
+// uses the row passes of context_encoder.cpp instead: the same symbols), and the stream framing.
 #include "codec/lossless/context_coder.hpp"
 
 #include <algorithm>
