@@ -65,9 +65,10 @@ template <int C>
 void encode_rows(const Planes& p, bool run_mode, AnsWriter& w, bool avx2) {
     const int W = p.width, H = p.height;
     const Thresholds th = default_thresholds(p.maxval);
-    int lo[C], hi[C], range[C];
+    int lo[C], hi[C], range[C], half[C];  // half: the least Errval reduced by RANGE (A.4.5)
     for (int c = 0; c < C; ++c) {
         lo[c] = p.lo[std::size_t(c)], hi[c] = p.hi[std::size_t(c)], range[c] = hi[c] - lo[c] + 1;
+        half[c] = (range[c] + 1) / 2;
     }
     std::vector<ContextStats> stats(static_cast<std::size_t>(C) * kContexts);
     for (int c = 0; c < C; ++c) {
@@ -140,7 +141,7 @@ void encode_rows(const Planes& p, bool run_mode, AnsWriter& w, bool avx2) {
                 const int px = std::min(std::max(pred[i] + ((s.c ^ neg) - neg), lo[c]), hi[c]);
                 int errval = ((cur[c][x] - px) ^ neg) - neg;
                 errval += range[c] & (errval >> 31);
-                errval -= range[c] & -int(errval >= (range[c] + 1) / 2);
+                errval -= range[c] & -int(errval >= half[c]);
                 update_stats<false>(s, errval);
                 err[std::size_t(c) * (w_ + 1) + 1 + std::size_t(x)] = errval;
             }

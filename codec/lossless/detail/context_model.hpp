@@ -100,9 +100,9 @@ template <bool TrackA = true>
     // bounds; C moves by one within [MIN_C, MAX_C]. No branches: the data decides them about
     // half the time.
     const int b = s.b;
-    const int low = int(b <= -n), high = int(b > 0);
-    s.b = min_bf(max_bf(b + (n & -low) - (n & -high), 1 - n), 0);
-    s.c = static_cast<std::int16_t>(min_bf(max_bf(s.c + high - low, kMinC), kMaxC));
+    const int step = int(b > 0) - int(b <= -n);  // +1 high, −1 low, 0 neither
+    s.b = min_bf(max_bf(b - n * step, 1 - n), 0);
+    s.c = static_cast<std::int16_t>(min_bf(max_bf(s.c + step, kMinC), kMaxC));
 }
 
 // A.5.1: the least k with N · 2^k ≥ A.
