@@ -324,7 +324,7 @@ Result<std::vector<std::uint8_t>> ctx_encode(ConstImageView image, const CtxOpti
                                      static_cast<std::uint8_t>((options.run_mode ? 1 : 0) | (ref_planes ? 2 : 0))};
     const int C = image.channels();
     if (options.entropy == CtxEntropy::ans) {
-        AnsWriter w(C, image.pixel_count() * std::size_t(C));
+        AnsWriter w(C);
         if (ref_planes || !ctx_pass_encoder_enabled) {
             code_planes<false>(*planes, ref_planes ? &*ref_planes : nullptr, options.run_mode, w);
         } else {

@@ -9,8 +9,8 @@
 //     of A.7 where every channel's gradients are 0): the bias-corrected prediction, the residual
 //     reduced modulo the range (A.4.5) and the statistics B, C, N (A.6); runs are found from the
 //     samples alone;
-//  4. the records (context << 24 | value) in coding order, with the activity class from the left
-//     residual of step 3.
+//  4. the symbols in coding order (AnsWriter's TokenSink: token, context, counts, raw bits), with
+//     the activity class from the left residual of step 3.
 #include "codec/lossless/detail/context_encoder.hpp"
 
 #include <algorithm>
@@ -148,12 +148,13 @@ void encode_rows(const Planes& p, bool run_mode, AnsWriter& w, bool avx2) {
             ++x;
         }
         // 4.
-        w.reserve_row(W * (C + 1) + 1);
-        std::uint32_t* out = w.out;
+        w.reserve_symbols(std::size_t(W) * (C + 1) + 1);  // a run symbol at most per regular pixel, + 1
+        TokenSink sink = w.sink;
+        const std::uint32_t run_context = std::uint32_t(w.run_context());
         std::size_t next_run = 0;
         for (int x = 0; x < W;) {
             if (next_run < runs.size() && runs[next_run].x == x) {
-                *out++ = std::uint32_t(w.run_context()) << 24 | std::uint32_t(runs[next_run].length);
+                sink.put(run_context, std::uint32_t(runs[next_run].length));
                 x += runs[next_run].length;
                 ++next_run;
                 continue;
@@ -162,11 +163,11 @@ void encode_rows(const Planes& p, bool run_mode, AnsWriter& w, bool avx2) {
                 const std::int32_t* e = &err[std::size_t(c) * (w_ + 1) + 1];
                 const int ea = std::abs(e[x - 1]);
                 const int cls = kActivity(act[std::size_t(c) * w_ + std::size_t(x)] + 2 * ea);
-                *out++ = std::uint32_t(c * kActivityClasses + cls) << 24 | fold(e[x]);
+                sink.put(std::uint32_t(c * kActivityClasses + cls), fold(e[x]));
             }
             ++x;
         }
-        w.out = out;
+        w.sink = sink;
         for (int c = 0; c < C; ++c) {
             const std::int32_t* e = &err[std::size_t(c) * (w_ + 1) + 1];
             std::int32_t* eu = &err_up[std::size_t(c) * stride + 1];

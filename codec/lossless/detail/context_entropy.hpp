@@ -10,6 +10,8 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -152,46 +154,82 @@ struct SmallTokens {
 };
 inline constexpr SmallTokens kSmallTokens{};
 
-// Over n records (context << 24 | value): counts[context · kTokens + token] += 1, the tokens and
-// contexts as bytes, and the raw bits (MSB first, RawBitWriter's bytes) into `raw`, which has
-// room for 3n + 16 bytes; returns the number of raw bytes. State in locals, in registers.
-[[gnu::noinline]] inline std::size_t tokenize(const std::uint32_t* rec, std::size_t n, std::uint64_t* counts,
-                                              std::uint8_t* tokens, std::uint8_t* contexts, std::uint8_t* raw) {
-    std::uint64_t acc = 0;
-    std::size_t pos = 0;
-    int used = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-        const std::uint32_t v = rec[i] & 0xFFFFFFu, context = rec[i] >> 24;
+// A growable buffer that leaves new memory uninitialised (the encoder's buffers are written
+// before they are read; zeroing them cost as much as a pass over the image).
+template <class T>
+class UninitBuffer {
+public:
+    T* data() { return data_.get(); }
+    const T* data() const { return data_.get(); }
+    // Room for `needed` elements, keeping the first `used`.
+    void reserve(std::size_t used, std::size_t needed) {
+        if (needed <= capacity_) return;
+        const std::size_t cap = std::max(needed, 2 * capacity_);
+        std::unique_ptr<T[]> grown(new T[cap]);
+        if (used > 0) std::memcpy(grown.get(), data_.get(), used * sizeof(T));
+        data_ = std::move(grown);
+        capacity_ = cap;
+    }
+
+private:
+    std::unique_ptr<T[]> data_;
+    std::size_t capacity_ = 0;
+};
+
+// Where the encoder's symbols go, in coding order: the token and context of each (for the
+// rANS pass, which runs backwards), the token counts per context, and the raw bits (MSB first,
+// whole bytes stored as they fill: RawBitWriter's bytes). Trivially copyable: a row's worth of
+// symbols goes through a local copy whose state stays in registers.
+struct TokenSink {
+    std::uint8_t* tokens;
+    std::uint8_t* contexts;
+    std::uint64_t* counts;  // kTokens per context
+    std::uint8_t* raw;
+    std::size_t n = 0, pos = 0;  // symbols, whole raw bytes
+    std::uint64_t acc = 0;       // raw bits not yet whole bytes, from the top
+    std::int64_t used = 0;       // their number (< 8)
+
+    [[gnu::always_inline]] void put(std::uint32_t context, std::uint32_t v) {
         const unsigned token = v < 4096 ? kSmallTokens.token[v] : hybrid_token(v).token;
         const int nb = kHybridDecode.bits[token];
         const std::uint32_t bits = v - kHybridDecode.base[token];
         ++counts[context * kTokens + token];
-        tokens[i] = static_cast<std::uint8_t>(token);
-        contexts[i] = static_cast<std::uint8_t>(context);
-        // RawBitWriter::put's arithmetic.
-        acc |= (std::uint64_t(bits) << (63 - used - nb)) << 1;
+        tokens[n] = static_cast<std::uint8_t>(token);
+        contexts[n] = static_cast<std::uint8_t>(context);
+        ++n;
+        acc |= (std::uint64_t(bits) << (63 - used - nb)) << 1;  // two shifts: nb = 0 puts nothing
         used += nb;
         detail::store_be64(raw + pos, acc);
         pos += std::size_t(used >> 3);
         acc <<= (used & ~7);
         used &= 7;
     }
-    if (used > 0) {
-        detail::store_be64(raw + pos, acc);
-        ++pos;
-    }
-    return pos;
-}
+};
 
-// The encoder's loop only records (context << 24 | value) per symbol; the tokens, their counts,
-// the raw bits and the rANS pass run over the records afterwards (finish), in tight loops whose
-// state stays in registers.
+// Two ways in: the shared loop of context_coder.cpp records (context << 24 | value) per symbol
+// (residual(), run()), tokenised in finish(); the spatial encoder in passes puts its symbols
+// into the sink directly (reserve_symbols(), then a local copy of `sink`). finish() writes the
+// tables and runs the rANS pass over the tokens.
 struct AnsWriter {
     int channels;
     std::vector<std::uint32_t> records;  // context << 24 | value, in coding order
     std::uint32_t* out = nullptr;        // the next record
+    TokenSink sink{};
+    UninitBuffer<std::uint8_t> tokens_, contexts_, raw_;
+    std::vector<std::uint64_t> counts_;
 
-    explicit AnsWriter(int c, std::size_t samples) : channels(c), records(samples + samples / 8 + 64) { out = records.data(); }
+    explicit AnsWriter(int c) : channels(c), counts_((std::size_t(c) * kActivityClasses + 1) * kTokens, 0) {
+        sink.counts = counts_.data();
+        reserve_symbols(0);
+    }
+    // Room for n more symbols in the sink (the pointers in `sink` may move).
+    void reserve_symbols(std::size_t n) {
+        const std::size_t need = sink.n + n + 64;
+        tokens_.reserve(sink.n, need);
+        contexts_.reserve(sink.n, need);
+        raw_.reserve(sink.pos, 3 * need + 16);  // ≤ 18 raw bits per symbol, and an 8-byte store
+        sink.tokens = tokens_.data(), sink.contexts = contexts_.data(), sink.raw = raw_.data();
+    }
     // Room for n more records.
     void reserve_row(int n) {
         const std::size_t used = std::size_t(out - records.data());
@@ -206,14 +244,20 @@ struct AnsWriter {
     void run(int length, int) { *out++ = std::uint32_t(run_context()) << 24 | std::uint32_t(length); }
 
     std::vector<std::uint8_t> finish(std::vector<std::uint8_t> out_bytes) {
-        const std::uint32_t* rec = records.data();
-        const std::size_t n = std::size_t(out - rec);
         const int contexts = run_context() + 1;
-        // The token counts per context and the raw bits, in coding order.
-        std::vector<std::uint64_t> counts(std::size_t(contexts) * kTokens, 0);
-        std::vector<std::uint8_t> raw_bytes(n * 3 + 16);  // ≤ 19 raw bits per value
-        std::vector<std::uint8_t> tokens(n), context_of(n);
-        raw_bytes.resize(tokenize(rec, n, counts.data(), tokens.data(), context_of.data(), raw_bytes.data()));
+        if (!records.empty()) {  // the shared loop's records into the sink
+            const std::size_t n = std::size_t(out - records.data());
+            reserve_symbols(n);
+            TokenSink local = sink;
+            for (std::size_t i = 0; i < n; ++i) local.put(records[i] >> 24, records[i] & 0xFFFFFFu);
+            sink = local;
+        }
+        if (sink.used > 0) {  // the last partial byte
+            detail::store_be64(sink.raw + sink.pos, sink.acc);
+            ++sink.pos;
+            sink.used = 0;
+        }
+        const std::vector<std::uint64_t>& counts = counts_;
         // Per channel, consecutive activity classes share a table where the bits a table costs
         // exceed what separate statistics save (small images, rarely used classes).
         BitWriter head;
@@ -248,11 +292,12 @@ struct AnsWriter {
             state_of_context[std::size_t(k)] = static_cast<std::uint8_t>(k < run_context() ? k / kActivityClasses : 0);
         }
         RansEncoder enc(channels);
-        enc.put_reversed(tokens, context_of, table_of_context, state_of_context);
+        enc.put_reversed(std::span<const std::uint8_t>(tokens_.data(), sink.n), std::span<const std::uint8_t>(contexts_.data(), sink.n),
+                         table_of_context, state_of_context);
         const std::vector<std::uint8_t> stream = enc.finish();
         for (int b = 0; b < 8; ++b) out_bytes.push_back(static_cast<std::uint8_t>(std::uint64_t(stream.size()) >> (8 * b)));
         out_bytes.insert(out_bytes.end(), stream.begin(), stream.end());
-        out_bytes.insert(out_bytes.end(), raw_bytes.begin(), raw_bytes.end());
+        out_bytes.insert(out_bytes.end(), raw_.data(), raw_.data() + sink.pos);
         return out_bytes;
     }
 };
