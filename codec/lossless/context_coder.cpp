@@ -1,5 +1,6 @@
 // The context coder (context_coder.hpp): the shared per-sample loop in regular and run mode,
-// spatial and temporal, over the back ends of detail/context_entropy.hpp, and the stream framing.
+// spatial and temporal, over the back ends of detail/context_entropy.hpp (the spatial rANS encoder
+// uses the row passes of context_encoder.cpp instead: the same symbols), and the stream framing.
 #include "codec/lossless/context_coder.hpp"
 
 #include <algorithm>
@@ -9,6 +10,7 @@
 #include <type_traits>
 
 #include "codec/entropy/rans.hpp"
+#include "codec/lossless/detail/context_encoder.hpp"
 #include "codec/lossless/detail/context_entropy.hpp"
 #include "codec/lossless/detail/context_model.hpp"
 #include "codec/lossless/detail/context_planes.hpp"
@@ -28,56 +30,65 @@ Error stream_error(const std::string& message) {
 
 // ---- The shared loop ----------------------------------------------------------------------------
 
-// The context index 81·Q1 + 9·Q2 + Q3 as three table lookups (A.3.3–A.3.4 before the sign
-// merge), over gradients clamped to ±1023 (T3 < 1023 for every MAXVAL).
-struct ContextTables {
-    std::array<std::int16_t, 2047> q81{}, q9{}, q1{};
-    explicit ContextTables(int maxval) {
-        const GradientQuantizer quantize(default_thresholds(maxval));
-        for (int d = -1023; d <= 1023; ++d) {
-            const int q = quantize(d);
-            q81[std::size_t(d + 1023)] = static_cast<std::int16_t>(81 * q);
-            q9[std::size_t(d + 1023)] = static_cast<std::int16_t>(9 * q);
-            q1[std::size_t(d + 1023)] = static_cast<std::int16_t>(q);
-        }
+// The terms of one channel's row that depend on the row above u only (u[−1], u[W] the borders;
+// eu its |Errval|, eu[−1] = eu[W] = 0): the partial context 81·Q1 + 9·Q2 (A.3.3), the partial
+// activity |d − b| + |b − c| + |e_b| + (|e_c| + |e_d|)/2, and flatness (d − b = b − c = 0) ANDed
+// into flat_up. The same source built for AVX2 when the CPU has it (ctx_simd_enabled).
+[[gnu::always_inline]] inline void up_terms_body(const std::int32_t* __restrict u, const std::int32_t* __restrict eu, int W,
+                                                 Thresholds th, std::int32_t* __restrict qp, std::int32_t* __restrict ap,
+                                                 std::uint8_t* __restrict flat_up) {
+    const int t1 = th.t1, t2 = th.t2, t3 = th.t3;
+    auto quantize = [=](int d) {  // quantize_gradient on locals, for the vectoriser
+        const int m = d < 0 ? -d : d;
+        const int k = int(m > 0) + int(m >= t1) + int(m >= t2) + int(m >= t3);
+        return d < 0 ? -k : k;
+    };
+    for (int x = 0; x < W; ++x) {
+        const int b = u[x], cc = u[x - 1], d = u[x + 1];
+        const int d1 = d - b, d2 = b - cc;
+        qp[x] = 81 * quantize(d1) + 9 * quantize(d2);
+        ap[x] = std::abs(d1) + std::abs(d2) + eu[x] + ((eu[x - 1] + eu[x + 1]) >> 1);
+        flat_up[std::size_t(x)] &= std::uint8_t(d1 == 0 && d2 == 0);
     }
-    static std::size_t at(int d) { return std::size_t(std::clamp(d, -1023, 1023) + 1023); }
-    int operator()(int d1, int d2, int d3) const { return q81[at(d1)] + q9[at(d2)] + q1[at(d3)]; }
-};
-
-// Q of one gradient (A.3.3) without a branch or a table: the sign times the thresholds reached.
-inline int quantize_gradient(int d, const Thresholds& t) {
-    const int m = std::abs(d);
-    const int q = int(m > 0) + int(m >= t.t1) + int(m >= t.t2) + int(m >= t.t3);
-    return d < 0 ? -q : q;
+}
+__attribute__((target("avx2"))) void up_terms_avx2(const std::int32_t* u, const std::int32_t* eu, int W, Thresholds th,
+                                                   std::int32_t* qp, std::int32_t* ap, std::uint8_t* flat_up) {
+    up_terms_body(u, eu, W, th, qp, ap, flat_up);
+}
+void up_terms_default(const std::int32_t* u, const std::int32_t* eu, int W, Thresholds th, std::int32_t* qp,
+                      std::int32_t* ap, std::uint8_t* flat_up) {
+    up_terms_body(u, eu, W, th, qp, ap, flat_up);
 }
 
 // Codes (Decode = false: reads the planes; true: fills them) every sample in raster order,
 // channels interleaved per pixel, in regular and run mode; C channels (1..4). Returns false when
 // the back end reported damage. The channels' dependency chains are independent within a pixel,
 // so the processor overlaps them; the arithmetic is branch-free where the data decides.
-template <bool Decode, int C, bool Temporal, class Backend>
+// Wide: planes of more than 8 bits, whose gradients need clamping to the context table.
+template <bool Decode, int C, bool Temporal, bool Wide, class Backend>
 bool code_planes_loop(Planes& p, Planes* ref, bool run_mode, Backend& be);
 
-// Back ends that are trivially copyable (kLocalCopy) run on a local copy, copied back after.
 template <bool Decode, int C, bool Temporal, class Backend>
 bool code_planes_n(Planes& p, Planes* ref, bool run_mode, Backend& be) {
-    if constexpr (requires { Backend::kLocalCopy; }) {
-        static_assert(std::is_trivially_copyable_v<Backend>);
-        Backend local = be;
-        const bool ok = code_planes_loop<Decode, C, Temporal>(p, ref, run_mode, local);
-        be = local;
-        return ok;
-    } else {
-        return code_planes_loop<Decode, C, Temporal>(p, ref, run_mode, be);
-    }
+    return p.maxval > 255 ? code_planes_loop<Decode, C, Temporal, true>(p, ref, run_mode, be)
+                          : code_planes_loop<Decode, C, Temporal, false>(p, ref, run_mode, be);
 }
 
-template <bool Decode, int C, bool Temporal, class Backend>
-bool code_planes_loop(Planes& p, Planes* ref, bool run_mode, Backend& be) {
+// Back ends that are trivially copyable (kLocalCopy) are used through a local copy in the loop,
+// which the compiler can keep in registers (not through the caller's object, whose members
+// every store of the loop might alias); copied back when the loop ends.
+template <class Backend>
+using LoopBackend = std::conditional_t<requires { Backend::kLocalCopy; }, Backend, Backend&>;
+
+template <bool Decode, int C, bool Temporal, bool Wide, class Backend>
+bool code_planes_loop(Planes& p, Planes* ref, bool run_mode, Backend& be_out) {
+    LoopBackend<Backend> be = be_out;
+    auto done = [&](bool ok) {
+        if constexpr (requires { Backend::kLocalCopy; }) be_out = be;
+        return ok;
+    };
     const int W = p.width, H = p.height;
     const ContextTables contexts(p.maxval);
-    static const ActivityClasses activity_class;
     int lo[C], hi[C], range[C];
     for (int c = 0; c < C; ++c) {
         lo[c] = p.lo[std::size_t(c)], hi[c] = p.hi[std::size_t(c)], range[c] = hi[c] - lo[c] + 1;
@@ -86,7 +97,8 @@ bool code_planes_loop(Planes& p, Planes* ref, bool run_mode, Backend& be) {
     for (int c = 0; c < C; ++c) {
         for (int q = 0; q < kContexts; ++q) stats[std::size_t(c) * kContexts + std::size_t(q)].a = std::max(2, (range[c] + 32) >> 6);
     }
-    // |Errval| of the previous and the current row per channel (index x + 1; 0 at the borders).
+    // |Errval| of the previous and the current row per channel (index c·(W + 2) + x + 1; 0 at
+    // the borders).
     const std::size_t stride = std::size_t(W + 2);
     std::vector<std::int32_t> err_up(static_cast<std::size_t>(C) * stride, 0), err_cur(err_up.size(), 0);
     // Temporal: the errors of the spatial and of the temporal prediction alone, as err_up/err_cur.
@@ -95,6 +107,11 @@ bool code_planes_loop(Planes& p, Planes* ref, bool run_mode, Backend& be) {
     std::vector<std::int32_t> qpart(static_cast<std::size_t>(C) * std::size_t(W)), apart(qpart.size());
     std::vector<std::uint8_t> flat_up(static_cast<std::size_t>(W));
     const Thresholds th = default_thresholds(p.maxval);
+    static const bool has_avx2 = __builtin_cpu_supports("avx2");
+    const bool avx2 = has_avx2 && ctx_simd_enabled;
+    // Indexed by c − a; 8-bit planes (all in [−255, 255], the decoder checks every sample) have
+    // |c − a| ≤ 510 < 1023, so only wider ones need the clamp.
+    const std::int16_t* q1 = contexts.q1.data() + 1023;
     std::int32_t* up[C];
     std::int32_t* cur[C];
     std::int32_t* rup[C];
@@ -112,32 +129,29 @@ bool code_planes_loop(Planes& p, Planes* ref, bool run_mode, Backend& be) {
                 rup[c][W] = rup[c][W - 1];
             }
         }
-        if constexpr (!Decode) be.reserve_row(W * C);
+        if constexpr (!Decode) be.reserve_row(W * (C + 1) + 1);  // a run symbol at most per regular pixel, + 1
         // The terms of every sample that depend on the row above only — the partial context
         // 81·Q1 + 9·Q2, the partial activity |d − b| + |b − c| + |e_b| + (|e_c| + |e_d|)/2, and
         // whether the row above is flat around x in every channel — in branch-free loops
-        // (vectorised by the compiler) ahead of the serial pass.
+        // ahead of the serial pass.
         std::fill(flat_up.begin(), flat_up.end(), std::uint8_t{1});
         for (int c = 0; c < C; ++c) {
-            const std::int32_t* u = up[c];
-            const std::int32_t* eu = &err_up[std::size_t(c) * stride + 1];
-            std::int32_t* qp = &qpart[std::size_t(c) * std::size_t(W)];
-            std::int32_t* ap = &apart[std::size_t(c) * std::size_t(W)];
-            for (int x = 0; x < W; ++x) {
-                const int b = u[x], cc = u[x - 1], d = u[x + 1];
-                const int d1 = d - b, d2 = b - cc;
-                qp[x] = 81 * quantize_gradient(d1, th) + 9 * quantize_gradient(d2, th);
-                ap[x] = std::abs(d1) + std::abs(d2) + eu[x] + ((eu[x - 1] + eu[x + 1]) >> 1);
-                flat_up[std::size_t(x)] &= std::uint8_t(d1 == 0 && d2 == 0);
-            }
+            (avx2 ? up_terms_avx2 : up_terms_default)(up[c], &err_up[std::size_t(c) * stride + 1], W, th,
+                                                      &qpart[std::size_t(c) * std::size_t(W)],
+                                                      &apart[std::size_t(c) * std::size_t(W)], flat_up.data());
         }
+        // The serial state of each channel in registers: a (the left sample), c (the upper-left
+        // one, the previous b) and |Errval| of the left sample.
+        int pa[C], pc[C], pe[C];
+        for (int c = 0; c < C; ++c) pa[c] = cur[c][-1], pc[c] = up[c][-1], pe[c] = 0;
+        std::int32_t* ecur = err_cur.data() + 1;  // ecur[c·(W + 2) + x]
         bool force_regular = false;
         for (int x = 0; x < W;) {
             if (run_mode && !force_regular && flat_up[std::size_t(x)]) {
                 bool flat = true;
                 for (int c = 0; c < C; ++c) {
                     const std::int32_t b = up[c][x];
-                    flat = flat && cur[c][x - 1] == b && up[c][x - 1] == b && up[c][x + 1] == b;
+                    flat = flat && pa[c] == b && pc[c] == b && up[c][x + 1] == b;
                 }
                 if (flat) {
                     int length;
@@ -147,17 +161,16 @@ bool code_planes_loop(Planes& p, Planes* ref, bool run_mode, Backend& be) {
                         length = 0;
                         while (x + length < W) {
                             bool same = true;
-                            for (int c = 0; c < C; ++c) same = same && cur[c][x + length] == cur[c][x - 1];
+                            for (int c = 0; c < C; ++c) same = same && cur[c][x + length] == pa[c];
                             if (!same) break;
                             ++length;
                         }
                         be.run(length, W - x);
                     }
                     for (int c = 0; c < C; ++c) {
-                        std::int32_t* e = &err_cur[std::size_t(c) * stride + 1];
                         for (int i = 0; i < length; ++i) {
-                            if constexpr (Decode) cur[c][x + i] = cur[c][x - 1];
-                            e[x + i] = 0;
+                            if constexpr (Decode) cur[c][x + i] = pa[c];
+                            ecur[std::size_t(c) * stride + std::size_t(x + i)] = 0;
                         }
                         if constexpr (Temporal) {
                             // Spatial prediction is exact in a run; the temporal one's error is
@@ -171,6 +184,7 @@ bool code_planes_loop(Planes& p, Planes* ref, bool run_mode, Backend& be) {
                                     std::abs(v - (r + med(cur[c][xi - 1] - ra, up[c][xi] - rb, up[c][xi - 1] - rc)));
                             }
                         }
+                        if (length > 0) pc[c] = up[c][x + length - 1], pe[c] = 0;  // pa unchanged
                     }
                     x += length;
                     force_regular = true;  // the pixel that ends the run (if any) differs
@@ -178,16 +192,19 @@ bool code_planes_loop(Planes& p, Planes* ref, bool run_mode, Backend& be) {
                 }
             }
             force_regular = false;
+            // Unrolled: the per-channel state (the rANS states above all) then has constant
+            // indices and can live in registers.
+#pragma GCC unroll 4
             for (int c = 0; c < C; ++c) {
-                const int a = cur[c][x - 1], b = up[c][x], cc = up[c][x - 1];
+                const int a = pa[c], b = up[c][x], cc = pc[c];
                 const int d3 = cc - a;
-                const int qs = qpart[std::size_t(c) * std::size_t(W) + std::size_t(x)] + contexts.q1[ContextTables::at(d3)];
+                const int qs = qpart[std::size_t(c) * std::size_t(W) + std::size_t(x)] + q1[Wide ? std::clamp(d3, -1023, 1023) : d3];
                 const int neg = qs >> 31;              // all ones for a negative context
                 const int q = (qs ^ neg) - neg;
                 ContextStats& s = stats[std::size_t(c) * kContexts + std::size_t(q)];
                 // MED = clamp(a + b − c, min(a, b), max(a, b)), then the bias, then the range.
-                const int mn = std::min(a, b), mx = std::max(a, b);
-                int pred = std::min(std::max(a + b - cc, mn), mx);
+                const int mn = min_bf(a, b), mx = max_bf(a, b);
+                int pred = min_bf(max_bf(a + b - cc, mn), mx);
                 int pt = 0;
                 std::int32_t* esc = nullptr;
                 std::int32_t* etc = nullptr;
@@ -207,27 +224,31 @@ bool code_planes_loop(Planes& p, Planes* ref, bool run_mode, Backend& be) {
                     pred = int((pred * ws + pt * wt + (ws + wt) / 2) / (ws + wt));
                 }
                 const int px = std::min(std::max(pred + (Temporal ? 0 : (s.c ^ neg) - neg), lo[c]), hi[c]);
-                std::int32_t* ec = &err_cur[std::size_t(c) * stride + 1];
-                const int act = apart[std::size_t(c) * std::size_t(W) + std::size_t(x)] + std::abs(d3) + 2 * ec[x - 1];
-                const int cls = activity_class(act);
-                int errval;
+                const int act = apart[std::size_t(c) * std::size_t(W) + std::size_t(x)] + std::abs(d3) + 2 * pe[c];
+                int errval, v;
                 if constexpr (Decode) {
-                    errval = be.residual(c, cls, s);
-                    int v = px + ((errval ^ neg) - neg);
+                    errval = be.residual(c, act, s);
+                    v = px + ((errval ^ neg) - neg);
                     v += v < lo[c] ? range[c] : 0;
                     v -= v > hi[c] ? range[c] : 0;
-                    if (v < lo[c] || v > hi[c]) return false;  // |Errval| beyond RANGE: damage
+                    if (v < lo[c] || v > hi[c]) return done(false);  // |Errval| beyond RANGE: damage
                     cur[c][x] = v;
                 } else {
-                    errval = ((cur[c][x] - px) ^ neg) - neg;
-                    errval += errval < 0 ? range[c] : 0;
-                    errval -= errval >= (range[c] + 1) / 2 ? range[c] : 0;
-                    be.residual(c, cls, s, errval);
+                    v = cur[c][x];
+                    errval = ((v - px) ^ neg) - neg;
+                    errval += range[c] & (errval >> 31);  // (masks: the signs are data)
+                    errval -= range[c] & -int(errval >= (range[c] + 1) / 2);
+                    be.residual(c, act, s, errval);
                 }
-                update_stats(s, errval);
-                ec[x] = errval < 0 ? -errval : errval;
+                if constexpr (requires { Backend::kUsesA; }) {
+                    update_stats<Backend::kUsesA>(s, errval);
+                } else {
+                    update_stats(s, errval);
+                }
+                const int ae = errval < 0 ? -errval : errval;
+                ecur[std::size_t(c) * stride + std::size_t(x)] = ae;
+                pe[c] = ae, pa[c] = v, pc[c] = b;
                 if constexpr (Temporal) {
-                    const int v = cur[c][x];
                     esc[x] = std::abs(v - std::min(std::max(a + b - cc, mn), mx));
                     etc[x] = std::abs(v - pt);
                 }
@@ -240,10 +261,10 @@ bool code_planes_loop(Planes& p, Planes* ref, bool run_mode, Backend& be) {
             et_up.swap(et_cur);
         }
         if constexpr (Decode) {
-            if (be.bad) return false;
+            if (be.bad) return done(false);
         }
     }
-    return true;
+    return done(true);
 }
 
 template <bool Decode, bool Temporal, class Backend>
@@ -303,8 +324,12 @@ Result<std::vector<std::uint8_t>> ctx_encode(ConstImageView image, const CtxOpti
                                      static_cast<std::uint8_t>((options.run_mode ? 1 : 0) | (ref_planes ? 2 : 0))};
     const int C = image.channels();
     if (options.entropy == CtxEntropy::ans) {
-        AnsWriter w(C, image.pixel_count() * std::size_t(C));
-        code_planes<false>(*planes, ref_planes ? &*ref_planes : nullptr, options.run_mode, w);
+        AnsWriter w(C);
+        if (ref_planes || !ctx_pass_encoder_enabled) {
+            code_planes<false>(*planes, ref_planes ? &*ref_planes : nullptr, options.run_mode, w);
+        } else {
+            encode_spatial_ans(*planes, options.run_mode, w);  // the same records, in passes
+        }
         return w.finish(std::move(out));
     }
     GolombWriter w;
@@ -393,7 +418,17 @@ Result<Image> ctx_decode(std::span<const std::uint8_t> data, int width, int heig
         const std::span<const std::uint8_t> raw = body.subspan(at + 8 + std::size_t(n));
         int max_errval = 0;
         for (int c = 0; c < channels; ++c) max_errval = std::max(max_errval, (planes->hi[std::size_t(c)] - planes->lo[std::size_t(c)] + 1) / 2);
-        AnsReader r{channels, symbols.data(), freq_cum.data(), table_of.data(), *dec, PaddedBitReader(raw, raw_storage), max_errval};
+        // The table of each channel's activities directly (activity class, then its group).
+        const ActivityClasses& classes = kActivity;
+        std::vector<std::uint16_t> table_of_activity(std::size_t(channels) * 4096);
+        for (int c = 0; c < channels; ++c) {
+            for (int act = 0; act < 4096; ++act) {
+                table_of_activity[std::size_t(c) * 4096 + std::size_t(act)] =
+                    static_cast<std::uint16_t>(table_of[std::size_t(c * kActivityClasses + classes(act))]);
+            }
+        }
+        AnsReader r{channels, symbols.data(), freq_cum.data(), table_of_activity.data(), table_of.back(), *dec,
+                    PaddedBitReader(raw, raw_storage), max_errval};
         if (!code_planes<true>(*planes, ref_planes ? &*ref_planes : nullptr, run_mode, r) || r.bad) return stream_error("coded residuals damaged");
         if (Status st = r.dec.finish("ctx"); !st) return st.error();
         if (r.raw.overrun() || r.raw.bytes_used() != raw.size()) return stream_error("raw bits damaged or truncated");

@@ -6,9 +6,12 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
+#include <memory>
 #include <span>
 #include <vector>
 
@@ -19,8 +22,10 @@
 namespace imgtool::codec::ctx {
 
 // Errval (sign-corrected, reduced to [−RANGE/2, RANGE/2]) → 0, 1, 2, ... for the ANS tokens.
-inline std::uint32_t fold(int e) { return e >= 0 ? std::uint32_t(2 * e) : std::uint32_t(-2 * e - 1); }
-inline int unfold(std::uint32_t v) { return (v & 1u) ? -int((v + 1) >> 1) : int(v >> 1); }
+// Both without a branch (the sign is a coin flip on photographs, and a mispredicted branch costs
+// as much as the rest of a sample): 2e XOR (e >> 31), and (v >> 1) XOR −(v & 1).
+inline std::uint32_t fold(int e) { return std::uint32_t(2 * e) ^ std::uint32_t(e >> 31); }
+inline int unfold(std::uint32_t v) { return int(v >> 1) ^ -int(v & 1u); }
 
 // MSB-first bits without data-dependent branches: put() ORs n ≤ 32 bits into a 64-bit
 // accumulator and stores the whole bytes with one unaligned 8-byte store every time; room is
@@ -137,30 +142,122 @@ inline std::uint32_t group_classes(std::span<const std::uint64_t> counts) {
 }
 
 
+// The hybrid tokens of values below 4096 (almost all), by table.
+struct SmallTokens {
+    std::array<std::uint8_t, 4096> token{};
+    constexpr SmallTokens() {
+        for (std::uint32_t v = 0; v < 4096; ++v) {
+            const int e = std::bit_width(v | 16u) - 1;
+            token[v] = static_cast<std::uint8_t>(v < 16 ? v : 16u + 2u * unsigned(e - 4) + ((v >> (e - 1)) & 1u));
+        }
+    }
+};
+inline constexpr SmallTokens kSmallTokens{};
+
+// A growable buffer that leaves new memory uninitialised (the encoder's buffers are written
+// before they are read; zeroing them cost as much as a pass over the image).
+template <class T>
+class UninitBuffer {
+public:
+    T* data() { return data_.get(); }
+    const T* data() const { return data_.get(); }
+    // Room for `needed` elements, keeping the first `used`.
+    void reserve(std::size_t used, std::size_t needed) {
+        if (needed <= capacity_) return;
+        const std::size_t cap = std::max(needed, 2 * capacity_);
+        std::unique_ptr<T[]> grown(new T[cap]);
+        if (used > 0) std::memcpy(grown.get(), data_.get(), used * sizeof(T));
+        data_ = std::move(grown);
+        capacity_ = cap;
+    }
+
+private:
+    std::unique_ptr<T[]> data_;
+    std::size_t capacity_ = 0;
+};
+
+// Where the encoder's symbols go, in coding order: the token and context of each (for the
+// rANS pass, which runs backwards), the token counts per context, and the raw bits (MSB first,
+// whole bytes stored as they fill: RawBitWriter's bytes). Trivially copyable: a row's worth of
+// symbols goes through a local copy whose state stays in registers.
+struct TokenSink {
+    std::uint8_t* tokens;
+    std::uint8_t* contexts;
+    std::uint64_t* counts;  // kTokens per context
+    std::uint8_t* raw;
+    std::size_t n = 0, pos = 0;  // symbols, whole raw bytes
+    std::uint64_t acc = 0;       // raw bits not yet whole bytes, from the top
+    std::int64_t used = 0;       // their number (< 8)
+
+    [[gnu::always_inline]] void put(std::uint32_t context, std::uint32_t v) {
+        const unsigned token = v < 4096 ? kSmallTokens.token[v] : hybrid_token(v).token;
+        const int nb = kHybridDecode.bits[token];
+        const std::uint32_t bits = v - kHybridDecode.base[token];
+        ++counts[context * kTokens + token];
+        tokens[n] = static_cast<std::uint8_t>(token);
+        contexts[n] = static_cast<std::uint8_t>(context);
+        ++n;
+        acc |= (std::uint64_t(bits) << (63 - used - nb)) << 1;  // two shifts: nb = 0 puts nothing
+        used += nb;
+        detail::store_be64(raw + pos, acc);
+        pos += std::size_t(used >> 3);
+        acc <<= (used & ~7);
+        used &= 7;
+    }
+};
+
+// Two ways in: the shared loop of context_coder.cpp records (context << 24 | value) per symbol
+// (residual(), run()), tokenised in finish(); the spatial encoder in passes puts its symbols
+// into the sink directly (reserve_symbols(), then a local copy of `sink`). finish() writes the
+// tables and runs the rANS pass over the tokens.
 struct AnsWriter {
     int channels;
-    std::vector<std::uint16_t> symbols;  // context << 6 | token, in coding order
-    std::vector<std::uint64_t> counts;   // per context, kTokens each
-    RawBitWriter raw;
+    std::vector<std::uint32_t> records;  // context << 24 | value, in coding order
+    std::uint32_t* out = nullptr;        // the next record
+    TokenSink sink{};
+    UninitBuffer<std::uint8_t> tokens_, contexts_, raw_;
+    std::vector<std::uint64_t> counts_;
 
-    void reserve_row(int samples) { raw.reserve(std::size_t(samples) * 4 + 64); }
-
-    explicit AnsWriter(int c, std::size_t samples) : channels(c), counts((std::size_t(c) * kActivityClasses + 1) * kTokens, 0) {
-        symbols.reserve(samples + samples / 8);
+    explicit AnsWriter(int c) : channels(c), counts_((std::size_t(c) * kActivityClasses + 1) * kTokens, 0) {
+        sink.counts = counts_.data();
+        reserve_symbols(0);
     }
+    // Room for n more symbols in the sink (the pointers in `sink` may move).
+    void reserve_symbols(std::size_t n) {
+        const std::size_t need = sink.n + n + 64;
+        tokens_.reserve(sink.n, need);
+        contexts_.reserve(sink.n, need);
+        raw_.reserve(sink.pos, 3 * need + 16);  // ≤ 18 raw bits per symbol, and an 8-byte store
+        sink.tokens = tokens_.data(), sink.contexts = contexts_.data(), sink.raw = raw_.data();
+    }
+    // Room for n more records.
+    void reserve_row(int n) {
+        const std::size_t used = std::size_t(out - records.data());
+        if (records.size() < used + std::size_t(n)) records.resize(std::max(2 * records.size(), used + std::size_t(n)));
+        out = records.data() + used;
+    }
+    static constexpr bool kUsesA = false;  // the statistic A is for Golomb codes only
     int run_context() const { return channels * kActivityClasses; }
-    void value(int context, std::uint32_t v) {
-        const HybridToken t = hybrid_token(v);
-        symbols.push_back(static_cast<std::uint16_t>(context << 6 | int(t.token)));
-        ++counts[std::size_t(context) * kTokens + t.token];
-        raw.put(t.raw, t.raw_bits);
+    [[gnu::always_inline]] void residual(int channel, int act, const ContextStats&, int errval) {
+        *out++ = std::uint32_t(channel * kActivityClasses + kActivity(act)) << 24 | fold(errval);
     }
-    void residual(int channel, int cls, const ContextStats&, int errval) {
-        value(channel * kActivityClasses + cls, fold(errval));
-    }
-    void run(int length, int) { value(run_context(), std::uint32_t(length)); }
+    void run(int length, int) { *out++ = std::uint32_t(run_context()) << 24 | std::uint32_t(length); }
 
-    std::vector<std::uint8_t> finish(std::vector<std::uint8_t> out) {
+    std::vector<std::uint8_t> finish(std::vector<std::uint8_t> out_bytes) {
+        const int contexts = run_context() + 1;
+        if (!records.empty()) {  // the shared loop's records into the sink
+            const std::size_t n = std::size_t(out - records.data());
+            reserve_symbols(n);
+            TokenSink local = sink;
+            for (std::size_t i = 0; i < n; ++i) local.put(records[i] >> 24, records[i] & 0xFFFFFFu);
+            sink = local;
+        }
+        if (sink.used > 0) {  // the last partial byte
+            detail::store_be64(sink.raw + sink.pos, sink.acc);
+            ++sink.pos;
+            sink.used = 0;
+        }
+        const std::vector<std::uint64_t>& counts = counts_;
         // Per channel, consecutive activity classes share a table where the bits a table costs
         // exceed what separate statistics save (small images, rarely used classes).
         BitWriter head;
@@ -187,19 +284,21 @@ struct AnsWriter {
             tables.push_back(*RansTable::from_frequencies(f, false));
         }
         const std::vector<std::uint8_t> h = head.finish();
-        out.insert(out.end(), h.begin(), h.end());
-        RansEncoder enc(channels);
-        for (std::size_t i = symbols.size(); i-- > 0;) {
-            const int context = symbols[i] >> 6;
-            const int state = context < run_context() ? context / kActivityClasses : 0;
-            enc.put(state, tables[std::size_t(table_of[std::size_t(context)])], symbols[i] & 63u);
+        out_bytes.insert(out_bytes.end(), h.begin(), h.end());
+        std::vector<const RansTable*> table_of_context(static_cast<std::size_t>(contexts));
+        std::vector<std::uint8_t> state_of_context(static_cast<std::size_t>(contexts));
+        for (int k = 0; k < contexts; ++k) {
+            table_of_context[std::size_t(k)] = &tables[std::size_t(table_of[std::size_t(k)])];
+            state_of_context[std::size_t(k)] = static_cast<std::uint8_t>(k < run_context() ? k / kActivityClasses : 0);
         }
+        RansEncoder enc(channels);
+        enc.put_reversed(std::span<const std::uint8_t>(tokens_.data(), sink.n), std::span<const std::uint8_t>(contexts_.data(), sink.n),
+                         table_of_context, state_of_context);
         const std::vector<std::uint8_t> stream = enc.finish();
-        for (int b = 0; b < 8; ++b) out.push_back(static_cast<std::uint8_t>(std::uint64_t(stream.size()) >> (8 * b)));
-        out.insert(out.end(), stream.begin(), stream.end());
-        const std::vector<std::uint8_t> r = raw.finish();
-        out.insert(out.end(), r.begin(), r.end());
-        return out;
+        for (int b = 0; b < 8; ++b) out_bytes.push_back(static_cast<std::uint8_t>(std::uint64_t(stream.size()) >> (8 * b)));
+        out_bytes.insert(out_bytes.end(), stream.begin(), stream.end());
+        out_bytes.insert(out_bytes.end(), raw_.data(), raw_.data() + sink.pos);
+        return out_bytes;
     }
 };
 
@@ -209,29 +308,32 @@ struct AnsReader {
     int channels;
     const std::uint8_t* symbols;     // per table kRansTotal slot symbols (RansTable::symbol_of_slot)
     const std::uint32_t* freq_cum;   // per table kRansMaxAlphabet entries (RansTable::freq_cum)
-    const std::uint32_t* table_of;   // per context: its table
+    const std::uint16_t* table_of_activity;  // per channel 4096 entries: the table of min(activity, 4095)
+    std::uint32_t run_table;
     RansDecoder dec;
     PaddedBitReader raw;
     std::int64_t max_errval;  // per plane: |Errval| ≤ RANGE / 2; larger values are damage
-    bool bad = false;
+    // Nonzero after damage; 64-bit, not bool: a bool store may alias anything, and the loop's
+    // other members would be reloaded after each one.
+    std::uint64_t bad = 0;
 
     static constexpr bool kLocalCopy = true;
-    int run_context() const { return channels * kActivityClasses; }
-    [[gnu::always_inline]] std::uint32_t value(int context, int state) {
-        const std::size_t t = table_of[context];
+    static constexpr bool kUsesA = false;
+    [[gnu::always_inline]] std::uint32_t value(std::size_t t, int state) {
         const unsigned token = dec.get(state, symbols + t * kRansTotal, freq_cum + t * kRansMaxAlphabet);
         const int nb = hybrid_raw_bits(token);
         return hybrid_value(token, raw.get(nb));
     }
-    [[gnu::always_inline]] int residual(int channel, int cls, const ContextStats&) {
-        const std::uint32_t v = value(channel * kActivityClasses + cls, channel);
-        bad |= v > std::uint32_t(2 * max_errval);
+    [[gnu::always_inline]] int residual(int channel, int act, const ContextStats&) {
+        const std::size_t t = table_of_activity[std::size_t(channel) * 4096 + std::size_t(std::min(act, 4095))];
+        const std::uint32_t v = value(t, channel);
+        bad |= std::uint64_t(v > std::uint32_t(2 * max_errval));
         return unfold(v);
     }
-    int run(int max) {
-        const std::uint32_t r = value(run_context(), 0);
+    [[gnu::always_inline]] int run(int max) {
+        const std::uint32_t r = value(run_table, 0);
         if (r > std::uint32_t(max)) {
-            bad = true;
+            bad = 1;
             return max;
         }
         return int(r);
