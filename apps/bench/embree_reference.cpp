@@ -13,11 +13,38 @@ namespace imgtool::bench {
 struct EmbreeScene::Impl {
     RTCDevice device = nullptr;
     RTCScene scene = nullptr;
+    const std::vector<render::Triangle>* tris = nullptr;
 };
+
+namespace {
+
+// What imgtool's nearest hit also delivers (SceneIntersector::finish), computed from Embree's
+// hit the same way, so both sides of the comparison do the same work per hit: the hit point,
+// the unit geometric normal, the interpolated unit shading normal, both facing the ray. The
+// results are folded into `acc`, which the caller keeps alive.
+void shade_hit(const render::Triangle& tri, const render::Ray& r, double t, double u, double v, double& acc) {
+    using render::Vec3;
+    const Vec3 point = r.origin + t * r.dir;
+    Vec3 gn = normalize(cross(tri.p[1] - tri.p[0], tri.p[2] - tri.p[0]));
+    const double w0 = 1 - u - v;
+    Vec3 sn = tri.has_normals ? normalize(w0 * tri.n[0] + u * tri.n[1] + v * tri.n[2]) : gn;
+    if (dot(gn, r.dir) > 0) {
+        gn = -gn;
+        sn = -sn;
+    }
+    if (dot(sn, r.dir) > 0) sn = gn;
+    acc += point.x + sn.x + sn.y + sn.z + gn.y;
+}
+
+// Keeps `v` (the compiler must compute it), as benchmark::DoNotOptimize does.
+inline void keep(const double& v) { asm volatile("" : : "g"(&v) : "memory"); }
+
+}  // namespace
 
 bool EmbreeScene::available() { return true; }
 
 EmbreeScene::EmbreeScene(const std::vector<render::Triangle>& tris) : impl_(std::make_unique<Impl>()) {
+    impl_->tris = &tris;
     impl_->device = rtcNewDevice(nullptr);
     impl_->scene = rtcNewScene(impl_->device);
     RTCGeometry g = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
@@ -48,6 +75,7 @@ void EmbreeScene::intersect(const std::vector<render::Ray>& rays, std::size_t be
                             float* t_out) const {
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
+    double acc = 0;
     for (std::size_t i = begin; i < end; ++i) {
         const render::Ray& r = rays[i];
         RTCRayHit rh;
@@ -65,8 +93,11 @@ void EmbreeScene::intersect(const std::vector<render::Ray>& rays, std::size_t be
         rh.hit.geomID = RTC_INVALID_GEOMETRY_ID;
         rh.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
         rtcIntersect1(impl_->scene, &ctx, &rh);
-        t_out[i] = rh.hit.geomID == RTC_INVALID_GEOMETRY_ID ? INFINITY : rh.ray.tfar;
+        const bool hit = rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+        t_out[i] = hit ? rh.ray.tfar : INFINITY;
+        if (hit) shade_hit((*impl_->tris)[rh.hit.primID], r, rh.ray.tfar, rh.hit.u, rh.hit.v, acc);
     }
+    keep(acc);
 }
 
 void EmbreeScene::intersect16(const std::vector<render::Ray>& rays, int width, int height, std::size_t begin,
@@ -74,6 +105,7 @@ void EmbreeScene::intersect16(const std::vector<render::Ray>& rays, int width, i
     RTCIntersectContext ctx;
     rtcInitIntersectContext(&ctx);
     const int bx_count = (width + 3) / 4;
+    double acc = 0;
     alignas(64) RTCRayHit16 rh;
     alignas(64) int valid[16];
     std::size_t index[16];
@@ -100,9 +132,13 @@ void EmbreeScene::intersect16(const std::vector<render::Ray>& rays, int width, i
         }
         rtcIntersect16(valid, impl_->scene, &ctx, &rh);
         for (int i = 0; i < 16; ++i) {
-            if (valid[i]) t_out[index[i]] = rh.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID ? INFINITY : rh.ray.tfar[i];
+            if (!valid[i]) continue;
+            const bool hit = rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID;
+            t_out[index[i]] = hit ? rh.ray.tfar[i] : INFINITY;
+            if (hit) shade_hit((*impl_->tris)[rh.hit.primID[i]], rays[index[i]], rh.ray.tfar[i], rh.hit.u[i], rh.hit.v[i], acc);
         }
     }
+    keep(acc);
 }
 #else
 struct EmbreeScene::Impl {};
