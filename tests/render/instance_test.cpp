@@ -126,7 +126,8 @@ TEST(Instancing, QueriesAgreeWithTheFlattenedSceneOnRandomRays) {
 
 // The instanced meshes' 4-wide BVH traversed by the SSE slab test and by its scalar twin
 // (Bvh4::slab4_scalar, use_wide_bvh(false)): the same hits, bit for bit, and the same count of
-// node visits and triangle tests.
+// node visits and triangle tests (the scene's top level, whose portable path is the binary
+// BVH, is a single leaf of four primitives here, one visit either way).
 TEST(Instancing, ScalarAndSseTraversalOfAMeshBvhFindIdenticalHits) {
     auto d = parse_scene(scene_text(true), "instances", ".");
     ASSERT_TRUE(d.ok());
