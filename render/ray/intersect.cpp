@@ -221,7 +221,11 @@ void SceneIntersector::finish_instance(std::uint32_t index, Hit& hit, Vec3& shad
     hit.material = mesh.material;
     const double w0 = 1 - hit.u - hit.v;
     hit.geometric_normal = normalize(in.normal_to_world.vector(cross(p[1] - p[0], p[2] - p[0])) * in.det_sign);
-    if (mesh.smooth()) {
+    if (mesh.smooth() && in.similarity) {
+        // One transform of the interpolated normal (MeshInstance::similarity: the same direction).
+        const Vec3 n = w0 * mesh.normal(face[0]) + hit.u * mesh.normal(face[1]) + hit.v * mesh.normal(face[2]);
+        shading = normalize(in.normal_to_world.vector(n));
+    } else if (mesh.smooth()) {
         Vec3 n[3];
         for (int k = 0; k < 3; ++k) n[k] = normalize(in.normal_to_world.vector(mesh.normal(face[std::size_t(k)])));
         shading = normalize(w0 * n[0] + hit.u * n[1] + hit.v * n[2]);

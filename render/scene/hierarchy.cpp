@@ -329,6 +329,17 @@ MeshInstance make_instance(std::shared_ptr<const CompactMesh> mesh, const Mat4& 
     in.to_object = m.inverse_affine();
     in.normal_to_world = in.to_object.transposed();
     in.det_sign = m.det3() < 0 ? -1 : 1;
+    {
+        // MᵀM against s²·I, s² its mean diagonal, relative tolerance 1e-12.
+        double g[3][3];
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j) g[i][j] = m(0, i) * m(0, j) + m(1, i) * m(1, j) + m(2, i) * m(2, j);
+        const double s2 = (g[0][0] + g[1][1] + g[2][2]) / 3;
+        bool sim = s2 > 0;
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j) sim = sim && std::abs(g[i][j] - (i == j ? s2 : 0.0)) <= 1e-12 * s2;
+        in.similarity = sim;
+    }
     for (int c = 0; c < 8; ++c) {
         in.bounds.extend(m.point({(c & 1) ? box.hi.x : box.lo.x, (c & 2) ? box.hi.y : box.lo.y, (c & 4) ? box.hi.z : box.lo.z}));
     }

@@ -148,6 +148,10 @@ struct MeshInstance {
     Mat4 to_world, to_object;  // affine, to_object = to_world⁻¹
     Mat4 normal_to_world;      // (to_world⁻¹)ᵀ: object normals to world normals
     double det_sign = 1;       // sign of det(to_world): a mirroring transform flips the winding
+    // The linear part is a similarity (rotation, mirror, uniform scale: MᵀM = s²·I to 1e-12),
+    // so M⁻ᵀ scales every normal by the same factor and normalize(Σ wₖ·normalize(M⁻ᵀnₖ)) =
+    // normalize(M⁻ᵀ Σ wₖ·nₖ): the shading normal takes one transform instead of three.
+    bool similarity = false;
     Aabb bounds;               // world-space box of the transformed mesh
 };
 

@@ -154,6 +154,22 @@ TEST(Instancing, ScalarAndSseTraversalOfAMeshBvhFindIdenticalHits) {
     EXPECT_EQ(sa.intersection_tests, sb.intersection_tests);
 }
 
+// MeshInstance::similarity: rotations, mirrors and uniform scales are similarities (their
+// shading normals take one transform), a non-uniform scale is not.
+TEST(Instancing, SimilarityTransformsAreRecognised) {
+    auto d = parse_scene(scene_text(true), "instances", ".");
+    ASSERT_TRUE(d.ok());
+    const Scene inst = flatten(*d, true);
+    ASSERT_EQ(inst.instances.size(), 3u);
+    EXPECT_TRUE(inst.instances[0].similarity);   // translate · scale 0.12
+    EXPECT_FALSE(inst.instances[1].similarity);  // scale [1.6, 0.7, 1.1] · rotate
+    EXPECT_TRUE(inst.instances[2].similarity);   // mirror · translate
+    const auto mesh = inst.instances[0].mesh;
+    const Aabb box = mesh_bounds(*mesh);
+    EXPECT_TRUE(make_instance(mesh, Mat4::rotate({1, 2, 3}, 0.7) * Mat4::scale(Vec3{2.5}), box).similarity);
+    EXPECT_FALSE(make_instance(mesh, Mat4::scale({1, 1, 1.001}), box).similarity);
+}
+
 // An instanced mesh is stored once, compactly (render/scene/compact_mesh.hpp): its storage and
 // its BVH take at most 100 bytes a triangle (issue 19's target; the bunny: about 84).
 TEST(Instancing, AMeshWithItsBvhTakesAtMost100BytesATriangle) {
