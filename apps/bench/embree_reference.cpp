@@ -2,6 +2,7 @@
 #include "apps/bench/embree_reference.hpp"
 
 #include <cmath>
+#include <cstdint>
 
 #ifdef IMGTOOL_HAVE_EMBREE
 #include <embree3/rtcore.h>
@@ -13,7 +14,10 @@ namespace imgtool::bench {
 struct EmbreeScene::Impl {
     RTCDevice device = nullptr;
     RTCScene scene = nullptr;
-    const std::vector<render::Triangle>* tris = nullptr;
+    // Per triangle, its three vertex normals in float (9 floats; empty for flat triangles) —
+    // the compact layout an Embree application keeps beside its geometry.
+    std::vector<float> normals;
+    std::vector<std::uint8_t> smooth;
 };
 
 namespace {
@@ -22,12 +26,17 @@ namespace {
 // hit the same way, so both sides of the comparison do the same work per hit: the hit point,
 // the unit geometric normal, the interpolated unit shading normal, both facing the ray. The
 // results are folded into `acc`, which the caller keeps alive.
-void shade_hit(const render::Triangle& tri, const render::Ray& r, double t, double u, double v, double& acc) {
+// Embree's geometric normal Ng (unnormalized) and the triangle's float vertex normals `n`
+// (null when flat).
+void shade_hit(const float* n, const float ng[3], const render::Ray& r, double t, double u, double v, double& acc) {
     using render::Vec3;
     const Vec3 point = r.origin + t * r.dir;
-    Vec3 gn = normalize(cross(tri.p[1] - tri.p[0], tri.p[2] - tri.p[0]));
+    Vec3 gn = normalize(Vec3{ng[0], ng[1], ng[2]});
     const double w0 = 1 - u - v;
-    Vec3 sn = tri.has_normals ? normalize(w0 * tri.n[0] + u * tri.n[1] + v * tri.n[2]) : gn;
+    Vec3 sn = gn;
+    if (n) {
+        sn = normalize(w0 * Vec3{n[0], n[1], n[2]} + u * Vec3{n[3], n[4], n[5]} + v * Vec3{n[6], n[7], n[8]});
+    }
     if (dot(gn, r.dir) > 0) {
         gn = -gn;
         sn = -sn;
@@ -44,7 +53,13 @@ inline void keep(const double& v) { asm volatile("" : : "g"(&v) : "memory"); }
 bool EmbreeScene::available() { return true; }
 
 EmbreeScene::EmbreeScene(const std::vector<render::Triangle>& tris) : impl_(std::make_unique<Impl>()) {
-    impl_->tris = &tris;
+    impl_->normals.resize(9 * tris.size());
+    impl_->smooth.resize(tris.size());
+    for (std::size_t i = 0; i < tris.size(); ++i) {
+        impl_->smooth[i] = tris[i].has_normals;
+        for (int k = 0; k < 3; ++k)
+            for (int a = 0; a < 3; ++a) impl_->normals[9 * i + 3 * std::size_t(k) + std::size_t(a)] = float(tris[i].n[k][a]);
+    }
     impl_->device = rtcNewDevice(nullptr);
     impl_->scene = rtcNewScene(impl_->device);
     RTCGeometry g = rtcNewGeometry(impl_->device, RTC_GEOMETRY_TYPE_TRIANGLE);
@@ -95,7 +110,12 @@ void EmbreeScene::intersect(const std::vector<render::Ray>& rays, std::size_t be
         rtcIntersect1(impl_->scene, &ctx, &rh);
         const bool hit = rh.hit.geomID != RTC_INVALID_GEOMETRY_ID;
         t_out[i] = hit ? rh.ray.tfar : INFINITY;
-        if (hit) shade_hit((*impl_->tris)[rh.hit.primID], r, rh.ray.tfar, rh.hit.u, rh.hit.v, acc);
+        if (hit) {
+            const unsigned p = rh.hit.primID;
+            const float ng[3] = {rh.hit.Ng_x, rh.hit.Ng_y, rh.hit.Ng_z};
+            shade_hit(impl_->smooth[p] ? &impl_->normals[9 * std::size_t(p)] : nullptr, ng, r, rh.ray.tfar, rh.hit.u,
+                      rh.hit.v, acc);
+        }
     }
     keep(acc);
 }
@@ -135,7 +155,12 @@ void EmbreeScene::intersect16(const std::vector<render::Ray>& rays, int width, i
             if (!valid[i]) continue;
             const bool hit = rh.hit.geomID[i] != RTC_INVALID_GEOMETRY_ID;
             t_out[index[i]] = hit ? rh.ray.tfar[i] : INFINITY;
-            if (hit) shade_hit((*impl_->tris)[rh.hit.primID[i]], rays[index[i]], rh.ray.tfar[i], rh.hit.u[i], rh.hit.v[i], acc);
+            if (hit) {
+                const unsigned p = rh.hit.primID[i];
+                const float ng[3] = {rh.hit.Ng_x[i], rh.hit.Ng_y[i], rh.hit.Ng_z[i]};
+                shade_hit(impl_->smooth[p] ? &impl_->normals[9 * std::size_t(p)] : nullptr, ng, rays[index[i]],
+                          rh.ray.tfar[i], rh.hit.u[i], rh.hit.v[i], acc);
+            }
         }
     }
     keep(acc);

@@ -15,14 +15,14 @@ namespace imgtool::bench {
 class EmbreeScene {
 public:
     static bool available();
-    explicit EmbreeScene(const std::vector<render::Triangle>& triangles);  // must outlive this
+    explicit EmbreeScene(const std::vector<render::Triangle>& triangles);
     ~EmbreeScene();
     EmbreeScene(const EmbreeScene&) = delete;
     EmbreeScene& operator=(const EmbreeScene&) = delete;
     // Nearest-hit distance (INFINITY on a miss) of each ray in [begin, end); each hit is also
     // finished as imgtool's are (point, unit geometric and interpolated shading normals facing
-    // the ray), from the triangles given to the constructor (kept by reference), so both sides
-    // do the same work.
+    // the ray; the vertex normals kept compactly in float beside Embree's geometry, as an
+    // application would), so both sides do the same work per hit.
     void intersect(const std::vector<render::Ray>& rays, std::size_t begin, std::size_t end,
                    float* t_out) const;
     // The same through Embree's packet API: rtcIntersect16 on each 4×4 pixel block of the
