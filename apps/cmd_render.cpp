@@ -539,11 +539,11 @@ Subcommand render_command() {
                 sub.add_flag("--shadow-packets", args->shadow_packets,
                              "Ray tracer: trace the shadow rays of each primary packet towards a point or spot "
                              "light as one packet from the light (off by default: on the shipped scenes it "
-                             "visits fewer nodes but takes 0-10 % more time)");
+                             "visits fewer nodes but takes 2-13 % more time)");
                 sub.add_flag("--shadow-cache", args->shadow_cache,
                              "Ray tracer: test each light's last occluder first on its next shadow ray (the "
-                             "same image; off by default: on the shipped scenes it saves 2-4 % of the node "
-                             "visits and costs 0-5 % of the time)");
+                             "same image; off by default: on the shipped scenes it saves 2-7 % of the node "
+                             "visits but the time goes from 3 % less to 4 % more)");
                 sub.add_flag("--flatten", args->flatten,
                              "Ray tracer: copy instanced meshes into world space instead of tracing them in their "
                              "own space through one shared BVH per mesh (for comparison; more memory)");

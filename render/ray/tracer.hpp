@@ -39,11 +39,12 @@ struct RenderOptions {
     // With packets: the shadow rays of a primary packet's hits towards each point or spot light
     // are traced together, from the light (render/ray/tracer.cpp, shadow_packets). Off by
     // default: measured on the shipped scenes (README, "Shadow rays") it visits up to 12× fewer
-    // nodes but takes 0–10 % more time than the shadow rays one by one.
+    // nodes but takes 2–13 % more time than the shadow rays one by one.
     bool shadow_packets = false;
     // Shadow rays test the last occluder of their light first (render/ray/shade.hpp,
     // ShadowCache): the same image. Off by default: measured on the shipped scenes it saves
-    // 2–4 % of the node visits and costs 0–5 % of the trace time (README, "Shadow rays").
+    // 2–7 % of the node visits, and the trace time goes from 3 % less to 4 % more (README,
+    // "Shadow rays").
     bool shadow_cache = false;
     std::uint64_t seed = 0;
     int frame = 0;
