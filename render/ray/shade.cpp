@@ -53,17 +53,17 @@ Vec3 trace(const ShadeContext& ctx, const Ray& ray, int depth, double weight, Ra
     return shade(ctx, ray, hit, depth, weight, stats, info);
 }
 
-bool shadow_ray(const Ray& ray, const Hit& hit, const Light& light, Ray& out) {
-    Vec3 l;
+bool light_at_hit(const Ray& ray, const Hit& hit, const Light& light, Vec3& L, Vec3& l, Ray& shadow) {
     double dist;
-    const Vec3 L = light_incidence(light, hit.point, l, dist);
+    L = light_incidence(light, hit.point, l, dist);
     if (L == Vec3{0}) return false;
     if (dot(hit.normal, l) <= 0 || dot(hit.geometric_normal, l) <= 0) return false;  // light behind
     const double eps = ray_offset(hit.point, ray.origin);
-    out.origin = hit.point + hit.geometric_normal * eps;
-    out.dir = l;
-    out.tmin = 0;
-    out.tmax = std::isinf(dist) ? INFINITY : dist - 2 * eps;
+    // Shadow rays leave on the side the ray came from.
+    shadow.origin = hit.point + hit.geometric_normal * eps;
+    shadow.dir = l;
+    shadow.tmin = 0;
+    shadow.tmax = std::isinf(dist) ? INFINITY : dist - 2 * eps;
     return true;
 }
 
@@ -92,22 +92,15 @@ Vec3 shade(const ShadeContext& ctx, const Ray& ray, const Hit& hit, int depth, d
     Vec3 color = ka * ctx.scene.ambient;
     for (std::size_t li = 0; li < ctx.scene.lights.size(); ++li) {
         const Light& light = ctx.scene.lights[li];
-        Vec3 l;
-        double dist;
-        Vec3 L = light_incidence(light, hit.point, l, dist);
-        if (L == Vec3{0}) continue;
+        Vec3 L, l;
+        Ray sr;
+        if (!light_at_hit(ray, hit, light, L, l, sr)) continue;
         const double ndotl = dot(n, l);
-        if (ndotl <= 0 || dot(hit.geometric_normal, l) <= 0) continue;  // light behind the surface
         if (ctx.plan.shadows && visibility && visibility[li] >= 0) {
             ++stats.shadow_rays;  // traced in a packet by the caller
             if (visibility[li] == 0) continue;
         } else if (ctx.plan.shadows) {
             ++stats.shadow_rays;
-            Ray sr;
-            sr.origin = above;
-            sr.dir = l;
-            sr.tmin = 0;
-            sr.tmax = std::isinf(dist) ? INFINITY : dist - 2 * eps;
             if (ctx.shadow_cache && depth <= ctx.max_depth ? ctx.world.occluded(sr, stats, ctx.shadow_cache->at(li, depth))
                                                            : ctx.world.occluded(sr, stats))
                 continue;

@@ -61,9 +61,11 @@ Vec3 trace(const ShadeContext& ctx, const Ray& ray, int depth, double weight, Ra
 Vec3 shade(const ShadeContext& ctx, const Ray& ray, const Hit& hit, int depth, double weight,
            Stats& stats, SurfaceInfo* info = nullptr, const std::int8_t* visibility = nullptr);
 
-// The shadow ray shade() traces from `hit` (of `ray`) towards `light`, in `out`; false when the
-// light casts none there (no light arrives, or it lies behind the surface).
-bool shadow_ray(const Ray& ray, const Hit& hit, const Light& light, Ray& out);
+// What light `light` contributes at `hit` (of `ray`) before visibility: its colour L and the
+// unit direction l towards it, and the shadow ray shade() traces; false when the light casts
+// none there (no light arrives, or it lies behind the surface). shade() and the shadow packets
+// of render/ray/tracer.cpp both use it, so they cast the same rays.
+bool light_at_hit(const Ray& ray, const Hit& hit, const Light& light, Vec3& L, Vec3& l, Ray& shadow);
 
 // Light arriving at `p` from light `light` before visibility: colour and the unit direction l
 // towards the light, and the distance to it (infinite for directional lights).

@@ -134,7 +134,8 @@ struct Renderer {
             double tmin = 0;
             for (int i = 0; i < n; ++i) {
                 Ray sr;
-                if (!(found >> i & 1) || !shadow_ray(rays[i], hits[i], light, sr)) continue;
+                Vec3 L, l;
+                if (!(found >> i & 1) || !light_at_hit(rays[i], hits[i], light, L, l, sr)) continue;
                 // Reversed: from the light to the forward ray's origin; the forward ray's 2·eps
                 // gap at the light becomes the common tmin.
                 const Vec3 to = sr.origin - light.position;
